@@ -1,0 +1,72 @@
+cmake_minimum_required(VERSION 3.22)
+project(anv1 VERSION 0.1.0 DESCRIPTION "Accelerated Neuroevolution for robot learning" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ANV1_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(ANV1_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(ANV1_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(ANV1_WERROR "Treat warnings as errors" OFF)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio dnn)
+find_package(box2d 2.4.1 REQUIRED)
+find_package(mujoco 2.2.2 EXACT REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+# Warnings and sanitizers apply to our own targets only, through this interface library.
+add_library(anv1_warnings INTERFACE)
+target_compile_options(anv1_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${ANV1_WERROR}>:-Werror>)
+if(ANV1_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/anv1/version.hpp @ONLY)
+
+# Where a run finds the shipped model by default, when none is given.
+set(ANV1_MODELS_DIR_BUILD "${PROJECT_SOURCE_DIR}/models")
+set(ANV1_MODELS_DIR_INSTALL "${CMAKE_INSTALL_FULL_DATADIR}/anv1/models")
+
+add_subdirectory(src/evolve)
+add_subdirectory(src/plot)
+add_subdirectory(src/env)
+add_subdirectory(src/locnet)
+add_subdirectory(src/nao)
+add_subdirectory(src/tasks)
+add_subdirectory(apps/anv1)
+
+if(ANV1_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+if(ANV1_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# --- install and the CMake package -------------------------------------------------------------
+install(DIRECTORY include/anv1 DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_BINARY_DIR}/include/anv1/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/anv1)
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/anv1/models)
+install(EXPORT anv1Targets NAMESPACE anv1:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/anv1)
+configure_package_config_file(cmake/anv1Config.cmake.in ${PROJECT_BINARY_DIR}/anv1Config.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/anv1)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/anv1ConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/anv1Config.cmake ${PROJECT_BINARY_DIR}/anv1ConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/anv1)

@@ -1,0 +1,92 @@
+#include "cli.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "anv1/evolve/io.hpp"
+#include "anv1/version.hpp"
+
+namespace anv1::cli {
+
+void add_seed(CLI::App& app, std::uint64_t& seed) {
+  app.add_option("--seed", seed, "Random seed; the same seed gives the same run")->capture_default_str();
+}
+
+void add_threads(CLI::App& app, int& threads) {
+  app.add_option("--threads", threads, "Worker threads (0 = all cores); results do not depend on it")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+}
+
+void add_out(CLI::App& app, std::string& out, bool required, const std::string& what) {
+  auto* o = app.add_option("--out", out, what);
+  if (required) o->required();
+}
+
+int resolve_threads(int threads) {
+  if (threads > 0) return threads;
+  unsigned hw = std::thread::hardware_concurrency();
+  return hw == 0 ? 1 : static_cast<int>(hw);
+}
+
+void prepare_new_run_dir(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  if (fs::exists(dir / "config.json"))
+    throw UsageError("'" + dir.string() + "' already holds a run; use --resume " + dir.string() +
+                     " or another --out");
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create '" + dir.string() + "': " + ec.message());
+}
+
+void write_json(const std::filesystem::path& path, const nlohmann::json& j) {
+  anv1::atomic_write_file(path, j.dump(2) + "\n");
+}
+
+nlohmann::json read_json(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open '" + path.string() + "'");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error("'" + path.string() + "' is not valid JSON: " + e.what());
+  }
+}
+
+std::string version() { return ANV1_VERSION_STRING; }
+
+Progress::Progress(std::string label, long total)
+    : label_(std::move(label)), total_(total), enabled_(isatty(STDERR_FILENO) == 1),
+      start_(std::chrono::steady_clock::now()) {}
+
+Progress::~Progress() { finish(); }
+
+void Progress::update(long done, const std::string& status) {
+  if (!enabled_ || finished_) return;
+  auto now = std::chrono::steady_clock::now();
+  // Redraw at most 10 times a second so that the display costs nothing measurable.
+  if (done < total_ && now - last_draw_ < std::chrono::milliseconds(100)) return;
+  last_draw_ = now;
+  double secs = std::chrono::duration<double>(now - start_).count();
+  constexpr int kWidth = 30;
+  int filled = total_ > 0 ? static_cast<int>(kWidth * done / total_) : 0;
+  std::string bar(static_cast<std::size_t>(filled), '#');
+  bar.resize(kWidth, '.');
+  double eta = done > 0 && total_ > done ? secs / done * (total_ - done) : 0.0;
+  std::fprintf(stderr, "\r\033[K%s [%s] %ld/%ld  %.0fs elapsed, ~%.0fs left  %s", label_.c_str(), bar.c_str(),
+               done, total_, secs, eta, status.c_str());
+  std::fflush(stderr);
+}
+
+void Progress::finish() {
+  if (!enabled_ || finished_) return;
+  finished_ = true;
+  std::fprintf(stderr, "\r\033[K");
+  std::fflush(stderr);
+}
+
+}  // namespace anv1::cli

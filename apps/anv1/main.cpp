@@ -1,0 +1,60 @@
+// anv1: the command-line front end. Parsing and error reporting live here; each subcommand's work is
+// plain library code called from its own file.
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "cli.hpp"
+#include "commands.hpp"
+
+namespace {
+
+// CLI11's messages may span lines; users and scripts get one line on stderr.
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"anv1: Accelerated Neuroevolution for robot learning (Aly & Dugan), as a library and CLI"};
+  app.name("anv1");
+  app.set_version_flag("--version", "anv1 " + anv1::cli::version());
+  app.require_subcommand(1);
+  app.fallthrough(false);
+
+  using namespace anv1::cli;
+  setup_flappy(app);
+  setup_dataset(app);
+  setup_locnet(app);
+  setup_center(app);
+  setup_nao(app);
+  setup_reproduce(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "anv1: error: %s (see 'anv1 --help')\n", one_line(e.what()).c_str());
+    return 2;
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "anv1: error: %s\n", one_line(e.what()).c_str());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    // Config validation (a field out of range) is bad usage too.
+    std::fprintf(stderr, "anv1: error: %s\n", one_line(e.what()).c_str());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "anv1: error: %s\n", one_line(e.what()).c_str());
+    return 1;
+  }
+  return 0;
+}

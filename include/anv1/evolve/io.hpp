@@ -1,0 +1,197 @@
+#pragma once
+/// \file Atomic file writes and a small checked binary format (little-endian) for checkpoints and
+/// genome files. Readers never trust a length field: every read is bounds-checked.
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <vector>
+
+namespace anv1 {
+
+/// A file whose contents are not what the format says: truncated, corrupted, of another kind.
+struct FormatError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Replaces `path` with `bytes` atomically: writes a temporary file beside it, fsyncs it, renames it
+/// over the target and fsyncs the folder. A crash at any moment leaves either the old or the new file.
+inline void atomic_write_file(const std::filesystem::path& path, const std::string& bytes) {
+  namespace fs = std::filesystem;
+  fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  fs::path tmp = dir / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()));
+  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::system_error(errno, std::generic_category(), "cannot write '" + tmp.string() + "'");
+  const char* p = bytes.data();
+  std::size_t left = bytes.size();
+  while (left > 0) {
+    ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      int err = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw std::system_error(err, std::generic_category(), "cannot write '" + tmp.string() + "'");
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    int err = errno;
+    ::unlink(tmp.c_str());
+    throw std::system_error(err, std::generic_category(), "cannot flush '" + tmp.string() + "'");
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    int err = errno;
+    ::unlink(tmp.c_str());
+    throw std::system_error(err, std::generic_category(), "cannot rename onto '" + path.string() + "'");
+  }
+  int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+}
+
+/// Reads a whole file; throws std::runtime_error naming the file when it cannot be opened.
+inline std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot open '" + path.string() + "'");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// 64-bit FNV-1a, used as a checksum that detects corrupted files.
+inline std::uint64_t fnv1a64(const void* data, std::size_t n, std::uint64_t h = 0xcbf29ce484222325ULL) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= p[i];
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+/// Appends little-endian values to a byte string.
+class BinaryWriter {
+ public:
+  void u8(std::uint8_t v) { buf_.push_back(static_cast<char>(v)); }
+  void u32(std::uint32_t v) { put(v); }
+  void u64(std::uint64_t v) { put(v); }
+  void i64(std::int64_t v) { put(static_cast<std::uint64_t>(v)); }
+  void f32(float v) {
+    std::uint32_t b;
+    std::memcpy(&b, &v, 4);
+    put(b);
+  }
+  void f64(double v) {
+    std::uint64_t b;
+    std::memcpy(&b, &v, 8);
+    put(b);
+  }
+  void str(const std::string& s) {
+    u64(s.size());
+    buf_.append(s);
+  }
+  void f32s(const float* v, std::size_t n) {
+    u64(n);
+    for (std::size_t i = 0; i < n; ++i) f32(v[i]);
+  }
+  void f64s(const std::vector<double>& v) {
+    u64(v.size());
+    for (double d : v) f64(d);
+  }
+  const std::string& bytes() const { return buf_; }
+
+ private:
+  template <class T>
+  void put(T v) {
+    for (std::size_t i = 0; i < sizeof(T); ++i) buf_.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+  }
+  std::string buf_;
+};
+
+/// Reads what BinaryWriter wrote; throws FormatError (with `what` naming the file) on truncation or an
+/// implausible length instead of reading past the end or allocating without bound.
+class BinaryReader {
+ public:
+  BinaryReader(const std::string& bytes, std::string what) : b_(bytes), what_(std::move(what)) {}
+  std::uint8_t u8() {
+    need(1);
+    return static_cast<std::uint8_t>(b_[pos_++]);
+  }
+  std::uint32_t u32() { return static_cast<std::uint32_t>(get(4)); }
+  std::uint64_t u64() { return get(8); }
+  std::int64_t i64() { return static_cast<std::int64_t>(get(8)); }
+  float f32() {
+    auto b = static_cast<std::uint32_t>(get(4));
+    float v;
+    std::memcpy(&v, &b, 4);
+    return v;
+  }
+  double f64() {
+    std::uint64_t b = get(8);
+    double v;
+    std::memcpy(&v, &b, 8);
+    return v;
+  }
+  std::string str() {
+    std::size_t n = count(1);
+    std::string s = b_.substr(pos_, n);
+    pos_ += n;
+    return s;
+  }
+  std::vector<float> f32s() {
+    std::size_t n = count(4);
+    std::vector<float> v(n);
+    for (auto& x : v) x = f32();
+    return v;
+  }
+  std::vector<double> f64s() {
+    std::size_t n = count(8);
+    std::vector<double> v(n);
+    for (auto& x : v) x = f64();
+    return v;
+  }
+  std::size_t position() const { return pos_; }
+  std::size_t remaining() const { return b_.size() - pos_; }
+  /// Throws unless every byte was consumed.
+  void expect_end() const {
+    if (pos_ != b_.size()) fail(std::to_string(b_.size() - pos_) + " unexpected trailing bytes");
+  }
+  [[noreturn]] void fail(const std::string& why) const { throw FormatError(what_ + ": " + why); }
+
+ private:
+  void need(std::size_t n) const {
+    if (b_.size() - pos_ < n) fail("truncated at byte " + std::to_string(pos_));
+  }
+  // A count of elements of `elem` bytes each must fit in what is left of the file.
+  std::size_t count(std::size_t elem) {
+    std::uint64_t n = u64();
+    if (n > remaining() / elem) fail("length " + std::to_string(n) + " exceeds the file at byte " + std::to_string(pos_));
+    return static_cast<std::size_t>(n);
+  }
+  std::uint64_t get(std::size_t n) {
+    need(n);
+    std::uint64_t v = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      v |= static_cast<std::uint64_t>(static_cast<unsigned char>(b_[pos_ + i])) << (8 * i);
+    pos_ += n;
+    return v;
+  }
+  const std::string& b_;
+  std::string what_;
+  std::size_t pos_ = 0;
+};
+
+}  // namespace anv1

@@ -1,0 +1,13 @@
+# Tasks wire a world, LocNet and a policy together for the evolution loop. One file per task.
+file(GLOB ANV1_TASK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(ANV1_TASK_SOURCES)
+  add_library(anv1_tasks STATIC ${ANV1_TASK_SOURCES})
+  set_target_properties(anv1_tasks PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_link_libraries(anv1_tasks PUBLIC anv1::evolve anv1::env anv1::locnet anv1::nao PRIVATE anv1_warnings)
+else()
+  add_library(anv1_tasks INTERFACE)
+  target_link_libraries(anv1_tasks INTERFACE anv1::evolve)
+endif()
+add_library(anv1::tasks ALIAS anv1_tasks)
+set_target_properties(anv1_tasks PROPERTIES EXPORT_NAME tasks)
+install(TARGETS anv1_tasks EXPORT anv1Targets)
