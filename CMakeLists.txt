@@ -31,6 +31,9 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 add_library(anv1_warnings INTERFACE)
 target_compile_options(anv1_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<BOOL:${ANV1_WERROR}>:-Werror>)
+# Static libraries name their private link dependencies in the export set, so this one is exported
+# too; as a LINK_ONLY dependency it passes no flags to consumers.
+install(TARGETS anv1_warnings EXPORT anv1Targets)
 if(ANV1_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -1,0 +1,92 @@
+#pragma once
+/// \file The paper's baseline, the "Batchu 2017" Flappy Bird GA (REFERENCE.md section 2), ported rule by rule.
+
+#include <algorithm>
+#include <numeric>
+
+#include "anv1/evolve/operators.hpp"
+#include "anv1/evolve/strategy.hpp"
+
+namespace anv1 {
+
+/// The baseline's settings; the defaults are the original's.
+struct BatchuConfig {
+  int population = 50;
+  double mutation_probability = 0.15;  ///< per mutation site (row of a weight array, bias element)
+  double mutation_magnitude = 0.5;     ///< one U(-0.5, 0.5) added to the whole site
+  int swap_layer = 0;                  ///< the weight matrix exchanged by crossover (input->hidden)
+  LayerSwapMode swap_mode = LayerSwapMode::Intended;  ///< Aliased = the original's as-written slip
+  InitConfig init{InitKind::GlorotUniform, 1.0};      ///< Keras' Dense defaults
+
+  /// Throws std::invalid_argument naming the field and the allowed range.
+  void validate() const {
+    if (population < 2 || population > 1000000)
+      throw std::invalid_argument("batchu.population must be in 2..1000000, got " + std::to_string(population));
+    if (!(mutation_probability >= 0.0 && mutation_probability <= 1.0))
+      throw std::invalid_argument("batchu.mutation_probability must be in [0, 1], got " +
+                                  std::to_string(mutation_probability));
+    if (!(mutation_magnitude >= 0.0) || !std::isfinite(mutation_magnitude))
+      throw std::invalid_argument("batchu.mutation_magnitude must be finite and >= 0, got " +
+                                  std::to_string(mutation_magnitude));
+    if (swap_layer < 0) throw std::invalid_argument("batchu.swap_layer must be >= 0, got " + std::to_string(swap_layer));
+    init.validate();
+  }
+};
+
+/// Fitness-proportional ("roulette") draw: index i with probability f_i / sum f. Negative values are
+/// shifted so that the lowest is 0; when every value is equal (e.g. all 0) the draw is uniform.
+inline int roulette_select(const std::vector<double>& fitness, Rng& rng) {
+  const double lo = std::min(0.0, *std::min_element(fitness.begin(), fitness.end()));
+  double total = 0.0;
+  for (double f : fitness) total += f - lo;
+  if (!(total > 0.0)) return static_cast<int>(rng.below(fitness.size()));
+  double x = rng.uniform() * total;
+  for (std::size_t i = 0; i < fitness.size(); ++i) {
+    x -= fitness[i] - lo;
+    if (x < 0.0) return static_cast<int>(i);
+  }
+  // Rounding can leave x at >= 0 after the last subtraction: the draw belongs to the last non-zero slot.
+  for (std::size_t i = fitness.size(); i-- > 0;)
+    if (fitness[i] - lo > 0.0) return static_cast<int>(i);
+  return static_cast<int>(fitness.size()) - 1;
+}
+
+/// The baseline: N/2 pairs, each parent drawn independently by roulette (a parent can be drawn twice),
+/// layer-swap crossover gives two children, each mutated per row; no elitism, the whole population is
+/// replaced. An odd N drops the last pair's second child.
+class BatchuStrategy : public Strategy {
+ public:
+  BatchuStrategy(BatchuConfig cfg, MlpShape shape, std::uint64_t seed) : Strategy(std::move(shape), seed), cfg_(cfg) {
+    cfg_.validate();
+    if (cfg_.swap_layer >= shape_.num_layers())
+      throw std::invalid_argument("batchu.swap_layer must be < " + std::to_string(shape_.num_layers()) + ", got " +
+                                  std::to_string(cfg_.swap_layer));
+    population_ = random_population(shape_, cfg_.population, cfg_.init, rng_);
+  }
+  std::string name() const override { return "batchu"; }
+  double mutation_resistance() const override { return 1.0 - cfg_.mutation_probability; }
+  const BatchuConfig& config() const { return cfg_; }
+
+ protected:
+  void breed(const std::vector<double>& fitness) override {
+    const int n = cfg_.population;
+    Population next(population_.rows(), n);
+    for (int slot = 0; slot < n; slot += 2) {
+      const int a = roulette_select(fitness, rng_);
+      const int b = roulette_select(fitness, rng_);
+      auto kids = layer_swap_crossover(shape_, population_.col(a), population_.col(b), cfg_.swap_layer, cfg_.swap_mode);
+      mutate_rows(shape_, kids.first, cfg_.mutation_probability, cfg_.mutation_magnitude, rng_);
+      next.col(slot) = kids.first;
+      if (slot + 1 < n) {
+        mutate_rows(shape_, kids.second, cfg_.mutation_probability, cfg_.mutation_magnitude, rng_);
+        next.col(slot + 1) = kids.second;
+      }
+    }
+    population_.swap(next);
+  }
+
+ private:
+  BatchuConfig cfg_;
+};
+
+}  // namespace anv1

@@ -1,0 +1,241 @@
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+
+#include "anv1/evolve.hpp"
+
+using namespace anv1;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Fitness rises as weights approach 0.3, plus noise that depends only on (seed, generation, individual):
+// a stand-in for a stochastic simulator.
+class ToyTask : public Task {
+ public:
+  std::atomic<int> calls{0};
+  Evaluation evaluate(const Population& pop, const EvalContext& ctx) override {
+    ++calls;
+    Evaluation e;
+    e.fitness.resize(static_cast<std::size_t>(pop.cols()));
+    ctx.pool->parallel_for(static_cast<int>(pop.cols()), [&](int i) {
+      Rng noise(derive_seed(ctx.seed, {static_cast<std::uint64_t>(ctx.generation), static_cast<std::uint64_t>(i)}));
+      double d = (pop.col(i).array() - 0.3f).square().sum();
+      e.fitness[static_cast<std::size_t>(i)] = 100.0 / (1.0 + d) + noise.uniform(0, 0.1);
+    });
+    e.metrics = {{"calls", static_cast<double>(calls)}};
+    return e;
+  }
+};
+
+std::vector<double> bests(const Evolution& ev) {
+  std::vector<double> b;
+  for (auto& r : ev.history()) b.push_back(r.best);
+  return b;
+}
+
+fs::path temp_dir(const std::string& name) {
+  fs::path p = fs::temp_directory_path() / ("anv1_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+}  // namespace
+
+TEST(Evolution, SameSeedGivesIdenticalRunsWithOneAndTwoThreads) {
+  std::vector<double> results[2];
+  Population final_pop[2];
+  for (int t = 1; t <= 2; ++t) {
+    Anv1Strategy s({}, MlpShape({3, 8, 1}), 42);
+    ToyTask task;
+    EvolutionConfig cfg;
+    cfg.seed = 42;
+    cfg.threads = t;
+    cfg.max_generations = 12;
+    Evolution ev(s, task, cfg);
+    ev.run();
+    results[t - 1] = bests(ev);
+    final_pop[t - 1] = s.ask();
+  }
+  EXPECT_EQ(results[0], results[1]);
+  EXPECT_EQ(final_pop[0], final_pop[1]);
+}
+
+TEST(Evolution, Anv1ImprovesOnTheToyTaskAndNeverLosesItsWinner) {
+  Anv1Strategy s({}, MlpShape({3, 8, 1}), 3);
+  ToyTask task;
+  EvolutionConfig cfg;
+  cfg.max_generations = 40;
+  Evolution ev(s, task, cfg);
+  ev.run();
+  auto b = bests(ev);
+  EXPECT_GT(b.back(), b.front() * 1.5);
+  // The Winner is re-evaluated each generation: the best can only drop by the noise (0.1).
+  for (std::size_t i = 1; i < b.size(); ++i) EXPECT_GT(b[i], b[i - 1] - 0.1) << i;
+}
+
+TEST(Evolution, StopsByRuleTargetOrLimit) {
+  {
+    Anv1Strategy s({}, MlpShape({3, 4, 1}), 1);
+    ToyTask task;
+    EvolutionConfig cfg;
+    cfg.max_generations = 5;
+    Evolution ev(s, task, cfg);
+    ev.run();
+    EXPECT_EQ(ev.history().size(), 5u);
+    EXPECT_FALSE(ev.converged());
+    EXPECT_EQ(ev.stop_reason(), "generation limit");
+    EXPECT_THROW(ev.step(), std::logic_error);
+  }
+  {
+    Anv1Strategy s({}, MlpShape({3, 4, 1}), 1);
+    ToyTask task;
+    EvolutionConfig cfg;
+    cfg.max_generations = 50;
+    cfg.stop_when = stop_when_count_at_least(0.0, 10);  // true at once
+    cfg.stop_when_description = "10 at >= 0";
+    Evolution ev(s, task, cfg);
+    ev.run();
+    EXPECT_EQ(ev.history().size(), 1u);
+    EXPECT_TRUE(ev.converged());
+    EXPECT_EQ(ev.stop_reason(), "10 at >= 0");
+  }
+}
+
+TEST(Evolution, ResumedRunEqualsUninterruptedRun) {
+  fs::path dir = temp_dir("resume");
+  for (int kind = 0; kind < 2; ++kind) {
+    auto make = [&]() -> std::unique_ptr<Strategy> {
+      if (kind == 0) return std::make_unique<Anv1Strategy>(Anv1Config{}, MlpShape({3, 8, 1}), 9);
+      return std::make_unique<BatchuStrategy>(BatchuConfig{}, MlpShape({3, 8, 1}), 9);
+    };
+    EvolutionConfig cfg;
+    cfg.seed = 9;
+    cfg.max_generations = 10;
+    auto s1 = make();
+    ToyTask t1;
+    Evolution full(*s1, t1, cfg);
+    full.run();
+
+    auto s2 = make();
+    ToyTask t2;
+    Evolution first(*s2, t2, cfg);
+    for (int g = 0; g < 4; ++g) first.step();
+    first.save_checkpoint(dir / "ckpt");
+
+    auto s3 = make();
+    ToyTask t3;
+    Evolution resumed(*s3, t3, cfg);
+    resumed.load_checkpoint(dir / "ckpt");
+    EXPECT_EQ(resumed.history().size(), 4u);
+    resumed.run();
+    EXPECT_EQ(bests(resumed), bests(full));
+    EXPECT_EQ(s3->ask(), s1->ask());
+    EXPECT_EQ(resumed.champion(), full.champion());
+    EXPECT_EQ(resumed.champion_fitness(), full.champion_fitness());
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Evolution, CorruptedTruncatedOrForeignCheckpointsAreRejectedAndChangeNothing) {
+  fs::path dir = temp_dir("badckpt");
+  Anv1Strategy s({}, MlpShape({3, 4, 1}), 5);
+  ToyTask task;
+  EvolutionConfig cfg;
+  cfg.seed = 5;
+  Evolution ev(s, task, cfg);
+  ev.step();
+  ev.step();
+  ev.save_checkpoint(dir / "good");
+  std::string bytes = read_file(dir / "good");
+
+  Anv1Strategy s2({}, MlpShape({3, 4, 1}), 5);
+  Evolution fresh(s2, task, cfg);
+  const Population before = s2.ask();
+  auto expect_rejected = [&](const std::string& content, const std::string& needle) {
+    atomic_write_file(dir / "bad", content);
+    try {
+      fresh.load_checkpoint(dir / "bad");
+      ADD_FAILURE() << "accepted: " << needle;
+    } catch (const FormatError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(s2.ask(), before);
+    EXPECT_TRUE(fresh.history().empty());
+  };
+  expect_rejected(bytes.substr(0, bytes.size() / 2), "checksum");
+  expect_rejected("", "not an anv1 checkpoint");
+  expect_rejected("hello world, this is not a checkpoint", "not an anv1 checkpoint");
+  std::string flipped = bytes;
+  flipped[40] = static_cast<char>(flipped[40] ^ 0x5a);
+  expect_rejected(flipped, "checksum");
+  EXPECT_THROW(fresh.load_checkpoint(dir / "missing"), FormatError);
+
+  // A checkpoint of another seed or shape is refused by name.
+  EvolutionConfig other = cfg;
+  other.seed = 6;
+  Anv1Strategy s3({}, MlpShape({3, 4, 1}), 6);
+  Evolution ev3(s3, task, other);
+  try {
+    ev3.load_checkpoint(dir / "good");
+    FAIL();
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("seed"), std::string::npos);
+  }
+  Anv1Strategy s4({}, MlpShape({3, 5, 1}), 5);
+  Evolution ev4(s4, task, cfg);
+  EXPECT_THROW(ev4.load_checkpoint(dir / "good"), FormatError);
+  fs::remove_all(dir);
+}
+
+TEST(Evolution, TaskReturningNonFiniteFitnessIsAnError) {
+  struct NanTask : Task {
+    Evaluation evaluate(const Population& p, const EvalContext&) override {
+      Evaluation e;
+      e.fitness.assign(static_cast<std::size_t>(p.cols()), 1.0);
+      e.fitness[2] = std::nan("");
+      return e;
+    }
+  } task;
+  Anv1Strategy s({}, MlpShape({3, 4, 1}), 5);
+  Evolution ev(s, task, {});
+  EXPECT_THROW(ev.step(), std::runtime_error);
+  EXPECT_EQ(s.generation(), 0);
+}
+
+TEST(Evolution, GenerationsCsvHasTheDocumentedColumns) {
+  fs::path dir = temp_dir("csv");
+  Anv1Strategy s({}, MlpShape({3, 4, 1}), 5);
+  ToyTask task;
+  EvolutionConfig cfg;
+  cfg.max_generations = 3;
+  Evolution ev(s, task, cfg);
+  ev.run();
+  write_generations_csv(dir / "g.csv", ev.history());
+  std::ifstream in(dir / "g.csv");
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header, "generation,best,normalized_score,min,max,calls,mutation_resistance,seconds");
+  int rows = 0;
+  while (std::getline(in, line)) ++rows;
+  EXPECT_EQ(rows, 3);
+  fs::remove_all(dir);
+}
+
+TEST(ThreadPool, RunsEveryIndexOnceAndRethrows) {
+  ThreadPool pool(2);
+  std::vector<std::atomic<int>> hits(1000);
+  pool.parallel_for(1000, [&](int i) { ++hits[static_cast<std::size_t>(i)]; });
+  for (auto& h : hits) EXPECT_EQ(h.load(), 1);
+  EXPECT_THROW(pool.parallel_for(10, [](int i) {
+    if (i == 7) throw std::runtime_error("boom");
+  }), std::runtime_error);
+  // Still usable after an exception.
+  std::atomic<int> n{0};
+  pool.parallel_for(5, [&](int) { ++n; });
+  EXPECT_EQ(n.load(), 5);
+  EXPECT_THROW(ThreadPool(0), std::invalid_argument);
+}

@@ -1,0 +1,205 @@
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "anv1/evolve/anv1_strategy.hpp"
+#include "anv1/evolve/batchu_strategy.hpp"
+
+using namespace anv1;
+
+namespace {
+std::vector<double> ramp(int n) {
+  std::vector<double> f(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) f[static_cast<std::size_t>(i)] = i;
+  return f;
+}
+}  // namespace
+
+TEST(Anv1Strategy, WinnerSurvivesUnmutatedInSlotZero) {
+  Anv1Strategy s({}, MlpShape({3, 5, 1}), 11);
+  std::vector<double> f = ramp(50);
+  f[17] = 1000;
+  Genome winner = s.ask().col(17);
+  s.tell(f);
+  EXPECT_EQ(s.ask().col(0), winner);
+  EXPECT_EQ(s.generation(), 1);
+}
+
+TEST(Anv1Strategy, RoyalFamilyIsExactlyKMutatedWinnerClones) {
+  // With checkered crossover of the Winner with itself, a royal child differs from the Winner only
+  // by mutation; every weight it shares with the Winner is at the Winner's value. The others are
+  // checkered children of the Winner and a partner: even slots match the Winner at even indices.
+  Anv1Config cfg;
+  cfg.population = 10;
+  cfg.royal_family = 3;
+  cfg.resistance.start = 1.0;  // no mutation at all: royal children must equal the Winner exactly
+  cfg.resistance.floor = 1.0;
+  Anv1Strategy s(cfg, MlpShape({2, 3, 1}), 5);
+  const Population before = s.ask();
+  std::vector<double> f = ramp(10);  // Winner = 9
+  s.tell(f);
+  const Population& next = s.ask();
+  int clones = 0;
+  for (int i = 0; i < 10; ++i) clones += next.col(i) == before.col(9);
+  EXPECT_EQ(clones, 1 + 3);  // Winner + royal family
+  // Slot 4 (first non-royal) = checkered(Winner, best other = 8).first.
+  EXPECT_EQ(next.col(4), checkered_crossover(before.col(9), before.col(8)).first);
+  // Slot 5 = checkered(Winner, 7).second; the three worst (0,1,2) are dropped.
+  EXPECT_EQ(next.col(5), checkered_crossover(before.col(9), before.col(7)).second);
+  EXPECT_EQ(next.col(9), checkered_crossover(before.col(9), before.col(3)).second);
+}
+
+TEST(Anv1Strategy, MutationProbabilityFollowsTheResistance) {
+  Anv1Config cfg;
+  cfg.population = 20;
+  cfg.royal_family = 19;  // every child is a mutated clone: counts measure the mutation rate
+  Anv1Strategy s(cfg, MlpShape({10, 100, 10}), 9);
+  const Population before = s.ask();
+  s.tell(ramp(20));
+  long changed = 0;
+  for (int i = 1; i < 20; ++i) changed += (s.ask().col(i).array() != before.col(19).array()).count();
+  double rate = static_cast<double>(changed) / (19.0 * s.shape().num_params());
+  EXPECT_NEAR(rate, 0.05, 0.006);  // resistance 0.95
+}
+
+TEST(Anv1Strategy, StagnantGenerationsLowerResistance) {
+  Anv1Strategy s({}, MlpShape({3, 4, 1}), 2);
+  std::vector<double> f(50, 10.0);
+  s.tell(f);
+  EXPECT_DOUBLE_EQ(s.mutation_resistance(), 0.95);
+  s.tell(f);
+  EXPECT_DOUBLE_EQ(s.mutation_resistance(), 0.90);
+  std::vector<double> g(50, 30.0);
+  s.tell(g);
+  EXPECT_DOUBLE_EQ(s.mutation_resistance(), 0.95);
+}
+
+TEST(Anv1Strategy, RejectsNaNFitnessAndWrongCountWithoutChangingState) {
+  Anv1Strategy s({}, MlpShape({3, 4, 1}), 2);
+  const Population before = s.ask();
+  std::vector<double> f(50, 1.0);
+  f[3] = std::nan("");
+  EXPECT_THROW(s.tell(f), std::invalid_argument);
+  EXPECT_THROW(s.tell(std::vector<double>(49, 1.0)), std::invalid_argument);
+  EXPECT_EQ(s.ask(), before);
+  EXPECT_EQ(s.generation(), 0);
+}
+
+TEST(Anv1Config, ValidationNamesTheField) {
+  Anv1Config c;
+  c.royal_family = 50;
+  try {
+    c.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("anv1.royal_family"), std::string::npos);
+  }
+  c = {};
+  c.population = 1;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+}
+
+TEST(Roulette, DrawFrequenciesAreProportionalToFitness) {
+  Rng rng(123);
+  std::vector<double> f = {1, 2, 3, 4, 0};
+  std::vector<int> counts(5, 0);
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) ++counts[static_cast<std::size_t>(roulette_select(f, rng))];
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(counts[static_cast<std::size_t>(i)] / double(n), f[static_cast<std::size_t>(i)] / 10.0, 0.004);
+  EXPECT_EQ(counts[4], 0);
+}
+
+TEST(Roulette, AllZeroFitnessDrawsUniformly) {
+  Rng rng(1);
+  std::vector<double> f(4, 0.0);
+  std::vector<int> counts(4, 0);
+  for (int i = 0; i < 40000; ++i) ++counts[static_cast<std::size_t>(roulette_select(f, rng))];
+  for (int c : counts) EXPECT_NEAR(c / 40000.0, 0.25, 0.01);
+}
+
+TEST(BatchuStrategy, ReplacesTheWholePopulationWithCrossedChildren) {
+  BatchuConfig cfg;
+  cfg.mutation_probability = 0.0;  // children are pure layer swaps of drawn parents
+  BatchuStrategy s(cfg, MlpShape({3, 7, 1}), 4);
+  const Population before = s.ask();
+  std::vector<double> f(50, 0.0);
+  f[10] = 1.0;  // roulette always draws parent 10
+  s.tell(f);
+  for (int i = 0; i < 50; ++i) EXPECT_EQ(s.ask().col(i), before.col(10)) << i;
+}
+
+TEST(BatchuStrategy, PairsComeFromTwoIndependentDraws) {
+  BatchuConfig cfg;
+  cfg.population = 4;
+  cfg.mutation_probability = 0.0;
+  MlpShape shape({3, 7, 1});
+  BatchuStrategy s(cfg, shape, 8);
+  const Population before = s.ask();
+  s.tell({1.0, 1.0, 0.0, 0.0});  // parents among {0, 1}
+  const Population& next = s.ask();
+  for (int slot = 0; slot < 4; slot += 2) {
+    bool found = false;
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) {
+        auto kids = layer_swap_crossover(shape, before.col(a), before.col(b));
+        found |= next.col(slot) == kids.first && next.col(slot + 1) == kids.second;
+      }
+    EXPECT_TRUE(found) << "slot " << slot;
+  }
+}
+
+TEST(BatchuStrategy, DefaultsAreTheOriginals) {
+  BatchuConfig c;
+  EXPECT_EQ(c.population, 50);
+  EXPECT_DOUBLE_EQ(c.mutation_probability, 0.15);
+  EXPECT_DOUBLE_EQ(c.mutation_magnitude, 0.5);
+  EXPECT_EQ(c.init.kind, InitKind::GlorotUniform);
+  BatchuStrategy s(c, MlpShape({3, 7, 1}), 1);
+  EXPECT_DOUBLE_EQ(s.mutation_resistance(), 0.85);
+}
+
+TEST(Strategy, SaveLoadRoundTripContinuesIdentically) {
+  for (int kind = 0; kind < 2; ++kind) {
+    MlpShape shape({3, 6, 1});
+    auto make = [&]() -> std::unique_ptr<Strategy> {
+      if (kind == 0) return std::make_unique<Anv1Strategy>(Anv1Config{}, shape, 77);
+      return std::make_unique<BatchuStrategy>(BatchuConfig{}, shape, 77);
+    };
+    auto a = make();
+    Rng fr(5);
+    auto fit = [&] {
+      std::vector<double> f(50);
+      for (auto& x : f) x = fr.uniform(0, 100);
+      return f;
+    };
+    a->tell(fit());
+    a->tell(fit());
+    BinaryWriter w;
+    a->save(w);
+    auto b = make();
+    BinaryReader r(w.bytes(), "state");
+    b->load(r);
+    r.expect_end();
+    EXPECT_EQ(b->ask(), a->ask());
+    EXPECT_EQ(b->generation(), 2);
+    auto f = fit();
+    a->tell(f);
+    b->tell(f);
+    EXPECT_EQ(b->ask(), a->ask()) << a->name();
+    EXPECT_EQ(b->mutation_resistance(), a->mutation_resistance());
+  }
+}
+
+TEST(Strategy, LoadRejectsStateOfAnotherKindOrShape) {
+  Anv1Strategy a({}, MlpShape({3, 6, 1}), 1);
+  BinaryWriter w;
+  a.save(w);
+  BatchuStrategy b({}, MlpShape({3, 6, 1}), 1);
+  BinaryReader r1(w.bytes(), "state");
+  EXPECT_THROW(b.load(r1), FormatError);
+  Anv1Strategy c({}, MlpShape({3, 5, 1}), 1);
+  const Population before = c.ask();
+  BinaryReader r2(w.bytes(), "state");
+  EXPECT_THROW(c.load(r2), FormatError);
+  EXPECT_EQ(c.ask(), before);
+}
