@@ -1,6 +1,6 @@
 # The CLI: one file per subcommand (see commands.hpp).
 add_executable(anv1_cli
-  main.cpp cli.cpp
+  main.cpp cli.cpp run_folder.cpp
   flappy.cpp dataset.cpp locnet.cpp center.cpp nao.cpp reproduce.cpp)
 set_target_properties(anv1_cli PROPERTIES OUTPUT_NAME anv1)
 target_link_libraries(anv1_cli PRIVATE anv1_warnings anv1::evolve anv1::plot anv1::env anv1::locnet anv1::nao

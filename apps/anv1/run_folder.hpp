@@ -1,0 +1,44 @@
+#pragma once
+/// \file A run folder: config.json, generations.csv and checkpoint.bin (rewritten atomically every
+/// generation), then champion.genome, summary.json and learning_curve.png. Shared by every command that
+/// evolves something, so `--resume DIR` works the same everywhere.
+
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "anv1/evolve/loop.hpp"
+
+namespace anv1::cli {
+
+/// Where a run lives and the settings it was started with.
+struct RunFolder {
+  std::filesystem::path dir;
+  nlohmann::json config;  ///< as written to config.json: every resolved value, plus "version"
+
+  /// A new run: refuses a folder that already holds one (UsageError), creates it, writes config.json.
+  static RunFolder create(const std::filesystem::path& dir, nlohmann::json config);
+  /// An existing run, for --resume: needs config.json and checkpoint.bin (UsageError otherwise).
+  static RunFolder open(const std::filesystem::path& dir);
+
+  std::filesystem::path checkpoint() const { return dir / "checkpoint.bin"; }
+};
+
+/// What run_in_folder draws and writes beyond the generic columns.
+struct RunReport {
+  std::string title;                 ///< learning-curve title
+  std::string fitness_label = "fitness";
+  /// Adds task-specific keys to summary.json after the run.
+  std::function<void(nlohmann::json& summary)> extend_summary;
+};
+
+/// Runs (or resumes, when `resume`) `ev` to its stop, keeping the folder's CSV and checkpoint current
+/// after every generation, with a progress line on a terminal. Returns summary.json's content.
+nlohmann::json run_in_folder(Evolution& ev, const RunFolder& folder, bool resume, const RunReport& report);
+
+/// Draws best and normalized score per generation from a history.
+void save_learning_curve(const std::vector<GenerationRecord>& history, const std::string& title,
+                         const std::string& ylabel, const std::filesystem::path& png);
+
+}  // namespace anv1::cli
