@@ -1,0 +1,20 @@
+#pragma once
+/// \file Where the shipped models are found when the user names none.
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+namespace anv1::cli {
+
+/// models/<name>: $ANV1_MODELS_DIR when set, else the source tree's models/ (a build that has not
+/// been installed), else the installed share/anv1/models.
+inline std::filesystem::path default_model_file(const std::string& name) {
+  namespace fs = std::filesystem;
+  if (const char* env = std::getenv("ANV1_MODELS_DIR"); env && *env) return fs::path(env) / name;
+  fs::path build = fs::path(ANV1_MODELS_DIR_BUILD) / name;
+  if (fs::exists(build)) return build;
+  return fs::path(ANV1_MODELS_DIR_INSTALL) / name;
+}
+
+}  // namespace anv1::cli

@@ -1,0 +1,129 @@
+#pragma once
+/// \file The object-centering experiment (Aly & Dugan): LocNet's 10-vector feeds an evolved control net
+/// (10 -> hidden -> 3) whose argmax moves the head: Move Left, No Movement, Move Right.
+///
+/// One individual = `episodes` perceive-act steps on a robot reset to the experiment's start:
+/// observe -> perception (LocNet, or the simulator's ground truth) -> control net -> apply. Each step
+/// earns the reward of the (cell, action) pair; the paper's reward gives +100 for the action that
+/// centres the object: a left-column cell -> Move Left, a centre-column cell -> No Movement, a
+/// right-column cell -> Move Right. A step whose object is out of view ("none") earns 0 whatever the
+/// action: the paper defines no correct action there, and a one-step controller cannot search.
+/// The cell a step is judged on is, by default (Judge::Auto), the ground truth where the robot knows
+/// it (the simulator: the reward then says where the object really was) and the perceived one on a
+/// robot, which has nothing else. Judge::Perceived and Judge::Truth force either.
+///
+/// Runs through HeadRobot only, so the same task drives the MuJoCo head or a NAO.
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "anv1/cells.hpp"
+#include "anv1/env/head_robot.hpp"
+#include "anv1/evolve/mlp.hpp"
+#include "anv1/evolve/task.hpp"
+
+namespace anv1 {
+
+/// Where the control net's input comes from.
+enum class Perception {
+  LocNet,  ///< LocNet's probabilities for the camera frame (the paper, the robot)
+  Oracle   ///< one-hot of the simulator's ground-truth cell (fast tests; needs a simulator)
+};
+/// "locnet" | "oracle".
+Perception parse_perception(const std::string& s);
+const char* perception_name(Perception p);
+
+/// Which cell a step's reward is judged on.
+enum class Judge {
+  Auto,       ///< Truth where the robot has ground truth, else Perceived
+  Perceived,  ///< the perceived class (argmax of the input vector), as on a robot
+  Truth       ///< the simulator's ground-truth cell
+};
+/// "auto" | "perceived" | "truth".
+Judge parse_judge(const std::string& s);
+const char* judge_name(Judge j);
+
+/// Reward of taking `action` when the object is in `cell`.
+using RewardFn = std::function<double(Cell cell, HeadCommand action)>;
+
+/// The paper's reward: +100 for the action that moves the object toward the centre column.
+double reward_center(Cell cell, HeadCommand action);
+/// Another behaviour from another reward (the paper's point): keep the object in the left third.
+/// left column -> No Movement, centre or right column -> Move Right (the object drifts left in view).
+double reward_left_third(Cell cell, HeadCommand action);
+/// A reward by name: "center" | "left-third"; throws std::invalid_argument otherwise.
+RewardFn reward_by_name(const std::string& name);
+/// The action a reward pays most for in `cell` (NoMovement when all pay the same, e.g. for None).
+HeadCommand best_action(const RewardFn& reward, Cell cell);
+
+/// What each worker uses: a robot and, for LocNet perception, a classifier of its frames.
+struct CenterWorker {
+  std::unique_ptr<HeadRobot> robot;
+  /// Camera frame -> 10 probabilities in Cell order. Empty with Perception::Oracle.
+  std::function<std::array<float, kNumCells>(const Image&)> classify;
+};
+
+/// Settings of the centering task; validated by the constructor.
+struct CenterConfig {
+  StartSide start = StartSide::Left;
+  int episodes = 5;                        ///< perceive-act steps per individual, 1..1000
+  int hidden = 10;                         ///< control net hidden units, 1..1024
+  Activation hidden_activation = Activation::Tanh;
+  Perception perception = Perception::LocNet;
+  Judge judge = Judge::Auto;
+  std::string reward = "center";           ///< reward_by_name
+  double step_reward = 100.0;              ///< what reward_center pays; max fitness = episodes * this
+
+  void validate() const;
+  /// The control net's shape: 10 -> hidden -> 3, linear outputs (argmax).
+  MlpShape shape() const;
+  /// Highest fitness an individual can score (episodes x 100).
+  double max_fitness() const { return episodes * step_reward; }
+};
+
+/// What one individual did, step by step.
+struct EpisodeTrace {
+  std::vector<Cell> perceived;    ///< argmax of the control net's input, per step
+  std::vector<Cell> truth;        ///< ground truth before the step (None where unknown)
+  std::vector<HeadCommand> actions;
+  std::vector<double> yaw;        ///< yaw before each step, rad
+  bool has_truth = false;         ///< whether the robot knows the truth (a simulator)
+  Cell final_truth = Cell::None;  ///< ground truth after the last step (None where unknown)
+  double final_yaw = 0;
+  double fitness = 0;
+};
+
+/// The task. Workers are made on first use by `make_worker`, at most one per pool thread and at most
+/// `max_workers` (1 for a physical robot: individuals then run one after another on it).
+class CenterTask : public Task {
+ public:
+  using WorkerFactory = std::function<CenterWorker()>;
+  CenterTask(CenterConfig config, WorkerFactory make_worker, int max_workers);
+  ~CenterTask() override;
+
+  /// Fitness of every individual; reset seeds derive from (run seed, generation, individual).
+  /// Metrics: "at_max" (individuals at the maximum), "perception_accuracy" where ground truth exists.
+  Evaluation evaluate(const Population& population, const EvalContext& ctx) override;
+
+  /// Runs one genome from `start` for `steps` steps (the closing check, replays), on worker 0.
+  EpisodeTrace run_episode(const Genome& genome, StartSide start, int steps, std::uint64_t seed);
+
+  const CenterConfig& config() const { return config_; }
+
+ private:
+  EpisodeTrace run(CenterWorker& w, const Genome& genome, StartSide start, int steps, std::uint64_t seed) const;
+  CenterWorker& worker(int index);
+
+  CenterConfig config_;
+  RewardFn reward_;
+  WorkerFactory make_worker_;
+  int max_workers_;
+  std::vector<std::unique_ptr<CenterWorker>> workers_;
+  std::mutex workers_mutex_;
+};
+
+}  // namespace anv1

@@ -1,0 +1,176 @@
+#include "anv1/tasks/center_task.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <stdexcept>
+
+#include "anv1/evolve/rng.hpp"
+
+namespace anv1 {
+
+Perception parse_perception(const std::string& s) {
+  if (s == "locnet") return Perception::LocNet;
+  if (s == "oracle") return Perception::Oracle;
+  throw std::invalid_argument("perception must be locnet or oracle, got '" + s + "'");
+}
+const char* perception_name(Perception p) { return p == Perception::LocNet ? "locnet" : "oracle"; }
+
+Judge parse_judge(const std::string& s) {
+  if (s == "auto") return Judge::Auto;
+  if (s == "perceived") return Judge::Perceived;
+  if (s == "truth") return Judge::Truth;
+  throw std::invalid_argument("judge must be auto, perceived or truth, got '" + s + "'");
+}
+const char* judge_name(Judge j) {
+  switch (j) {
+    case Judge::Auto: return "auto";
+    case Judge::Perceived: return "perceived";
+    case Judge::Truth: return "truth";
+  }
+  return "?";
+}
+
+double reward_center(Cell cell, HeadCommand action) {
+  auto col = cell_column(cell);
+  if (!col) return 0.0;
+  static constexpr HeadCommand kCorrect[3] = {HeadCommand::MoveLeft, HeadCommand::NoMovement, HeadCommand::MoveRight};
+  return action == kCorrect[*col] ? 100.0 : 0.0;
+}
+
+double reward_left_third(Cell cell, HeadCommand action) {
+  auto col = cell_column(cell);
+  if (!col) return 0.0;
+  HeadCommand correct = *col == 0 ? HeadCommand::NoMovement : HeadCommand::MoveRight;
+  return action == correct ? 100.0 : 0.0;
+}
+
+RewardFn reward_by_name(const std::string& name) {
+  if (name == "center") return reward_center;
+  if (name == "left-third") return reward_left_third;
+  throw std::invalid_argument("reward must be center or left-third, got '" + name + "'");
+}
+
+HeadCommand best_action(const RewardFn& reward, Cell cell) {
+  HeadCommand best = HeadCommand::NoMovement;
+  double best_r = reward(cell, best);
+  for (HeadCommand a : {HeadCommand::MoveLeft, HeadCommand::MoveRight})
+    if (reward(cell, a) > best_r) best = a, best_r = reward(cell, a);
+  return best;
+}
+
+void CenterConfig::validate() const {
+  if (episodes < 1 || episodes > 1000)
+    throw std::invalid_argument("center.episodes must be in 1..1000, got " + std::to_string(episodes));
+  if (hidden < 1 || hidden > 1024)
+    throw std::invalid_argument("center.hidden must be in 1..1024, got " + std::to_string(hidden));
+  if (!(step_reward > 0.0))
+    throw std::invalid_argument("center.step_reward must be > 0, got " + std::to_string(step_reward));
+  reward_by_name(reward);
+}
+
+MlpShape CenterConfig::shape() const {
+  return MlpShape({kNumCells, hidden, kNumHeadCommands}, hidden_activation, Activation::Linear);
+}
+
+CenterTask::CenterTask(CenterConfig config, WorkerFactory make_worker, int max_workers)
+    : config_(std::move(config)), make_worker_(std::move(make_worker)), max_workers_(max_workers) {
+  config_.validate();
+  if (!make_worker_) throw std::invalid_argument("CenterTask: a worker factory is required");
+  if (max_workers_ < 1) throw std::invalid_argument("CenterTask: max_workers must be >= 1");
+  RewardFn base = reward_by_name(config_.reward);
+  const double scale = config_.step_reward / 100.0;
+  reward_ = [base, scale](Cell c, HeadCommand a) { return scale * base(c, a); };
+}
+
+CenterTask::~CenterTask() = default;
+
+CenterWorker& CenterTask::worker(int index) {
+  std::lock_guard<std::mutex> lk(workers_mutex_);
+  if (static_cast<int>(workers_.size()) <= index) workers_.resize(static_cast<std::size_t>(index) + 1);
+  auto& w = workers_[static_cast<std::size_t>(index)];
+  if (!w) {
+    w = std::make_unique<CenterWorker>(make_worker_());
+    if (!w->robot) throw std::runtime_error("CenterTask: the worker factory returned no robot");
+    if (config_.perception == Perception::LocNet && !w->classify)
+      throw std::runtime_error("CenterTask: LocNet perception needs a classifier in every worker");
+  }
+  return *w;
+}
+
+EpisodeTrace CenterTask::run(CenterWorker& w, const Genome& genome, StartSide start, int steps,
+                             std::uint64_t seed) const {
+  const MlpShape shape = config_.shape();
+  if (genome.size() != shape.num_params())
+    throw std::invalid_argument("center: genome has " + std::to_string(genome.size()) + " parameters, the " +
+                                shape.describe() + " control net needs " + std::to_string(shape.num_params()));
+  Mlp net(shape);
+  EpisodeTrace t;
+  w.robot->reset(start, seed);
+  Eigen::VectorXf input(kNumCells), out(kNumHeadCommands);
+  for (int s = 0; s < steps; ++s) {
+    auto truth = w.robot->ground_truth();
+    if (config_.perception == Perception::Oracle) {
+      if (!truth) throw std::runtime_error("oracle perception needs a simulator's ground truth; this robot has none");
+      input.setZero();
+      input[static_cast<int>(truth->cell)] = 1.0f;
+    } else {
+      auto probs = w.classify(w.robot->observe());
+      for (int k = 0; k < kNumCells; ++k) input[k] = probs[static_cast<std::size_t>(k)];
+    }
+    const Cell perceived = static_cast<Cell>(argmax(input));
+    t.yaw.push_back(w.robot->yaw());
+    net.forward(genome, input, out);
+    const auto action = static_cast<HeadCommand>(argmax(out));
+    Cell judged = perceived;
+    if (config_.judge == Judge::Truth && !truth)
+      throw std::runtime_error("judging by ground truth needs a simulator; this robot has none");
+    if (config_.judge != Judge::Perceived && truth) judged = truth->cell;
+    t.fitness += reward_(judged, action);
+    t.perceived.push_back(perceived);
+    t.truth.push_back(truth ? truth->cell : Cell::None);
+    t.actions.push_back(action);
+    w.robot->apply(action);
+  }
+  auto end = w.robot->ground_truth();
+  t.has_truth = end.has_value();
+  t.final_truth = end ? end->cell : Cell::None;
+  t.final_yaw = w.robot->yaw();
+  return t;
+}
+
+Evaluation CenterTask::evaluate(const Population& population, const EvalContext& ctx) {
+  const int n = static_cast<int>(population.cols());
+  std::vector<EpisodeTrace> traces(static_cast<std::size_t>(n));
+  auto one = [&](int i, int worker_index) {
+    const std::uint64_t seed =
+        derive_seed(ctx.seed, {static_cast<std::uint64_t>(ctx.generation), static_cast<std::uint64_t>(i)});
+    traces[static_cast<std::size_t>(i)] =
+        run(worker(worker_index), population.col(i), config_.start, config_.episodes, seed);
+  };
+  // Each pool thread needs a worker of its own; with fewer workers (one physical robot) run in turn.
+  if (ctx.pool && ctx.pool->size() > 1 && max_workers_ >= ctx.pool->size()) {
+    ctx.pool->parallel_for_worker(n, one);
+  } else {
+    for (int i = 0; i < n; ++i) one(i, 0);
+  }
+  Evaluation e;
+  int at_max = 0, seen = 0, right = 0;
+  for (const auto& t : traces) {
+    e.fitness.push_back(t.fitness);
+    at_max += t.fitness >= config_.max_fitness();
+    if (!t.has_truth) continue;  // a robot: nothing to score perception against
+    for (std::size_t s = 0; s < t.perceived.size(); ++s) {
+      ++seen;
+      right += t.perceived[s] == t.truth[s];
+    }
+  }
+  e.metrics.emplace_back("at_max", at_max);
+  if (seen) e.metrics.emplace_back("perception_accuracy", static_cast<double>(right) / seen);
+  return e;
+}
+
+EpisodeTrace CenterTask::run_episode(const Genome& genome, StartSide start, int steps, std::uint64_t seed) {
+  return run(worker(0), genome, start, steps, seed);
+}
+
+}  // namespace anv1

@@ -1,0 +1,242 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "anv1/env/head_world.hpp"
+#include "anv1/evolve/anv1_strategy.hpp"
+#include "anv1/evolve/loop.hpp"
+#include "anv1/locnet/locnet.hpp"
+#include "anv1/tasks/center_task.hpp"
+
+using namespace anv1;
+
+namespace {
+
+// A head without a camera: the object's bearing (deg, + = left) is the whole state; a move turns the
+// head by `inc` degrees. Cells by bearing: > 8 left column, |b| <= 8 centre, < -8 right, |b| > 24 none.
+class FakeHead : public HeadRobot {
+ public:
+  double bearing = 0, start_offset = 16, inc = 10;
+  void reset(StartSide s, std::uint64_t) override {
+    bearing = s == StartSide::Left ? start_offset : s == StartSide::Right ? -start_offset : 0;
+  }
+  Image observe() override { return Image(4, 4, 3); }
+  double yaw() override { return -bearing * M_PI / 180; }
+  void apply(HeadCommand c) override {
+    if (c == HeadCommand::MoveLeft) bearing -= inc;
+    if (c == HeadCommand::MoveRight) bearing += inc;
+  }
+  std::optional<GroundTruth> ground_truth() override {
+    GroundTruth g;
+    g.bearing = bearing * M_PI / 180;
+    if (std::abs(bearing) > 24) g.cell = Cell::None;
+    else g.cell = bearing > 8 ? Cell::Left : bearing < -8 ? Cell::Right : Cell::Center;
+    return g;
+  }
+};
+
+// 10 -> 10 -> 3 net that maps a one-hot cell to the paper's correct action: hidden k copies input k
+// (through tanh), each output sums the hidden units of its column.
+Genome perfect_controller(const MlpShape& s) {
+  Genome g = Genome::Zero(s.num_params());
+  for (int k = 0; k < 10; ++k) g[s.weight_offset(0) + k * 10 + k] = 1.0f;  // W0 (10 x 10) identity
+  for (int k = 0; k < 9; ++k) {
+    int col = k % 3;  // 0 left -> MoveLeft (0), 1 centre -> NoMovement (1), 2 right -> MoveRight (2)
+    g[s.weight_offset(1) + k * 3 + col] = 1.0f;  // W1 (3 x 10), column k = weights leaving hidden k
+  }
+  return g;
+}
+
+CenterTask fake_task(CenterConfig c) {
+  c.perception = Perception::Oracle;
+  return CenterTask(
+      c,
+      [] {
+        CenterWorker w;
+        w.robot = std::make_unique<FakeHead>();
+        return w;
+      },
+      1);
+}
+
+}  // namespace
+
+TEST(CenterReward, PaysOnlyTheCentringActionForEveryCell) {
+  const HeadCommand L = HeadCommand::MoveLeft, N = HeadCommand::NoMovement, R = HeadCommand::MoveRight;
+  for (int id = 0; id < kNumCells; ++id) {
+    Cell c = static_cast<Cell>(id);
+    HeadCommand want = id == 9 ? N : (id % 3 == 0 ? L : id % 3 == 1 ? N : R);
+    for (HeadCommand a : {L, N, R}) {
+      double expected = (id != 9 && a == want) ? 100.0 : 0.0;
+      EXPECT_EQ(reward_center(c, a), expected) << cell_name(id) << " " << head_command_name(a);
+    }
+  }
+  EXPECT_EQ(best_action(reward_center, Cell::TopLeft), L);
+  EXPECT_EQ(best_action(reward_center, Cell::BottomRight), R);
+  EXPECT_EQ(best_action(reward_center, Cell::None), N);
+}
+
+TEST(CenterReward, LeftThirdRewardAsksForAnotherBehaviour) {
+  EXPECT_EQ(reward_left_third(Cell::Left, HeadCommand::NoMovement), 100);
+  EXPECT_EQ(reward_left_third(Cell::Center, HeadCommand::MoveRight), 100);
+  EXPECT_EQ(reward_left_third(Cell::Right, HeadCommand::MoveRight), 100);
+  EXPECT_EQ(reward_left_third(Cell::Left, HeadCommand::MoveLeft), 0);
+  EXPECT_EQ(reward_left_third(Cell::None, HeadCommand::NoMovement), 0);
+  EXPECT_THROW(reward_by_name("right-third"), std::invalid_argument);
+}
+
+TEST(CenterTask, PerfectControllerScoresTheMaximumFromEveryStart) {
+  for (StartSide s : {StartSide::Left, StartSide::Center, StartSide::Right}) {
+    CenterConfig c;
+    c.start = s;
+    CenterTask t = fake_task(c);
+    EpisodeTrace tr = t.run_episode(perfect_controller(c.shape()), s, 5, 1);
+    EXPECT_EQ(tr.fitness, 500) << start_side_name(s);
+    EXPECT_EQ(tr.final_truth, Cell::Center);
+    EXPECT_EQ(tr.actions.size(), 5u);
+  }
+}
+
+TEST(CenterTask, AControllerThatNeverMovesEarnsOnlyWhereTheObjectIsCentred) {
+  CenterConfig c;
+  CenterTask t = fake_task(c);
+  Genome still = Genome::Zero(c.shape().num_params());
+  still[c.shape().bias_offset(1) + 1] = 1.0f;  // NoMovement always wins
+  EXPECT_EQ(t.run_episode(still, StartSide::Left, 5, 1).fitness, 0);
+  EXPECT_EQ(t.run_episode(still, StartSide::Center, 5, 1).fitness, 500);
+}
+
+TEST(CenterTask, ResetsTheRobotBeforeEveryIndividualAndReportsAtMax) {
+  CenterConfig c;
+  CenterTask t = fake_task(c);
+  Population pop(c.shape().num_params(), 3);
+  pop.col(0) = perfect_controller(c.shape());
+  pop.col(1) = Genome::Zero(c.shape().num_params());
+  pop.col(2) = perfect_controller(c.shape());
+  ThreadPool pool(1);
+  Evaluation e = t.evaluate(pop, {1, 0, &pool});
+  ASSERT_EQ(e.fitness.size(), 3u);
+  EXPECT_EQ(e.fitness[0], 500);
+  EXPECT_EQ(e.fitness[2], 500);  // unaffected by individual 1's moves: the robot was reset
+  EXPECT_EQ(e.metrics.at(0).first, "at_max");
+  EXPECT_EQ(e.metrics.at(0).second, 2);
+}
+
+TEST(CenterTask, StopRuleNeedsKIndividualsAtTheMaximum) {
+  auto rule = stop_when_count_at_least(500, 7);
+  Evaluation e;
+  e.fitness = std::vector<double>(15, 400);
+  for (int i = 0; i < 6; ++i) e.fitness[static_cast<std::size_t>(i)] = 500;
+  EXPECT_FALSE(rule(e));
+  e.fitness[6] = 500;
+  EXPECT_TRUE(rule(e));
+}
+
+TEST(CenterTask, ValidatesItsConfigAndGenomeLength) {
+  CenterConfig c;
+  c.episodes = 0;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+  c = {};
+  c.reward = "spin";
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+  CenterConfig ok;
+  CenterTask t = fake_task(ok);
+  EXPECT_THROW(t.run_episode(Genome::Zero(5), StartSide::Left, 5, 1), std::invalid_argument);
+}
+
+namespace {
+struct SimRun {
+  int generations = 0;
+  bool converged = false;
+  std::vector<double> best;
+  std::vector<double> perception_accuracy;  // per generation
+};
+SimRun run_sim(Perception p, StartSide start, std::uint64_t seed, int threads) {
+  CenterConfig c;
+  c.start = start;
+  c.perception = p;
+  auto model = HeadModel::load("");
+  std::shared_ptr<locnet::LocNet> base;
+  if (p == Perception::LocNet) {
+    locnet::LocNetConfig lc;
+    lc.card = ANV1_MODEL_CARD;
+    base = std::make_shared<locnet::LocNet>(lc);
+  }
+  CenterTask task(
+      c,
+      [model, base] {
+        CenterWorker w;
+        w.robot = std::make_unique<HeadWorld>(HeadWorldConfig{}, model);
+        if (base) {
+          auto net = std::make_shared<locnet::LocNet>(base->clone());
+          w.classify = [net](const Image& im) { return net->classify(im).probs; };
+        }
+        return w;
+      },
+      threads);
+  Anv1Config ac;
+  ac.population = 15;
+  Anv1Strategy s(ac, c.shape(), seed);
+  EvolutionConfig ec;
+  ec.seed = seed;
+  ec.threads = threads;
+  ec.max_generations = 30;
+  ec.stop_when = stop_when_count_at_least(c.max_fitness(), 7);
+  Evolution ev(s, task, ec);
+  ev.run();
+  SimRun r;
+  for (auto& h : ev.history())
+    for (auto& m : h.metrics)
+      if (m.first == "perception_accuracy") r.perception_accuracy.push_back(m.second);
+  r.generations = static_cast<int>(ev.history().size());
+  r.converged = ev.converged();
+  for (auto& h : ev.history()) r.best.push_back(h.best);
+  return r;
+}
+}  // namespace
+
+TEST(CenterTaskSim, OracleRunConvergesInTheSimulator) {
+  SimRun r = run_sim(Perception::Oracle, StartSide::Left, 3, 1);
+  EXPECT_TRUE(r.converged);
+  EXPECT_LE(r.generations, 15);
+}
+
+TEST(CenterTaskSim, SameSeedGivesSameGenerationsWithOneAndTwoThreads) {
+  SimRun a = run_sim(Perception::Oracle, StartSide::Right, 5, 1);
+  SimRun b = run_sim(Perception::Oracle, StartSide::Right, 5, 2);
+  EXPECT_EQ(a.generations, b.generations);
+  EXPECT_EQ(a.best, b.best);
+}
+
+TEST(CenterTaskSim, LocNetInTheLoopConvergesFromTheLeftAndPerceivesCorrectly) {
+  SimRun r = run_sim(Perception::LocNet, StartSide::Left, 1, 2);
+  EXPECT_TRUE(r.converged);
+  EXPECT_LE(r.generations, 15);
+  // Rewards are judged on the ground truth (Judge::Auto in the sim), and LocNet must be right about
+  // the cells it sees: a model that always says the same class would fail here.
+  ASSERT_FALSE(r.perception_accuracy.empty());
+  double mean = 0;
+  for (double a : r.perception_accuracy) mean += a;
+  EXPECT_GE(mean / static_cast<double>(r.perception_accuracy.size()), 0.9);
+}
+
+TEST(CenterTask, PerceivedJudgeUsesThePerceptionAndTruthNeedsASimulator) {
+  struct Blind : FakeHead {
+    std::optional<GroundTruth> ground_truth() override { return std::nullopt; }
+  };
+  CenterConfig c;
+  c.perception = Perception::LocNet;
+  c.judge = Judge::Auto;
+  // A classifier that always reports "left": a perfect controller moves left every step and, judged
+  // on perception (no ground truth here), earns the maximum.
+  auto left = [](const Image&) {
+    std::array<float, kNumCells> p{};
+    p[static_cast<int>(Cell::Left)] = 1.0f;
+    return p;
+  };
+  CenterTask t(c, [&] { return CenterWorker{std::make_unique<Blind>(), left}; }, 1);
+  EXPECT_EQ(t.run_episode(perfect_controller(c.shape()), StartSide::Center, 5, 1).fitness, 500);
+  c.judge = Judge::Truth;
+  CenterTask t2(c, [&] { return CenterWorker{std::make_unique<Blind>(), left}; }, 1);
+  EXPECT_THROW(t2.run_episode(perfect_controller(c.shape()), StartSide::Center, 5, 1), std::runtime_error);
+}
