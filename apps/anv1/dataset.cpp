@@ -1,6 +1,100 @@
-// Placeholder: the 'dataset' subcommand is registered here once its module lands.
+// `anv1 dataset`: renders LocNet's labelled training images from the MuJoCo head world.
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "anv1/env/head_dataset.hpp"
+#include "cli.hpp"
 #include "commands.hpp"
 
 namespace anv1::cli {
-void setup_dataset(CLI::App&) {}
+
+namespace {
+
+struct DatasetOptions {
+  std::string out;
+  long count = 1500;
+  int size = 64;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  double margin = 0.03;
+  double pairs = 0.5;
+  double absent = 0.25;
+  int sheet = 40;
+  std::string mjcf;
+};
+
+void run_dataset(const DatasetOptions& o) {
+  DatasetConfig c;
+  c.out = o.out;
+  c.count = o.count;
+  c.size = o.size;
+  c.seed = o.seed;
+  c.threads = resolve_threads(o.threads);
+  c.margin = o.margin;
+  c.pair_fraction = o.pairs;
+  c.absent_fraction = o.absent;
+  c.sheet_tiles = o.sheet;
+  c.mjcf_path = o.mjcf;
+  validate(c);  // bad values exit 2 before anything is written
+  Progress bar("dataset", c.count);
+  const DatasetSummary s = render_dataset(c, [&](long done) { bar.update(done); });
+  bar.finish();
+  nlohmann::json j;
+  j["out"] = c.out;
+  j["count"] = c.count;
+  j["size"] = c.size;
+  j["seed"] = c.seed;
+  j["threads"] = c.threads;
+  j["seconds"] = s.seconds;
+  j["images_per_second"] = s.seconds > 0 ? static_cast<double>(c.count) / s.seconds : 0.0;
+  j["pairs"] = s.pairs;
+  j["redraws"] = s.redraws;
+  nlohmann::json counts = nlohmann::json::object();
+  long lo = c.count, hi = 0;
+  for (int k = 0; k < kNumCells; ++k) {
+    counts[kCellNames[static_cast<std::size_t>(k)]] = s.class_counts[static_cast<std::size_t>(k)];
+    lo = std::min(lo, s.class_counts[static_cast<std::size_t>(k)]);
+    hi = std::max(hi, s.class_counts[static_cast<std::size_t>(k)]);
+  }
+  j["class_counts"] = counts;
+  j["class_balance_min_max"] = {lo, hi};
+  std::printf("%s\n", j.dump(2).c_str());
+}
+
+}  // namespace
+
+void setup_dataset(CLI::App& root) {
+  auto opts = std::make_shared<DatasetOptions>();
+  CLI::App* app = root.add_subcommand(
+      "dataset",
+      "Render LocNet training images from the simulated NAO head: PNGs + labels.csv (file, class id, "
+      "class name, projected centre u v, ...), a contact sheet and dataset.json. Classes 0..8 = 3x3 cell of "
+      "the object's projected centre (row-major from top-left), 9 = none. Poses whose centre lies within "
+      "--margin of a cell border are re-drawn, never labelled. Prints a JSON summary with the class balance.");
+  add_out(*app, opts->out, true, "Output folder (must not already hold labels.csv)");
+  app->add_option("--count", opts->count, "Number of images")->check(CLI::Range(1L, 1000000L))->capture_default_str();
+  app->add_option("--size", opts->size, "Image side in pixels (square)")->check(CLI::Range(8, 1024))->capture_default_str();
+  add_seed(*app, opts->seed);
+  add_threads(*app, opts->threads);
+  app->add_option("--margin", opts->margin,
+                  "Border rule: re-draw a pose whose projected centre is within this fraction of the image of a "
+                  "cell border or edge")
+      ->check(CLI::Range(0.0, 0.15))
+      ->capture_default_str();
+  app->add_option("--pairs", opts->pairs,
+                  "Probability that images 2k and 2k+1 are an adversarial pair (same object and backdrop, other cell)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app->add_option("--absent", opts->absent, "Share of class-9 images with no object at all (else: object out of view)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app->add_option("--sheet", opts->sheet, "Images on contact_sheet.png (0 = none)")
+      ->check(CLI::Range(0, 400))
+      ->capture_default_str();
+  app->add_option("--mjcf", opts->mjcf, "MJCF scene to use instead of the built-in one")->check(CLI::ExistingFile);
+  app->callback([opts]() { run_dataset(*opts); });
+}
+
 }  // namespace anv1::cli

@@ -1,6 +1,172 @@
-// Placeholder: the 'reproduce' subcommand is registered here once its module lands.
+// `anv1 reproduce`: the paper's experiments on the embedded defaults, in one folder with a report.
+//   flappy/   the Flappy comparison, ANv1 vs the Batchu baseline (anv1 flappy compare)
+//   center/   the 9 object-centering experiments: 3 starts x 3 seeds, LocNet in the loop (anv1 center)
+//   report.md, summary.json, center_generations.png
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "anv1/evolve/io.hpp"
+#include "anv1/plot.hpp"
+#include "center.hpp"
+#include "cli.hpp"
 #include "commands.hpp"
+#include "flappy.hpp"
 
 namespace anv1::cli {
-void setup_reproduce(CLI::App&) {}
+
+namespace {
+
+struct ReproduceOptions {
+  std::string out;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  int flappy_seeds = 10;
+  int flappy_generations = 75;
+  int center_seeds = 3;
+  bool skip_flappy = false;
+  bool skip_center = false;
+  std::string perception = "locnet";
+};
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+nlohmann::json run_center_suite(const ReproduceOptions& o, const std::filesystem::path& dir, std::ostream& md) {
+  nlohmann::json runs = nlohmann::json::array();
+  std::vector<std::string> labels;
+  std::vector<double> gens;
+  std::vector<plot::Rgb> colors;
+  int converged = 0, within5 = 0, total = 0;
+  Progress progress("center", 3L * o.center_seeds);
+  for (const char* start : {"left", "center", "right"}) {
+    for (int k = 0; k < o.center_seeds; ++k) {
+      CenterOptions c;
+      c.start = start;
+      c.seed = o.seed + static_cast<std::uint64_t>(k);
+      c.threads = o.threads;
+      c.perception = o.perception;
+      c.out = (dir / (std::string(start) + "_seed" + std::to_string(c.seed))).string();
+      c.quiet = true;
+      nlohmann::json s = run_center(c);
+      const bool conv = s["converged"].get<bool>();
+      const int g = s["generations"].get<int>();
+      converged += conv;
+      within5 += conv && g <= 5;
+      ++total;
+      labels.push_back(std::string(start) + " s" + std::to_string(c.seed));
+      gens.push_back(conv ? g : std::nan(""));
+      colors.push_back(plot::palette(start[0] == 'l' ? 0 : start[0] == 'c' ? 2 : 3));
+      runs.push_back({{"start", start},
+                      {"seed", c.seed},
+                      {"converged", conv},
+                      {"generations", g},
+                      {"closing_check_all_centered", s.value("closing_check_all_centered", false)},
+                      {"closing_check", s.value("closing_check", nlohmann::json::object())},
+                      {"folder", c.out}});
+      progress.update(total, std::string(start) + " seed " + std::to_string(c.seed) + ": " + std::to_string(g));
+    }
+  }
+  progress.finish();
+  plot::BarChart chart;
+  chart.title = "Object centering: generations to convergence (7 of 15 at 500), LocNet in the loop";
+  chart.ylabel = "generations";
+  chart.labels = labels;
+  chart.values = gens;
+  chart.colors = colors;
+  chart.reference = 5;
+  chart.reference_label = "5 generations";
+  plot::save(chart, (dir.parent_path() / "center_generations.png").string());
+
+  md << "## Object centering (simulated NAO head, LocNet in the loop)\n\n"
+     << "Population 15, control net 10-10-3, 5 perceive-act steps per individual, +100 per correct action; "
+     << "converged when 7 of the 15 score 500. Paper: 9/9 converged, all but one within 5 generations.\n\n"
+     << "Measured: **" << converged << "/" << total << " converged, " << within5 << " within 5 generations.**\n\n"
+     << "![generations to convergence](center_generations.png)\n\n"
+     << "| start | seed | converged | generations | champion centres from left / center / right |\n"
+     << "|---|---|---|---|---|\n";
+  for (const auto& r : runs) {
+    std::string check;
+    for (const char* s : {"left", "center", "right"}) {
+      const auto& c = r["closing_check"];
+      check += (c.contains(s) && c[s]["centered"].get<bool>()) ? "yes" : "no";
+      if (s[0] != 'r') check += " / ";
+    }
+    md << "| " << r["start"].get<std::string>() << " | " << r["seed"].get<std::uint64_t>() << " | "
+       << (r["converged"].get<bool>() ? "yes" : "no") << " | " << r["generations"].get<int>() << " | " << check
+       << " |\n";
+  }
+  md << "\n";
+  return {{"experiments", runs}, {"converged", converged}, {"within_5", within5}, {"total", total}};
+}
+
+void run_reproduce(const ReproduceOptions& o) {
+  namespace fs = std::filesystem;
+  if (o.flappy_seeds < 1 || o.center_seeds < 1) throw UsageError("--seeds and --center-seeds must be >= 1");
+  if (o.flappy_generations < 1) throw UsageError("--generations must be >= 1");
+  prepare_new_run_dir(o.out);
+  const fs::path dir(o.out);
+  write_json(dir / "config.json", {{"command", "reproduce"},
+                                   {"seed", o.seed},
+                                   {"flappy_seeds", o.flappy_seeds},
+                                   {"flappy_generations", o.flappy_generations},
+                                   {"center_seeds", o.center_seeds},
+                                   {"perception", o.perception},
+                                   {"version", version()}});
+  std::ostringstream md;
+  md << "# anv1 reproduce: the experiments of Aly & Dugan\n\n"
+     << "anv1 " << version() << "; seed " << o.seed << ". Every number below was measured by this run; "
+     << "the folders beside this report hold the CSVs, checkpoints and champions.\n\n";
+  nlohmann::json summary = {{"version", version()}, {"seed", o.seed}};
+  if (!o.skip_flappy) {
+    FlappyCompareOptions f;
+    f.seeds = o.flappy_seeds;
+    f.generations = o.flappy_generations;
+    f.first_seed = o.seed;
+    f.threads = o.threads;
+    f.out = (dir / "flappy").string();
+    f.quiet = true;
+    nlohmann::json fs_ = run_flappy_compare(f);
+    summary["flappy"] = fs_;
+    md << "## Flappy Bird: ANv1 against the Batchu 2017 baseline\n\n"
+       << "ANv1 3-50-1, baseline 3-7-1, population 50, " << o.flappy_generations << " generations, "
+       << o.flappy_seeds << " seeds. Paper: ANv1's normalized generational score 1.7x to 7.1x the baseline's.\n\n"
+       << "Measured: median ratio at the final generation **" << fmt("%.2f", fs_.value("ratio", 0.0)) << "x**.\n\n"
+       << "![normalized score per generation](flappy/compare.png)\n\n";
+  }
+  if (!o.skip_center) {
+    fs::create_directories(dir / "center");
+    summary["center"] = run_center_suite(o, dir / "center", md);
+  }
+  atomic_write_file(dir / "report.md", md.str());
+  write_json(dir / "summary.json", summary);
+  std::printf("%s", md.str().c_str());
+  std::printf("report: %s\n", (dir / "report.md").string().c_str());
+}
+
+}  // namespace
+
+void setup_reproduce(CLI::App& root) {
+  auto o = std::make_shared<ReproduceOptions>();
+  CLI::App* c = root.add_subcommand("reproduce", "Run the paper's experiments (Flappy comparison, 9 centering runs) "
+                                                 "and write a report");
+  add_out(*c, o->out, true, "Folder for the report and every run");
+  add_seed(*c, o->seed);
+  add_threads(*c, o->threads);
+  c->add_option("--seeds", o->flappy_seeds, "Flappy comparison seeds")->capture_default_str();
+  c->add_option("--generations", o->flappy_generations, "Flappy generations per run")->capture_default_str();
+  c->add_option("--center-seeds", o->center_seeds, "Centering seeds per start (3 starts)")->capture_default_str();
+  c->add_option("--perception", o->perception, "Centering perception: locnet (the paper) or oracle")
+      ->check(CLI::IsMember({"locnet", "oracle"}))
+      ->capture_default_str();
+  c->add_flag("--skip-flappy", o->skip_flappy, "Only the centering experiments");
+  c->add_flag("--skip-center", o->skip_center, "Only the Flappy comparison");
+  c->callback([o] { run_reproduce(*o); });
+}
+
 }  // namespace anv1::cli

@@ -1,0 +1,108 @@
+#pragma once
+/// \file LocNet's training images: labelled renders of the head world with domain randomisation.
+///
+/// Each image i is a pure function of (seed, i): its class, its look and its pose are drawn from
+/// seeds derived from (seed, i) (or from (seed, i / 2) for the shared look of a pair), so the output
+/// is byte-identical for any thread count.
+///
+/// Classes: images come in blocks of 10 holding each class once (shuffled), so the classes are
+/// balanced to within one image. Class 9 (none) is an object placed fully outside the view (its whole
+/// bounding box projects beyond an image edge or behind the camera), or, for `absent_fraction` of
+/// them, no object at all.
+///
+/// Border rule: the label is the cell of the object's projected centre. A pose is re-drawn (never
+/// labelled) when that centre lies within `margin` (a fraction of the image width or height) of an
+/// inner cell border or an image edge, when its projected box is smaller than `min_extent` or larger
+/// than `max_extent` of the image (too small to see, or covering several cells), when the object
+/// would overlap the table, a wall or the floor, when a wall, the table or the floor hides its
+/// centre from the camera,
+/// or, for class 9, when any part of it could be in view.
+///
+/// Adversarial pairs: with probability `pair_fraction`, images 2k and 2k+1 share the same object
+/// (shape, size, colour, texture), backdrop, table and light, and (their classes being two entries
+/// of one shuffled block) lie in different cells, so that only the location tells them apart.
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "anv1/cells.hpp"
+#include "anv1/env/head_world.hpp"
+#include "anv1/image.hpp"
+
+namespace anv1 {
+
+/// Settings of a dataset; validated by render_dataset (std::invalid_argument naming the field).
+struct DatasetConfig {
+  std::string out;                 ///< output folder (created; must not already hold labels.csv)
+  long count = 1500;               ///< images, [1, 1000000]
+  int size = 64;                   ///< square image side, pixels, [8, 1024]
+  std::uint64_t seed = 1;          ///< fixes every image
+  int threads = 1;                 ///< workers, [1, 256]; the output does not depend on it
+  double margin = 0.03;            ///< border rule margin, fraction of the image, [0, 0.15]
+  double pair_fraction = 0.5;      ///< probability that images 2k, 2k+1 are an adversarial pair, [0, 1]
+  double absent_fraction = 0.25;   ///< of class-9 images, the share with no object at all, [0, 1]
+  double depth_min = 0.35;         ///< object distance along the camera axis, m, [0.15, 1.4]
+  double depth_max = 1.1;          ///< m, [depth_min, 1.4]
+  double yaw_range = 1.2;          ///< head yaw drawn uniformly in +-yaw_range, rad, [0, 2.0857]
+  double pitch_min = -0.35;        ///< head pitch drawn in [pitch_min, pitch_max], rad, within
+  double pitch_max = 0.35;         ///< [-0.672, 0.515]
+  double min_extent = 0.09;        ///< smallest object in view: projected box side / image side, [0, 1]
+  double max_extent = 0.3;         ///< largest (about a cell), [min_extent, 1]
+  int max_redraws = 500;           ///< per image; more means the settings cannot be met, [1, 100000]
+  int sheet_tiles = 40;            ///< images on the contact sheet (0 = no sheet), [0, 400]
+  int sheet_columns = 8;           ///< [1, 40]
+  std::string mjcf_xml;            ///< scene override (see HeadWorldConfig)
+  std::string mjcf_path;           ///< scene override
+};
+
+/// Throws std::invalid_argument naming the first invalid field of `c` and its allowed range.
+void validate(const DatasetConfig& c);
+
+/// One labelled image.
+struct DatasetSample {
+  long index = 0;
+  std::string file;          ///< PNG name, relative to the output folder
+  Cell cell = Cell::None;    ///< the label
+  double u = -1.0, v = -1.0; ///< projected object centre (normalised; -1, -1 when no object)
+  long pair = -1;            ///< pair id (index / 2) when the image is half of an adversarial pair
+  bool has_object = true;    ///< false: class 9 with no object at all
+  ObjectSpec object;         ///< the object as placed
+  SceneLook look;            ///< the scene's look
+  double yaw = 0.0, pitch = 0.0;  ///< head pose, rad
+  int redraws = 0;           ///< poses rejected before this one
+};
+
+/// What render_dataset did.
+struct DatasetSummary {
+  std::array<long, kNumCells> class_counts{};  ///< images per class id
+  long pairs = 0;            ///< adversarial pairs
+  long redraws = 0;          ///< rejected poses, all images
+  double seconds = 0.0;      ///< wall time
+  std::vector<DatasetSample> samples;  ///< in index order
+};
+
+/// Draws image `index` of the dataset `c` in `world` (whose image size must be c.size square) and
+/// renders it into `image`. Pure in (c.seed, index): the same arguments give the same image.
+DatasetSample make_dataset_sample(HeadWorld& world, const DatasetConfig& c, long index, Image& image);
+
+/// Renders the dataset: c.out/NNNNNN.png, c.out/labels.csv (file,class_id,class_name,u,v,pair,
+/// object,texture,yaw,pitch), c.out/contact_sheet.png (the first sheet_tiles images with their labels,
+/// "*" marking pair members; when sheet_tiles > 0) and c.out/dataset.json.
+/// `progress(done)` (optional) is called from worker threads, serialised. Validates everything
+/// before writing anything.
+DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(long)>& progress = {});
+
+/// A grid of `images` (RGB) with their labels written under each, scale x enlarged.
+Image contact_sheet(const std::vector<Image>& images, const std::vector<std::string>& labels, int columns,
+                    int scale = 2);
+
+/// Writes an RGB or grey Image as PNG; throws std::runtime_error naming the file on failure.
+void write_png(const std::string& path, const Image& image);
+
+/// Reads a PNG as RGB; throws std::runtime_error naming the file on failure.
+Image read_png(const std::string& path);
+
+}  // namespace anv1

@@ -1,0 +1,77 @@
+<!-- anv1 head world: a NAO-like head (HeadYaw + HeadPitch) with the NAO top camera, standing in front
+     of a table in a plain-walled room, and one object that the library places and styles per episode.
+     Names that the library looks up: joints HeadYaw, HeadPitch; actuators HeadYaw_pos, HeadPitch_pos;
+     camera CameraTop; geoms object, table_top, backdrop_*; light key; textures tex_checker,
+     tex_gradient, tex_noise. Units: metres, radians. World frame: x forward, y left, z up. -->
+<mujoco model="anv1_head_world">
+  <compiler angle="radian" autolimits="true"/>
+  <option timestep="0.002" gravity="0 0 -9.81"/>
+  <statistic extent="2" center="0.6 0 0.5"/>
+  <visual>
+    <!-- offscreen size is raised by the library to the configured image size -->
+    <global offwidth="640" offheight="480"/>
+    <quality shadowsize="1024" offsamples="0"/>
+    <map znear="0.01" zfar="20"/>
+    <headlight ambient="0.15 0.15 0.15" diffuse="0.25 0.25 0.25" specular="0 0 0"/>
+  </visual>
+  <asset>
+    <texture name="tex_checker" type="cube" builtin="checker" width="64" height="64"
+             rgb1="1 1 1" rgb2="0.35 0.35 0.35"/>
+    <texture name="tex_gradient" type="cube" builtin="gradient" width="64" height="64"
+             rgb1="1 1 1" rgb2="0.3 0.3 0.3"/>
+    <texture name="tex_noise" type="cube" builtin="flat" width="64" height="64"
+             rgb1="1 1 1" rgb2="1 1 1" mark="random" random="0.25" markrgb="0.3 0.3 0.3"/>
+    <material name="mat_checker" texture="tex_checker" texrepeat="2 2" specular="0.1"/>
+    <material name="mat_gradient" texture="tex_gradient" specular="0.1"/>
+    <material name="mat_noise" texture="tex_noise" specular="0.1"/>
+  </asset>
+  <default>
+    <geom contype="0" conaffinity="0"/>
+    <joint damping="0.45" armature="0.003"/>
+  </default>
+  <worldbody>
+    <light name="key" directional="true" pos="0 0 3" dir="0.5 0.15 -0.84" diffuse="0.7 0.7 0.7"
+           ambient="0.25 0.25 0.25" specular="0.1 0.1 0.1" castshadow="true"/>
+    <geom name="floor" type="plane" size="3 3 0.1" rgba="0.45 0.45 0.47 1"/>
+    <!-- the plain backdrop: four walls 1.6 m from the robot, one colour -->
+    <geom name="backdrop_front" type="box" pos="1.6 0 2" size="0.02 1.62 2" rgba="0.78 0.8 0.82 1"/>
+    <geom name="backdrop_back" type="box" pos="-1.6 0 2" size="0.02 1.62 2" rgba="0.78 0.8 0.82 1"/>
+    <geom name="backdrop_left" type="box" pos="0 1.6 2" size="1.62 0.02 2" rgba="0.78 0.8 0.82 1"/>
+    <geom name="backdrop_right" type="box" pos="0 -1.6 2" size="1.62 0.02 2" rgba="0.78 0.8 0.82 1"/>
+    <!-- a low table in front of the robot: its top shows in the bottom row at zero pitch -->
+    <body name="table" pos="0.75 0 0">
+      <geom name="table_top" type="box" pos="0 0 0.24" size="0.4 0.7 0.01" rgba="0.55 0.42 0.3 1"/>
+      <geom type="box" pos="0.36 0.66 0.115" size="0.02 0.02 0.115" rgba="0.3 0.25 0.2 1"/>
+      <geom type="box" pos="0.36 -0.66 0.115" size="0.02 0.02 0.115" rgba="0.3 0.25 0.2 1"/>
+      <geom type="box" pos="-0.36 0.66 0.115" size="0.02 0.02 0.115" rgba="0.3 0.25 0.2 1"/>
+      <geom type="box" pos="-0.36 -0.66 0.115" size="0.02 0.02 0.115" rgba="0.3 0.25 0.2 1"/>
+    </body>
+    <!-- NAO V5 standing: neck (HeadYaw/HeadPitch axes) 0.433 m above the floor, CameraTop 0.0539 m
+         forward and 0.0679 m up from the neck, so the camera is about 0.50 m high. The robot's own
+         geoms are in group 3, which the library does not draw (the camera sits inside the head). -->
+    <body name="torso" pos="0 0 0.3065">
+      <geom type="box" size="0.05 0.07 0.1" group="3" rgba="0.9 0.9 0.9 1"/>
+      <body name="neck" pos="0 0 0.1265">
+        <joint name="HeadYaw" type="hinge" axis="0 0 1" range="-2.0857 2.0857"/>
+        <inertial pos="0 0 0" mass="0.08" diaginertia="0.0001 0.0001 0.0001"/>
+        <body name="head" pos="0 0 0">
+          <joint name="HeadPitch" type="hinge" axis="0 1 0" range="-0.672 0.515"/>
+          <!-- head mass ~0.6 kg, centre of mass on the axes so that gravity needs no holding torque -->
+          <inertial pos="0 0 0" mass="0.6" diaginertia="0.0026 0.0025 0.0016"/>
+          <geom type="sphere" pos="0 0 0.05" size="0.065" group="3" rgba="0.9 0.9 0.9 1"/>
+          <camera name="CameraTop" pos="0.0539 0 0.0679" xyaxes="0 -1 0 0 0 1" fovy="47.6"/>
+        </body>
+      </body>
+    </body>
+    <!-- the object: a mocap body (posed by the library); its shape, size, colour and texture are
+         set per episode when the scene is drawn -->
+    <body name="object_body" mocap="true" pos="0.7 0 0.5">
+      <geom name="object" type="box" size="0.04 0.04 0.04" rgba="0.85 0.12 0.1 1"/>
+    </body>
+  </worldbody>
+  <actuator>
+    <!-- stiff position servos; the library moves their set points at a bounded speed -->
+    <position name="HeadYaw_pos" joint="HeadYaw" kp="12" ctrlrange="-2.0857 2.0857"/>
+    <position name="HeadPitch_pos" joint="HeadPitch" kp="12" ctrlrange="-0.672 0.515"/>
+  </actuator>
+</mujoco>

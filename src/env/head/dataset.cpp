@@ -1,0 +1,359 @@
+#include "anv1/env/head_dataset.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "anv1/evolve/io.hpp"
+#include "anv1/evolve/rng.hpp"
+
+namespace anv1 {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string fmt(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
+[[noreturn]] void bad(const std::string& field, const std::string& range, double got) {
+  throw std::invalid_argument(field + " must be " + range + ", got " + fmt(got));
+}
+
+// Plain, muted colours for walls and tables: any hue, low to moderate saturation.
+std::array<double, 3> muted_colour(Rng& rng, double vlo, double vhi) {
+  const double base = rng.uniform(vlo, vhi), sat = rng.uniform(0.0, 0.35);
+  std::array<double, 3> c{};
+  const double hue = rng.uniform(0.0, 2.0 * kPi);
+  for (int k = 0; k < 3; ++k)
+    c[static_cast<std::size_t>(k)] = std::clamp(base * (1.0 + sat * std::cos(hue + 2.0 * kPi * k / 3.0)), 0.0, 1.0);
+  return c;
+}
+
+double colour_distance(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  double s = 0;
+  for (int k = 0; k < 3; ++k) s += (a[static_cast<std::size_t>(k)] - b[static_cast<std::size_t>(k)]) *
+                                   (a[static_cast<std::size_t>(k)] - b[static_cast<std::size_t>(k)]);
+  return std::sqrt(s);
+}
+
+// The look shared by both images of a pair: object (shape, size, colour, texture) + scene.
+struct Appearance {
+  ObjectSpec object;
+  SceneLook look;
+};
+
+Appearance draw_appearance(std::uint64_t seed) {
+  Appearance a;
+  a.object = random_object(derive_seed(seed, {1}));
+  Rng rng(derive_seed(seed, {2}));
+  // The backdrop must differ from the object's colour, or there would be nothing to locate.
+  for (int tries = 0;; ++tries) {
+    a.look.backdrop_rgb = muted_colour(rng, 0.25, 0.95);
+    if (colour_distance(a.look.backdrop_rgb, a.object.rgb) >= 0.35 || tries > 50) break;
+  }
+  a.look.table_rgb = muted_colour(rng, 0.2, 0.8);
+  a.look.light_intensity = rng.uniform(0.45, 1.0);
+  a.look.ambient = rng.uniform(0.12, 0.4);
+  a.look.light_azimuth = rng.uniform(-kPi, kPi);
+  a.look.light_elevation = rng.uniform(0.5, 1.45);
+  return a;
+}
+
+// Block of 10 images -> a shuffled permutation of the 10 classes.
+Cell class_of(std::uint64_t seed, long index) {
+  const long block = index / kNumCells;
+  Rng rng(derive_seed(seed, {0xc1a55, static_cast<std::uint64_t>(block)}));
+  std::array<int, kNumCells> perm{};
+  for (int k = 0; k < kNumCells; ++k) perm[static_cast<std::size_t>(k)] = k;
+  for (int k = kNumCells - 1; k > 0; --k) {
+    const auto j = static_cast<std::size_t>(rng.below(static_cast<std::uint64_t>(k + 1)));
+    std::swap(perm[static_cast<std::size_t>(k)], perm[j]);
+  }
+  return static_cast<Cell>(perm[static_cast<std::size_t>(index % kNumCells)]);
+}
+
+bool near_border(double x, double margin) {
+  for (double b : {0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0})
+    if (std::fabs(x - b) < margin) return true;
+  return false;
+}
+
+std::string csv_double(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.5f", x);
+  return buf;
+}
+
+std::string sample_file(long index) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%06ld.png", index);
+  return buf;
+}
+
+}  // namespace
+
+void validate(const DatasetConfig& c) {
+  if (c.out.empty()) throw std::invalid_argument("out must name a folder");
+  if (c.count < 1 || c.count > 1000000) bad("count", "in [1, 1000000]", static_cast<double>(c.count));
+  if (c.size < 8 || c.size > 1024) bad("size", "in [8, 1024]", c.size);
+  if (c.threads < 1 || c.threads > 256) bad("threads", "in [1, 256]", c.threads);
+  if (!(c.margin >= 0.0 && c.margin <= 0.15)) bad("margin", "in [0, 0.15]", c.margin);
+  if (!(c.pair_fraction >= 0.0 && c.pair_fraction <= 1.0)) bad("pair_fraction", "in [0, 1]", c.pair_fraction);
+  if (!(c.absent_fraction >= 0.0 && c.absent_fraction <= 1.0))
+    bad("absent_fraction", "in [0, 1]", c.absent_fraction);
+  if (!(c.depth_min >= 0.15 && c.depth_min <= 1.4)) bad("depth_min", "in [0.15, 1.4] m", c.depth_min);
+  if (!(c.depth_max >= c.depth_min && c.depth_max <= 1.4)) bad("depth_max", "in [depth_min, 1.4] m", c.depth_max);
+  if (!(c.yaw_range >= 0.0 && c.yaw_range <= 2.0857)) bad("yaw_range", "in [0, 2.0857] rad", c.yaw_range);
+  if (!(c.pitch_min >= -0.672 && c.pitch_min <= 0.515)) bad("pitch_min", "in [-0.672, 0.515] rad", c.pitch_min);
+  if (!(c.pitch_max >= c.pitch_min && c.pitch_max <= 0.515))
+    bad("pitch_max", "in [pitch_min, 0.515] rad", c.pitch_max);
+  if (!(c.min_extent >= 0.0 && c.min_extent <= 1.0)) bad("min_extent", "in [0, 1]", c.min_extent);
+  if (!(c.max_extent >= c.min_extent && c.max_extent <= 1.0)) bad("max_extent", "in [min_extent, 1]", c.max_extent);
+  if (c.max_redraws < 1 || c.max_redraws > 100000) bad("max_redraws", "in [1, 100000]", c.max_redraws);
+  if (c.sheet_tiles < 0 || c.sheet_tiles > 400) bad("sheet_tiles", "in [0, 400]", c.sheet_tiles);
+  if (c.sheet_columns < 1 || c.sheet_columns > 40) bad("sheet_columns", "in [1, 40]", c.sheet_columns);
+}
+
+DatasetSample make_dataset_sample(HeadWorld& world, const DatasetConfig& c, long index, Image& image) {
+  if (world.config().width != c.size || world.config().height != c.size)
+    throw std::invalid_argument("make_dataset_sample: the world's image size must be size x size = " +
+                                std::to_string(c.size));
+  DatasetSample s;
+  s.index = index;
+  s.file = sample_file(index);
+  s.cell = class_of(c.seed, index);
+  const auto idx = static_cast<std::uint64_t>(index);
+  const long pair = index / 2;
+  Rng pair_rng(derive_seed(c.seed, {0x9a1, static_cast<std::uint64_t>(pair)}));
+  // The pair's partner must exist for the pair to count.
+  const bool paired = pair_rng.bernoulli(c.pair_fraction) && (pair * 2 + 1) < c.count;
+  if (paired) s.pair = pair;
+  const Appearance app = draw_appearance(paired ? derive_seed(c.seed, {0xa99, static_cast<std::uint64_t>(pair)})
+                                                : derive_seed(c.seed, {0xa9e, idx}));
+  world.set_look(app.look);
+  s.look = app.look;
+  Rng rng(derive_seed(c.seed, {0x905e, idx}));
+  s.has_object = !(s.cell == Cell::None && rng.bernoulli(c.absent_fraction));
+
+  for (int attempt = 0;; ++attempt) {
+    if (attempt >= c.max_redraws)
+      throw std::runtime_error("dataset image " + std::to_string(index) + ": no valid pose for class '" +
+                               cell_name(static_cast<int>(s.cell)) + "' after " + std::to_string(c.max_redraws) +
+                               " draws (margin, depth or pitch settings too tight)");
+    s.redraws = attempt;
+    s.yaw = rng.uniform(-c.yaw_range, c.yaw_range);
+    s.pitch = rng.uniform(c.pitch_min, c.pitch_max);
+    world.set_pose(s.yaw, s.pitch);
+    ObjectSpec o = app.object;
+    const double depth = rng.uniform(c.depth_min, c.depth_max);
+    double u = 0, v = 0;
+    if (s.cell != Cell::None) {
+      const int col = *cell_column(s.cell), row = static_cast<int>(s.cell) / 3;
+      const double w = 1.0 / 3.0 - 2.0 * c.margin;
+      u = col / 3.0 + c.margin + rng.uniform() * w;
+      v = row / 3.0 + c.margin + rng.uniform() * w;
+    } else {
+      // Beyond one image edge, far enough that the whole object is out of view (checked below).
+      const auto side = rng.below(4);
+      const double along = rng.uniform(-0.2, 1.2), out = rng.uniform(0.15, 0.9);
+      if (side == 0) { u = -out; v = along; }
+      else if (side == 1) { u = 1.0 + out; v = along; }
+      else if (side == 2) { u = along; v = -out; }
+      else { u = along; v = 1.0 + out; }
+    }
+    o.position = world.unproject(u, v, depth);
+    const auto cp = world.camera_position();
+    const double facing = std::atan2(o.position[1] - cp[1], o.position[0] - cp[0]);
+    o.yaw = o.shape == ObjectShape::Sign ? facing + rng.uniform(-0.4, 0.4) : rng.uniform(-kPi, kPi);
+    o.visible = s.has_object;
+    world.place_object(o);
+    if (s.has_object && s.cell != Cell::None && (world.object_collides() || world.object_occluded())) continue;
+    if (s.has_object && s.cell == Cell::None && world.object_collides()) continue;
+    const ObjectProjection p = world.project_object();
+    if (s.cell != Cell::None) {
+      if (p.centre.cell != s.cell) continue;
+      if (near_border(p.centre.u, c.margin) || near_border(p.centre.v, c.margin)) continue;
+      if (!p.all_in_front) continue;
+      const double extent = std::max(p.u_max - p.u_min, p.v_max - p.v_min);
+      if (extent < c.min_extent || extent > c.max_extent) continue;
+    } else if (s.has_object && !p.fully_out_of_view) {
+      continue;
+    }
+    s.object = o;
+    if (s.has_object) {
+      s.u = p.centre.u;
+      s.v = p.centre.v;
+    }
+    break;
+  }
+  world.render_into(image);
+  return s;
+}
+
+DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(long)>& progress) {
+  namespace fs = std::filesystem;
+  validate(c);
+  const fs::path out(c.out);
+  if (fs::exists(out / "labels.csv"))
+    throw std::invalid_argument("out: '" + c.out + "' already holds a dataset (labels.csv); choose another folder");
+  if (fs::exists(out) && !fs::is_directory(out))
+    throw std::invalid_argument("out: '" + c.out + "' exists and is not a folder");
+  // Load the scene (fails early on bad MJCF) before creating anything on disk.
+  const auto model = HeadModel::load(c.mjcf_xml, c.mjcf_path);
+  HeadWorldConfig wc;
+  wc.width = wc.height = c.size;
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw std::runtime_error("cannot create '" + c.out + "': " + ec.message());
+
+  const auto t0 = std::chrono::steady_clock::now();
+  DatasetSummary sum;
+  sum.samples.resize(static_cast<std::size_t>(c.count));
+  const long n_sheet = std::min<long>(c.sheet_tiles, c.count);
+  std::vector<Image> sheet_images(static_cast<std::size_t>(n_sheet));
+  std::atomic<long> next{0};
+  std::atomic<long> done{0};
+  std::mutex progress_mutex, error_mutex;
+  std::exception_ptr error;
+  std::atomic<bool> failed{false};
+
+  auto worker = [&]() {
+    try {
+      HeadWorld world(wc, model);
+      Image img;
+      for (long i = next++; i < c.count && !failed; i = next++) {
+        DatasetSample s = make_dataset_sample(world, c, i, img);
+        write_png((out / s.file).string(), img);
+        if (i < n_sheet) sheet_images[static_cast<std::size_t>(i)] = img;
+        sum.samples[static_cast<std::size_t>(i)] = std::move(s);
+        const long d = ++done;
+        if (progress) {
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          progress(d);
+        }
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (!error) error = std::current_exception();
+      failed = true;
+    }
+  };
+  const int nt = static_cast<int>(std::min<long>(c.threads, c.count));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < nt; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+
+  std::string csv = "file,class_id,class_name,u,v,pair,object,texture,yaw,pitch\n";
+  for (const auto& s : sum.samples) {
+    const int id = static_cast<int>(s.cell);
+    ++sum.class_counts[static_cast<std::size_t>(id)];
+    sum.redraws += s.redraws;
+    if (s.pair >= 0 && s.index % 2 == 0) ++sum.pairs;
+    csv += s.file + "," + std::to_string(id) + "," + cell_name(id) + "," + csv_double(s.u) + "," + csv_double(s.v) +
+           "," + std::to_string(s.pair) + "," + (s.has_object ? object_shape_name(s.object.shape) : "absent") + "," +
+           (s.has_object ? object_texture_name(s.object.texture) : "none") + "," + csv_double(s.yaw) + "," +
+           csv_double(s.pitch) + "\n";
+  }
+  atomic_write_file(out / "labels.csv", csv);
+  if (n_sheet > 0) {
+    std::vector<std::string> labels;
+    for (long i = 0; i < n_sheet; ++i) {
+      const auto& s = sum.samples[static_cast<std::size_t>(i)];
+      // "*": half of an adversarial pair (its neighbour shares the object and backdrop).
+      labels.push_back(std::to_string(static_cast<int>(s.cell)) + " " + cell_name(static_cast<int>(s.cell)) +
+                       (s.pair >= 0 ? " *" : ""));
+    }
+    write_png((out / "contact_sheet.png").string(),
+              contact_sheet(sheet_images, labels, c.sheet_columns, c.size < 96 ? 2 : 1));
+  }
+  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::ostringstream js;
+  js << "{\n  \"count\": " << c.count << ",\n  \"size\": " << c.size << ",\n  \"seed\": " << c.seed
+     << ",\n  \"threads\": " << c.threads << ",\n  \"margin\": " << c.margin << ",\n  \"pair_fraction\": "
+     << c.pair_fraction << ",\n  \"absent_fraction\": " << c.absent_fraction << ",\n  \"depth\": [" << c.depth_min
+     << ", " << c.depth_max << "],\n  \"yaw_range\": " << c.yaw_range << ",\n  \"pitch\": [" << c.pitch_min << ", "
+     << c.pitch_max << "],\n  \"pairs\": " << sum.pairs << ",\n  \"redraws\": " << sum.redraws
+     << ",\n  \"class_counts\": {";
+  for (int k = 0; k < kNumCells; ++k)
+    js << (k ? ", " : "") << "\"" << kCellNames[static_cast<std::size_t>(k)] << "\": "
+       << sum.class_counts[static_cast<std::size_t>(k)];
+  js << "}\n}\n";
+  atomic_write_file(out / "dataset.json", js.str());
+  return sum;
+}
+
+Image contact_sheet(const std::vector<Image>& images, const std::vector<std::string>& labels, int columns,
+                    int scale) {
+  if (images.empty()) throw std::invalid_argument("contact_sheet: images must not be empty");
+  if (labels.size() != images.size()) throw std::invalid_argument("contact_sheet: one label per image");
+  if (columns < 1) bad("columns", ">= 1", columns);
+  if (scale < 1 || scale > 8) bad("scale", "in [1, 8]", scale);
+  const int tw = images[0].width * scale, th = images[0].height * scale, label_h = 16, pad = 4;
+  const int n = static_cast<int>(images.size());
+  const int cols = std::min(columns, n), rows = (n + cols - 1) / cols;
+  cv::Mat sheet(rows * (th + label_h + pad) + pad, cols * (tw + pad) + pad, CV_8UC3, cv::Scalar(255, 255, 255));
+  for (int i = 0; i < n; ++i) {
+    const Image& im = images[static_cast<std::size_t>(i)];
+    if (im.width * scale != tw || im.height * scale != th || im.channels != 3)
+      throw std::invalid_argument("contact_sheet: images must share one size and be RGB");
+    cv::Mat rgb(im.height, im.width, CV_8UC3, const_cast<std::uint8_t*>(im.data.data()));
+    cv::Mat big;
+    cv::resize(rgb, big, cv::Size(tw, th), 0, 0, cv::INTER_NEAREST);
+    const int x = pad + (i % cols) * (tw + pad), y = pad + (i / cols) * (th + label_h + pad);
+    big.copyTo(sheet(cv::Rect(x, y, tw, th)));
+    // The 3x3 grid, faintly, so a reader can check the label.
+    for (int k = 1; k < 3; ++k) {
+      cv::line(sheet, {x + k * tw / 3, y}, {x + k * tw / 3, y + th - 1}, cv::Scalar(255, 255, 255), 1);
+      cv::line(sheet, {x, y + k * th / 3}, {x + tw - 1, y + k * th / 3}, cv::Scalar(255, 255, 255), 1);
+    }
+    cv::putText(sheet, labels[static_cast<std::size_t>(i)], {x, y + th + 12}, cv::FONT_HERSHEY_PLAIN, 0.7,
+                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  }
+  Image out(sheet.cols, sheet.rows, 3);
+  std::memcpy(out.data.data(), sheet.data, out.data.size());
+  return out;
+}
+
+void write_png(const std::string& path, const Image& image) {
+  if (image.empty()) throw std::invalid_argument("write_png: empty image");
+  cv::Mat m;
+  if (image.channels == 3) {
+    cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.data.data()));
+    cv::cvtColor(rgb, m, cv::COLOR_RGB2BGR);
+  } else if (image.channels == 1) {
+    m = cv::Mat(image.height, image.width, CV_8UC1, const_cast<std::uint8_t*>(image.data.data()));
+  } else {
+    cv::Mat rgba(image.height, image.width, CV_8UC4, const_cast<std::uint8_t*>(image.data.data()));
+    cv::cvtColor(rgba, m, cv::COLOR_RGBA2BGRA);
+  }
+  // imwrite returns false (silently) for a missing folder: check.
+  if (!cv::imwrite(path, m)) throw std::runtime_error("cannot write PNG '" + path + "'");
+}
+
+Image read_png(const std::string& path) {
+  cv::Mat bgr = cv::imread(path, cv::IMREAD_COLOR);
+  if (bgr.empty()) throw std::runtime_error("cannot read image '" + path + "'");
+  Image out(bgr.cols, bgr.rows, 3);
+  cv::Mat rgb(bgr.rows, bgr.cols, CV_8UC3, out.data.data());
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  return out;
+}
+
+}  // namespace anv1

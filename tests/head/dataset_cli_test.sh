@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# `anv1 dataset` end to end: bad usage exits 2 and writes nothing; a run writes count PNGs,
+# labels.csv (count rows + header), a contact sheet and a JSON summary on stdout; a second run into
+# the same folder is refused with exit 2; --threads does not change the output.
+# Usage: dataset_cli_test.sh ANV1_BINARY WORK_DIR
+set -u
+anv1=$1
+work=$2
+rm -rf "$work"
+mkdir -p "$work"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+"$anv1" dataset --help | grep -q -- "--margin" || fail "--help lacks --margin"
+
+"$anv1" dataset --out "$work/bad" --count 0 2>"$work/err"; rc=$?
+[ $rc -eq 2 ] || fail "--count 0 gave exit $rc, want 2"
+[ "$(wc -l <"$work/err")" -eq 1 ] || fail "error is not one line: $(cat "$work/err")"
+[ ! -e "$work/bad" ] || fail "bad usage wrote $work/bad"
+
+"$anv1" dataset --out "$work/a" --count 24 --size 32 --seed 3 --threads 1 >"$work/a.json" || fail "run a failed"
+[ "$(ls "$work/a"/*.png | wc -l)" -eq 25 ] || fail "want 24 images + contact sheet"
+[ "$(wc -l <"$work/a/labels.csv")" -eq 25 ] || fail "labels.csv rows"
+head -1 "$work/a/labels.csv" | grep -q '^file,class_id,class_name,u,v,' || fail "labels.csv header"
+grep -q '"class_counts"' "$work/a.json" || fail "no class balance on stdout"
+
+"$anv1" dataset --out "$work/a" --count 24 --size 32 2>"$work/err2"; rc=$?
+[ $rc -eq 2 ] || fail "second run into a dataset folder gave exit $rc, want 2"
+
+"$anv1" dataset --out "$work/b" --count 24 --size 32 --seed 3 --threads 2 >/dev/null || fail "run b failed"
+cmp -s "$work/a/labels.csv" "$work/b/labels.csv" || fail "labels differ between 1 and 2 threads"
+for f in "$work/a"/0*.png; do
+  cmp -s "$f" "$work/b/$(basename "$f")" || fail "$(basename "$f") differs between 1 and 2 threads"
+done
+echo "dataset CLI: ok"

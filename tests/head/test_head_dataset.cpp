@@ -1,0 +1,274 @@
+// LocNet's dataset: determinism across threads, class balance, the border rule, adversarial pairs,
+// labels that match the rendered pixels, and the files written.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "anv1/env/head_dataset.hpp"
+#include "anv1/evolve/io.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using anv1::Cell;
+using anv1::DatasetConfig;
+
+fs::path fresh_dir(const std::string& name) {
+  fs::path p = fs::path(ANV1_BINARY_DIR) / "test_tmp" / "head_dataset" / name;
+  fs::remove_all(p);
+  return p;
+}
+
+DatasetConfig small(const std::string& name, long count = 40) {
+  DatasetConfig c;
+  c.out = fresh_dir(name).string();
+  c.count = count;
+  c.size = 32;
+  c.seed = 7;
+  c.threads = 1;
+  c.sheet_tiles = 8;
+  return c;
+}
+
+std::vector<std::string> lines(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::string> out;
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+TEST(DatasetConfig, InvalidFieldsAreNamed) {
+  auto expect_field = [](DatasetConfig c, const std::string& field) {
+    try {
+      anv1::validate(c);
+      FAIL() << field;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  DatasetConfig c = small("unused");
+  EXPECT_NO_THROW(anv1::validate(c));
+  c.count = 0;
+  expect_field(c, "count");
+  c = small("unused");
+  c.size = 4;
+  expect_field(c, "size");
+  c = small("unused");
+  c.margin = 0.5;
+  expect_field(c, "margin");
+  c = small("unused");
+  c.threads = 0;
+  expect_field(c, "threads");
+  c = small("unused");
+  c.depth_max = 0.2;
+  expect_field(c, "depth_max");
+  c = small("unused");
+  c.max_extent = 0.01;
+  expect_field(c, "max_extent");
+  c = small("unused");
+  c.out = "";
+  expect_field(c, "out");
+}
+
+TEST(Dataset, InvalidSettingsWriteNothing) {
+  DatasetConfig c = small("invalid");
+  c.pair_fraction = 2.0;
+  EXPECT_THROW(anv1::render_dataset(c), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(c.out));
+  c = small("badscene");
+  c.mjcf_xml = "<mujoco><worldbody>";
+  EXPECT_THROW(anv1::render_dataset(c), anv1::MujocoError);
+  EXPECT_FALSE(fs::exists(c.out));
+}
+
+TEST(Dataset, RefusesAFolderThatHoldsADataset) {
+  DatasetConfig c = small("twice", 4);
+  anv1::render_dataset(c);
+  try {
+    anv1::render_dataset(c);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("already holds a dataset"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Dataset, WritesImagesLabelsSheetAndSummary) {
+  DatasetConfig c = small("files", 20);
+  const auto sum = anv1::render_dataset(c);
+  const auto rows = lines(fs::path(c.out) / "labels.csv");
+  ASSERT_EQ(rows.size(), 21u);
+  EXPECT_EQ(rows[0], "file,class_id,class_name,u,v,pair,object,texture,yaw,pitch");
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    std::stringstream ss(rows[i]);
+    std::string file, id, name;
+    std::getline(ss, file, ',');
+    std::getline(ss, id, ',');
+    std::getline(ss, name, ',');
+    EXPECT_EQ(name, anv1::cell_name(std::stoi(id)));
+    EXPECT_EQ(std::stoi(id), static_cast<int>(sum.samples[i - 1].cell));
+    const anv1::Image im = anv1::read_png((fs::path(c.out) / file).string());
+    EXPECT_EQ(im.width, 32);
+    EXPECT_EQ(im.height, 32);
+  }
+  EXPECT_TRUE(fs::exists(fs::path(c.out) / "contact_sheet.png"));
+  const std::string js = anv1::read_file(fs::path(c.out) / "dataset.json");
+  EXPECT_NE(js.find("\"class_counts\""), std::string::npos);
+  EXPECT_NE(js.find("\"count\": 20"), std::string::npos);
+}
+
+TEST(Dataset, OutputIsIdenticalForAnyThreadCount) {
+  DatasetConfig a = small("threads1", 30), b = small("threads3", 30);
+  b.threads = 3;
+  anv1::render_dataset(a);
+  anv1::render_dataset(b);
+  EXPECT_EQ(anv1::read_file(fs::path(a.out) / "labels.csv"), anv1::read_file(fs::path(b.out) / "labels.csv"));
+  for (const char* f : {"000000.png", "000013.png", "000029.png", "contact_sheet.png"})
+    EXPECT_EQ(anv1::read_file(fs::path(a.out) / f), anv1::read_file(fs::path(b.out) / f)) << f;
+  // Another seed gives other images.
+  DatasetConfig d = small("seed8", 30);
+  d.seed = 8;
+  anv1::render_dataset(d);
+  EXPECT_NE(anv1::read_file(fs::path(a.out) / "labels.csv"), anv1::read_file(fs::path(d.out) / "labels.csv"));
+}
+
+TEST(Dataset, ClassesAreBalancedToWithinOne) {
+  anv1::HeadWorldConfig wc;
+  wc.width = wc.height = 32;
+  anv1::HeadWorld w(wc);
+  anv1::Image im;
+  for (long count : {100L, 95L}) {
+    DatasetConfig c = small("unused", count);
+    std::array<long, anv1::kNumCells> n{};
+    for (long i = 0; i < count; ++i) {
+      // Classes come from the seed alone; sampling the labels needs no files.
+      ++n[static_cast<std::size_t>(anv1::make_dataset_sample(w, c, i, im).cell)];
+    }
+    const auto [lo, hi] = std::minmax_element(n.begin(), n.end());
+    EXPECT_LE(*hi - *lo, 1) << "count " << count;
+    EXPECT_EQ(*lo, count / 10);
+  }
+}
+
+// The object's pixels in `image`: where it differs from the same view with the object hidden.
+struct Blob {
+  long pixels = 0;
+  double u = 0, v = 0;
+};
+
+Blob blob(anv1::HeadWorld& w, const anv1::Image& with) {
+  anv1::ObjectSpec o = w.object();
+  anv1::ObjectSpec hidden = o;
+  hidden.visible = false;
+  w.place_object(hidden);
+  const anv1::Image without = w.render();
+  w.place_object(o);
+  Blob b;
+  for (int y = 0; y < with.height; ++y)
+    for (int x = 0; x < with.width; ++x) {
+      const auto* p = with.pixel(x, y);
+      const auto* q = without.pixel(x, y);
+      if (std::abs(p[0] - q[0]) + std::abs(p[1] - q[1]) + std::abs(p[2] - q[2]) > 24) {
+        ++b.pixels;
+        b.u += x + 0.5;
+        b.v += y + 0.5;
+      }
+    }
+  if (b.pixels) {
+    b.u /= b.pixels * with.width;
+    b.v /= b.pixels * with.height;
+  }
+  return b;
+}
+
+TEST(Dataset, LabelsFollowTheBorderRuleAndMatchThePixels) {
+  anv1::HeadWorldConfig wc;
+  wc.width = wc.height = 64;
+  anv1::HeadWorld w(wc);
+  DatasetConfig c = small("unused", 200);
+  c.size = 64;
+  anv1::Image im;
+  int in_view = 0, none_with_object = 0, absent = 0;
+  for (long i = 0; i < c.count; ++i) {
+    const auto s = anv1::make_dataset_sample(w, c, i, im);
+    const Blob b = blob(w, im);
+    if (s.cell == Cell::None) {
+      EXPECT_EQ(b.pixels, 0) << "image " << i << ": class none, yet the object is drawn";
+      if (s.has_object) {
+        ++none_with_object;
+        EXPECT_TRUE(w.project_object().fully_out_of_view);
+      } else {
+        ++absent;
+      }
+      continue;
+    }
+    ++in_view;
+    // The label is the cell of the projected centre, at least `margin` from every border.
+    EXPECT_EQ(anv1::cell_at(std::min(2, static_cast<int>(s.u * 3)), std::min(2, static_cast<int>(s.v * 3))), s.cell);
+    for (double x : {s.u, s.v})
+      for (double border : {0.0, 1.0 / 3, 2.0 / 3, 1.0}) EXPECT_GE(std::fabs(x - border), c.margin) << "image " << i;
+    // What is drawn is there: big enough to see, centred (to perspective error) where the label says.
+    EXPECT_GE(b.pixels, 4) << "image " << i;
+    EXPECT_NEAR(b.u, s.u, 0.06) << "image " << i << " " << b.pixels << " px at " << b.u << "," << b.v << " label "
+                                << s.u << "," << s.v;
+    EXPECT_NEAR(b.v, s.v, 0.06) << "image " << i;
+  }
+  EXPECT_EQ(in_view, 180);
+  EXPECT_GT(none_with_object, 5);
+  EXPECT_GT(absent, 0);
+}
+
+TEST(Dataset, AdversarialPairsShareTheLookAndDifferInCell) {
+  anv1::HeadWorldConfig wc;
+  wc.width = wc.height = 32;
+  anv1::HeadWorld w(wc);
+  anv1::Image im;
+  DatasetConfig c = small("unused", 40);
+  c.pair_fraction = 1.0;
+  for (long k = 0; k < 20; ++k) {
+    const auto a = anv1::make_dataset_sample(w, c, 2 * k, im);
+    const auto b = anv1::make_dataset_sample(w, c, 2 * k + 1, im);
+    EXPECT_EQ(a.pair, k);
+    EXPECT_EQ(b.pair, k);
+    EXPECT_NE(a.cell, b.cell);
+    EXPECT_EQ(a.object.shape, b.object.shape);
+    EXPECT_EQ(a.object.half_size, b.object.half_size);
+    EXPECT_EQ(a.object.rgb, b.object.rgb);
+    EXPECT_EQ(a.object.texture, b.object.texture);
+    EXPECT_EQ(a.look.backdrop_rgb, b.look.backdrop_rgb);
+    EXPECT_EQ(a.look.light_intensity, b.look.light_intensity);
+  }
+  c.pair_fraction = 0.0;
+  int same_colour = 0;
+  for (long k = 0; k < 20; ++k) {
+    const auto a = anv1::make_dataset_sample(w, c, 2 * k, im);
+    const auto b = anv1::make_dataset_sample(w, c, 2 * k + 1, im);
+    EXPECT_EQ(a.pair, -1);
+    same_colour += a.look.backdrop_rgb == b.look.backdrop_rgb;
+  }
+  EXPECT_EQ(same_colour, 0);
+}
+
+TEST(Dataset, SampleNeedsAWorldOfTheDatasetSize) {
+  anv1::HeadWorld w;  // 64 x 64
+  anv1::Image im;
+  DatasetConfig c = small("unused");
+  EXPECT_THROW(anv1::make_dataset_sample(w, c, 0, im), std::invalid_argument);
+}
+
+TEST(Dataset, ContactSheetHasOneTilePerImage) {
+  std::vector<anv1::Image> ims(5, anv1::Image(16, 16, 3));
+  const auto sheet = anv1::contact_sheet(ims, {"a", "b", "c", "d", "e"}, 3, 2);
+  EXPECT_EQ(sheet.width, 4 + 3 * (32 + 4));
+  EXPECT_EQ(sheet.height, 4 + 2 * (32 + 16 + 4));
+  EXPECT_THROW(anv1::contact_sheet(ims, {"a"}, 3, 2), std::invalid_argument);
+}
+
+}  // namespace
