@@ -52,6 +52,7 @@ add_subdirectory(src/locnet)
 add_subdirectory(src/nao)
 add_subdirectory(src/tasks)
 add_subdirectory(apps/anv1)
+add_subdirectory(fuzz)  # libFuzzer targets; adds nothing unless the compiler is clang
 
 if(ANV1_BUILD_TESTS)
   enable_testing()

@@ -71,10 +71,8 @@ void validate(const CenterOptions& o) {
   if (!(o.increment_deg > 0.0 && o.increment_deg <= 45.0))
     throw UsageError("--increment must be in (0, 45] degrees, got " + std::to_string(o.increment_deg));
   if (o.image_size < 8 || o.image_size > 640) throw UsageError("--image-size must be in 8..640");
-  Perception p = parse_perception(o.perception);
-  Judge j = parse_judge(o.judge);
-  if (!is_sim(o) && (p == Perception::Oracle || j == Judge::Truth))
-    throw UsageError("--perception oracle and --judge truth need the simulator (--robot sim)");
+  parse_perception(o.perception);
+  parse_judge(o.judge);
 }
 
 CenterConfig task_config(const CenterOptions& o) {
@@ -174,9 +172,14 @@ nlohmann::json run_center(const CenterOptions& given) {
   ac.validate();
   Workers workers = make_workers(o, threads);  // loads the model: a bad one fails before any write
 
+  CenterTask task(tc, workers.factory, workers.max_workers);
+  // Connect to the robot and load the models now: a bad URL or model fails before anything is written.
+  const bool has_truth = task.prepare(threads);
+  if (!has_truth && (tc.perception == Perception::Oracle || tc.judge == Judge::Truth))
+    throw UsageError("--perception oracle and --judge truth need a robot with ground truth (--robot sim, or "
+                     "`anv1 nao sim`); " + o.robot + " has none");
   RunFolder folder = resume ? RunFolder::open(o.resume) : RunFolder::create(o.out, to_json(o));
   Anv1Strategy strategy(ac, tc.shape(), o.seed);
-  CenterTask task(tc, workers.factory, workers.max_workers);
   EvolutionConfig ec;
   ec.seed = o.seed;
   ec.threads = threads;
@@ -199,7 +202,7 @@ nlohmann::json run_center(const CenterOptions& given) {
     s["at_max_final"] = ev.history().back().metrics.empty() ? 0.0 : ev.history().back().metrics.front().second;
     if (!workers.model_card.empty()) s["model"] = workers.model_card;
     // Closing check: the champion from every start, judged by the simulator's ground truth.
-    if (is_sim(o)) {
+    if (has_truth) {
       nlohmann::json check;
       bool all = true;
       for (StartSide side : {StartSide::Left, StartSide::Center, StartSide::Right}) {

@@ -1,6 +1,171 @@
-// Placeholder: the 'nao' subcommand is registered here once its module lands.
+// `anv1 nao probe URL` and `anv1 nao sim --listen URL`: talk to a NAO, or be one.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "anv1/env/head_dataset.hpp"
+#include "anv1/nao/errors.hpp"
+#include "anv1/nao/head_world_backend.hpp"
+#include "anv1/nao/nao_head.hpp"
+#include "anv1/nao/proxies.hpp"
+#include "anv1/nao/session.hpp"
+#include "anv1/nao/sim.hpp"
+#include "cli.hpp"
 #include "commands.hpp"
 
 namespace anv1::cli {
-void setup_nao(CLI::App&) {}
+
+namespace {
+
+struct NaoProbeOptions {
+  std::string url;
+  std::string out;  ///< PNG of one camera frame; empty: no frame saved
+  std::string user, token;
+  int timeout_ms = 5000;
+  int resolution = 1;
+  int color_space = 11;
+  int camera = 0;
+};
+
+struct NaoSimOptions {
+  std::string listen = "tcp://127.0.0.1:9559";
+  std::string backend = "mujoco";
+  std::string start = "center";
+  std::uint64_t seed = 1;
+  double duration = 0.0;  ///< seconds; 0 = until Ctrl-C
+  double time_scale = 1.0;
+  int max_clients = 16;
+  bool old_service_info = false;
+  std::string auth_user, auth_token;
+};
+
+// Probes a robot: prints one JSON object on stdout.
+nlohmann::json run_nao_probe(const NaoProbeOptions& o) {
+  // Validate everything before touching the network or the disk.
+  (void)nao::parse_url(o.url);
+  if (o.timeout_ms < 1 || o.timeout_ms > 600000) throw UsageError("--timeout must be in 1..600000 ms");
+  nao::CameraSettings cam;
+  cam.name = "anv1_probe";
+  cam.camera = o.camera;
+  cam.resolution = o.resolution;
+  cam.color_space = o.color_space;
+  cam.validate();
+  if (!o.out.empty()) {
+    std::filesystem::path p(o.out);
+    if (p.extension() != ".png") throw UsageError("--out must name a .png file, got '" + o.out + "'");
+    std::filesystem::path dir = p.parent_path().empty() ? "." : p.parent_path();
+    if (!std::filesystem::is_directory(dir)) throw UsageError("--out: folder '" + dir.string() + "' does not exist");
+  }
+  nao::ScopedInterrupt ctrl_c;
+  nao::SessionOptions so;
+  so.connect_timeout = so.call_timeout = std::chrono::milliseconds(o.timeout_ms);
+  so.auth_user = o.user;
+  so.auth_token = o.token;
+  so.cancel = &ctrl_c.flag();
+  nao::Session session(o.url, so);
+  nlohmann::json j;
+  j["url"] = o.url;
+  j["services"] = nlohmann::json::array();
+  for (const auto& s : session.services())
+    j["services"].push_back({{"name", s.name}, {"id", s.service_id}, {"endpoints", s.endpoints}});
+  nao::Motion motion(session);
+  auto limits = motion.get_limits("HeadYaw").at(0);
+  j["HeadYaw"] = {{"angle", motion.get_angle("HeadYaw", true)},
+                  {"min", limits.min},
+                  {"max", limits.max},
+                  {"max_velocity", limits.max_velocity}};
+  if (!o.out.empty()) {
+    nao::VideoDevice video(session);
+    nao::CameraSubscription sub(video, cam);  // released on every way out, Ctrl-C included
+    Image frame = sub.frame();
+    sub.release();
+    write_png(o.out, frame);
+    j["frame"] = {{"file", o.out}, {"width", frame.width}, {"height", frame.height}};
+  }
+  std::cout << j.dump(2) << std::endl;
+  return j;
+}
+
+// Serves a simulated NAO until Ctrl-C / SIGTERM or --duration.
+void run_nao_sim(const NaoSimOptions& o) {
+  nao::SimServerConfig sc;
+  sc.listen = o.listen;
+  sc.max_clients = o.max_clients;
+  sc.time_scale = o.time_scale;
+  sc.service_info_object_uid = !o.old_service_info;
+  sc.auth_user = o.auth_user;
+  sc.auth_token = o.auth_token;
+  sc.validate();
+  const StartSide start = parse_start_side(o.start);
+  if (!(o.duration >= 0.0 && o.duration <= 1e7)) throw UsageError("--duration must be in 0..1e7 s");
+  if (o.auth_user.empty() != o.auth_token.empty()) throw UsageError("--auth-user and --auth-token go together");
+  std::unique_ptr<nao::SimBackend> backend;
+  if (o.backend == "mujoco")
+    backend = std::make_unique<nao::HeadWorldBackend>();
+  else
+    backend = std::make_unique<nao::KinematicBackend>();
+  backend->reset_scene(start, o.seed);
+  nao::ScopedInterrupt stop;
+  nao::SimServer server(*backend, sc);
+  std::cout << nlohmann::json{{"listening", server.url()}, {"backend", o.backend}, {"start", o.start}, {"seed", o.seed}}.dump()
+            << std::endl;
+  if (o.duration > 0.0) {
+    server.start();
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.duration);
+    while (std::chrono::steady_clock::now() < end && !stop.raised()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    server.stop();
+  } else {
+    server.run(stop.flag());
+  }
+  auto st = server.stats();
+  std::cout << nlohmann::json{{"connections", st.connections}, {"calls", st.calls}, {"errors", st.errors},
+                              {"subscribers_left", st.subscribers}}.dump()
+            << std::endl;
+}
+
+}  // namespace
+
+void setup_nao(CLI::App& root) {
+  CLI::App* nao = root.add_subcommand("nao", "Talk to a NAO over NAOqi (probe), or serve a simulated one (sim)");
+  nao->require_subcommand(1);
+
+  auto p = std::make_shared<NaoProbeOptions>();
+  CLI::App* probe = nao->add_subcommand(
+      "probe", "Authenticate, list services, print HeadYaw and its limits (JSON on stdout), optionally save a frame");
+  probe->add_option("url", p->url, "tcp://host:port of the robot, e.g. tcp://nao.local:9559")->required();
+  probe->add_option("--out", p->out, "Save one top-camera frame to this PNG file");
+  probe->add_option("--user", p->user, "auth_user (NAOqi 2.9 / Pepper)");
+  probe->add_option("--token", p->token, "auth_token (NAOqi 2.9 / Pepper)");
+  probe->add_option("--timeout", p->timeout_ms, "Connect and call timeout, ms")->capture_default_str();
+  probe->add_option("--resolution", p->resolution, "NAOqi resolution: 8 40x30, 7 80x60, 0 160x120, 1 320x240, 2 640x480")
+      ->capture_default_str();
+  probe->add_option("--color-space", p->color_space, "NAOqi colour space: 11 RGB, 13 BGR, 9 YUV422, 0 Y")
+      ->capture_default_str();
+  probe->add_option("--camera", p->camera, "0 top, 1 bottom")->capture_default_str();
+  probe->callback([p] { run_nao_probe(*p); });
+
+  auto s = std::make_shared<NaoSimOptions>();
+  CLI::App* sim = nao->add_subcommand(
+      "sim", "Serve the simulated head as a NAO (ServiceDirectory, ALMotion, ALVideoDevice) until Ctrl-C");
+  sim->add_option("--listen", s->listen, "tcp://host:port to listen on; port 0 picks one (printed as JSON)")
+      ->capture_default_str();
+  sim->add_option("--backend", s->backend, "mujoco (the head world) or kinematic (no physics, a red disc)")
+      ->check(CLI::IsMember({"mujoco", "kinematic"}))
+      ->capture_default_str();
+  sim->add_option("--start", s->start, "Initial scene: object left, center or right")
+      ->check(CLI::IsMember({"left", "center", "right"}))
+      ->capture_default_str();
+  add_seed(*sim, s->seed);
+  sim->add_option("--duration", s->duration, "Stop after this many seconds (0 = until Ctrl-C)")->capture_default_str();
+  sim->add_option("--max-clients", s->max_clients, "Concurrent connections")->capture_default_str();
+  sim->add_option("--time-scale", s->time_scale, "Simulated seconds per real second (> 1: a faster head)")
+      ->capture_default_str();
+  sim->add_flag("--old-service-info", s->old_service_info, "Send 6-field ServiceInfo, as NAOqi before 2.5");
+  sim->add_option("--auth-user", s->auth_user, "Require this auth_user");
+  sim->add_option("--auth-token", s->auth_token, "Require this auth_token");
+  sim->callback([s] { run_nao_sim(*s); });
+}
+
 }  // namespace anv1::cli

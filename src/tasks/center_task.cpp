@@ -169,6 +169,11 @@ Evaluation CenterTask::evaluate(const Population& population, const EvalContext&
   return e;
 }
 
+bool CenterTask::prepare(int count) {
+  for (int i = 0; i < std::max(1, std::min(count, max_workers_)); ++i) worker(i);
+  return worker(0).robot->ground_truth().has_value();
+}
+
 EpisodeTrace CenterTask::run_episode(const Genome& genome, StartSide start, int steps, std::uint64_t seed) {
   return run(worker(0), genome, start, steps, seed);
 }

@@ -109,6 +109,10 @@ class CenterTask : public Task {
   /// Metrics: "at_max" (individuals at the maximum), "perception_accuracy" where ground truth exists.
   Evaluation evaluate(const Population& population, const EvalContext& ctx) override;
 
+  /// Makes the first `count` workers now (connects to a robot, loads models), so that a bad robot URL
+  /// or model fails before a run writes anything. Returns whether worker 0's robot has ground truth.
+  bool prepare(int count);
+
   /// Runs one genome from `start` for `steps` steps (the closing check, replays), on worker 0.
   EpisodeTrace run_episode(const Genome& genome, StartSide start, int steps, std::uint64_t seed);
 

@@ -1,0 +1,18 @@
+# libFuzzer targets; they need clang (-fsanitize=fuzzer). The decoders' sources are compiled into
+# the target itself so that they carry the fuzzer's coverage instrumentation whatever the global
+# flags. Include from the top level with `add_subdirectory(fuzz)`; with another compiler this
+# folder adds nothing. Build and run (bounded):
+#   cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DANV1_BUILD_TESTS=OFF -DANV1_BUILD_BENCH=OFF
+#   ninja -C build-fuzz anv1_fuzz_decoders
+#   build-fuzz/fuzz/anv1_fuzz_decoders -max_total_time=60 -rss_limit_mb=2048 -max_len=4096
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(STATUS "fuzz: skipped (libFuzzer needs clang; the compiler is ${CMAKE_CXX_COMPILER_ID})")
+  return()
+endif()
+set(ANV1_NAO_SRC ${PROJECT_SOURCE_DIR}/src/nao)
+add_executable(anv1_fuzz_decoders fuzz_decoders.cpp
+  ${ANV1_NAO_SRC}/value.cpp ${ANV1_NAO_SRC}/message.cpp ${ANV1_NAO_SRC}/transport.cpp
+  ${ANV1_NAO_SRC}/session.cpp ${ANV1_NAO_SRC}/proxies.cpp ${ANV1_NAO_SRC}/fuzz_entry.cpp)
+target_compile_options(anv1_fuzz_decoders PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -g)
+target_link_options(anv1_fuzz_decoders PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(anv1_fuzz_decoders PRIVATE anv1::evolve Threads::Threads anv1_warnings)

@@ -1,0 +1,49 @@
+#pragma once
+/// \file The MuJoCo head world (anv1::HeadWorld) as the simulated NAO's backend: what
+/// `anv1 nao sim` serves. The world renders at the NAO top camera's VGA geometry (640x480, 60.9 x
+/// 47.6 deg); smaller NAOqi resolutions are box-filtered down from it, as the robot's ISP does.
+
+#include <memory>
+
+#include "anv1/env/head_world.hpp"
+#include "anv1/nao/sim.hpp"
+
+namespace anv1::nao {
+
+/// SimBackend over a HeadWorld. Used from one thread at a time (the server's).
+class HeadWorldBackend : public SimBackend {
+ public:
+  /// A HeadWorld config for serving: 640x480, vertical field of view 47.6 deg.
+  static HeadWorldConfig default_config();
+  /// Builds the world (loads the MJCF, makes its GL context); `config` validated by HeadWorld.
+  explicit HeadWorldBackend(HeadWorldConfig config = default_config());
+  /// Releases the world and its GL context.
+  ~HeadWorldBackend() override;
+  /// HeadWorld::yaw().
+  double yaw() override;
+  /// HeadWorld::set_yaw_target().
+  void set_yaw_target(double target, double fraction_max_speed) override;
+  /// HeadWorld::step(seconds).
+  void advance(double seconds) override;
+  /// The world's frame, resized to width x height (box filter for whole-number factors, else
+  /// nearest neighbour).
+  Image render(int width, int height) override;
+  /// HeadWorld::yaw_limits().
+  std::pair<double, double> yaw_limits() override;
+  /// The world's max_speed.
+  double max_yaw_velocity() override;
+  /// HeadWorld::reset(side, seed).
+  bool reset_scene(StartSide side, std::uint64_t seed) override;
+  /// HeadWorld::ground_truth().
+  std::optional<GroundTruth> ground_truth() override;
+  /// The world itself.
+  HeadWorld& world() { return *world_; }
+
+ private:
+  std::unique_ptr<HeadWorld> world_;
+};
+
+/// Resizes an image: a box filter when both factors are whole numbers, else nearest neighbour.
+Image resize_image(const Image& in, int width, int height);
+
+}  // namespace anv1::nao

@@ -1,0 +1,72 @@
+// The decoders' fuzz entry point (see fuzz.hpp).
+#include "anv1/nao/fuzz.hpp"
+
+#include <string_view>
+
+#include "anv1/nao/errors.hpp"
+#include "anv1/nao/message.hpp"
+#include "anv1/nao/proxies.hpp"
+#include "anv1/nao/session.hpp"
+#include "anv1/nao/value.hpp"
+
+namespace anv1::nao {
+
+int fuzz_decoders(const std::uint8_t* data, std::size_t size) {
+  const std::string_view in(reinterpret_cast<const char*>(data), size);
+  static const char* const kSignatures[] = {
+      "m", "{sm}", "[f]", "[m]", "(sIsI[s]ss)", "(sIsI[s]s)", "+[d]", "({I(ss)}r)", "[[(bcCwWiIlLfd)]]", nullptr};
+  // Signature text.
+  try {
+    Type t = Type::parse(in.substr(0, 256));
+    (void)t.signature();
+  } catch (const ProtocolError&) {
+  }
+  // Values under fixed signatures, and under the first byte's length of the input as a signature.
+  for (const char* const* s = kSignatures; *s; ++s) {
+    try {
+      Value v = decode(in, Type::parse(*s));
+      (void)v.to_text();
+      (void)encode(v);
+    } catch (const ProtocolError&) {
+    }
+  }
+  if (size > 1) {
+    std::size_t n = std::min<std::size_t>(data[0], size - 1);
+    try {
+      Type t = Type::parse(in.substr(1, n));
+      std::size_t used = 0;
+      Value v = decode_prefix(in.substr(1 + n), t, used);
+      (void)v.to_text();
+    } catch (const ProtocolError&) {
+    }
+  }
+  // Framing, in two chunks so that the split path runs too.
+  try {
+    MessageStreamReader r(1u << 16);
+    r.feed(in.substr(0, size / 2));
+    r.feed(in.substr(size / 2));
+    while (r.has_message()) {
+      Message m = r.pop();
+      (void)error_text(m);
+    }
+  } catch (const ProtocolError&) {
+  }
+  // Structures built from dynamics.
+  try {
+    Value v = decode(in, Type::parse(MetaObject::signature()));
+    (void)MetaObject::from_value(v);
+  } catch (const ProtocolError&) {
+  }
+  try {
+    (void)ServiceInfo::from_value(decode(in, Type::parse(ServiceInfo::signature())));
+  } catch (const ProtocolError&) {
+  }
+  try {
+    (void)image_from_alimage(decode(in, Type::of(Type::Kind::Dynamic)));
+  } catch (const ProtocolError&) {
+  } catch (const std::invalid_argument&) {
+  }
+  return 0;
+}
+
+}  // namespace anv1::nao

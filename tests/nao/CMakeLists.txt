@@ -1,0 +1,18 @@
+# The NAOqi client and the simulated NAO. "python" tests need .venv (tools/setup-python.sh): the
+# real libqi (PyPI qi 3.1.5) as an independent peer.
+anv1_add_test(anv1_nao_tests
+  SOURCES codec_test.cpp message_test.cpp fault_test.cpp sim_test.cpp fuzz_replay_test.cpp
+          head_world_sim_test.cpp
+  LIBS anv1::nao)
+anv1_add_test(anv1_nao_python_tests
+  SOURCES python_peer_test.cpp
+  LIBS anv1::nao nlohmann_json::nlohmann_json
+  LABELS python)
+
+# The CLI end to end (anv1 nao sim / probe) with the real libqi as a third party.
+if(TARGET anv1_cli)
+  set(ANV1_VENV_PYTHON ${PROJECT_SOURCE_DIR}/.venv/bin/python)
+  add_test(NAME nao_cli_sim_probe_libqi
+    COMMAND sh -c "test -x '${ANV1_VENV_PYTHON}' || { echo '${ANV1_VENV_PYTHON} is missing: run tools/setup-python.sh'; exit 1; }; exec '${ANV1_VENV_PYTHON}' '${CMAKE_CURRENT_SOURCE_DIR}/peers/cli_check.py' '$<TARGET_FILE:anv1_cli>'")
+  set_tests_properties(nao_cli_sim_probe_libqi PROPERTIES LABELS python TIMEOUT 120)
+endif()

@@ -1,0 +1,54 @@
+// The simulated NAO over the MuJoCo head world: the C++ client drives HeadWorld through the qi
+// protocol, as `anv1 nao sim` serves it.
+#include <gtest/gtest.h>
+
+#include "anv1/nao/head_world_backend.hpp"
+#include "anv1/nao/nao_head.hpp"
+#include "anv1/nao/sim.hpp"
+
+using namespace anv1::nao;
+
+TEST(ResizeImage, BoxFilterAveragesWholeBlocks) {
+  anv1::Image in(4, 2, 3);
+  for (int x = 0; x < 4; ++x)
+    for (int y = 0; y < 2; ++y) in.pixel(x, y)[0] = static_cast<std::uint8_t>(x < 2 ? 10 * (x + y) : 100);
+  anv1::Image out = resize_image(in, 2, 1);
+  EXPECT_EQ(out.pixel(0, 0)[0], 10);  // (0 + 10 + 10 + 20) / 4
+  EXPECT_EQ(out.pixel(1, 0)[0], 100);
+  anv1::Image odd = resize_image(in, 3, 2);  // not whole: nearest neighbour
+  EXPECT_EQ(odd.pixel(2, 0)[0], 100);
+}
+
+TEST(HeadWorldSim, NaoHeadCentresTheObjectThroughTheProtocol) {
+  auto cfg = HeadWorldBackend::default_config();
+  cfg.width = 320;  // cheaper than VGA for a test; the geometry (4:3, 47.6 deg vertical) is the same
+  cfg.height = 240;
+  HeadWorldBackend backend(cfg);
+  SimServerConfig sc;
+  sc.listen = "tcp://127.0.0.1:0";
+  SimServer server(backend, sc);
+  server.start();
+  NaoHeadConfig hc;
+  hc.camera.resolution = 0;  // 160x120, box-filtered from 320x240
+  hc.fraction_max_speed = 0.5;
+  hc.settle_tolerance = 0.01;
+  NaoHead head(server.url(), hc);
+  ASSERT_TRUE(head.simulated());
+  head.reset(anv1::StartSide::Left, 7);
+  auto g = head.ground_truth();
+  ASSERT_TRUE(g.has_value());
+  EXPECT_EQ(anv1::cell_column(g->cell), 0) << "object should start in the left column";
+  anv1::Image img = head.observe();
+  EXPECT_EQ(img.width, 160);
+  EXPECT_EQ(img.height, 120);
+  // Move left (positive yaw) until the object is in the centre column: bounded number of moves.
+  int moves = 0;
+  while (anv1::cell_column(head.ground_truth()->cell) != 1 && moves < 8) {
+    const double before = head.yaw();
+    head.apply(anv1::HeadCommand::MoveLeft);
+    EXPECT_NEAR(head.yaw() - before, hc.yaw_increment, 0.02);  // settled before apply returned
+    ++moves;
+  }
+  EXPECT_EQ(anv1::cell_column(head.ground_truth()->cell), 1) << "after " << moves << " moves";
+  EXPECT_GE(moves, 1);
+}
