@@ -18,7 +18,8 @@ struct CenterOptions {
   int episodes = 5;
   int max_generations = 50;
   int converge_count = 7;          ///< stop when this many score the maximum
-  double increment_deg = 10.0;
+  double increment_deg = 15.0;       ///< about one column of the 47.6 deg view: one move takes the object from the
+                                    ///< middle of a side column to the middle of the centre column
   std::string perception = "locnet";
   std::string judge = "auto";
   std::string reward = "center";

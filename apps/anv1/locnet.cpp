@@ -1,6 +1,192 @@
-// Placeholder: the 'locnet' subcommand is registered here once its module lands.
+// `anv1 locnet classify | eval`: LocNet (ONNX through OpenCV DNN) on image files or a labelled folder.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "anv1/locnet/eval.hpp"
+#include "anv1/locnet/locnet.hpp"
+#include "cli.hpp"
 #include "commands.hpp"
+#include "models.hpp"
 
 namespace anv1::cli {
-void setup_locnet(CLI::App&) {}
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct LocnetCommon {
+  std::string model;  ///< the model card; empty = the shipped models/locnet.json
+  int threads = 1;
+  bool json_out = false;
+  int batch = 64;
+};
+
+struct ClassifyOptions {
+  LocnetCommon common;
+  std::vector<std::string> images;
+};
+
+struct EvalOptions {
+  LocnetCommon common;
+  std::string dir;
+  std::string png;  ///< confusion matrix image; empty = DIR/locnet_confusion.png
+};
+
+fs::path card_path(const LocnetCommon& c) {
+  fs::path p = c.model.empty() ? default_model_file("locnet.json") : fs::path(c.model);
+  if (!fs::is_regular_file(p)) throw UsageError("model card '" + p.string() + "' not found (use --model CARD)");
+  return p;
+}
+
+locnet::LocNet open_model(const LocnetCommon& c) {
+  locnet::LocNetConfig cfg;
+  cfg.card = card_path(c);
+  cfg.threads = resolve_threads(c.threads);
+  return locnet::LocNet(cfg);
+}
+
+json probs_json(const locnet::Prediction& p) {
+  json j = json::object();
+  for (int k = 0; k < kNumCells; ++k) j[kCellNames[static_cast<std::size_t>(k)]] = p.probs[static_cast<std::size_t>(k)];
+  return j;
+}
+
+json model_json(const locnet::LocNet& net) {
+  return {{"card", net.config().card.string()}, {"onnx", net.card().model_path.string()}, {"sha256", net.card().sha256}};
+}
+
+void add_common(CLI::App& app, LocnetCommon& c) {
+  app.add_option("--model", c.model, "Model card (locnet.json; its .onnx lies beside it). Default: the shipped model");
+  app.add_option("--threads", c.threads, "OpenCV threads (0 = all cores)")->check(CLI::Range(0, 256))->capture_default_str();
+  app.add_option("--batch", c.batch, "Images per forward pass")->check(CLI::Range(1, 4096))->capture_default_str();
+  app.add_flag("--json", c.json_out, "Print one JSON object instead of text");
+}
+
+void run_locnet_classify(const ClassifyOptions& o) {
+  // Read every input first: a bad image stops the run before anything is printed.
+  std::vector<Image> images;
+  images.reserve(o.images.size());
+  for (const auto& f : o.images) {
+    try {
+      images.push_back(locnet::load_image(f));
+    } catch (const locnet::ImageError& e) {
+      throw UsageError(e.what());
+    }
+  }
+  locnet::LocNet net = open_model(o.common);
+  std::vector<locnet::Prediction> preds;
+  for (std::size_t i = 0; i < images.size(); i += static_cast<std::size_t>(o.common.batch)) {
+    std::vector<Image> chunk(images.begin() + static_cast<std::ptrdiff_t>(i),
+                             images.begin() + static_cast<std::ptrdiff_t>(std::min(images.size(), i + static_cast<std::size_t>(o.common.batch))));
+    for (auto& p : net.classify(chunk)) preds.push_back(p);
+  }
+  if (o.common.json_out) {
+    json results = json::array();
+    for (std::size_t i = 0; i < preds.size(); ++i)
+      results.push_back({{"file", o.images[i]},
+                         {"width", images[i].width},
+                         {"height", images[i].height},
+                         {"channels", images[i].channels},
+                         {"class_id", static_cast<int>(preds[i].cell)},
+                         {"class", cell_name(static_cast<int>(preds[i].cell))},
+                         {"confidence", preds[i].confidence},
+                         {"probs", probs_json(preds[i])}});
+    json j = {{"model", model_json(net)}, {"results", results}};
+    std::printf("%s\n", j.dump(2).c_str());
+    return;
+  }
+  for (std::size_t i = 0; i < preds.size(); ++i)
+    std::printf("%s\t%s\t%.4f\n", o.images[i].c_str(), cell_name(static_cast<int>(preds[i].cell)).c_str(),
+                preds[i].confidence);
+}
+
+void run_locnet_eval(const EvalOptions& o) {
+  std::vector<locnet::LabeledImage> items;
+  try {
+    items = locnet::read_labels(o.dir);
+  } catch (const locnet::LabelsError& e) {
+    throw UsageError(e.what());
+  }
+  if (items.empty()) throw UsageError("'" + o.dir + "/labels.csv' lists no images");
+  for (const auto& it : items)
+    if (!fs::is_regular_file(it.file)) throw UsageError("'" + it.file.string() + "' (listed in labels.csv) not found");
+  fs::path png = o.png.empty() ? fs::path(o.dir) / "locnet_confusion.png" : fs::path(o.png);
+  fs::path png_dir = png.parent_path().empty() ? fs::path(".") : png.parent_path();
+  if (!fs::is_directory(png_dir)) throw UsageError("folder '" + png_dir.string() + "' for --png does not exist");
+
+  locnet::LocNet net = open_model(o.common);
+  Progress bar("locnet eval", static_cast<long>(items.size()));
+  std::vector<Cell> labels, predicted;
+  for (std::size_t i = 0; i < items.size(); i += static_cast<std::size_t>(o.common.batch)) {
+    std::vector<Image> chunk;
+    for (std::size_t k = i; k < std::min(items.size(), i + static_cast<std::size_t>(o.common.batch)); ++k) {
+      chunk.push_back(locnet::load_image(items[k].file));
+      labels.push_back(items[k].label);
+    }
+    for (const auto& p : net.classify(chunk)) predicted.push_back(p.cell);
+    bar.update(static_cast<long>(predicted.size()));
+  }
+  bar.finish();
+  locnet::Evaluation e = locnet::tally(labels, predicted);
+  locnet::save_png(locnet::confusion_image(e), png);
+
+  if (o.common.json_out) {
+    json per = json::object(), support = json::object();
+    for (int k = 0; k < kNumCells; ++k) {
+      double a = e.per_class_accuracy[static_cast<std::size_t>(k)];
+      per[kCellNames[static_cast<std::size_t>(k)]] = a < 0 ? json(nullptr) : json(a);
+      support[kCellNames[static_cast<std::size_t>(k)]] = e.support[static_cast<std::size_t>(k)];
+    }
+    json j = {{"accuracy", e.accuracy},
+              {"correct", e.correct},
+              {"total", e.total},
+              {"per_class_accuracy", per},
+              {"support", support},
+              {"classes", kCellNames},
+              {"confusion", e.confusion},
+              {"confusion_rows", "true class"},
+              {"confusion_png", png.string()},
+              {"dir", o.dir},
+              {"model", model_json(net)}};
+    std::printf("%s\n", j.dump(2).c_str());
+    return;
+  }
+  std::printf("%s", locnet::confusion_text(e).c_str());
+  std::printf("confusion matrix image: %s\n", png.string().c_str());
+}
+
+}  // namespace
+
+void setup_locnet(CLI::App& root) {
+  CLI::App* app = root.add_subcommand(
+      "locnet",
+      "LocNet: in which cell of the 3x3 grid (0 top-left .. 8 bottom-right) or nowhere (9) the object lies. "
+      "Runs the ONNX model (default: the shipped models/locnet.json) through OpenCV DNN.");
+  app->require_subcommand(1);
+
+  auto c = std::make_shared<ClassifyOptions>();
+  CLI::App* cl = app->add_subcommand(
+      "classify",
+      "Classify image files (any size: resized with area averaging; gray and RGBA converted to RGB). Text: "
+      "file, class, confidence per line; --json: class and the 10 probabilities per image.");
+  cl->add_option("images", c->images, "Image files")->required()->check(CLI::ExistingFile);
+  add_common(*cl, c->common);
+  cl->callback([c]() { run_locnet_classify(*c); });
+
+  auto e = std::make_shared<EvalOptions>();
+  CLI::App* ev = app->add_subcommand(
+      "eval",
+      "Evaluate on a labelled folder (PNGs + labels.csv, as `anv1 dataset` writes): accuracy, per-class "
+      "accuracy and the confusion matrix (rows true, columns predicted) as text and as a PNG.");
+  ev->add_option("dir", e->dir, "Folder with labels.csv")->required()->check(CLI::ExistingDirectory);
+  ev->add_option("--png", e->png, "Confusion matrix image to write (default: DIR/locnet_confusion.png)");
+  add_common(*ev, e->common);
+  ev->callback([e]() { run_locnet_eval(*e); });
+}
+
 }  // namespace anv1::cli

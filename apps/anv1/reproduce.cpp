@@ -83,11 +83,39 @@ nlohmann::json run_center_suite(const ReproduceOptions& o, const std::filesystem
   chart.reference_label = "5 generations";
   plot::save(chart, (dir.parent_path() / "center_generations.png").string());
 
+  // The distribution of generations to convergence (the paper's figure counts experiments per value).
+  int longest = 0;
+  for (double g : gens)
+    if (std::isfinite(g)) longest = std::max(longest, static_cast<int>(g));
+  plot::BarChart hist;
+  hist.title = "Generations to convergence over " + std::to_string(total) + " experiments";
+  hist.ylabel = "experiments";
+  std::vector<int> counts(static_cast<std::size_t>(longest) + 1, 0);
+  int failed = 0;
+  for (double g : gens) {
+    if (std::isfinite(g)) ++counts[static_cast<std::size_t>(g)];
+    else ++failed;
+  }
+  for (int g = 1; g <= longest; ++g) {
+    hist.labels.push_back(std::to_string(g));
+    hist.values.push_back(counts[static_cast<std::size_t>(g)]);
+  }
+  if (failed) {
+    hist.labels.push_back("not converged");
+    hist.values.push_back(failed);
+  }
+  plot::save(hist, (dir.parent_path() / "center_histogram.png").string());
+  nlohmann::json distribution = nlohmann::json::object();
+  for (int g = 1; g <= longest; ++g)
+    if (counts[static_cast<std::size_t>(g)]) distribution[std::to_string(g)] = counts[static_cast<std::size_t>(g)];
+  if (failed) distribution["not_converged"] = failed;
+
   md << "## Object centering (simulated NAO head, LocNet in the loop)\n\n"
      << "Population 15, control net 10-10-3, 5 perceive-act steps per individual, +100 per correct action; "
      << "converged when 7 of the 15 score 500. Paper: 9/9 converged, all but one within 5 generations.\n\n"
      << "Measured: **" << converged << "/" << total << " converged, " << within5 << " within 5 generations.**\n\n"
      << "![generations to convergence](center_generations.png)\n\n"
+     << "![distribution](center_histogram.png)\n\n"
      << "| start | seed | converged | generations | champion centres from left / center / right |\n"
      << "|---|---|---|---|---|\n";
   for (const auto& r : runs) {
@@ -102,7 +130,8 @@ nlohmann::json run_center_suite(const ReproduceOptions& o, const std::filesystem
        << " |\n";
   }
   md << "\n";
-  return {{"experiments", runs}, {"converged", converged}, {"within_5", within5}, {"total", total}};
+  return {{"experiments", runs},  {"converged", converged}, {"within_5", within5},
+          {"total", total},       {"distribution", distribution}};
 }
 
 void run_reproduce(const ReproduceOptions& o) {

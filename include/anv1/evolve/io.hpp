@@ -125,7 +125,8 @@ class BinaryWriter {
 /// implausible length instead of reading past the end or allocating without bound.
 class BinaryReader {
  public:
-  BinaryReader(const std::string& bytes, std::string what) : b_(bytes), what_(std::move(what)) {}
+  /// Keeps its own copy of `bytes`, so that a temporary (a substr) may be passed.
+  BinaryReader(std::string bytes, std::string what) : b_(std::move(bytes)), what_(std::move(what)) {}
   std::uint8_t u8() {
     need(1);
     return static_cast<std::uint8_t>(b_[pos_++]);
@@ -189,7 +190,7 @@ class BinaryReader {
     pos_ += n;
     return v;
   }
-  const std::string& b_;
+  std::string b_;
   std::string what_;
   std::size_t pos_ = 0;
 };

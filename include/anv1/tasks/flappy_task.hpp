@@ -1,0 +1,58 @@
+#pragma once
+/// \file The Flappy Bird task: a population of MLP policies flies one shared game per generation.
+///
+/// Policy: the baseline's 3 inputs (FlappyGame::observe) into an MLP with one output; the bird flaps
+/// when the output is <= 0.5 (the baseline's rule). Fitness: FlappyBird::fitness (+1 per frame alive,
+/// +25 per pipe). Generation g of a run with seed s flies the pipe sequence of derive_seed(s, {g}).
+///
+/// Threads: the population is dealt into interleaved chunks, one game per chunk, all with the same pipe
+/// seed. Birds never interact and Box2D positions are exact (see flappy.hpp), so the fitness values
+/// are identical for any number of threads.
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "anv1/env/flappy.hpp"
+#include "anv1/evolve/mlp.hpp"
+#include "anv1/evolve/population.hpp"
+#include "anv1/evolve/task.hpp"
+
+namespace anv1 {
+
+/// What a batch of policies achieved in one game.
+struct FlappyOutcome {
+  std::vector<double> fitness;     ///< per bird
+  std::vector<int> pipes;          ///< per bird
+  std::vector<int> frames;         ///< per bird, frames credited
+  std::vector<FlappyDeath> deaths; ///< per bird (None: alive at the frame cap)
+  int frames_played = 0;           ///< frames the game lasted
+  long long bird_frames = 0;       ///< sum over frames of the birds alive (simulation work done)
+};
+
+/// Flies genomes[0..n) (each shape.num_params() floats) in one game with `pipe_seed`. `on_frame`, when
+/// set, is called before the first frame and after every frame (for rendering).
+/// Throws std::invalid_argument unless the shape has 3 inputs and 1 output.
+FlappyOutcome play_flappy(const FlappyConfig& cfg, const MlpShape& shape, const std::vector<const float*>& genomes,
+                          std::uint64_t pipe_seed, const std::function<void(const FlappyGame&)>& on_frame = {});
+
+/// The evolution loop's view of Flappy Bird.
+class FlappyTask : public Task {
+ public:
+  /// Validates both; the policy must have 3 inputs and 1 output.
+  FlappyTask(FlappyConfig game, MlpShape policy);
+  /// Fitness per column; metrics best_pipes, mean_pipes, frames (the game's length) and bird_frames.
+  /// Throws std::invalid_argument when the population's rows are not the policy's parameter count.
+  Evaluation evaluate(const Population& population, const EvalContext& ctx) override;
+
+  /// Pipe seed of generation `generation` of a run with seed `run_seed`.
+  static std::uint64_t pipe_seed(std::uint64_t run_seed, int generation);
+  const FlappyConfig& game() const { return game_; }
+  const MlpShape& policy() const { return policy_; }
+
+ private:
+  FlappyConfig game_;
+  MlpShape policy_;
+};
+
+}  // namespace anv1

@@ -1,0 +1,410 @@
+// The Flappy Bird world on Box2D 2.4. See include/anv1/env/flappy.hpp for the units and the frame order.
+#include "anv1/env/flappy.hpp"
+
+#include <box2d/box2d.h>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <stdexcept>
+#include <string>
+
+#include "anv1/evolve/rng.hpp"
+
+namespace anv1 {
+
+namespace {
+
+// Collision categories: birds meet the world, never each other.
+constexpr std::uint16_t kBirdCategory = 0x0001;
+constexpr std::uint16_t kGroundCategory = 0x0002;
+constexpr std::uint16_t kPipeCategory = 0x0004;
+constexpr std::uint16_t kCeilingCategory = 0x0008;
+
+// Fixture user data: what killing fixture this is.
+constexpr std::uintptr_t kTagGround = 1, kTagPipe = 2, kTagCeiling = 3;
+
+// Which cause a bird touching several things at once is reported with (the baseline's test order).
+int death_rank(FlappyDeath d) {
+  switch (d) {
+    case FlappyDeath::Ceiling: return 3;
+    case FlappyDeath::Ground: return 2;
+    case FlappyDeath::Pipe: return 1;
+    case FlappyDeath::None: return 0;
+  }
+  return 0;
+}
+
+std::string num(double v) {
+  std::string s = std::to_string(v);
+  while (s.size() > 1 && s.back() == '0') s.pop_back();
+  if (!s.empty() && s.back() == '.') s.pop_back();
+  return s;
+}
+
+void require(bool ok, const char* field, const std::string& range, double got) {
+  if (!ok) throw std::invalid_argument(std::string("FlappyConfig.") + field + " must be " + range + ", got " + num(got));
+}
+
+void require_positive(float v, const char* field, float max = 1e6f) {
+  require(std::isfinite(v) && v > 0.0f && v <= max, field, "in (0, " + num(max) + "]", v);
+}
+
+}  // namespace
+
+void FlappyConfig::validate() const {
+  require_positive(screen_width, "screen_width", 10000.0f);
+  require_positive(screen_height, "screen_height", 10000.0f);
+  require(std::isfinite(ground_y) && ground_y > 0.0f && ground_y <= screen_height, "ground_y",
+          "in (0, screen_height = " + num(screen_height) + "]", ground_y);
+  require(std::isfinite(ground_margin) && ground_margin >= 0.0f && ground_margin < ground_y, "ground_margin",
+          "in [0, ground_y)", ground_margin);
+  require_positive(bird_width, "bird_width", 1000.0f);
+  require_positive(bird_height, "bird_height", 1000.0f);
+  require(std::isfinite(bird_x) && bird_x >= 0.0f && bird_x + bird_width <= screen_width, "bird_x",
+          "in [0, screen_width - bird_width = " + num(screen_width - bird_width) + "]", bird_x);
+  const float lowest_start = ground_y - ground_margin - bird_height;
+  require(std::isfinite(bird_start_y) && bird_start_y >= 0.0f && bird_start_y < lowest_start, "bird_start_y",
+          "in [0, ground_y - ground_margin - bird_height = " + num(lowest_start) + ") so the bird starts alive",
+          bird_start_y);
+  require(std::isfinite(pixels_per_meter) && pixels_per_meter >= 1.0f && pixels_per_meter <= 1000.0f,
+          "pixels_per_meter", "in [1, 1000]", pixels_per_meter);
+  require(std::isfinite(time_step) && time_step > 0.0f && time_step <= 1.0f, "time_step", "in (0, 1] s", time_step);
+  // Box2D clamps a body's translation to b2_maxTranslation (2 m) per step; keep every speed below it.
+  const float max_speed = 2.0f * pixels_per_meter * 0.99f;
+  auto speed = [&](float v, const char* field) {
+    require(std::isfinite(v) && std::abs(v) <= max_speed, field,
+            "finite with |value| <= " + num(max_speed) + " px/frame (Box2D's 2 m per step)", v);
+  };
+  speed(bird_start_velocity, "bird_start_velocity");
+  speed(flap_velocity, "flap_velocity");
+  speed(max_fall_velocity, "max_fall_velocity");
+  require(max_fall_velocity > 0.0f, "max_fall_velocity", "> 0", max_fall_velocity);
+  require(std::isfinite(gravity) && gravity >= 0.0f && gravity <= max_fall_velocity, "gravity",
+          "in [0, max_fall_velocity]", gravity);
+  speed(scroll_speed, "scroll_speed");
+  require(scroll_speed > 0.0f, "scroll_speed", "> 0", scroll_speed);
+  require_positive(pipe_width, "pipe_width", 10000.0f);
+  require_positive(pipe_length, "pipe_length", 100000.0f);
+  require(std::isfinite(pipe_gap) && pipe_gap > bird_height, "pipe_gap",
+          "> bird_height (" + num(bird_height) + ") so the game is playable", pipe_gap);
+  require(gap_top_min >= 0, "gap_top_min", ">= 0", gap_top_min);
+  require(gap_top_max >= gap_top_min && gap_top_max + pipe_gap <= ground_y, "gap_top_max",
+          "in [gap_top_min, ground_y - pipe_gap = " + num(ground_y - pipe_gap) + "]", gap_top_max);
+  require(std::isfinite(first_pipe_x) && first_pipe_x > bird_x + bird_width, "first_pipe_x",
+          "> bird_x + bird_width (" + num(bird_x + bird_width) + ")", first_pipe_x);
+  require(std::isfinite(second_pipe_x) && second_pipe_x > first_pipe_x, "second_pipe_x", "> first_pipe_x",
+          second_pipe_x);
+  require(std::isfinite(spawn_trigger_x) && spawn_trigger_x > -pipe_width && spawn_trigger_x < first_pipe_x,
+          "spawn_trigger_x", "in (-pipe_width, first_pipe_x)", spawn_trigger_x);
+  require(std::isfinite(spawn_x) && spawn_x > spawn_trigger_x && spawn_x <= 100000.0f, "spawn_x",
+          "in (spawn_trigger_x, 100000]", spawn_x);
+  require(max_frames >= 1 && max_frames <= 100000000, "max_frames", "in 1..100000000", max_frames);
+  require(std::isfinite(fitness_per_frame) && std::abs(fitness_per_frame) <= 1e6, "fitness_per_frame",
+          "finite, |value| <= 1e6", fitness_per_frame);
+  require(std::isfinite(fitness_per_pipe) && std::abs(fitness_per_pipe) <= 1e6, "fitness_per_pipe",
+          "finite, |value| <= 1e6", fitness_per_pipe);
+  require_positive(obs_height_scale, "obs_height_scale");
+  require_positive(obs_distance_scale, "obs_distance_scale");
+  require(std::isfinite(hitbox_inset) && hitbox_inset >= 0.0f && hitbox_inset < std::min(bird_width, bird_height) / 4,
+          "hitbox_inset", "in [0, min(bird_width, bird_height) / 4)", hitbox_inset);
+}
+
+const char* flappy_death_name(FlappyDeath d) {
+  switch (d) {
+    case FlappyDeath::None: return "none";
+    case FlappyDeath::Ground: return "ground";
+    case FlappyDeath::Pipe: return "pipe";
+    case FlappyDeath::Ceiling: return "ceiling";
+  }
+  return "?";
+}
+
+namespace {
+// One pipe sequence per seed: the n-th gap is the n-th draw, whichever birds fly.
+struct PipeDraw {
+  explicit PipeDraw(const FlappyConfig& c, std::uint64_t seed)
+      : rng(derive_seed(seed, {0x9199e})), lo(c.gap_top_min), span(static_cast<std::uint64_t>(c.gap_top_max - c.gap_top_min + 1)) {}
+  int next() { return lo + static_cast<int>(rng.below(span)); }
+  Rng rng;
+  int lo;
+  std::uint64_t span;
+};
+}  // namespace
+
+std::vector<int> flappy_pipe_gaps(const FlappyConfig& cfg, std::uint64_t seed, int n) {
+  cfg.validate();
+  if (n < 0) throw std::invalid_argument("flappy_pipe_gaps: n must be >= 0, got " + std::to_string(n));
+  PipeDraw d(cfg, seed);
+  std::vector<int> out(static_cast<std::size_t>(n));
+  for (int& g : out) g = d.next();
+  return out;
+}
+
+struct FlappyGame::Impl {
+  struct Pipe {
+    b2Body* body = nullptr;
+    FlappyPipe state;
+    bool spawned_next = false;  // this pipe already triggered its successor
+  };
+
+  Impl(const FlappyConfig& c, int n, std::uint64_t seed)
+      : cfg(c), world(b2Vec2(0.0f, 0.0f)), draw(c, seed), birds(static_cast<std::size_t>(n)),
+        bodies(static_cast<std::size_t>(n)), m_per_px(1.0f / c.pixels_per_meter),
+        v_per_px_frame(1.0f / (c.pixels_per_meter * c.time_step)) {
+    world.SetAllowSleeping(false);  // a bird at the top of its arc has velocity 0 for a frame
+    world.SetContinuousPhysics(false);  // sensors only: no time of impact needed
+
+    // Static ground and ceiling reach far beyond the screen sideways.
+    const float wide = 4.0f * (cfg.screen_width + cfg.spawn_x) * m_per_px;
+    {
+      b2BodyDef bd;
+      b2Body* ground = world.CreateBody(&bd);
+      // Top of the ground box at ground_y - ground_margin: the baseline's "bottom >= ground_y - 1".
+      const float top = cfg.ground_y - cfg.ground_margin;
+      const float depth = cfg.screen_height + cfg.pipe_length;
+      add_box(ground, -wide, wide, top, top + depth, kGroundCategory, kTagGround, false);
+    }
+    if (cfg.ceiling_kills) {
+      b2BodyDef bd;
+      b2Body* ceiling = world.CreateBody(&bd);
+      add_box(ceiling, -wide, wide, -cfg.screen_height - cfg.pipe_length, 0.0f, kCeilingCategory, kTagCeiling, false);
+    }
+
+    // Birds: dynamic, gravity off, one zero-density sensor box each (density 0 keeps the centre of
+    // mass at the body origin, so positions stay exact).
+    const float inset = cfg.hitbox_inset;
+    for (std::size_t i = 0; i < birds.size(); ++i) {
+      b2BodyDef bd;
+      bd.type = b2_dynamicBody;
+      bd.fixedRotation = true;
+      bd.gravityScale = 0.0f;
+      bd.position = to_world(cfg.bird_x, cfg.bird_start_y);
+      bd.userData.pointer = i;
+      b2Body* b = world.CreateBody(&bd);
+      add_box(b, 0.0f + inset, cfg.bird_width - inset, 0.0f + inset, cfg.bird_height - inset, kBirdCategory, 0, true);
+      bodies[i] = b;
+      birds[i].y = cfg.bird_start_y;
+      birds[i].velocity = cfg.bird_start_velocity;
+    }
+    alive = static_cast<int>(birds.size());
+
+    spawn(cfg.first_pipe_x);
+    spawn(cfg.second_pipe_x);
+    update_next_pipe();
+  }
+
+  b2Vec2 to_world(float x_px, float y_px) const { return b2Vec2(x_px * m_per_px, -y_px * m_per_px); }
+
+  // A box covering [x0, x1] x [y0, y1] in pixels relative to the body's origin (screen axes). Box2D
+  // rounds polygons with a skin of b2_polygonRadius; the core is shrunk by it so the rounded shape
+  // matches the rectangle.
+  void add_box(b2Body* body, float x0, float x1, float y0, float y1, std::uint16_t category, std::uintptr_t tag,
+               bool sensor) {
+    const float skin = b2_polygonRadius;
+    const float hx = 0.5f * (x1 - x0) * m_per_px - skin;
+    const float hy = 0.5f * (y1 - y0) * m_per_px - skin;
+    b2PolygonShape box;
+    box.SetAsBox(hx, hy, b2Vec2(0.5f * (x0 + x1) * m_per_px, -0.5f * (y0 + y1) * m_per_px), 0.0f);
+    b2FixtureDef fd;
+    fd.shape = &box;
+    fd.density = 0.0f;
+    fd.isSensor = sensor;
+    fd.filter.categoryBits = category;
+    fd.filter.maskBits = category == kBirdCategory ? (kGroundCategory | kPipeCategory | kCeilingCategory) : kBirdCategory;
+    fd.userData.pointer = tag;
+    body->CreateFixture(&fd);
+  }
+
+  // Places a pipe pair (a kinematic body with two boxes) at x with the next gap of the sequence;
+  // bodies of pipes that left the screen are reused.
+  void spawn(float x) {
+    const int gap = draw.next();
+    gaps.push_back(gap);
+    b2Body* body = nullptr;
+    if (!parked.empty()) {
+      body = parked.back();
+      parked.pop_back();
+      body->SetEnabled(true);
+      body->SetTransform(to_world(x, static_cast<float>(gap)), 0.0f);
+    } else {
+      b2BodyDef bd;
+      bd.type = b2_kinematicBody;
+      bd.position = to_world(x, static_cast<float>(gap));
+      body = world.CreateBody(&bd);
+      // Upper pipe ends at the gap's top, the lower one starts pipe_gap below it.
+      add_box(body, 0.0f, cfg.pipe_width, -cfg.pipe_length, 0.0f, kPipeCategory, kTagPipe, false);
+      add_box(body, 0.0f, cfg.pipe_width, cfg.pipe_gap, cfg.pipe_gap + cfg.pipe_length, kPipeCategory, kTagPipe, false);
+    }
+    body->SetLinearVelocity(b2Vec2(-cfg.scroll_speed * v_per_px_frame, 0.0f));
+    Pipe p;
+    p.body = body;
+    p.state.x = x;
+    p.state.gap_top = static_cast<float>(gap);
+    pipes.push_back(p);
+  }
+
+  // The next pipe's two inputs are the same for every bird: computed once per frame.
+  void update_next_pipe() {
+    for (const Pipe& p : pipes) {
+      if (p.state.passed) continue;
+      const float h = cfg.obs_height_scale;
+      next_obs[0] = p.state.x / cfg.obs_distance_scale - 0.5f;
+      next_obs[1] = std::min(h, p.state.gap_top + 0.5f * cfg.pipe_gap) / h - 0.5f;
+      return;
+    }
+    throw std::logic_error("FlappyGame: no pipe ahead");  // cannot happen: one always waits off screen
+  }
+
+  void observe(int i, float* out) const {
+    const float h = cfg.obs_height_scale;
+    out[0] = std::min(h, birds[static_cast<std::size_t>(i)].y) / h - 0.5f;
+    out[1] = next_obs[0];
+    out[2] = next_obs[1];
+  }
+
+  void step(const std::vector<std::uint8_t>& flap) {
+    // 1. Velocities from the baseline's rules; Box2D integrates them.
+    const float floor_y = cfg.ground_y - cfg.bird_height;
+    for (std::size_t i = 0; i < birds.size(); ++i) {
+      FlappyBird& b = birds[i];
+      if (!b.alive) continue;
+      if (flap[i]) b.velocity = cfg.flap_velocity;
+      else if (b.velocity < cfg.max_fall_velocity) b.velocity += cfg.gravity;
+      // The baseline lands a bird on the ground instead of moving it through.
+      const float dy = std::min(b.velocity, floor_y - b.y);
+      bodies[i]->SetLinearVelocity(b2Vec2(0.0f, -dy * v_per_px_frame));
+    }
+    pre_x.clear();
+    for (const Pipe& p : pipes) pre_x.push_back(p.state.x);
+
+    // 2. Collide (on the positions before the move), then integrate. Sensors need no solver iterations.
+    world.Step(cfg.time_step, 1, 1);
+
+    // 3. Deaths from the contacts of the collide phase; frame credit.
+    for (std::size_t i = 0; i < birds.size(); ++i) {
+      FlappyBird& b = birds[i];
+      if (!b.alive) continue;
+      FlappyDeath death = FlappyDeath::None;
+      for (b2ContactEdge* e = bodies[i]->GetContactList(); e; e = e->next) {
+        if (!e->contact->IsTouching()) continue;
+        b2Fixture* other = e->contact->GetFixtureA()->GetBody() == bodies[i] ? e->contact->GetFixtureB()
+                                                                             : e->contact->GetFixtureA();
+        const std::uintptr_t tag = other->GetUserData().pointer;
+        FlappyDeath d = tag == kTagCeiling ? FlappyDeath::Ceiling : tag == kTagGround ? FlappyDeath::Ground : FlappyDeath::Pipe;
+        // The baseline tests the top of the screen first, then the ground, then the pipes.
+        if (death_rank(d) > death_rank(death)) death = d;
+      }
+      if (death != FlappyDeath::Ceiling) ++b.frames;
+      if (death != FlappyDeath::None) {
+        b.alive = false;
+        b.death = death;
+        b.death_frame = frame;
+        --alive;
+        // The dead stay where they died (the step moved them): undo the move, leave the world.
+        bodies[i]->SetEnabled(false);
+        bodies[i]->SetTransform(to_world(cfg.bird_x, b.y), 0.0f);
+      } else {
+        b.y = -bodies[i]->GetPosition().y * cfg.pixels_per_meter;
+      }
+    }
+
+    // 4. Pipes passed, on the positions before the move: the right edge reaches the birds' x.
+    for (std::size_t k = 0; k < pipes.size(); ++k) {
+      const float right = pre_x[k] + cfg.pipe_width;
+      if (!pipes[k].state.passed && right <= cfg.bird_x && cfg.bird_x < right + cfg.scroll_speed) {
+        pipes[k].state.passed = true;
+        ++score;
+        for (FlappyBird& b : birds)
+          if (b.alive) ++b.pipes;
+      }
+    }
+    for (FlappyBird& b : birds)
+      if (b.alive || b.death_frame == frame)
+        b.fitness = b.frames * cfg.fitness_per_frame + b.pipes * cfg.fitness_per_pipe;
+
+    // 5. Pipes after the move (Box2D's positions), new and leaving ones.
+    for (Pipe& p : pipes) p.state.x = p.body->GetPosition().x * cfg.pixels_per_meter;
+    if (!pipes.empty() && !pipes.front().spawned_next && pipes.front().state.x < cfg.spawn_trigger_x) {
+      pipes.front().spawned_next = true;
+      spawn(cfg.spawn_x);
+    }
+    if (!pipes.empty() && pipes.front().state.x < -cfg.pipe_width) {
+      pipes.front().body->SetEnabled(false);
+      parked.push_back(pipes.front().body);
+      pipes.pop_front();
+    }
+    update_next_pipe();
+    ++frame;
+  }
+
+  FlappyConfig cfg;
+  b2World world;
+  PipeDraw draw;
+  std::vector<FlappyBird> birds;
+  std::vector<b2Body*> bodies;
+  std::deque<Pipe> pipes;
+  std::vector<b2Body*> parked;
+  std::vector<float> pre_x;
+  std::vector<int> gaps;
+  float m_per_px;
+  float v_per_px_frame;  // m/s per px/frame
+  float next_obs[2] = {0.0f, 0.0f};
+  int alive = 0;
+  int frame = 0;
+  int score = 0;
+};
+
+namespace {
+const FlappyConfig& validated(const FlappyConfig& c) {
+  c.validate();
+  return c;
+}
+}  // namespace
+
+FlappyGame::FlappyGame(const FlappyConfig& cfg, int num_birds, std::uint64_t pipe_seed) {
+  validated(cfg);
+  if (num_birds < 1 || num_birds > 1000000)
+    throw std::invalid_argument("FlappyGame: num_birds must be in 1..1000000, got " + std::to_string(num_birds));
+  impl_ = std::make_unique<Impl>(cfg, num_birds, pipe_seed);
+}
+
+FlappyGame::~FlappyGame() = default;
+
+const FlappyConfig& FlappyGame::config() const { return impl_->cfg; }
+int FlappyGame::num_birds() const { return static_cast<int>(impl_->birds.size()); }
+int FlappyGame::frame() const { return impl_->frame; }
+int FlappyGame::alive() const { return impl_->alive; }
+bool FlappyGame::done() const { return impl_->alive == 0 || impl_->frame >= impl_->cfg.max_frames; }
+int FlappyGame::score() const { return impl_->score; }
+
+void FlappyGame::observe(int bird, float* out) const {
+  if (bird < 0 || bird >= num_birds())
+    throw std::out_of_range("FlappyGame::observe: bird " + std::to_string(bird) + " not in 0.." +
+                            std::to_string(num_birds() - 1));
+  impl_->observe(bird, out);
+}
+
+void FlappyGame::step(const std::vector<std::uint8_t>& flap) {
+  if (done()) throw std::logic_error("FlappyGame::step: the game is over");
+  if (flap.size() != impl_->birds.size())
+    throw std::invalid_argument("FlappyGame::step: got " + std::to_string(flap.size()) + " actions for " +
+                                std::to_string(impl_->birds.size()) + " birds");
+  impl_->step(flap);
+}
+
+const FlappyBird& FlappyGame::bird(int i) const {
+  if (i < 0 || i >= num_birds())
+    throw std::out_of_range("FlappyGame::bird: " + std::to_string(i) + " not in 0.." + std::to_string(num_birds() - 1));
+  return impl_->birds[static_cast<std::size_t>(i)];
+}
+
+std::vector<FlappyPipe> FlappyGame::pipes() const {
+  std::vector<FlappyPipe> out;
+  for (const auto& p : impl_->pipes) out.push_back(p.state);
+  return out;
+}
+
+const std::vector<int>& FlappyGame::gap_history() const { return impl_->gaps; }
+
+}  // namespace anv1

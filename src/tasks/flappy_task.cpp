@@ -1,0 +1,104 @@
+// The Flappy Bird task: MLP policies in shared Box2D games, chunked over the thread pool.
+#include "anv1/tasks/flappy_task.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "anv1/evolve/rng.hpp"
+
+namespace anv1 {
+
+namespace {
+void check_policy(const MlpShape& shape) {
+  shape.validate();
+  if (shape.inputs() != 3 || shape.outputs() != 1)
+    throw std::invalid_argument("Flappy policy must have 3 inputs and 1 output, got " + shape.describe());
+}
+}  // namespace
+
+FlappyOutcome play_flappy(const FlappyConfig& cfg, const MlpShape& shape, const std::vector<const float*>& genomes,
+                          std::uint64_t pipe_seed, const std::function<void(const FlappyGame&)>& on_frame) {
+  check_policy(shape);
+  const int n = static_cast<int>(genomes.size());
+  FlappyGame game(cfg, n, pipe_seed);
+  Mlp mlp(shape);
+  std::vector<std::uint8_t> flap(static_cast<std::size_t>(n), 0);
+  FlappyOutcome out;
+  if (on_frame) on_frame(game);
+  float obs[3];
+  float y = 0.0f;
+  while (!game.done()) {
+    out.bird_frames += game.alive();
+    for (int i = 0; i < n; ++i) {
+      if (!game.bird(i).alive) continue;
+      game.observe(i, obs);
+      mlp.forward_unchecked(genomes[static_cast<std::size_t>(i)], obs, &y);
+      flap[static_cast<std::size_t>(i)] = y <= 0.5f;  // the baseline flaps on <= 0.5
+    }
+    game.step(flap);
+    if (on_frame) on_frame(game);
+  }
+  out.frames_played = game.frame();
+  for (int i = 0; i < n; ++i) {
+    const FlappyBird& b = game.bird(i);
+    out.fitness.push_back(b.fitness);
+    out.pipes.push_back(b.pipes);
+    out.frames.push_back(b.frames);
+    out.deaths.push_back(b.death);
+  }
+  return out;
+}
+
+FlappyTask::FlappyTask(FlappyConfig game, MlpShape policy) : game_(std::move(game)), policy_(std::move(policy)) {
+  game_.validate();
+  check_policy(policy_);
+}
+
+std::uint64_t FlappyTask::pipe_seed(std::uint64_t run_seed, int generation) {
+  return derive_seed(run_seed, {static_cast<std::uint64_t>(generation)});
+}
+
+Evaluation FlappyTask::evaluate(const Population& population, const EvalContext& ctx) {
+  if (population.rows() != policy_.num_params())
+    throw std::invalid_argument("FlappyTask: population has " + std::to_string(population.rows()) +
+                                " parameters per individual, the policy " + policy_.describe() + " needs " +
+                                std::to_string(policy_.num_params()));
+  const int n = static_cast<int>(population.cols());
+  if (n < 1) throw std::invalid_argument("FlappyTask: empty population");
+  const std::uint64_t seed = pipe_seed(ctx.seed, ctx.generation);
+  const int chunks = std::max(1, std::min(n, ctx.pool ? ctx.pool->size() : 1));
+  std::vector<FlappyOutcome> parts(static_cast<std::size_t>(chunks));
+  // Chunk c holds individuals c, c + chunks, c + 2 chunks, ...: interleaving spreads strong and weak
+  // birds (neighbours in a population are often relatives) evenly over the threads.
+  auto run_chunk = [&](int c) {
+    std::vector<const float*> g;
+    for (int i = c; i < n; i += chunks) g.push_back(population.col(i).data());
+    parts[static_cast<std::size_t>(c)] = play_flappy(game_, policy_, g, seed);
+  };
+  if (ctx.pool && chunks > 1) ctx.pool->parallel_for(chunks, run_chunk);
+  else for (int c = 0; c < chunks; ++c) run_chunk(c);
+
+  Evaluation ev;
+  ev.fitness.assign(static_cast<std::size_t>(n), 0.0);
+  int best_pipes = 0, frames = 0;
+  long long pipes_sum = 0, bird_frames = 0;
+  for (int c = 0; c < chunks; ++c) {
+    const FlappyOutcome& p = parts[static_cast<std::size_t>(c)];
+    for (std::size_t k = 0; k < p.fitness.size(); ++k) {
+      ev.fitness[static_cast<std::size_t>(c) + k * static_cast<std::size_t>(chunks)] = p.fitness[k];
+      best_pipes = std::max(best_pipes, p.pipes[k]);
+      pipes_sum += p.pipes[k];
+    }
+    frames = std::max(frames, p.frames_played);
+    bird_frames += p.bird_frames;
+  }
+  ev.metrics = {{"best_pipes", best_pipes},
+                {"mean_pipes", static_cast<double>(pipes_sum) / n},
+                {"frames", frames},
+                {"bird_frames", static_cast<double>(bird_frames)}};
+  return ev;
+}
+
+}  // namespace anv1

@@ -1,0 +1,199 @@
+// `anv1 flappy ...` end to end: outputs, resume, and bad input (one line on stderr, exit 2, nothing
+// written over).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "anv1/evolve/genome_io.hpp"
+
+namespace anv1 {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+// Runs the CLI with `args`, capturing stdout and stderr.
+Result run(const std::string& args) {
+  const fs::path dir = fs::path(ANV1_BINARY_DIR) / "test_scratch" / "flappy_cli";
+  fs::create_directories(dir);
+  const std::string o = (dir / "stdout.txt").string(), e = (dir / "stderr.txt").string();
+  const std::string cmd = std::string("'") + ANV1_CLI + "' " + args + " >'" + o + "' 2>'" + e + "' </dev/null";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read_file(o);
+  r.err = read_file(e);
+  return r;
+}
+
+fs::path scratch(const std::string& name) {
+  fs::path p = fs::path(ANV1_BINARY_DIR) / "test_scratch" / "flappy_cli" / name;
+  fs::remove_all(p);
+  return p;
+}
+
+int lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+void expect_usage_error(const Result& r, const std::string& words) {
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(words), std::string::npos) << r.err;
+}
+
+nlohmann::json json_file(const fs::path& p) { return nlohmann::json::parse(read_file(p)); }
+
+// generations.csv without the wall-clock column.
+std::string csv_without_seconds(const fs::path& p) {
+  std::istringstream in(read_file(p));
+  std::string line, out;
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+TEST(FlappyCli, EverySubcommandHasHelp) {
+  for (const char* sub : {"flappy train", "flappy play", "flappy compare"}) {
+    Result r = run(std::string(sub) + " --help");
+    EXPECT_EQ(r.code, 0) << sub;
+    EXPECT_NE(r.out.find("--"), std::string::npos) << sub;
+  }
+}
+
+TEST(FlappyCli, BadOptionsAreOneLineExitTwoAndWriteNothing) {
+  const fs::path out = scratch("bad");
+  expect_usage_error(run("flappy train --algo neat --out '" + out.string() + "'"), "--algo");
+  expect_usage_error(run("flappy train --pop 0 --out '" + out.string() + "'"), "--pop");
+  expect_usage_error(run("flappy train --hidden -3 --out '" + out.string() + "'"), "--hidden");
+  expect_usage_error(run("flappy train --max-frames 0 --out '" + out.string() + "'"), "--max-frames");
+  expect_usage_error(run("flappy compare --seeds 0 --out '" + out.string() + "'"), "--seeds");
+  expect_usage_error(run("flappy compare --generations -1 --out '" + out.string() + "'"), "--generations");
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(FlappyCli, TrainWritesTheRunFolderAndResumesToTheSameNumbers) {
+  const fs::path a = scratch("train_a"), b = scratch("train_b");
+  const std::string common = "flappy train --algo anv1 --pop 12 --seed 3 --max-frames 400 --threads 2";
+  Result r = run(common + " --generations 4 --out '" + a.string() + "' --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"config.json", "generations.csv", "checkpoint.bin", "champion.genome", "summary.json", "learning_curve.png"})
+    EXPECT_TRUE(fs::exists(a / f)) << f;
+  const std::string header = read_file(a / "generations.csv").substr(0, read_file(a / "generations.csv").find('\n'));
+  EXPECT_EQ(header, "generation,best,normalized_score,min,max,best_pipes,mean_pipes,frames,bird_frames,mutation_resistance,seconds");
+  nlohmann::json s = json_file(a / "summary.json");
+  EXPECT_EQ(s["generations"], 4);
+  EXPECT_EQ(s["network"], "3-50-1 sigmoid/sigmoid");  // the paper's hidden layer for ANv1
+
+  // Stopped at 2 then resumed to 4 gives the uninterrupted run's numbers.
+  ASSERT_EQ(run(common + " --generations 2 --out '" + b.string() + "' --quiet").code, 0);
+  Result res = run("flappy train --resume '" + b.string() + "' --generations 4 --quiet");
+  ASSERT_EQ(res.code, 0) << res.err;
+  EXPECT_EQ(csv_without_seconds(a / "generations.csv"), csv_without_seconds(b / "generations.csv"));
+  EXPECT_EQ(read_file(a / "champion.genome"), read_file(b / "champion.genome"));
+
+  // A second run into the same folder is refused and changes nothing.
+  const std::string before = read_file(a / "generations.csv");
+  expect_usage_error(run(common + " --generations 2 --out '" + a.string() + "'"), "already holds a run");
+  EXPECT_EQ(read_file(a / "generations.csv"), before);
+
+  // batchu gets the paper's 3-7-1.
+  const fs::path c = scratch("train_c");
+  ASSERT_EQ(run("flappy train --algo batchu --pop 10 --generations 2 --max-frames 300 --quiet --out '" + c.string() + "'").code, 0);
+  EXPECT_EQ(json_file(c / "summary.json")["network"], "3-7-1 sigmoid/sigmoid");
+}
+
+TEST(FlappyCli, PlayReplaysAGenomeAndRendersIt) {
+  const fs::path dir = scratch("play");
+  fs::create_directories(dir);
+  // A 3-2-1 genome that flaps when the bird is 12 px below the gap centre: plays reasonably.
+  GenomeFile g;
+  g.shape = MlpShape({3, 2, 1});
+  g.genome = Genome::Zero(g.shape.num_params());
+  g.genome[0] = 512;       // W0(0, y)
+  g.genome[4] = -512;      // W0(0, gap)
+  g.genome[6] = -12;       // b0(0)
+  g.genome[8] = -40;       // W1(0, 0)
+  g.genome[10] = 20;       // b1
+  save_genome(dir / "good.genome", g);
+  Result r = run("flappy play --genome '" + (dir / "good.genome").string() + "' --seed 4 --max-frames 400 --frames '" +
+                 (dir / "frames").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_GE(j["pipes"].get<int>(), 1);
+  EXPECT_EQ(j["fitness"].get<double>(), j["frames"].get<int>() + 25.0 * j["pipes"].get<int>());
+  EXPECT_TRUE(fs::exists(dir / "frames" / "frame_000000.png"));
+  // One frame before the first step and one after each: frames credited + 1 (+ 1 more after a ceiling death).
+  const int rendered = j["rendered_frames"].get<int>();
+  EXPECT_GE(rendered, j["frames"].get<int>() + 1);
+  EXPECT_LE(rendered, j["frames"].get<int>() + 2);
+  int pngs = 0;
+  for (const auto& e : fs::directory_iterator(dir / "frames")) pngs += e.path().extension() == ".png";
+  EXPECT_EQ(pngs, rendered);
+  Result v = run("flappy play --genome '" + (dir / "good.genome").string() + "' --max-frames 60 --video '" +
+                 (dir / "game.avi").string() + "'");
+  ASSERT_EQ(v.code, 0) << v.err;
+  EXPECT_GT(fs::file_size(dir / "game.avi"), 1000u);
+  // An existing video is not written over.
+  const auto size = fs::file_size(dir / "game.avi");
+  expect_usage_error(run("flappy play --genome '" + (dir / "good.genome").string() + "' --video '" +
+                         (dir / "game.avi").string() + "'"),
+                     "already exists");
+  EXPECT_EQ(fs::file_size(dir / "game.avi"), size);
+}
+
+TEST(FlappyCli, PlayRejectsGenomesOfTheWrongShapeOrKind) {
+  const fs::path dir = scratch("play_bad");
+  fs::create_directories(dir);
+  GenomeFile g;
+  g.shape = MlpShape({4, 7, 1});
+  g.genome = Genome::Zero(g.shape.num_params());
+  save_genome(dir / "four_inputs.genome", g);
+  expect_usage_error(run("flappy play --genome '" + (dir / "four_inputs.genome").string() + "' --video '" +
+                         (dir / "x.avi").string() + "'"),
+                     "3 inputs and 1 output");
+  EXPECT_FALSE(fs::exists(dir / "x.avi"));
+  std::ofstream(dir / "junk.genome") << "not a genome";
+  expect_usage_error(run("flappy play --genome '" + (dir / "junk.genome").string() + "'"), "junk.genome");
+  expect_usage_error(run("flappy play --genome '" + (dir / "missing.genome").string() + "'"), "missing.genome");
+}
+
+TEST(FlappyCli, CompareWritesPerSeedCsvsAChartAndTheRatio) {
+  const fs::path out = scratch("compare");
+  Result r = run("flappy compare --seeds 2 --generations 3 --pop 8 --max-frames 300 --threads 2 --out '" + out.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"anv1_seed1.csv", "anv1_seed2.csv", "batchu_seed1.csv", "batchu_seed2.csv", "compare.png",
+                        "summary.json", "config.json"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  nlohmann::json s = json_file(out / "summary.json");
+  ASSERT_EQ(s["per_seed"].size(), 2u);
+  std::vector<double> ratios;
+  for (const auto& p : s["per_seed"]) {
+    ratios.push_back(p["ratio"].get<double>());
+    EXPECT_DOUBLE_EQ(p["ratio"].get<double>(),
+                     p["anv1_final_normalized_score"].get<double>() / p["batchu_final_normalized_score"].get<double>());
+  }
+  EXPECT_DOUBLE_EQ(s["ratio"].get<double>(), (ratios[0] + ratios[1]) / 2);  // the median of two
+  // The per-seed CSV's last normalized score is the summary's.
+  std::istringstream csv(read_file(out / "anv1_seed2.csv"));
+  std::string line, last;
+  while (std::getline(csv, line)) last = line;
+  const double final_score = std::stod(last.substr(last.find(',', last.find(',') + 1) + 1));
+  EXPECT_DOUBLE_EQ(final_score, s["per_seed"][1]["anv1_final_normalized_score"].get<double>());
+  // A second comparison into the same folder is refused.
+  expect_usage_error(run("flappy compare --seeds 1 --generations 1 --out '" + out.string() + "'"), "already holds");
+}
+
+}  // namespace
+}  // namespace anv1

@@ -1,0 +1,136 @@
+// The Flappy task: MLP policies, seeds per generation, thread-count independence, a golden trajectory.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "anv1/evolve/io.hpp"
+#include "anv1/evolve/rng.hpp"
+#include "anv1/evolve/thread_pool.hpp"
+#include "anv1/tasks/flappy_task.hpp"
+
+namespace anv1 {
+namespace {
+
+// A 3-H-1 sigmoid genome that flaps when the bird is more than `margin` px below the gap centre
+// (hidden unit 0), with small random weights elsewhere that do not reach the output.
+Genome playing_genome(const MlpShape& s, float margin, std::uint64_t seed) {
+  Rng rng(seed);
+  Genome g(s.num_params());
+  for (int i = 0; i < g.size(); ++i) g[i] = static_cast<float>(rng.uniform(-0.05, 0.05));
+  const int h = s.sizes[1];
+  g[s.weight_offset(0) + 0] = 512.0f;           // W0(0, y)
+  g[s.weight_offset(0) + h] = 0.0f;             // W0(0, distance)
+  g[s.weight_offset(0) + 2 * h] = -512.0f;      // W0(0, gap centre)
+  g[s.bias_offset(0)] = -margin;
+  for (int j = 0; j < h; ++j) g[s.weight_offset(1) + j] = 0.0f;
+  g[s.weight_offset(1)] = -40.0f;
+  g[s.bias_offset(1)] = 20.0f;
+  return g;
+}
+
+Population mixed_population(const MlpShape& s, int n, std::uint64_t seed) {
+  Population p(s.num_params(), n);
+  Rng rng(seed);
+  for (int i = 0; i < n; ++i) {
+    if (i % 3 == 0) {
+      p.col(i) = playing_genome(s, 8.0f + static_cast<float>(i % 10), seed + static_cast<std::uint64_t>(i));
+    } else {
+      for (int k = 0; k < p.rows(); ++k) p(k, i) = static_cast<float>(rng.uniform(-1.0, 1.0));
+    }
+  }
+  return p;
+}
+
+TEST(FlappyTask, RejectsPoliciesOfTheWrongShape) {
+  EXPECT_THROW(FlappyTask(FlappyConfig{}, MlpShape({4, 7, 1})), std::invalid_argument);
+  EXPECT_THROW(FlappyTask(FlappyConfig{}, MlpShape({3, 7, 2})), std::invalid_argument);
+  FlappyTask t(FlappyConfig{}, MlpShape({3, 7, 1}));
+  Population wrong(10, 4);
+  wrong.setZero();
+  ThreadPool pool(1);
+  EXPECT_THROW(t.evaluate(wrong, EvalContext{1, 0, &pool}), std::invalid_argument);
+}
+
+TEST(FlappyTask, FitnessIsFramesPlus25PerPipeAndTheGenomePolicyPlays) {
+  FlappyConfig c;
+  c.max_frames = 1500;
+  MlpShape s({3, 7, 1});
+  Population p(s.num_params(), 2);
+  p.col(0) = playing_genome(s, 12.0f, 1);
+  p.col(1).setZero();  // output sigmoid(0) = 0.5 <= 0.5: flaps every frame, dies at the top
+  FlappyTask t(c, s);
+  ThreadPool pool(1);
+  Evaluation ev = t.evaluate(p, EvalContext{3, 0, &pool});
+  ASSERT_EQ(ev.fitness.size(), 2u);
+  EXPECT_GT(ev.fitness[0], 121.0 + 25.0);  // passed the first pipe (its edge reaches the bird at frame 121)
+  EXPECT_EQ(ev.fitness[1], 28.0);  // 244 - 9k < 0 first at frame 28: 28 frames credited, no pipe
+  double best_pipes = -1;
+  for (const auto& m : ev.metrics)
+    if (m.first == "best_pipes") best_pipes = m.second;
+  EXPECT_GE(best_pipes, 1.0);
+  EXPECT_EQ(std::fmod(ev.fitness[0] - best_pipes * 25.0, 1.0), 0.0);
+}
+
+TEST(FlappyTask, ResultsAreIdenticalForAnyThreadCount) {
+  FlappyConfig c;
+  c.max_frames = 2000;
+  MlpShape s({3, 50, 1});
+  FlappyTask t(c, s);
+  Population p = mixed_population(s, 50, 9);
+  ThreadPool one(1), two(2), three(3);
+  for (int gen : {0, 1}) {
+    Evaluation a = t.evaluate(p, EvalContext{17, gen, &one});
+    Evaluation b = t.evaluate(p, EvalContext{17, gen, &two});
+    Evaluation d = t.evaluate(p, EvalContext{17, gen, &three});
+    EXPECT_EQ(a.fitness, b.fitness);
+    EXPECT_EQ(a.fitness, d.fitness);
+    ASSERT_EQ(a.metrics.size(), b.metrics.size());
+    for (std::size_t k = 0; k < a.metrics.size(); ++k) {
+      EXPECT_EQ(a.metrics[k], b.metrics[k]);
+      EXPECT_EQ(a.metrics[k], d.metrics[k]);
+    }
+  }
+}
+
+TEST(FlappyTask, EachGenerationFliesItsOwnSeededPipes) {
+  EXPECT_EQ(FlappyTask::pipe_seed(5, 3), derive_seed(5, {3}));
+  EXPECT_NE(FlappyTask::pipe_seed(5, 3), FlappyTask::pipe_seed(5, 4));
+  FlappyConfig c;
+  c.max_frames = 3000;
+  MlpShape s({3, 7, 1});
+  FlappyTask t(c, s);
+  Population p = mixed_population(s, 12, 2);
+  ThreadPool pool(1);
+  Evaluation g0 = t.evaluate(p, EvalContext{5, 0, &pool});
+  Evaluation g0again = t.evaluate(p, EvalContext{5, 0, &pool});
+  Evaluation g1 = t.evaluate(p, EvalContext{5, 1, &pool});
+  EXPECT_EQ(g0.fitness, g0again.fitness);
+  EXPECT_NE(g0.fitness, g1.fitness);
+}
+
+// Golden: positions of every bird in every frame for a fixed population and seed. A change to the
+// physics, the rules, the observation or the policy's arithmetic changes this hash.
+TEST(FlappyTask, GoldenTrajectoryHashOfAFixedPopulation) {
+  FlappyConfig c;
+  c.max_frames = 3000;
+  MlpShape s({3, 7, 1});
+  Population p = mixed_population(s, 9, 4);
+  std::vector<const float*> g;
+  for (int i = 0; i < p.cols(); ++i) g.push_back(p.col(i).data());
+  std::uint64_t h = fnv1a64("", 0);
+  int frames = 0;
+  FlappyOutcome out = play_flappy(c, s, g, 1234, [&](const FlappyGame& game) {
+    ++frames;
+    for (int i = 0; i < game.num_birds(); ++i) {
+      const float y = game.bird(i).y;
+      h = fnv1a64(&y, sizeof y, h);
+    }
+    for (const FlappyPipe& pipe : game.pipes()) h = fnv1a64(&pipe.x, sizeof pipe.x, h);
+  });
+  EXPECT_EQ(frames, out.frames_played + 1);
+  EXPECT_GT(out.frames_played, 1000);  // the playing genomes fly long enough to meet many pipes
+  EXPECT_EQ(h, 0x70f9307addb9fb8bULL) << std::hex << h;
+}
+
+}  // namespace
+}  // namespace anv1

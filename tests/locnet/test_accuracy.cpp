@@ -1,0 +1,36 @@
+// The shipped model on a fresh set rendered here with a seed never used for training (the training
+// seeds are in models/locnet.json): accuracy must stay above a threshold.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "anv1/env/head_dataset.hpp"
+#include "anv1/locnet/eval.hpp"
+
+namespace fs = std::filesystem;
+using namespace anv1;
+
+TEST(LocNetAccuracy, ShippedModelAbove95PercentOnAFreshRenderedSet) {
+  const fs::path card = fs::path(ANV1_SOURCE_DIR) / "models" / "locnet.json";
+  const std::uint64_t seed = 777013;  // not the card's dataset seed nor its test seed
+  auto c = locnet::read_card(card);
+  ASSERT_NE(c.dataset_seed, static_cast<std::int64_t>(seed));
+  ASSERT_NE(c.test_seed, static_cast<std::int64_t>(seed));
+  DatasetConfig d;
+  d.out = (fs::temp_directory_path() / ("anv1-locnet-acc-" + std::to_string(::getpid()))).string();
+  fs::remove_all(d.out);
+  d.count = 400;
+  d.size = c.width;
+  d.seed = seed;
+  d.threads = 2;
+  d.sheet_tiles = 0;
+  render_dataset(d);
+  locnet::LocNet net(locnet::LocNetConfig{card, 1, true});
+  auto e = locnet::evaluate(net, locnet::read_labels(d.out), 64);
+  fs::remove_all(d.out);
+  EXPECT_EQ(e.total, 400);
+  EXPECT_GE(e.accuracy, 0.95) << locnet::confusion_text(e);
+  for (int k = 0; k < kNumCells; ++k) EXPECT_GE(e.per_class_accuracy[static_cast<std::size_t>(k)], 0.8) << cell_name(k);
+}

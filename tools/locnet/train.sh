@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Reproduces the shipped LocNet: renders 5000 training/validation images (seed 101) and 2000 fresh test
+# images (seed 9001) with `anv1 dataset`, trains 35 epochs on 2 threads, writes models/locnet.onnx +
+# models/locnet.json, then re-records the C++ test's onnxruntime reference (tests/data/locnet).
+# About 10-25 minutes on 2 shared cores. Usage: tools/locnet/train.sh [BUILD_DIR] [extra train.py args]
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+build=${1:-$root/build}
+shift || true
+anv1="$build/apps/anv1/anv1"
+[ -x "$anv1" ] || { echo "train.sh: $anv1 not built (ninja -C $build anv1_cli)" >&2; exit 2; }
+py="$root/.venv/bin/python"   # Debian's python3 + onnxruntime (tools/setup-python.sh)
+[ -x "$py" ] || py=/usr/bin/python3
+cd "$root"
+"$py" tools/locnet/train.py --anv1 "$anv1" --out models "$@"
+if "$py" -c "import onnxruntime" 2>/dev/null; then
+  # Reference inputs: a few fresh renders (seed 4242, never used for training) for the C++ test.
+  ref_imgs=$(mktemp -d)
+  "$anv1" dataset --out "$ref_imgs/d" --count 40 --size 64 --seed 4242 --sheet 0 >/dev/null
+  "$py" tools/locnet/record_reference.py --images "$ref_imgs/d"
+  rm -rf "$ref_imgs"
+  /usr/bin/python3 tools/locnet/make_test_models.py
+fi
