@@ -3,6 +3,7 @@
 # again with AddressSanitizer + UndefinedBehaviorSanitizer and runs the tests there too.
 #   tools/test.sh            everything
 #   ANV1_SKIP_ASAN=1 ...     skip the sanitizer pass (quicker local runs)
+#   ANV1_SKIP_FUZZ=1 ...     skip the 30 s libFuzzer run of the NAOqi decoders
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -16,6 +17,16 @@ cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DANV1_WERROR=ON >/dev/n
 cmake --build build -j "$jobs"
 echo "== tests (Release)"
 ctest --test-dir build --output-on-failure -j "$jobs" --timeout 600
+
+if [ "${ANV1_SKIP_FUZZ:-0}" != 1 ] && command -v clang++ >/dev/null; then
+  echo "== fuzz the NAOqi decoders (libFuzzer, 30 s)"
+  cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DANV1_BUILD_TESTS=OFF -DANV1_BUILD_BENCH=OFF >/dev/null
+  cmake --build build-fuzz -j "$jobs" --target anv1_fuzz_decoders
+  mkdir -p build-fuzz/corpus
+  build-fuzz/fuzz/anv1_fuzz_decoders -max_total_time=30 -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 \
+    build-fuzz/corpus 2>&1 | tail -n 12
+fi
 
 if [ "${ANV1_SKIP_ASAN:-0}" != 1 ]; then
   echo "== build (ASan + UBSan)"

@@ -155,10 +155,8 @@ Workers make_workers(const CenterOptions& o, int threads) {
 nlohmann::json run_center(const CenterOptions& given) {
   CenterOptions o = given;
   const bool resume = !o.resume.empty();
-  if (resume) {
-    if (!o.out.empty() && o.out != o.resume) throw UsageError("--resume DIR continues DIR; do not also give --out");
-    RunFolder probe = RunFolder::open(o.resume);
-    o = from_json(probe.config, o);
+  if (auto saved = resume_config(o.out, o.resume)) {
+    o = from_json(*saved, o);
     o.out = o.resume;
   }
   if (o.out.empty()) throw UsageError("--out DIR is required");

@@ -22,6 +22,12 @@ RunFolder RunFolder::open(const std::filesystem::path& dir) {
   return RunFolder{dir, read_json(dir / "config.json")};
 }
 
+std::optional<nlohmann::json> resume_config(const std::string& out, const std::string& resume) {
+  if (resume.empty()) return std::nullopt;
+  if (!out.empty() && out != resume) throw UsageError("--resume DIR continues DIR; do not also give --out");
+  return RunFolder::open(resume).config;
+}
+
 void save_learning_curve(const std::vector<GenerationRecord>& history, const std::string& title,
                          const std::string& ylabel, const std::filesystem::path& png) {
   plot::Series best{"best", {}, {}, {}, {}, plot::palette(1)};

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "anv1/evolve/loop.hpp"
@@ -24,6 +25,10 @@ struct RunFolder {
 
   std::filesystem::path checkpoint() const { return dir / "checkpoint.bin"; }
 };
+
+/// For `--resume DIR`: refuses an --out other than DIR and returns DIR's config.json, whose values
+/// replace the command line's. Empty when `resume` is empty (a new run).
+std::optional<nlohmann::json> resume_config(const std::string& out, const std::string& resume);
 
 /// What run_in_folder draws and writes beyond the generic columns.
 struct RunReport {

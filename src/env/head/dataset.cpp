@@ -17,22 +17,15 @@
 
 #include "anv1/evolve/io.hpp"
 #include "anv1/evolve/rng.hpp"
+#include "validation.hpp"
 
 namespace anv1 {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-std::string fmt(double x) {
-  std::ostringstream s;
-  s << x;
-  return s.str();
-}
-
-[[noreturn]] void bad(const std::string& field, const std::string& range, double got) {
-  throw std::invalid_argument(field + " must be " + range + ", got " + fmt(got));
-}
+using head_detail::bad;
+using head_detail::fmt;
+using head_detail::kPi;
 
 // Plain, muted colours for walls and tables: any hue, low to moderate saturation.
 std::array<double, 3> muted_colour(Rng& rng, double vlo, double vhi) {
