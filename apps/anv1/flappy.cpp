@@ -77,6 +77,7 @@ nlohmann::json to_json(const TrainOptions& o, const FlappyConfig& game) {
             {"max_fall_velocity", game.max_fall_velocity},
             {"fitness_per_frame", game.fitness_per_frame},
             {"fitness_per_pipe", game.fitness_per_pipe},
+            {"first_pipe_read_early", game.first_pipe_read_early},
             {"pixels_per_meter", game.pixels_per_meter},
             {"time_step", game.time_step}}}};
 }
@@ -141,13 +142,27 @@ double quantile(std::vector<double> v, double q) {
 
 }  // namespace
 
+std::pair<double, double> bootstrap_median_interval(const std::vector<double>& values, double lo_q, double hi_q,
+                                                    int resamples, std::uint64_t seed) {
+  if (values.empty()) throw std::invalid_argument("bootstrap_median_interval: no values");
+  if (!(lo_q >= 0.0 && lo_q <= hi_q && hi_q <= 1.0))
+    throw std::invalid_argument("bootstrap_median_interval: need 0 <= lo_q <= hi_q <= 1");
+  if (resamples < 1) throw std::invalid_argument("bootstrap_median_interval: resamples must be >= 1");
+  Rng rng(seed);
+  std::vector<double> medians, sample(values.size());
+  medians.reserve(static_cast<std::size_t>(resamples));
+  for (int b = 0; b < resamples; ++b) {
+    for (double& x : sample) x = values[rng.below(values.size())];
+    medians.push_back(quantile(sample, 0.5));
+  }
+  return {quantile(medians, lo_q), quantile(medians, hi_q)};
+}
+
 nlohmann::json run_flappy_train(const TrainOptions& given) {
   TrainOptions o = given;
   const bool resume = !o.resume.empty();
-  if (resume) {
-    if (!o.out.empty() && o.out != o.resume) throw UsageError("--resume DIR continues DIR; do not also give --out");
-    RunFolder probe = RunFolder::open(o.resume);
-    o = from_json(probe.config, o);
+  if (auto saved = resume_config(o.out, o.resume)) {
+    o = from_json(*saved, o);
     o.out = o.resume;
   }
   if (o.out.empty()) throw UsageError("--out DIR is required (or --resume DIR)");
@@ -245,6 +260,8 @@ nlohmann::json run_flappy_compare(const CompareOptions& o) {
   if (o.pop < 2 || o.pop > 100000) throw UsageError("--pop must be in 2..100000, got " + std::to_string(o.pop));
   if (o.max_frames < 1 || o.max_frames > 100000000)
     throw UsageError("--max-frames must be in 1..100000000, got " + std::to_string(o.max_frames));
+  if (o.baseline_crossover != "intended" && o.baseline_crossover != "aliased")
+    throw UsageError("--baseline-crossover must be intended or aliased, got '" + o.baseline_crossover + "'");
   if (o.out.empty()) throw UsageError("--out DIR is required");
   const FlappyConfig game = game_config(o.max_frames);
   const std::vector<std::string> algos = {"anv1", "batchu"};
@@ -262,6 +279,7 @@ nlohmann::json run_flappy_compare(const CompareOptions& o) {
       t.mutation_magnitude = o.anv1_mutation_magnitude;
       t.init_scale = o.anv1_init_scale;
       t.resistance_floor = o.anv1_resistance_floor;
+      t.crossover = o.baseline_crossover;
       validate(t);
       runs.push_back(t);
     }
@@ -269,7 +287,8 @@ nlohmann::json run_flappy_compare(const CompareOptions& o) {
   nlohmann::json config = {{"command", "flappy compare"}, {"seeds", o.seeds},        {"first_seed", o.first_seed},
                            {"generations", o.generations}, {"pop", o.pop},          {"max_frames", o.max_frames},
                            {"anv1_hidden", 50},           {"batchu_hidden", 7},    {"anv1_mutation_magnitude", o.anv1_mutation_magnitude},
-                           {"anv1_init_scale", o.anv1_init_scale}, {"anv1_resistance_floor", o.anv1_resistance_floor}, {"version", version()}};
+                           {"anv1_init_scale", o.anv1_init_scale}, {"anv1_resistance_floor", o.anv1_resistance_floor},
+                           {"baseline_crossover", o.baseline_crossover}, {"version", version()}};
   prepare_new_run_dir(o.out);
   const fs::path dir = o.out;
   write_json(dir / "config.json", config);
@@ -351,6 +370,7 @@ nlohmann::json run_flappy_compare(const CompareOptions& o) {
   for (const auto& p : per_seed)
     ratios_all_generations.push_back(p["anv1_mean_over_generations"].get<double>() /
                                      p["batchu_mean_over_generations"].get<double>());
+  const std::pair<double, double> boot = bootstrap_median_interval(ratios, 0.05, 0.95, 10000, 0xb007);
   const double seeds_anv1_ahead =
       static_cast<double>(std::count_if(ratios.begin(), ratios.end(), [](double r) { return r > 1.0; })) / ratios.size();
   nlohmann::json summary = {
@@ -365,6 +385,10 @@ nlohmann::json run_flappy_compare(const CompareOptions& o) {
       {"ratio_over_all_generations_definition",
        "median over seeds of (ANv1 / baseline) normalized score averaged over all generations"},
       {"fraction_of_seeds_anv1_ahead", seeds_anv1_ahead},
+      {"ratio_bootstrap_5_95", {boot.first, boot.second}},
+      {"ratio_bootstrap_definition",
+       "5th and 95th percentiles of the median ratio over 10000 resamples (with replacement) of the per-seed "
+       "ratios: how far the statistic could move with another draw of as many seeds"},
       {"anv1_final_normalized_score_median", quantile(finals[0], 0.5)},
       {"batchu_final_normalized_score_median", quantile(finals[1], 0.5)},
       {"per_seed", per_seed},
@@ -372,6 +396,7 @@ nlohmann::json run_flappy_compare(const CompareOptions& o) {
       {"seeds", o.seeds},
       {"pop", o.pop},
       {"max_frames", o.max_frames},
+      {"baseline_crossover", o.baseline_crossover},
       {"evaluation_cpu_seconds", seconds},
       {"threads", pool.size()},
       {"version", version()}};
@@ -420,7 +445,8 @@ void setup_flappy(CLI::App& root) {
   train->add_option("--resistance-floor", t->resistance_floor, "anv1: lowest mutation resistance (paper: 0)")
       ->check(CLI::Range(0.0, 0.95))
       ->capture_default_str();
-  train->add_option("--crossover", t->crossover, "batchu: intended (swap W0 both ways) or aliased (the original's slip)")
+  train->add_option("--crossover", t->crossover, "batchu: aliased (the original code as written, the baseline the paper ran: child 2 = a copy of "
+                    "parent 2) or intended (swap W0 both ways)")
       ->check(CLI::IsMember({"intended", "aliased"}))
       ->capture_default_str();
   add_out(*train, t->out, false, "Run folder (must not hold a run yet)");
@@ -460,6 +486,11 @@ void setup_flappy(CLI::App& root) {
       ->capture_default_str();
   cmp->add_option("--anv1-resistance-floor", c->anv1_resistance_floor, "ANv1: lowest mutation resistance (paper: 0)")
       ->check(CLI::Range(0.0, 0.95))
+      ->capture_default_str();
+  cmp->add_option("--baseline-crossover", c->baseline_crossover,
+                  "Baseline crossover: aliased (the original code as written: child 2 = a copy of parent 2; the baseline "
+                  "the paper ran) or intended (swap W0 both ways)")
+      ->check(CLI::IsMember({"intended", "aliased"}))
       ->capture_default_str();
   add_threads(*cmp, c->threads);
   add_out(*cmp, c->out, true, "Output folder (must not hold a comparison yet)");

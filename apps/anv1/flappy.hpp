@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace anv1::cli {
 
@@ -13,6 +15,8 @@ namespace anv1::cli {
 /// pre-activation by about 1, the scale at which a sigmoid switches; a mutated weight gets U(-3, 3),
 /// a tenth of that range. With the evolve core's generic U(-1, 1) / 0.5 the populations converge on
 /// "hover" policies that die at the first pipe, and 0.5 mutations ruin good Winners (see the report).
+/// Re-checked on seeds 501-540 (75 generations): runs still trapped at the first pipe in the final
+/// generation: U(-1, 1) / 0.5: 26 of 40, U(-3, 3) / 0.3: 18, U(-30, 30) / 3: 15 (the baseline: ~80 of 100).
 inline constexpr double kFlappyAnv1InitScale = 30.0;
 inline constexpr double kFlappyAnv1MutationMagnitude = 3.0;
 
@@ -28,7 +32,7 @@ struct FlappyTrainOptions {
   double mutation_magnitude = kFlappyAnv1MutationMagnitude;  ///< anv1: a mutated weight gets U(-m, m) (not fixed by the paper)
   double init_scale = kFlappyAnv1InitScale;  ///< anv1: initial parameters ~ U(-s, s) (not fixed by the paper)
   double resistance_floor = 0.0;  ///< anv1: lowest mutation resistance (0: the paper's schedule, no floor)
-  std::string crossover = "intended";  ///< batchu: intended | aliased
+  std::string crossover = "aliased";  ///< batchu: aliased (the original code as written, kBaselineCrossover) | intended
   std::string out;
   std::string resume;
   bool quiet = false;  ///< do not print the summary
@@ -61,9 +65,16 @@ struct FlappyCompareOptions {
   double anv1_mutation_magnitude = kFlappyAnv1MutationMagnitude;  ///< ANv1: a mutated weight gets U(-m, m)
   double anv1_init_scale = kFlappyAnv1InitScale;  ///< ANv1: initial parameters ~ U(-s, s)
   double anv1_resistance_floor = 0.0;              ///< ANv1: lowest mutation resistance (the paper's: none)
+  std::string baseline_crossover = "aliased";      ///< baseline: aliased (the original code as written) | intended
   std::string out;
   bool quiet = false;
 };
+/// Percentiles lo_q and hi_q of the median of `values` over `resamples` bootstrap resamples (draws
+/// with replacement, as many as values), seeded: the spread a median over this many seeds has.
+/// Throws std::invalid_argument on empty values, quantiles outside 0 <= lo_q <= hi_q <= 1, resamples < 1.
+std::pair<double, double> bootstrap_median_interval(const std::vector<double>& values, double lo_q, double hi_q,
+                                                    int resamples, std::uint64_t seed);
+
 /// Runs the comparison; returns summary.json's content (key "ratio").
 nlohmann::json run_flappy_compare(const FlappyCompareOptions& o);
 

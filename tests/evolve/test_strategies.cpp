@@ -148,6 +148,30 @@ TEST(BatchuStrategy, PairsComeFromTwoIndependentDraws) {
   }
 }
 
+TEST(BatchuStrategy, AliasedChildrenShareTheSwappedMatrixThroughMutation) {
+  BatchuConfig cfg;
+  cfg.population = 2;
+  cfg.mutation_probability = 1.0;  // every site of both children mutates
+  cfg.swap_mode = LayerSwapMode::Aliased;
+  MlpShape shape({3, 7, 1});
+  BatchuStrategy s(cfg, shape, 3);
+  const Population before = s.ask();
+  s.tell({1.0, 0.0});  // both parents = individual 0
+  const Population& next = s.ask();
+  const int n0 = 3 * 7;
+  // One W0 for both children: parent's W0 plus both children's row mutations.
+  EXPECT_EQ(next.col(0).head(n0), next.col(1).head(n0));
+  EXPECT_NE(next.col(0).head(n0), before.col(0).head(n0));
+  // The other arrays mutate independently.
+  EXPECT_NE(next.col(0).tail(36 - n0), next.col(1).tail(36 - n0));
+  // Each W0 row moved by the sum of two single U(-0.5, 0.5) values: at most 1 in size, the same for the row.
+  for (int j = 0; j < 3; ++j) {
+    Eigen::VectorXf d = next.col(0).segment(j * 7, 7) - before.col(0).segment(j * 7, 7);
+    EXPECT_LE(d.cwiseAbs().maxCoeff(), 1.0f);
+    EXPECT_NEAR(d.maxCoeff(), d.minCoeff(), 1e-6f);
+  }
+}
+
 TEST(BatchuStrategy, DefaultsAreTheOriginals) {
   BatchuConfig c;
   EXPECT_EQ(c.population, 50);

@@ -1,8 +1,10 @@
 // `anv1 flappy ...` end to end: outputs, resume, and bad input (one line on stderr, exit 2, nothing
 // written over).
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -26,13 +28,18 @@ struct Result {
 Result run(const std::string& args) {
   const fs::path dir = fs::path(ANV1_BINARY_DIR) / "test_scratch" / "flappy_cli";
   fs::create_directories(dir);
-  const std::string o = (dir / "stdout.txt").string(), e = (dir / "stderr.txt").string();
+  // ctest runs these tests as parallel processes: every call gets its own capture files.
+  static int calls = 0;
+  const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(++calls);
+  const std::string o = (dir / ("stdout_" + tag + ".txt")).string(), e = (dir / ("stderr_" + tag + ".txt")).string();
   const std::string cmd = std::string("'") + ANV1_CLI + "' " + args + " >'" + o + "' 2>'" + e + "' </dev/null";
   const int status = std::system(cmd.c_str());
   Result r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = read_file(o);
   r.err = read_file(e);
+  fs::remove(o);
+  fs::remove(e);
   return r;
 }
 
@@ -185,6 +192,11 @@ TEST(FlappyCli, CompareWritesPerSeedCsvsAChartAndTheRatio) {
                      p["anv1_final_normalized_score"].get<double>() / p["batchu_final_normalized_score"].get<double>());
   }
   EXPECT_DOUBLE_EQ(s["ratio"].get<double>(), (ratios[0] + ratios[1]) / 2);  // the median of two
+  // Bootstrap medians of two values are r0, r1 or their mean, a quarter of the time each extreme: the
+  // 5th and 95th percentiles are the two values themselves.
+  ASSERT_EQ(s["ratio_bootstrap_5_95"].size(), 2u);
+  EXPECT_DOUBLE_EQ(s["ratio_bootstrap_5_95"][0].get<double>(), std::min(ratios[0], ratios[1]));
+  EXPECT_DOUBLE_EQ(s["ratio_bootstrap_5_95"][1].get<double>(), std::max(ratios[0], ratios[1]));
   // The per-seed CSV's last normalized score is the summary's.
   std::istringstream csv(read_file(out / "anv1_seed2.csv"));
   std::string line, last;
@@ -193,6 +205,38 @@ TEST(FlappyCli, CompareWritesPerSeedCsvsAChartAndTheRatio) {
   EXPECT_DOUBLE_EQ(final_score, s["per_seed"][1]["anv1_final_normalized_score"].get<double>());
   // A second comparison into the same folder is refused.
   expect_usage_error(run("flappy compare --seeds 1 --generations 1 --out '" + out.string() + "'"), "already holds");
+}
+
+// The normalized_score column (the third) of a generations CSV; the seconds column is not reproducible.
+std::vector<double> score_column(const fs::path& csv_path) {
+  std::istringstream csv(read_file(csv_path));
+  std::string line;
+  std::vector<double> v;
+  std::getline(csv, line);  // header
+  while (std::getline(csv, line)) v.push_back(std::stod(line.substr(line.find(',', line.find(',') + 1) + 1)));
+  return v;
+}
+
+// compare runs the baseline as the original code is written (the aliased crossover) unless told
+// otherwise, records which one in config.json and summary.json, and the choice changes only the baseline.
+TEST(FlappyCli, CompareBaselineCrossoverDefaultsToTheOriginalAsWrittenAndIsRecorded) {
+  const std::string common = "flappy compare --seeds 1 --generations 6 --pop 12 --max-frames 400 --threads 1 ";
+  const fs::path aliased = scratch("compare_aliased"), intended = scratch("compare_intended");
+  Result a = run(common + "--out '" + aliased.string() + "'");
+  ASSERT_EQ(a.code, 0) << a.err;
+  Result i = run(common + "--baseline-crossover intended --out '" + intended.string() + "'");
+  ASSERT_EQ(i.code, 0) << i.err;
+  EXPECT_EQ(json_file(aliased / "summary.json")["baseline_crossover"], "aliased");
+  EXPECT_EQ(json_file(aliased / "config.json")["baseline_crossover"], "aliased");
+  EXPECT_EQ(json_file(intended / "summary.json")["baseline_crossover"], "intended");
+  EXPECT_EQ(score_column(aliased / "anv1_seed1.csv"), score_column(intended / "anv1_seed1.csv"));
+  const auto ba = score_column(aliased / "batchu_seed1.csv"), bi = score_column(intended / "batchu_seed1.csv");
+  ASSERT_EQ(ba.size(), 6u);
+  EXPECT_EQ(ba[0], bi[0]);  // same initial population
+  EXPECT_NE(ba, bi);        // different offspring
+  const fs::path bad = scratch("compare_bad");
+  expect_usage_error(run("flappy compare --baseline-crossover swapped --out '" + bad.string() + "'"), "--baseline-crossover");
+  EXPECT_FALSE(fs::exists(bad / "config.json"));
 }
 
 }  // namespace

@@ -32,6 +32,7 @@ TEST(FlappyConfig, DefaultsAreFlapPyBird2014AsTheBaselinePlaysIt) {
   EXPECT_EQ(c.scroll_speed, 4.0f);
   EXPECT_EQ(c.fitness_per_pipe, 25.0);
   EXPECT_EQ(c.max_frames, 10000);
+  EXPECT_TRUE(c.first_pipe_read_early);
   // 1 px/frame must be exactly 1 m/s, with power-of-two factors (exact float positions).
   EXPECT_EQ(c.pixels_per_meter * c.time_step, 1.0f);
 }
@@ -107,17 +108,43 @@ TEST(FlappyGame, ObservationIsNormalisedAsTheBaseline) {
   float o[3];
   g.observe(0, o);
   EXPECT_FLOAT_EQ(o[0], 244.0f / 512.0f - 0.5f);
-  EXPECT_FLOAT_EQ(o[1], 488.0f / 450.0f - 0.5f);
+  EXPECT_FLOAT_EQ(o[1], (488.0f - 4.0f) / 450.0f - 0.5f);  // the baseline reads the first pipe 4 px early
   EXPECT_FLOAT_EQ(o[2], (gap0 + 50.0f) / 512.0f - 0.5f);
   g.step({0});
   g.observe(0, o);
   EXPECT_FLOAT_EQ(o[0], 236.0f / 512.0f - 0.5f);
-  EXPECT_FLOAT_EQ(o[1], 484.0f / 450.0f - 0.5f);
+  EXPECT_FLOAT_EQ(o[1], (484.0f - 4.0f) / 450.0f - 0.5f);
   // Heights are capped at the scale before normalising.
   c.obs_height_scale = 200;
   FlappyGame capped(c, 1, seed);
   capped.observe(0, o);
   EXPECT_FLOAT_EQ(o[0], 0.5f);
+}
+
+// The baseline's own copy of the next pipe's x is decremented before it is read, so the first pipe
+// reads scroll_speed px early until it is passed; later pipes read their true x.
+TEST(FlappyGame, FirstPipeReadsOneScrollEarlyUntilPassedThenTrueX) {
+  for (bool early : {true, false}) {
+    FlappyConfig c;
+    c.first_pipe_read_early = early;
+    FlappyGame g(c, 1, 3);
+    test::PlanningController pilot(c);
+    float o[3];
+    int checked_before = 0, checked_after = 0;
+    while (!g.done() && g.frame() < 200) {
+      g.observe(0, o);
+      const auto pipes = g.pipes();
+      const FlappyPipe& next = pipes[0].passed ? pipes[1] : pipes[0];
+      const bool first = g.score() == 0;
+      const float lead = early && first ? 4.0f : 0.0f;
+      ASSERT_FLOAT_EQ(o[1], (next.x - lead) / 450.0f - 0.5f) << "frame " << g.frame() << " early " << early;
+      (first ? checked_before : checked_after)++;
+      g.step({static_cast<std::uint8_t>(pilot.flap(g, 0))});
+    }
+    ASSERT_TRUE(g.bird(0).alive);
+    EXPECT_EQ(checked_before, 122);  // frames 0..121 see the first pipe
+    EXPECT_GT(checked_after, 70);
+  }
 }
 
 TEST(FlappyGame, NextPipeSwitchesOnceTheBirdHasPassedIt) {

@@ -76,6 +76,12 @@ struct FlappyConfig {
   // Observation scales (the baseline's): y / obs_height_scale - 0.5, x / obs_distance_scale - 0.5.
   float obs_height_scale = 512.0f;
   float obs_distance_scale = 450.0f;
+  /// The baseline keeps its own copy of the next pipe's x: it starts at the first pipe's x and the
+  /// scroll speed is subtracted before it is read in each frame, so until the first pipe is passed the
+  /// distance input sees that pipe scroll_speed px nearer than it is (488 - 4 in frame 0); from the
+  /// first pass on it re-reads the true x and both agree. true (the baseline's) reproduces this;
+  /// false reads the true x throughout.
+  bool first_pipe_read_early = true;
 
   // Box2D mapping.
   float pixels_per_meter = 32.0f;  ///< px per Box2D metre
@@ -139,9 +145,8 @@ class FlappyGame {
 
   /// The baseline's 3 inputs for bird i: {y / 512 - 0.5, next pipe's left x / 450 - 0.5,
   /// gap centre y / 512 - 0.5}, heights capped at obs_height_scale first. Written to out[0..2].
-  /// The next pipe is the first one whose right edge has not yet passed the birds' x. (The baseline
-  /// keeps its own copy of that x and, until the first pipe is passed, reads it 4 px early; this
-  /// world reads the pipe's current x throughout.)
+  /// The next pipe is the first one whose right edge has not yet passed the birds' x. Until the first
+  /// pipe is passed its x reads scroll_speed px early when first_pipe_read_early (the baseline's).
   void observe(int bird, float* out) const;
   /// Advances one frame. flap[i] != 0: bird i flaps (ignored for dead birds). flap.size() must be
   /// num_birds(); throws std::logic_error once done().

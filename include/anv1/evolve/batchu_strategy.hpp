@@ -53,7 +53,10 @@ inline int roulette_select(const std::vector<double>& fitness, Rng& rng) {
 
 /// The baseline: N/2 pairs, each parent drawn independently by roulette (a parent can be drawn twice),
 /// layer-swap crossover gives two children, each mutated per row; no elitism, the whole population is
-/// replaced. An odd N drops the last pair's second child.
+/// replaced. An odd N drops the last pair's second child (its draws are still made, as the original's).
+/// With LayerSwapMode::Aliased the two children share the swapped matrix, as in the original as
+/// written: child 1 = a with b's W_layer, child 2 = b, and every row mutation of W_layer in either
+/// child shows in both.
 class BatchuStrategy : public Strategy {
  public:
   BatchuStrategy(BatchuConfig cfg, MlpShape shape, std::uint64_t seed) : Strategy(std::move(shape), seed), cfg_(cfg) {
@@ -76,16 +79,24 @@ class BatchuStrategy : public Strategy {
       const int b = roulette_select(fitness, rng_);
       auto kids = layer_swap_crossover(shape_, population_.col(a), population_.col(b), cfg_.swap_layer, cfg_.swap_mode);
       mutate_rows(shape_, kids.first, cfg_.mutation_probability, cfg_.mutation_magnitude, rng_);
+      if (cfg_.swap_mode == LayerSwapMode::Aliased) share_swapped_matrix(kids.first, kids.second);
+      mutate_rows(shape_, kids.second, cfg_.mutation_probability, cfg_.mutation_magnitude, rng_);
+      if (cfg_.swap_mode == LayerSwapMode::Aliased) share_swapped_matrix(kids.second, kids.first);
       next.col(slot) = kids.first;
-      if (slot + 1 < n) {
-        mutate_rows(shape_, kids.second, cfg_.mutation_probability, cfg_.mutation_magnitude, rng_);
-        next.col(slot + 1) = kids.second;
-      }
+      if (slot + 1 < n) next.col(slot + 1) = kids.second;
     }
     population_.swap(next);
   }
 
  private:
+  // In the original as written both children hold the same W_layer array, so the row mutations of
+  // either land on both: copy the swapped matrix across after each child's mutation.
+  void share_swapped_matrix(const Genome& from, Genome& to) const {
+    const int off = shape_.weight_offset(cfg_.swap_layer);
+    const int len = shape_.sizes[cfg_.swap_layer] * shape_.sizes[cfg_.swap_layer + 1];
+    to.segment(off, len) = from.segment(off, len);
+  }
+
   BatchuConfig cfg_;
 };
 

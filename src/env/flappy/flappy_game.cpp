@@ -249,7 +249,9 @@ struct FlappyGame::Impl {
     for (const Pipe& p : pipes) {
       if (p.state.passed) continue;
       const float h = cfg.obs_height_scale;
-      next_obs[0] = p.state.x / cfg.obs_distance_scale - 0.5f;
+      // Pipes are passed in order, so no pass yet means the next pipe is the first one.
+      const float lead = cfg.first_pipe_read_early && score == 0 ? cfg.scroll_speed : 0.0f;
+      next_obs[0] = (p.state.x - lead) / cfg.obs_distance_scale - 0.5f;
       next_obs[1] = std::min(h, p.state.gap_top + 0.5f * cfg.pipe_gap) / h - 0.5f;
       return;
     }
