@@ -1,6 +1,8 @@
 // `anv1 locnet classify | eval`: JSON keys, agreement with the library, exit codes for bad input.
 #include <gtest/gtest.h>
 
+#include "support/temp_dir.hpp"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -43,16 +45,8 @@ Result run(const std::string& args, std::string* err = nullptr) {
   return r;
 }
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() /
-           ("anv1-locnet-cli-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
-            std::to_string(::getpid()));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
+struct TempDir : anv1::test::TempDir {
+  TempDir() : anv1::test::TempDir("anv1-locnet-cli") {}
 };
 }  // namespace
 

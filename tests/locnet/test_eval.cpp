@@ -1,6 +1,8 @@
 // Evaluation: labels.csv parsing, tallies, the confusion matrix as text and image, a folder run.
 #include <gtest/gtest.h>
 
+#include "support/temp_dir.hpp"
+
 #include <unistd.h>
 
 #include <filesystem>
@@ -17,16 +19,8 @@ namespace {
 const fs::path kSource = ANV1_SOURCE_DIR;
 const fs::path kData = kSource / "tests" / "data" / "locnet";
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() /
-           ("anv1-loceval-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
-            std::to_string(::getpid()));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
+struct TempDir : anv1::test::TempDir {
+  TempDir() : anv1::test::TempDir("anv1-loceval") {}
 };
 void write_text(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
 }  // namespace

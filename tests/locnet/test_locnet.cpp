@@ -2,6 +2,8 @@
 // documented input conversions, batching, clones across threads, and every refused input.
 #include <gtest/gtest.h>
 
+#include "support/temp_dir.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -44,16 +46,8 @@ std::vector<float> read_f32(const fs::path& p) {
 LocNet shipped() { return LocNet(LocNetConfig{kCard, 1, true}); }
 
 // A scratch folder per test, removed afterwards.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() /
-           ("anv1-locnet-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
-            std::to_string(::getpid()));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
+struct TempDir : anv1::test::TempDir {
+  TempDir() : anv1::test::TempDir("anv1-locnet") {}
 };
 
 void write_text(const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
