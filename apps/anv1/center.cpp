@@ -87,8 +87,6 @@ CenterConfig task_config(const CenterOptions& o) {
   return c;
 }
 
-std::array<float, kNumCells> probs_of(locnet::LocNet& net, const Image& img) { return net.classify(img).probs; }
-
 // Builds the workers: one simulated head (+ LocNet clone) per thread, or the one robot.
 struct Workers {
   CenterTask::WorkerFactory factory;
@@ -110,7 +108,7 @@ Workers make_workers(const CenterOptions& o, int threads) {
   auto classifier = [base]() -> std::function<std::array<float, kNumCells>(const Image&)> {
     if (!base) return {};
     auto net = std::make_shared<locnet::LocNet>(base->clone());
-    return [net](const Image& img) { return probs_of(*net, img); };
+    return [net](const Image& img) { return net->classify(img).probs; };
   };
   const double increment = o.increment_deg * kPi / 180.0;
   if (is_sim(o)) {

@@ -18,13 +18,6 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Options most subcommands share.
-struct CommonOptions {
-  std::uint64_t seed = 1;
-  int threads = 0;  ///< 0 = all hardware threads
-  std::string out;
-};
-
 /// Adds --seed S.
 void add_seed(CLI::App& app, std::uint64_t& seed);
 /// Adds --threads T (0 = all cores); validated >= 0.
