@@ -135,6 +135,9 @@ int main(int argc, char** argv) {
       double diff = 0;
       for (std::size_t k = 0; k < ref.size(); ++k) diff = std::max(diff, std::abs(double(ref[k]) - y[k]));
       double a = median(cv_ms), b = median(ort_ms);
+      // The fastest round of each: what the runtime does when nothing else takes the core.
+      double a_best = *std::min_element(cv_ms.begin(), cv_ms.end());
+      double b_best = *std::min_element(ort_ms.begin(), ort_ms.end());
       bool within = a <= 1.3 * b;
       all_within = all_within && within;
       results.push_back({{"batch", batch},
@@ -142,6 +145,9 @@ int main(int argc, char** argv) {
                          {"onnxruntime_ms_per_image", b},
                          {"ratio_opencv_over_onnxruntime", a / b},
                          {"within_1_3x", within},
+                         {"opencv_best_round_ms", a_best},
+                         {"onnxruntime_best_round_ms", b_best},
+                         {"ratio_of_best_rounds", a_best / b_best},
                          {"opencv_rounds_ms", cv_ms},
                          {"onnxruntime_rounds_ms", ort_ms},
                          {"max_abs_output_diff", diff},
@@ -163,7 +169,8 @@ int main(int argc, char** argv) {
               {"hardware_threads", std::thread::hardware_concurrency()},
               {"opencv_settings", "DNN_BACKEND_OPENCV, DNN_TARGET_CPU, fusion on, cv::setNumThreads(threads)"},
               {"reference", "onnxruntime CPUExecutionProvider, intra_op_num_threads = threads, default graph optimisation"},
-              {"statistic", "median over rounds; rounds alternate OpenCV and onnxruntime"},
+              {"statistic",
+               "median over rounds (ratio, within_1_3x) and fastest round; rounds alternate OpenCV and onnxruntime"},
               {"results", results},
               {"opencv_classify_batch1_ms_incl_preprocess", classify_ms},
               {"target", "OpenCV within 1.3x of onnxruntime"},

@@ -8,3 +8,11 @@ add_dependencies(test_locnet_cli anv1_cli)
 anv1_add_test(test_locnet_accuracy SOURCES test_accuracy.cpp LIBS anv1::locnet anv1::head LABELS locnet)
 anv1_add_test(test_locnet_train SOURCES test_train_export.cpp
   LIBS anv1::locnet nlohmann_json::nlohmann_json LABELS "locnet;python;slow")
+# The LocNet benchmarks' drivers (bench_locnet, bench/locnet/sweep.py) still run and agree with
+# themselves; a smoke test, not a timing test.
+if(ANV1_BUILD_BENCH)
+  set(ANV1_VENV_PYTHON ${PROJECT_SOURCE_DIR}/.venv/bin/python)
+  add_test(NAME locnet_bench_smoke
+    COMMAND sh -c "test -x '${ANV1_VENV_PYTHON}' || { echo '${ANV1_VENV_PYTHON} is missing: run tools/setup-python.sh'; exit 1; }; exec '${ANV1_VENV_PYTHON}' '${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.py' --bench '$<TARGET_FILE:bench_locnet>'")
+  set_tests_properties(locnet_bench_smoke PROPERTIES LABELS "locnet;python" TIMEOUT 300)
+endif()

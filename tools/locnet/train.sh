@@ -2,7 +2,7 @@
 # Reproduces the shipped LocNet: renders 5000 training/validation images (seed 101) and 2000 fresh test
 # images (seed 9001) with `anv1 dataset`, trains 35 epochs on 2 threads, writes models/locnet.onnx +
 # models/locnet.json, then re-records the C++ test's onnxruntime reference (tests/data/locnet).
-# About 10-25 minutes on 2 shared cores. Usage: tools/locnet/train.sh [BUILD_DIR] [extra train.py args]
+# About 5-6 minutes on 2 free cores. Usage: tools/locnet/train.sh [BUILD_DIR] [extra train.py args]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build=${1:-$root/build}
