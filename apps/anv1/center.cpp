@@ -152,9 +152,9 @@ Workers make_workers(const CenterOptions& o, int threads) {
 
 nlohmann::json run_center(const CenterOptions& given) {
   CenterOptions o = given;
-  const bool resume = !o.resume.empty();
-  if (auto saved = resume_config(o.out, o.resume)) {
-    o = from_json(*saved, o);
+  const std::optional<RunFolder> resumed = resume_folder(o.out, o.resume);
+  if (resumed) {
+    o = from_json(resumed->config, o);
     o.out = o.resume;
   }
   if (o.out.empty()) throw UsageError("--out DIR is required");
@@ -174,7 +174,7 @@ nlohmann::json run_center(const CenterOptions& given) {
   if (!has_truth && (tc.perception == Perception::Oracle || tc.judge == Judge::Truth))
     throw UsageError("--perception oracle and --judge truth need a robot with ground truth (--robot sim, or "
                      "`anv1 nao sim`); " + o.robot + " has none");
-  RunFolder folder = resume ? RunFolder::open(o.resume) : RunFolder::create(o.out, to_json(o));
+  const RunFolder folder = resumed ? *resumed : RunFolder::create(o.out, to_json(o));
   Anv1Strategy strategy(ac, tc.shape(), o.seed);
   EvolutionConfig ec;
   ec.seed = o.seed;
@@ -218,7 +218,7 @@ nlohmann::json run_center(const CenterOptions& given) {
       s["closing_check_all_centered"] = all;
     }
   };
-  nlohmann::json summary = run_in_folder(ev, folder, resume, report);
+  nlohmann::json summary = run_in_folder(ev, folder, resumed.has_value(), report);
   if (!o.quiet) {
     std::printf("%s after %d generation(s) (%s); champion reward %.0f of %.0f; %s\n",
                 summary["converged"].get<bool>() ? "converged" : "did not converge",

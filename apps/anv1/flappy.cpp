@@ -160,9 +160,9 @@ std::pair<double, double> bootstrap_median_interval(const std::vector<double>& v
 
 nlohmann::json run_flappy_train(const TrainOptions& given) {
   TrainOptions o = given;
-  const bool resume = !o.resume.empty();
-  if (auto saved = resume_config(o.out, o.resume)) {
-    o = from_json(*saved, o);
+  const std::optional<RunFolder> resumed = resume_folder(o.out, o.resume);
+  if (resumed) {
+    o = from_json(resumed->config, o);
     o.out = o.resume;
   }
   if (o.out.empty()) throw UsageError("--out DIR is required (or --resume DIR)");
@@ -172,7 +172,7 @@ nlohmann::json run_flappy_train(const TrainOptions& given) {
   std::unique_ptr<Strategy> strategy = make_strategy(o);  // validates everything before a file is written
   FlappyTask task(game, strategy->shape());
 
-  RunFolder folder = resume ? RunFolder::open(o.resume) : RunFolder::create(o.out, to_json(o, game));
+  const RunFolder folder = resumed ? *resumed : RunFolder::create(o.out, to_json(o, game));
   EvolutionConfig ec;
   ec.seed = o.seed;
   ec.threads = resolve_threads(o.threads);
@@ -192,7 +192,7 @@ nlohmann::json run_flappy_train(const TrainOptions& given) {
     s["replay"] = "anv1 flappy play --genome " + (folder.dir / "champion.genome").string() + " --seed " +
                   std::to_string(o.seed) + " --generation " + std::to_string(ev.champion_generation());
   };
-  nlohmann::json summary = run_in_folder(ev, folder, resume, report);
+  nlohmann::json summary = run_in_folder(ev, folder, resumed.has_value(), report);
   if (!o.quiet)
     std::printf("%s\n", summary.dump().c_str());
   return summary;

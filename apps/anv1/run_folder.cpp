@@ -22,10 +22,10 @@ RunFolder RunFolder::open(const std::filesystem::path& dir) {
   return RunFolder{dir, read_json(dir / "config.json")};
 }
 
-std::optional<nlohmann::json> resume_config(const std::string& out, const std::string& resume) {
+std::optional<RunFolder> resume_folder(const std::string& out, const std::string& resume) {
   if (resume.empty()) return std::nullopt;
   if (!out.empty() && out != resume) throw UsageError("--resume DIR continues DIR; do not also give --out");
-  return RunFolder::open(resume).config;
+  return RunFolder::open(resume);
 }
 
 void save_learning_curve(const std::vector<GenerationRecord>& history, const std::string& title,

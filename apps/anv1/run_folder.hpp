@@ -26,9 +26,9 @@ struct RunFolder {
   std::filesystem::path checkpoint() const { return dir / "checkpoint.bin"; }
 };
 
-/// For `--resume DIR`: refuses an --out other than DIR and returns DIR's config.json, whose values
-/// replace the command line's. Empty when `resume` is empty (a new run).
-std::optional<nlohmann::json> resume_config(const std::string& out, const std::string& resume);
+/// For `--resume DIR`: refuses an --out other than DIR and opens DIR, whose config.json values replace
+/// the command line's. Empty when `resume` is empty (a new run).
+std::optional<RunFolder> resume_folder(const std::string& out, const std::string& resume);
 
 /// What run_in_folder draws and writes beyond the generic columns.
 struct RunReport {
