@@ -7,7 +7,7 @@ JSON object with a row per model: milliseconds per image for both, the ratio, an
 throughput in GMAC/s (multiply-accumulates of the convolutions and fully-connected layers).
 
     .venv/bin/python bench/locnet/sweep.py [--bench build/bench/locnet/bench_locnet] [--threads 1]
-        [--widths 0.03125,0.0625,0.125,0.25] [--sizes 32,64,96] [--rounds 3] [--keep DIR]
+        [--widths 0.03125,0.0625,0.125,0.25] [--sizes 32,64,96] [--rounds 5] [--keep DIR]
 
 With --conv-shapes it times single 3x3 convolutions + ReLU instead (the layers LocNet is made of), for
 every side x (in, out) channel pair in --sides / --channel-pairs, OpenCV through bench_conv_time and
@@ -111,6 +111,8 @@ def conv_shapes(a):
                 torch.onnx.export(m, torch.zeros(1, cin, side, side), str(path), opset_version=11,
                                   input_names=["x"], output_names=["y"])
                 models.append((path, side, cin, cout))
+        sessions = {str(p): ort.InferenceSession(str(p), so, providers=["CPUExecutionProvider"])
+                    for p, *_ in models}
         cv_ms = {str(p): [] for p, *_ in models}
         ort_ms = {str(p): [] for p, *_ in models}
         for _ in range(a.rounds):
@@ -120,7 +122,7 @@ def conv_shapes(a):
             for k, v in json.loads(out)["opencv_ms"].items():
                 cv_ms[k].append(v)
             for p, side, cin, _ in models:
-                sess = ort.InferenceSession(str(p), so, providers=["CPUExecutionProvider"])
+                sess = sessions[str(p)]
                 x = {"x": np.random.default_rng(0).standard_normal((1, cin, side, side), dtype=np.float32)}
                 for _ in range(20):
                     sess.run(None, x)
