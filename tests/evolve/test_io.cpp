@@ -5,12 +5,14 @@
 #include "anv1/evolve/genome_io.hpp"
 #include "anv1/evolve/operators.hpp"
 #include "anv1/evolve/rng.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace anv1;
 namespace fs = std::filesystem;
 
 TEST(GenomeFile, RoundTripsShapeWeightsAndFitness) {
-  fs::path p = fs::temp_directory_path() / ("anv1_genome_" + std::to_string(::getpid()));
+  anv1::test::TempDir scratch;
+  const fs::path p = scratch.path / "g.genome";
   Rng rng(1);
   GenomeFile g{MlpShape({3, 50, 1}, Activation::Tanh, Activation::Sigmoid), {}, 1234.5};
   g.genome = random_genome(g.shape, {}, rng);
@@ -19,11 +21,11 @@ TEST(GenomeFile, RoundTripsShapeWeightsAndFitness) {
   EXPECT_EQ(back.shape, g.shape);
   EXPECT_EQ(back.genome, g.genome);
   EXPECT_EQ(back.fitness, 1234.5);
-  fs::remove(p);
 }
 
 TEST(GenomeFile, RejectsTruncatedCorruptedAndForeignFiles) {
-  fs::path p = fs::temp_directory_path() / ("anv1_genome_bad_" + std::to_string(::getpid()));
+  anv1::test::TempDir scratch;
+  const fs::path p = scratch.path / "g.genome";
   Rng rng(1);
   GenomeFile g{MlpShape({3, 7, 1}), {}, 0};
   g.genome = random_genome(g.shape, {}, rng);
@@ -40,7 +42,6 @@ TEST(GenomeFile, RejectsTruncatedCorruptedAndForeignFiles) {
   EXPECT_THROW(load_genome(p.string() + ".missing"), std::runtime_error);
   GenomeFile wrong{MlpShape({3, 7, 1}), Genome::Zero(35), 0};
   EXPECT_THROW(save_genome(p, wrong), std::invalid_argument);
-  fs::remove(p);
 }
 
 TEST(BinaryReader, HugeLengthFieldFailsWithoutAllocating) {

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "anv1/evolve.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace anv1;
 namespace fs = std::filesystem;
@@ -34,13 +35,6 @@ std::vector<double> bests(const Evolution& ev) {
   std::vector<double> b;
   for (auto& r : ev.history()) b.push_back(r.best);
   return b;
-}
-
-fs::path temp_dir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("anv1_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
 }
 
 }  // namespace
@@ -106,7 +100,8 @@ TEST(Evolution, StopsByRuleTargetOrLimit) {
 }
 
 TEST(Evolution, ResumedRunEqualsUninterruptedRun) {
-  fs::path dir = temp_dir("resume");
+  anv1::test::TempDir scratch;
+  const fs::path& dir = scratch.path;
   for (int kind = 0; kind < 2; ++kind) {
     auto make = [&]() -> std::unique_ptr<Strategy> {
       if (kind == 0) return std::make_unique<Anv1Strategy>(Anv1Config{}, MlpShape({3, 8, 1}), 9);
@@ -137,11 +132,11 @@ TEST(Evolution, ResumedRunEqualsUninterruptedRun) {
     EXPECT_EQ(resumed.champion(), full.champion());
     EXPECT_EQ(resumed.champion_fitness(), full.champion_fitness());
   }
-  fs::remove_all(dir);
 }
 
 TEST(Evolution, CorruptedTruncatedOrForeignCheckpointsAreRejectedAndChangeNothing) {
-  fs::path dir = temp_dir("badckpt");
+  anv1::test::TempDir scratch;
+  const fs::path& dir = scratch.path;
   Anv1Strategy s({}, MlpShape({3, 4, 1}), 5);
   ToyTask task;
   EvolutionConfig cfg;
@@ -188,7 +183,6 @@ TEST(Evolution, CorruptedTruncatedOrForeignCheckpointsAreRejectedAndChangeNothin
   Anv1Strategy s4({}, MlpShape({3, 5, 1}), 5);
   Evolution ev4(s4, task, cfg);
   EXPECT_THROW(ev4.load_checkpoint(dir / "good"), FormatError);
-  fs::remove_all(dir);
 }
 
 TEST(Evolution, TaskReturningNonFiniteFitnessIsAnError) {
@@ -207,7 +201,8 @@ TEST(Evolution, TaskReturningNonFiniteFitnessIsAnError) {
 }
 
 TEST(Evolution, GenerationsCsvHasTheDocumentedColumns) {
-  fs::path dir = temp_dir("csv");
+  anv1::test::TempDir scratch;
+  const fs::path& dir = scratch.path;
   Anv1Strategy s({}, MlpShape({3, 4, 1}), 5);
   ToyTask task;
   EvolutionConfig cfg;
@@ -222,7 +217,6 @@ TEST(Evolution, GenerationsCsvHasTheDocumentedColumns) {
   int rows = 0;
   while (std::getline(in, line)) ++rows;
   EXPECT_EQ(rows, 3);
-  fs::remove_all(dir);
 }
 
 TEST(ThreadPool, RunsEveryIndexOnceAndRethrows) {

@@ -2,12 +2,11 @@
 // seeds are in models/locnet.json): accuracy must stay above a threshold.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <filesystem>
 
 #include "anv1/env/head_dataset.hpp"
 #include "anv1/locnet/eval.hpp"
+#include "support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using namespace anv1;
@@ -19,8 +18,8 @@ TEST(LocNetAccuracy, ShippedModelAbove95PercentOnAFreshRenderedSet) {
   ASSERT_NE(c.dataset_seed, static_cast<std::int64_t>(seed));
   ASSERT_NE(c.test_seed, static_cast<std::int64_t>(seed));
   DatasetConfig d;
-  d.out = (fs::temp_directory_path() / ("anv1-locnet-acc-" + std::to_string(::getpid()))).string();
-  fs::remove_all(d.out);
+  anv1::test::TempDir scratch("anv1-locnet-acc");
+  d.out = (scratch.path / "d").string();
   d.count = 400;
   d.size = c.width;
   d.seed = seed;
@@ -29,7 +28,6 @@ TEST(LocNetAccuracy, ShippedModelAbove95PercentOnAFreshRenderedSet) {
   render_dataset(d);
   locnet::LocNet net(locnet::LocNetConfig{card, 1, true});
   auto e = locnet::evaluate(net, locnet::read_labels(d.out), 64);
-  fs::remove_all(d.out);
   EXPECT_EQ(e.total, 400);
   EXPECT_GE(e.accuracy, 0.95) << locnet::confusion_text(e);
   for (int k = 0; k < kNumCells; ++k) EXPECT_GE(e.per_class_accuracy[static_cast<std::size_t>(k)], 0.8) << cell_name(k);

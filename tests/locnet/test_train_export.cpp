@@ -3,14 +3,13 @@
 // Needs Debian's python3 with torch (skipped without it); labelled "python".
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "anv1/locnet/locnet.hpp"
+#include "support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using namespace anv1;
@@ -18,8 +17,8 @@ using namespace anv1;
 TEST(LocNetTraining, ExportedModelAndCardLoadInCpp) {
   if (std::system("/usr/bin/python3 -c 'import torch, onnx' >/dev/null 2>&1") != 0) GTEST_SKIP() << "no torch";
   const fs::path src = ANV1_SOURCE_DIR, data = src / "tests" / "data" / "locnet";
-  const fs::path tmp = fs::temp_directory_path() / ("anv1-locnet-train-" + std::to_string(::getpid()));
-  fs::remove_all(tmp);
+  anv1::test::TempDir scratch("anv1-locnet-train");
+  const fs::path& tmp = scratch.path;
   fs::create_directories(tmp / "d");
   auto ref = nlohmann::json::parse(std::ifstream(data / "reference.json"));
   std::ofstream csv(tmp / "d" / "labels.csv");
@@ -48,5 +47,4 @@ TEST(LocNetTraining, ExportedModelAndCardLoadInCpp) {
   float sum = 0;
   for (float v : p.probs) sum += v;
   EXPECT_NEAR(sum, 1.f, 1e-5);
-  fs::remove_all(tmp);
 }
