@@ -118,7 +118,6 @@ EpisodeTrace CenterTask::run(CenterWorker& w, const Genome& genome, StartSide st
       for (int k = 0; k < kNumCells; ++k) input[k] = probs[static_cast<std::size_t>(k)];
     }
     const Cell perceived = static_cast<Cell>(argmax(input));
-    t.yaw.push_back(w.robot->yaw());
     net.forward(genome, input, out);
     const auto action = static_cast<HeadCommand>(argmax(out));
     Cell judged = perceived;

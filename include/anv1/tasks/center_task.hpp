@@ -90,7 +90,6 @@ struct EpisodeTrace {
   std::vector<Cell> perceived;    ///< argmax of the control net's input, per step
   std::vector<Cell> truth;        ///< ground truth before the step (None where unknown)
   std::vector<HeadCommand> actions;
-  std::vector<double> yaw;        ///< yaw before each step, rad
   bool has_truth = false;         ///< whether the robot knows the truth (a simulator)
   Cell final_truth = Cell::None;  ///< ground truth after the last step (None where unknown)
   double final_yaw = 0;
