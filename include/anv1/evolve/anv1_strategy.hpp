@@ -77,7 +77,7 @@ class Anv1Strategy : public Strategy {
     Population next(population_.rows(), n);
     next.col(0) = winner;
     for (int r = 1; r <= cfg_.royal_family; ++r) {
-      Genome child = checkered_crossover(winner, winner).first;
+      Genome child = winner;  // the Winner crossed with itself
       mutate(child, p, cfg_.mutation_magnitude, rng_, cfg_.mutation_kind);
       next.col(r) = child;
     }
