@@ -195,7 +195,7 @@ nlohmann::json run_center(const CenterOptions& given) {
     s["reward"] = o.reward;
     s["robot"] = o.robot;
     s["max_fitness"] = tc.max_fitness();
-    s["at_max_final"] = ev.history().back().metrics.empty() ? 0.0 : ev.history().back().metrics.front().second;
+    s["at_max_final"] = metric(ev.history().back(), "at_max");
     if (!workers.model_card.empty()) s["model"] = workers.model_card;
     // Closing check: the champion from every start, judged by the simulator's ground truth.
     if (has_truth) {

@@ -124,12 +124,6 @@ std::unique_ptr<Strategy> make_strategy(const TrainOptions& o) {
   return std::make_unique<BatchuStrategy>(c, shape, o.seed);
 }
 
-double metric(const GenerationRecord& r, const std::string& name) {
-  for (const auto& m : r.metrics)
-    if (m.first == name) return m.second;
-  return 0.0;
-}
-
 // --- train ------------------------------------------------------------------------------------------
 
 double quantile(std::vector<double> v, double q) {
@@ -284,14 +278,13 @@ nlohmann::json run_flappy_compare(const CompareOptions& o) {
       runs.push_back(t);
     }
   const int threads = resolve_threads(o.threads);
-  nlohmann::json config = {{"command", "flappy compare"}, {"seeds", o.seeds},        {"first_seed", o.first_seed},
-                           {"generations", o.generations}, {"pop", o.pop},          {"max_frames", o.max_frames},
-                           {"anv1_hidden", 50},           {"batchu_hidden", 7},    {"anv1_mutation_magnitude", o.anv1_mutation_magnitude},
-                           {"anv1_init_scale", o.anv1_init_scale}, {"anv1_resistance_floor", o.anv1_resistance_floor},
-                           {"baseline_crossover", o.baseline_crossover}, {"version", version()}};
-  prepare_new_run_dir(o.out);
-  const fs::path dir = o.out;
-  write_json(dir / "config.json", config);
+  const RunFolder folder = RunFolder::create(
+      o.out, {{"command", "flappy compare"}, {"seeds", o.seeds}, {"first_seed", o.first_seed},
+              {"generations", o.generations}, {"pop", o.pop}, {"max_frames", o.max_frames},
+              {"anv1_hidden", paper_hidden("anv1")}, {"batchu_hidden", paper_hidden("batchu")},
+              {"anv1_mutation_magnitude", o.anv1_mutation_magnitude}, {"anv1_init_scale", o.anv1_init_scale},
+              {"anv1_resistance_floor", o.anv1_resistance_floor}, {"baseline_crossover", o.baseline_crossover}});
+  const fs::path& dir = folder.dir;
 
   // One run per work item, each on one thread (runs are independent; results do not depend on it).
   std::vector<std::vector<GenerationRecord>> histories(runs.size());

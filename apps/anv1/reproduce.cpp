@@ -14,6 +14,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "flappy.hpp"
+#include "run_folder.hpp"
 
 namespace anv1::cli {
 
@@ -138,15 +139,13 @@ void run_reproduce(const ReproduceOptions& o) {
   namespace fs = std::filesystem;
   if (o.flappy_seeds < 1 || o.center_seeds < 1) throw UsageError("--seeds and --center-seeds must be >= 1");
   if (o.flappy_generations < 1) throw UsageError("--generations must be >= 1");
-  prepare_new_run_dir(o.out);
-  const fs::path dir(o.out);
-  write_json(dir / "config.json", {{"command", "reproduce"},
-                                   {"seed", o.seed},
-                                   {"flappy_seeds", o.flappy_seeds},
-                                   {"flappy_generations", o.flappy_generations},
-                                   {"center_seeds", o.center_seeds},
-                                   {"perception", o.perception},
-                                   {"version", version()}});
+  const RunFolder folder = RunFolder::create(o.out, {{"command", "reproduce"},
+                                                     {"seed", o.seed},
+                                                     {"flappy_seeds", o.flappy_seeds},
+                                                     {"flappy_generations", o.flappy_generations},
+                                                     {"center_seeds", o.center_seeds},
+                                                     {"perception", o.perception}});
+  const fs::path& dir = folder.dir;
   std::ostringstream md;
   md << "# anv1 reproduce: the experiments of Aly & Dugan\n\n"
      << "anv1 " << version() << "; seed " << o.seed << ". Every number below was measured by this run; "

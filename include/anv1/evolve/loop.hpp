@@ -36,6 +36,13 @@ struct GenerationRecord {
   std::vector<std::pair<std::string, double>> metrics;  ///< the task's extra columns
 };
 
+/// The task's metric `name` in a generation's record; 0 when the task reported none by that name.
+inline double metric(const GenerationRecord& r, const std::string& name) {
+  for (const auto& m : r.metrics)
+    if (m.first == name) return m.second;
+  return 0.0;
+}
+
 /// Loop settings.
 struct EvolutionConfig {
   std::uint64_t seed = 1;       ///< the run's seed, handed to the task (EvalContext::seed)
