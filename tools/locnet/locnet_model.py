@@ -64,13 +64,14 @@ class WithSoftmax(nn.Module):
 
 
 def export_onnx(net, path, input_size, opset=11):
+    """Writes the ONNX file and returns its operators (check_ops)."""
     net.eval()
     dummy = torch.zeros(1, 3, input_size, input_size)
     torch.onnx.export(WithSoftmax(net), dummy, str(path), input_names=[INPUT_NAME], output_names=[OUTPUT_NAME],
                       dynamic_axes={INPUT_NAME: {0: "batch"}, OUTPUT_NAME: {0: "batch"}}, opset_version=opset,
                       do_constant_folding=True)
     _inline_identity_constants(path)
-    check_ops(path)
+    return check_ops(path)
 
 
 def _inline_identity_constants(path):

@@ -63,9 +63,8 @@ def main():
 
     images = []  # (file name, array as stored, rgb at network size)
     if args.images:
-        import csv
-        with open(pathlib.Path(args.images) / "labels.csv", newline="") as f:
-            rows = list(csv.reader(f))[1:]
+        from train import read_labels
+        rows = read_labels(args.images)
         picks = rng.choice(len(rows), size=min(args.count, len(rows)), replace=False)
         for k, i in enumerate(sorted(picks)):
             a = pngio.to_rgb(pngio.read_png(pathlib.Path(args.images) / rows[i][0]))

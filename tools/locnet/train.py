@@ -287,8 +287,7 @@ def main():
     # --- export + check against torch with onnxruntime when it is importable (.venv), else onnx only
     onnx_path = out / "locnet.onnx"
     tmp_onnx = out / "locnet.onnx.tmp"
-    lm.export_onnx(net, tmp_onnx, args.size, opset=args.opset)
-    ops = lm.check_ops(tmp_onnx)
+    ops = lm.export_onnx(net, tmp_onnx, args.size, opset=args.opset)
     os.replace(tmp_onnx, onnx_path)
     export_check = check_export(net, onnx_path, x_val[:64], mean, std)
     card = {
