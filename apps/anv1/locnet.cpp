@@ -121,18 +121,8 @@ void run_locnet_eval(const EvalOptions& o) {
 
   locnet::LocNet net = open_model(o.common);
   Progress bar("locnet eval", static_cast<long>(items.size()));
-  std::vector<Cell> labels, predicted;
-  for (std::size_t i = 0; i < items.size(); i += static_cast<std::size_t>(o.common.batch)) {
-    std::vector<Image> chunk;
-    for (std::size_t k = i; k < std::min(items.size(), i + static_cast<std::size_t>(o.common.batch)); ++k) {
-      chunk.push_back(locnet::load_image(items[k].file));
-      labels.push_back(items[k].label);
-    }
-    for (const auto& p : net.classify(chunk)) predicted.push_back(p.cell);
-    bar.update(static_cast<long>(predicted.size()));
-  }
+  locnet::Evaluation e = locnet::evaluate(net, items, o.common.batch, [&bar](long done) { bar.update(done); });
   bar.finish();
-  locnet::Evaluation e = locnet::tally(labels, predicted);
   locnet::save_png(locnet::confusion_image(e), png);
 
   if (o.common.json_out) {

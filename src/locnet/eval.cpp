@@ -115,7 +115,8 @@ Evaluation tally(const std::vector<Cell>& labels, const std::vector<Cell>& predi
   return e;
 }
 
-Evaluation evaluate(LocNet& net, const std::vector<LabeledImage>& items, int batch) {
+Evaluation evaluate(LocNet& net, const std::vector<LabeledImage>& items, int batch,
+                    const std::function<void(long)>& progress) {
   if (batch < 1) throw std::invalid_argument("evaluate: batch must be >= 1, got " + std::to_string(batch));
   std::vector<Cell> labels, predicted;
   labels.reserve(items.size());
@@ -129,6 +130,7 @@ Evaluation evaluate(LocNet& net, const std::vector<LabeledImage>& items, int bat
       labels.push_back(items[k].label);
     }
     for (const auto& p : net.classify(images)) predicted.push_back(p.cell);
+    if (progress) progress(static_cast<long>(predicted.size()));
   }
   return tally(labels, predicted);
 }

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -40,8 +41,10 @@ struct Evaluation {
   std::array<std::array<long, kNumCells>, kNumCells> confusion{};
 };
 
-/// Classifies every image (in batches of `batch`, >= 1) and tallies the results.
-Evaluation evaluate(LocNet& net, const std::vector<LabeledImage>& items, int batch = 64);
+/// Classifies every image (in batches of `batch`, >= 1) and tallies the results. `progress(done)`
+/// (optional) is called after each batch with the number of images classified so far.
+Evaluation evaluate(LocNet& net, const std::vector<LabeledImage>& items, int batch = 64,
+                    const std::function<void(long)>& progress = {});
 
 /// Tallies predictions against labels (the same length, else std::invalid_argument).
 Evaluation tally(const std::vector<Cell>& labels, const std::vector<Cell>& predicted);
