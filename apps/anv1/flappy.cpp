@@ -29,10 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// ANv1's settings the paper does not fix: kFlappyAnv1InitScale / kFlappyAnv1MutationMagnitude (flappy.hpp).
-constexpr double kAnv1MutationMagnitude = kFlappyAnv1MutationMagnitude;
-constexpr double kAnv1InitScale = kFlappyAnv1InitScale;
-
 /// Hidden neurons the paper uses: 50 for ANv1, 7 for the baseline.
 int paper_hidden(const std::string& algo) { return algo == "anv1" ? 50 : 7; }
 
@@ -317,6 +313,9 @@ nlohmann::json run_flappy_compare(const CompareOptions& o) {
   chart.log_y = true;
   nlohmann::json per_seed = nlohmann::json::array();
   std::vector<double> ratios, finals[2];
+  // Context for a noisy statistic (the final generation is one game on one pipe sequence per run):
+  // the ratio of each seed's normalized scores averaged over all generations.
+  std::vector<double> ratios_all_generations;
   for (std::size_t a = 0; a < algos.size(); ++a) {
     plot::Series s;
     s.label = algos[a] == "anv1" ? "ANv1 3-50-1" : "Batchu 3-7-1";
@@ -345,6 +344,7 @@ nlohmann::json run_flappy_compare(const CompareOptions& o) {
     double mean_a = 0, mean_b = 0;
     for (const auto& r2 : h_anv1) mean_a += r2.mean / static_cast<double>(h_anv1.size());
     for (const auto& r2 : h_base) mean_b += r2.mean / static_cast<double>(h_base.size());
+    ratios_all_generations.push_back(mean_a / mean_b);
     per_seed.push_back({{"seed", runs[static_cast<std::size_t>(2 * s)].seed},
                         {"anv1_final_normalized_score", fa},
                         {"batchu_final_normalized_score", fb},
@@ -358,11 +358,6 @@ nlohmann::json run_flappy_compare(const CompareOptions& o) {
   for (const auto& h : histories)
     for (const auto& r : h) seconds += r.seconds;
   const double ratio = quantile(ratios, 0.5);
-  // Context for a noisy statistic: the final generation is one game on one pipe sequence per run.
-  std::vector<double> ratios_all_generations;
-  for (const auto& p : per_seed)
-    ratios_all_generations.push_back(p["anv1_mean_over_generations"].get<double>() /
-                                     p["batchu_mean_over_generations"].get<double>());
   const std::pair<double, double> boot = bootstrap_median_interval(ratios, 0.05, 0.95, 10000, 0xb007);
   const double seeds_anv1_ahead =
       static_cast<double>(std::count_if(ratios.begin(), ratios.end(), [](double r) { return r > 1.0; })) / ratios.size();

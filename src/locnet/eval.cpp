@@ -47,6 +47,9 @@ std::string lower(std::string s) {
   return s;
 }
 
+// Column labels of the confusion matrix, in anv1::Cell order.
+const char* const kShortNames[kNumCells] = {"TL", "TC", "TR", "L", "C", "R", "BL", "BC", "BR", "none"};
+
 }  // namespace
 
 std::vector<LabeledImage> read_labels(const std::filesystem::path& dir) {
@@ -144,8 +147,7 @@ std::string confusion_text(const Evaluation& e) {
   std::snprintf(buf, sizeof buf, "%-*s", name_w, "");
   os << buf;
   // Column headers: TL TC TR L C R BL BC BR none.
-  static const char* shortn[kNumCells] = {"TL", "TC", "TR", "L", "C", "R", "BL", "BC", "BR", "none"};
-  for (const char* s : shortn) {
+  for (const char* s : kShortNames) {
     std::snprintf(buf, sizeof buf, "%*s", col_w, s);
     os << buf;
   }
@@ -187,9 +189,8 @@ Image confusion_image(const Evaluation& e, int cell_px) {
   text("predicted", left + kNumCells * cell_px / 2, 40, fs * 1.1, cv::Scalar(60, 60, 60), true);
   text("true", 8, top - 12, fs * 1.1, cv::Scalar(60, 60, 60), false);
   text("recall", left + kNumCells * cell_px + right / 2, top - cell_px / 3, fs, cv::Scalar(60, 60, 60), true);
-  static const char* shortn[kNumCells] = {"TL", "TC", "TR", "L", "C", "R", "BL", "BC", "BR", "none"};
   for (int i = 0; i < kNumCells; ++i) {
-    text(shortn[i], left + i * cell_px + cell_px / 2, top - cell_px / 3, fs, cv::Scalar(0, 0, 0), true);
+    text(kShortNames[i], left + i * cell_px + cell_px / 2, top - cell_px / 3, fs, cv::Scalar(0, 0, 0), true);
     text(kCellNames[static_cast<std::size_t>(i)], 8, top + i * cell_px + cell_px / 2, fs, cv::Scalar(0, 0, 0), false);
   }
   for (int t = 0; t < kNumCells; ++t) {

@@ -357,15 +357,8 @@ struct FlappyGame::Impl {
   int score = 0;
 };
 
-namespace {
-const FlappyConfig& validated(const FlappyConfig& c) {
-  c.validate();
-  return c;
-}
-}  // namespace
-
 FlappyGame::FlappyGame(const FlappyConfig& cfg, int num_birds, std::uint64_t pipe_seed) {
-  validated(cfg);
+  cfg.validate();
   if (num_birds < 1 || num_birds > 1000000)
     throw std::invalid_argument("FlappyGame: num_birds must be in 1..1000000, got " + std::to_string(num_birds));
   impl_ = std::make_unique<Impl>(cfg, num_birds, pipe_seed);
