@@ -56,14 +56,17 @@ std::string encode_header(const MessageHeader& h) {
   return out;
 }
 
-std::string encode_message(const Message& m) {
-  if (m.body.size() > 0xffffffffu) throw ProtocolError("message body over 4 GiB cannot be framed");
-  MessageHeader h = m.header;
-  h.size = static_cast<std::uint32_t>(m.body.size());
-  std::string out = encode_header(h);
-  out += m.body;
+std::string encode_message(MessageHeader h, std::string_view body) {
+  if (body.size() > 0xffffffffu) throw ProtocolError("message body over 4 GiB cannot be framed");
+  h.size = static_cast<std::uint32_t>(body.size());
+  std::string out;
+  out.reserve(kHeaderSize + body.size());
+  out += encode_header(h);
+  out += body;
   return out;
 }
+
+std::string encode_message(const Message& m) { return encode_message(m.header, m.body); }
 
 MessageHeader parse_header(std::string_view b, std::uint32_t max_body) {
   if (b.size() < kHeaderSize)

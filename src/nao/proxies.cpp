@@ -11,12 +11,8 @@ namespace anv1::nao {
 
 namespace {
 
-Value float_list(const std::vector<double>& xs) {
-  std::vector<Value> v;
-  v.reserve(xs.size());
-  for (double x : xs) v.emplace_back(static_cast<float>(x));
-  return Value::list(Type::of(Type::Kind::Float), std::move(v));
-}
+// NAOqi takes angles and stiffnesses as [f]; the proxies' interface is in double.
+Value float_list(const std::vector<double>& xs) { return Value::floats(std::vector<float>(xs.begin(), xs.end())); }
 
 void check_same_size(std::size_t names, std::size_t values, const char* what) {
   if (names != values)

@@ -225,21 +225,20 @@ Message Connection::call(std::uint32_t service, std::uint32_t object, std::uint3
   if (!stream_.is_open()) throw NetworkError("connection to " + url_.to_string() + " is closed");
   stream_.set_cancel(cancellable ? options_.cancel : nullptr);
   const auto deadline = Clock::now() + options_.call_timeout;
-  Message m;
-  m.header.id = next_id_++;
+  MessageHeader h;
+  h.id = next_id_++;
   if (next_id_ == 0) next_id_ = 1;
-  m.header.type = MessageType::Call;
-  m.header.service = service;
-  m.header.object = object;
-  m.header.action = action;
-  m.body = body;
+  h.type = MessageType::Call;
+  h.service = service;
+  h.object = object;
+  h.action = action;
   try {
-    stream_.write_all(encode_message(m), deadline);
+    stream_.write_all(encode_message(h, body), deadline);
     // Skip unrelated traffic (events, capabilities, late replies to calls that timed out), bounded
     // by the deadline and by a count.
     for (int skipped = 0; skipped < 100000; ++skipped) {
       Message r = stream_.read_message(deadline, options_.max_message_bytes);
-      if (r.header.id != m.header.id) continue;
+      if (r.header.id != h.id) continue;
       switch (r.header.type) {
         case MessageType::Reply: return r;
         case MessageType::Error: throw RemoteError(what + ": " + error_text(r));
@@ -266,7 +265,7 @@ Message Connection::call(std::uint32_t service, std::uint32_t object, std::uint3
     const auto grace = std::min(deadline, Clock::now() + std::chrono::milliseconds(1000));
     try {
       for (int skipped = 0; skipped < 1000; ++skipped)
-        if (stream_.read_message(grace, options_.max_message_bytes).header.id == m.header.id) break;
+        if (stream_.read_message(grace, options_.max_message_bytes).header.id == h.id) break;
     } catch (const NaoError&) {
       stream_.close();
     }
@@ -335,7 +334,8 @@ Session::Session(const std::string& url, SessionOptions options) : options_(std:
   options_.validate();
   Url u = parse_url(url);
   directory_ = std::make_shared<Connection>(u, options_);
-  directory_meta_ = directory_->meta_object(kServiceDirectory, kMainObject);
+  directory_object_.emplace(directory_, "ServiceDirectory", kServiceDirectory, kMainObject,
+                            directory_->meta_object(kServiceDirectory, kMainObject));
 }
 
 Session::~Session() = default;
@@ -343,24 +343,20 @@ Session::~Session() = default;
 const Value& Session::server_capabilities() const { return directory_->server_capabilities(); }
 
 std::vector<ServiceInfo> Session::services() {
-  const MetaMethod& m = directory_meta_.find("services", "()");
-  Message r = directory_->call(kServiceDirectory, kMainObject, m.uid, "", "ServiceDirectory.services");
-  Value v = decode_reply(r, Type::parse(m.return_signature));
+  Value v = directory_object_->call_signature("services", "()", {});
   std::vector<ServiceInfo> out;
   for (const Value& e : v.items()) out.push_back(ServiceInfo::from_value(e));
   return out;
 }
 
 ServiceInfo Session::service(const std::string& name) {
-  const MetaMethod& m = directory_meta_.find("service", "(s)");
-  Message r;
+  Value v;
   try {
-    r = directory_->call(kServiceDirectory, kMainObject, m.uid, encode(Value(name), Type::of(Kind::String)),
-                         "ServiceDirectory.service");
+    v = directory_object_->call_signature("service", "(s)", {Value(name)});
   } catch (const RemoteError& e) {
     throw NotFoundError("service '" + name + "' not found: " + e.what());
   }
-  return ServiceInfo::from_value(decode_reply(r, Type::parse(m.return_signature)));
+  return ServiceInfo::from_value(v);
 }
 
 namespace {

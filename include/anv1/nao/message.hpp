@@ -58,6 +58,7 @@ const char* message_type_name(MessageType t);
 /// The 28 header bytes of `h`.
 std::string encode_header(const MessageHeader& h);
 /// Header and body, with header.size set from the body; throws ProtocolError on a body over 4 GiB.
+std::string encode_message(MessageHeader header, std::string_view body);
 std::string encode_message(const Message& m);
 /// Parses 28 header bytes; throws ProtocolError on a wrong magic, an unknown version or type, or a
 /// size field above `max_body` (checked before anything is allocated for the body).

@@ -194,7 +194,7 @@ class Session {
   std::shared_ptr<Connection> connection_for(const ServiceInfo& info);
   SessionOptions options_;
   std::shared_ptr<Connection> directory_;
-  MetaObject directory_meta_;
+  std::optional<RemoteObject> directory_object_;  ///< the ServiceDirectory, on directory_
   std::vector<std::shared_ptr<Connection>> others_;
 };
 
