@@ -74,6 +74,7 @@ struct FlappyRecorder::Impl {
   cv::VideoWriter video;
   int frames = 0;
   int width = 0, height = 0;
+  cv::Mat bgr;  // the frame in OpenCV's channel order, reused from frame to frame
 };
 
 FlappyRecorder::FlappyRecorder(const std::filesystem::path& path, Kind kind, double fps) : impl_(std::make_unique<Impl>()) {
@@ -114,7 +115,7 @@ void FlappyRecorder::write(const Image& frame) {
     throw std::invalid_argument("FlappyRecorder: frame size changed");
   }
   cv::Mat rgb(frame.height, frame.width, CV_8UC3, const_cast<std::uint8_t*>(frame.data.data()));
-  cv::Mat bgr;
+  cv::Mat& bgr = s.bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   if (s.kind == Kind::Video) {
     s.video.write(bgr);
