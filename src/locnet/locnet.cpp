@@ -281,23 +281,26 @@ std::vector<float> LocNet::preprocess(const Image& image) const {
   return out;
 }
 
-Prediction LocNet::classify(const Image& image) { return classify(std::vector<Image>{image}).front(); }
+Prediction LocNet::classify(const Image& image) { return classify(&image, 1).front(); }
 
 std::vector<Prediction> LocNet::classify(const std::vector<Image>& images) {
   if (images.empty()) return {};
-  const int n = static_cast<int>(images.size());
+  return classify(images.data(), static_cast<int>(images.size()));
+}
+
+std::vector<Prediction> LocNet::classify(const Image* images, int n) {
   impl_->make_blob(n);
   const std::size_t per = static_cast<std::size_t>(3) * impl_->card.width * impl_->card.height;
   float* base = impl_->blob.ptr<float>();
   for (int i = 0; i < n; ++i) {
     try {
-      impl_->preprocess_into(images[static_cast<std::size_t>(i)], base + per * i);
+      impl_->preprocess_into(images[i], base + per * i);
     } catch (const ImageError& e) {
       throw ImageError("image " + std::to_string(i) + ": " + e.what());
     }
   }
   cv::Mat out = impl_->run(n);
-  std::vector<Prediction> result(images.size());
+  std::vector<Prediction> result(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     Prediction& p = result[static_cast<std::size_t>(i)];
     const float* row = out.ptr<float>(i);

@@ -113,6 +113,7 @@ class LocNet {
  private:
   struct Impl;
   explicit LocNet(std::unique_ptr<Impl> impl);
+  std::vector<Prediction> classify(const Image* images, int n);  // n >= 1 contiguous images
   std::unique_ptr<Impl> impl_;
 };
 
