@@ -17,23 +17,22 @@ option(ANV1_WERROR "Treat warnings as errors" OFF)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(Threads REQUIRED)
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio dnn)
-find_package(box2d 2.4.1 REQUIRED)
-find_package(mujoco 2.2.2 EXACT REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(nlohmann_json 3.11 REQUIRED)
+# Each component's third-party packages; cmake/anv1Config.cmake.in asks for the same per component.
+find_package(Threads REQUIRED)                                            # core
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)                               # evolve
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio dnn)  # imageio, plot, flappy, head, locnet
+find_package(box2d 2.4.1 REQUIRED)                                        # flappy
+find_package(mujoco 2.2.2 EXACT REQUIRED)                                 # head
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)                 # head
+find_package(CLI11 REQUIRED)                                              # the CLI
+find_package(nlohmann_json 3.11 REQUIRED)                                 # locnet (private), the CLI
 
 # Warnings and sanitizers apply to our own targets only, through this interface library.
 add_library(anv1_warnings INTERFACE)
 target_compile_options(anv1_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<BOOL:${ANV1_WERROR}>:-Werror>)
-# Static libraries name their private link dependencies in the export set, so this one is exported
-# too; as a LINK_ONLY dependency it passes no flags to consumers.
-install(TARGETS anv1_warnings EXPORT anv1Targets)
+# Every target links it as $<BUILD_INTERFACE:anv1_warnings>, so it never reaches the installed package.
 if(ANV1_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -45,11 +44,21 @@ configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/anv1/version.h
 set(ANV1_MODELS_DIR_BUILD "${PROJECT_SOURCE_DIR}/models")
 set(ANV1_MODELS_DIR_INSTALL "${CMAKE_INSTALL_FULL_DATADIR}/anv1/models")
 
+# The package's components, bottom to top. Each installs its targets into an export set of its own
+# (anv1-<component>-targets.cmake), which the package config loads when the component is asked for.
+function(anv1_install_component component target)
+  install(TARGETS ${target} EXPORT anv1-${component}-targets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT anv1-${component}-targets NAMESPACE anv1:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/anv1)
+endfunction()
+add_subdirectory(src/core)
 add_subdirectory(src/evolve)
+add_subdirectory(src/imageio)
 add_subdirectory(src/plot)
 add_subdirectory(src/env)
 add_subdirectory(src/locnet)
 add_subdirectory(src/nao)
+add_subdirectory(src/nao_sim)
 add_subdirectory(src/tasks)
 add_subdirectory(apps/anv1)
 add_subdirectory(fuzz)  # libFuzzer targets; adds nothing unless the compiler is clang
@@ -68,7 +77,6 @@ endif()
 install(DIRECTORY include/anv1 DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${PROJECT_BINARY_DIR}/include/anv1/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/anv1)
 install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/anv1/models)
-install(EXPORT anv1Targets NAMESPACE anv1:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/anv1)
 configure_package_config_file(cmake/anv1Config.cmake.in ${PROJECT_BINARY_DIR}/anv1Config.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/anv1)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/anv1ConfigVersion.cmake COMPATIBILITY SameMinorVersion)

@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "anv1/nao/fuzz.hpp"
+#include "fuzz_entry.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   return anv1::nao::fuzz_decoders(data, size);

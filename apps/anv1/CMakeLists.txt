@@ -3,8 +3,8 @@ add_executable(anv1_cli
   main.cpp cli.cpp run_folder.cpp
   flappy.cpp dataset.cpp locnet.cpp center.cpp nao.cpp reproduce.cpp)
 set_target_properties(anv1_cli PROPERTIES OUTPUT_NAME anv1)
-target_link_libraries(anv1_cli PRIVATE anv1_warnings anv1::evolve anv1::plot anv1::env anv1::locnet anv1::nao
-  anv1::tasks CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(anv1_cli PRIVATE anv1_warnings anv1::evolve anv1::imageio anv1::plot anv1::env anv1::locnet
+  anv1::nao anv1::nao_sim anv1::tasks CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(anv1_cli PRIVATE
   ANV1_MODELS_DIR_BUILD="${ANV1_MODELS_DIR_BUILD}" ANV1_MODELS_DIR_INSTALL="${ANV1_MODELS_DIR_INSTALL}")
-install(TARGETS anv1_cli EXPORT anv1Targets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS anv1_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

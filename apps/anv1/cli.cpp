@@ -7,7 +7,7 @@
 #include <sstream>
 #include <thread>
 
-#include "anv1/evolve/io.hpp"
+#include "anv1/core/files.hpp"
 #include "anv1/version.hpp"
 
 namespace anv1::cli {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "anv1/imageio.hpp"
 #include "anv1/locnet/eval.hpp"
 #include "anv1/locnet/locnet.hpp"
 #include "cli.hpp"
@@ -73,8 +74,8 @@ void run_locnet_classify(const ClassifyOptions& o) {
   images.reserve(o.images.size());
   for (const auto& f : o.images) {
     try {
-      images.push_back(locnet::load_image(f));
-    } catch (const locnet::ImageError& e) {
+      images.push_back(read_image(f));
+    } catch (const ImageError& e) {
       throw UsageError(e.what());
     }
   }
@@ -123,7 +124,7 @@ void run_locnet_eval(const EvalOptions& o) {
   Progress bar("locnet eval", static_cast<long>(items.size()));
   locnet::Evaluation e = locnet::evaluate(net, items, o.common.batch, [&bar](long done) { bar.update(done); });
   bar.finish();
-  locnet::save_png(locnet::confusion_image(e), png);
+  write_png(locnet::confusion_image(e), png);
 
   if (o.common.json_out) {
     json per = json::object(), support = json::object();

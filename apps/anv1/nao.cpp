@@ -5,13 +5,13 @@
 #include <memory>
 #include <thread>
 
-#include "anv1/env/head_dataset.hpp"
+#include "anv1/imageio.hpp"
 #include "anv1/nao/errors.hpp"
-#include "anv1/nao/head_world_backend.hpp"
+#include "anv1/nao_sim/head_world_backend.hpp"
 #include "anv1/nao/nao_head.hpp"
 #include "anv1/nao/proxies.hpp"
 #include "anv1/nao/session.hpp"
-#include "anv1/nao/sim.hpp"
+#include "anv1/nao_sim/sim.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 
@@ -81,7 +81,7 @@ nlohmann::json run_nao_probe(const NaoProbeOptions& o) {
     nao::CameraSubscription sub(video, cam);  // released on every way out, Ctrl-C included
     Image frame = sub.frame();
     sub.release();
-    write_png(o.out, frame);
+    write_png(frame, o.out);
     j["frame"] = {{"file", o.out}, {"width", frame.width}, {"height", frame.height}};
   }
   std::cout << j.dump(2) << std::endl;

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "anv1/evolve/io.hpp"
+#include "anv1/core/files.hpp"
 #include "anv1/plot.hpp"
 #include "center.hpp"
 #include "cli.hpp"

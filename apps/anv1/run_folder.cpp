@@ -38,7 +38,7 @@ void save_learning_curve(const std::vector<GenerationRecord>& history, const std
     mean.x.push_back(r.generation);
     mean.y.push_back(r.mean);
     mean.lo.push_back(r.min);
-    mean.hi.push_back(r.max);
+    mean.hi.push_back(r.best);
   }
   plot::LineChart chart;
   chart.title = title;

@@ -20,8 +20,8 @@
 
 #include "anv1/env/flappy.hpp"
 #include "anv1/evolve/population.hpp"
-#include "anv1/evolve/rng.hpp"
-#include "anv1/evolve/thread_pool.hpp"
+#include "anv1/core/rng.hpp"
+#include "anv1/core/thread_pool.hpp"
 #include "anv1/tasks/flappy_task.hpp"
 
 using namespace anv1;

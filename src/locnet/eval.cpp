@@ -1,6 +1,8 @@
 // Evaluation of LocNet on a labelled folder; the confusion matrix as text and as an image.
 #include "anv1/locnet/eval.hpp"
 
+#include "anv1/imageio.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cstdlib>
@@ -129,7 +131,7 @@ Evaluation evaluate(LocNet& net, const std::vector<LabeledImage>& items, int bat
     images.clear();
     std::size_t end = std::min(items.size(), i + static_cast<std::size_t>(batch));
     for (std::size_t k = i; k < end; ++k) {
-      images.push_back(load_image(items[k].file));
+      images.push_back(read_image(items[k].file));
       labels.push_back(items[k].label);
     }
     for (const auto& p : net.classify(images)) predicted.push_back(p.cell);

@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/dnn.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
+
+#include "anv1/imageio.hpp"
 
 namespace anv1::locnet {
 namespace {
@@ -63,18 +63,6 @@ std::vector<char> read_bytes(const std::filesystem::path& path) {
 std::mutex& threads_mutex() {
   static std::mutex m;
   return m;
-}
-
-void check_image(const Image& image) {
-  if (image.width <= 0 || image.height <= 0)
-    throw ImageError("image has no pixels (" + std::to_string(image.width) + "x" + std::to_string(image.height) + ")");
-  if (image.channels != 1 && image.channels != 3 && image.channels != 4)
-    throw ImageError("image has " + std::to_string(image.channels) + " channels; 1 (gray), 3 (RGB) or 4 (RGBA) expected");
-  std::size_t expect = static_cast<std::size_t>(image.width) * image.height * image.channels;
-  if (image.data.size() != expect)
-    throw ImageError("image data holds " + std::to_string(image.data.size()) + " bytes, " + std::to_string(image.width) +
-                     "x" + std::to_string(image.height) + "x" + std::to_string(image.channels) + " needs " +
-                     std::to_string(expect));
 }
 
 }  // namespace
@@ -192,19 +180,18 @@ struct LocNet::Impl {
 
   // Writes the 3 x H x W network input of `image` at dst.
   void preprocess_into(const Image& image, float* dst) const {
-    check_image(image);
-    cv::Mat src(image.height, image.width, CV_8UC(image.channels), const_cast<std::uint8_t*>(image.data.data()));
-    cv::Mat rgb;
-    if (image.channels == 3)
-      rgb = src;
-    else if (image.channels == 1)
-      cv::cvtColor(src, rgb, cv::COLOR_GRAY2RGB);
-    else
-      cv::cvtColor(src, rgb, cv::COLOR_RGBA2RGB);
-    if (rgb.cols != card.width || rgb.rows != card.height) {
-      cv::Mat resized;
-      cv::resize(rgb, resized, cv::Size(card.width, card.height), 0, 0, cv::INTER_AREA);
-      rgb = resized;
+    image.validate("LocNet input image");
+    // The common case, an RGB frame of the network's size, is read in place; anything else is
+    // converted and resized by imageio first.
+    Image converted;
+    const Image* rgb = &image;
+    if (image.channels != 3) {
+      converted = to_rgb(image);
+      rgb = &converted;
+    }
+    if (rgb->width != card.width || rgb->height != card.height) {
+      converted = resize_area(*rgb, card.width, card.height);
+      rgb = &converted;
     }
     const std::size_t plane = static_cast<std::size_t>(card.width) * card.height;
     float mul[3], add[3];
@@ -213,7 +200,7 @@ struct LocNet::Impl {
       add[c] = -card.mean[static_cast<std::size_t>(c)] / card.std[static_cast<std::size_t>(c)];
     }
     for (int y = 0; y < card.height; ++y) {
-      const std::uint8_t* row = rgb.ptr<std::uint8_t>(y);
+      const std::uint8_t* row = rgb->pixel(0, y);
       for (int x = 0; x < card.width; ++x) {
         std::size_t o = static_cast<std::size_t>(y) * card.width + x;
         for (int c = 0; c < 3; ++c) dst[c * plane + o] = row[3 * x + c] * mul[c] + add[c];
@@ -327,58 +314,5 @@ std::vector<float> LocNet::forward(const std::vector<float>& nchw, int batch) {
 
 const ModelCard& LocNet::card() const { return impl_->card; }
 const LocNetConfig& LocNet::config() const { return impl_->config; }
-
-Image load_image(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw ImageError("image '" + path.string() + "' does not exist or is not a file");
-  cv::Mat m;
-  try {
-    m = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    throw ImageError("image '" + path.string() + "' cannot be decoded: " + e.msg);
-  }
-  if (m.empty()) throw ImageError("image '" + path.string() + "' cannot be decoded (not an image, or damaged)");
-  if (m.depth() == CV_16U) {
-    cv::Mat m8;
-    m.convertTo(m8, CV_8U, 1.0 / 257.0);
-    m = m8;
-  } else if (m.depth() != CV_8U) {
-    throw ImageError("image '" + path.string() + "' has an unsupported pixel depth");
-  }
-  cv::Mat conv;
-  switch (m.channels()) {
-    case 1: conv = m; break;
-    case 2: cv::extractChannel(m, conv, 0); break;  // gray + alpha: keep gray
-    case 3: cv::cvtColor(m, conv, cv::COLOR_BGR2RGB); break;
-    case 4: cv::cvtColor(m, conv, cv::COLOR_BGRA2RGBA); break;
-    default: throw ImageError("image '" + path.string() + "' has " + std::to_string(m.channels()) + " channels");
-  }
-  Image img(conv.cols, conv.rows, conv.channels());
-  for (int y = 0; y < conv.rows; ++y)
-    std::copy(conv.ptr<std::uint8_t>(y), conv.ptr<std::uint8_t>(y) + static_cast<std::size_t>(conv.cols) * conv.channels(),
-              img.data.begin() + static_cast<std::ptrdiff_t>(y) * conv.cols * conv.channels());
-  return img;
-}
-
-void save_png(const Image& image, const std::filesystem::path& path) {
-  check_image(image);
-  cv::Mat src(image.height, image.width, CV_8UC(image.channels), const_cast<std::uint8_t*>(image.data.data()));
-  cv::Mat bgr;
-  if (image.channels == 3)
-    cv::cvtColor(src, bgr, cv::COLOR_RGB2BGR);
-  else if (image.channels == 4)
-    cv::cvtColor(src, bgr, cv::COLOR_RGBA2BGRA);
-  else
-    bgr = src;
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path.string(), bgr);
-  } catch (const cv::Exception& e) {
-    throw ImageError("cannot write '" + path.string() + "': " + e.msg);
-  }
-  // cv::imwrite returns false, silently, when the folder is missing.
-  if (!ok) throw ImageError("cannot write '" + path.string() + "' (missing folder or no permission?)");
-}
 
 }  // namespace anv1::locnet

@@ -8,7 +8,7 @@
 #include <thread>
 
 #include "anv1/nao/errors.hpp"
-#include "anv1/nao/sim.hpp"
+#include "anv1/nao_sim/sim.hpp"
 
 namespace anv1::nao {
 

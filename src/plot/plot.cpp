@@ -1,6 +1,5 @@
 #include "anv1/plot.hpp"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -10,6 +9,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "anv1/imageio.hpp"
+
 namespace anv1::plot {
 namespace {
 
@@ -17,12 +18,12 @@ cv::Scalar bgr(const Rgb& c) { return {static_cast<double>(c[2]), static_cast<do
 const cv::Scalar kInk(40, 40, 40), kGrid(225, 225, 225), kWhite(255, 255, 255);
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 
-void write_png(const cv::Mat& img, const std::string& path) {
-  namespace fs = std::filesystem;
-  fs::path p(path);
-  if (!p.parent_path().empty() && !fs::is_directory(p.parent_path()))
-    throw std::runtime_error("cannot write '" + path + "': folder '" + p.parent_path().string() + "' does not exist");
-  if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write '" + path + "'");
+// Charts are drawn in BGR (OpenCV's order) and written through imageio, which takes RGB.
+void write_chart(const cv::Mat& bgr, const std::string& path) {
+  Image rgb(bgr.cols, bgr.rows, 3);
+  cv::Mat view(bgr.rows, bgr.cols, CV_8UC3, rgb.data.data());
+  cv::cvtColor(bgr, view, cv::COLOR_BGR2RGB);
+  write_png(rgb, path);
 }
 
 std::string fmt(double v) {
@@ -161,7 +162,7 @@ void save(const LineChart& c, const std::string& path) {
     text(img, s.label, {lx + 30, ly + 5});
     ly += 22;
   }
-  write_png(img, path);
+  write_chart(img, path);
 }
 
 void save(const BarChart& c, const std::string& path) {
@@ -195,7 +196,7 @@ void save(const BarChart& c, const std::string& path) {
     text(img, c.reference_label, {f.area.x + f.area.width - text_width(c.reference_label) - 4, p.y - 6}, 0.45, 1,
          bgr(palette(1)));
   }
-  write_png(img, path);
+  write_chart(img, path);
 }
 
 void save(const Heatmap& h, const std::string& path) {
@@ -237,7 +238,7 @@ void save(const Heatmap& h, const std::string& path) {
   }
   text(img, h.xlabel, {left + cols * cell / 2 - text_width(h.xlabel) / 2, img.rows - 8});
   vertical_label(img, h.ylabel, {12, top + rows * cell / 2});
-  write_png(img, path);
+  write_chart(img, path);
 }
 
 }  // namespace anv1::plot

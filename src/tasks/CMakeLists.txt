@@ -1,13 +1,8 @@
-# Tasks wire a world, LocNet and a policy together for the evolution loop. One file per task.
-file(GLOB ANV1_TASK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(ANV1_TASK_SOURCES)
-  add_library(anv1_tasks STATIC ${ANV1_TASK_SOURCES})
-  set_target_properties(anv1_tasks PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  target_link_libraries(anv1_tasks PUBLIC anv1::evolve anv1::env anv1::locnet anv1::nao PRIVATE anv1_warnings)
-else()
-  add_library(anv1_tasks INTERFACE)
-  target_link_libraries(anv1_tasks INTERFACE anv1::evolve)
-endif()
+# anv1::tasks: a task wires a world and a policy together for the evolution loop; one file per task.
+# The centering task sees its robot through anv1::HeadRobot (core) and its perception through a
+# callback, so it links no robot, simulator or LocNet.
+add_library(anv1_tasks STATIC flappy_task.cpp center_task.cpp)
 add_library(anv1::tasks ALIAS anv1_tasks)
-set_target_properties(anv1_tasks PROPERTIES EXPORT_NAME tasks)
-install(TARGETS anv1_tasks EXPORT anv1Targets)
+set_target_properties(anv1_tasks PROPERTIES EXPORT_NAME tasks POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(anv1_tasks PUBLIC anv1::evolve anv1::flappy PRIVATE $<BUILD_INTERFACE:anv1_warnings>)
+anv1_install_component(tasks anv1_tasks)

@@ -4,7 +4,7 @@
 #include <atomic>
 #include <stdexcept>
 
-#include "anv1/evolve/rng.hpp"
+#include "anv1/core/rng.hpp"
 
 namespace anv1 {
 

@@ -4,7 +4,7 @@
 
 #include "anv1/evolve/genome_io.hpp"
 #include "anv1/evolve/operators.hpp"
-#include "anv1/evolve/rng.hpp"
+#include "anv1/core/rng.hpp"
 #include "support/temp_dir.hpp"
 
 using namespace anv1;
@@ -39,40 +39,45 @@ TEST(GenomeFile, RejectsTruncatedCorruptedAndForeignFiles) {
   EXPECT_THROW(load_genome(p), FormatError);
   atomic_write_file(p, "PNG....... not a genome at all");
   EXPECT_THROW(load_genome(p), FormatError);
-  EXPECT_THROW(load_genome(p.string() + ".missing"), std::runtime_error);
+  EXPECT_THROW(load_genome(p.string() + ".missing"), FormatError);
   GenomeFile wrong{MlpShape({3, 7, 1}), Genome::Zero(35), 0};
   EXPECT_THROW(save_genome(p, wrong), std::invalid_argument);
 }
 
-TEST(BinaryReader, HugeLengthFieldFailsWithoutAllocating) {
+TEST(GenomeFile, AFileOfTheFirstFormatVersionIsNamedAsSuch) {
+  // anv1 0.1 wrote "ANV1GENO", u32 1, then its own layout: the version is read before anything else.
+  anv1::test::TempDir scratch;
   BinaryWriter w;
-  w.u64(~0ULL);  // a count of 2^64-1 floats
-  BinaryReader r(w.bytes(), "blob");
-  EXPECT_THROW(r.f32s(), FormatError);
-}
-
-TEST(Rng, IsDeterministicAndDerivedSeedsDiffer) {
-  Rng a(5), b(5);
-  for (int i = 0; i < 100; ++i) EXPECT_EQ(a.next(), b.next());
-  EXPECT_NE(derive_seed(1, {0, 1}), derive_seed(1, {1, 0}));
-  EXPECT_NE(derive_seed(1, {0}), derive_seed(2, {0}));
-  EXPECT_EQ(derive_seed(1, {3, 4}), derive_seed(1, {3, 4}));
-  // Golden value from an independent Python transcription of SplitMix64 seeding + xoshiro256**.
-  Rng g(42);
-  EXPECT_EQ(g.next(), 0x15780b2e0c2ec716ULL);
-}
-
-TEST(Rng, BoundedDrawsAreUniform) {
-  Rng r(3);
-  std::vector<int> c(6, 0);
-  for (int i = 0; i < 60000; ++i) ++c[static_cast<std::size_t>(r.below(6))];
-  for (int x : c) EXPECT_NEAR(x / 60000.0, 1.0 / 6, 0.01);
-  double s = 0, ss = 0;
-  for (int i = 0; i < 50000; ++i) {
-    double z = r.normal();
-    s += z;
-    ss += z * z;
+  for (char c : std::string("ANV1GENO")) w.u8(static_cast<std::uint8_t>(c));
+  w.u32(1);
+  w.u64(2);
+  w.u32(3);
+  atomic_write_file(scratch.path / "old.genome", w.bytes() + std::string(40, '\0'));
+  try {
+    load_genome(scratch.path / "old.genome");
+    FAIL();
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("format version 1, this build of anv1 reads version 2"), std::string::npos)
+        << e.what();
   }
-  EXPECT_NEAR(s / 50000, 0.0, 0.02);
-  EXPECT_NEAR(ss / 50000, 1.0, 0.03);
+}
+
+TEST(GenomeFile, AShapeAboveTheParameterCapIsRefusedBeforeAnythingIsAllocated) {
+  // 3-65536-65536-1 has 4.3e9 parameters: the old int offsets overflowed on it.
+  anv1::test::TempDir scratch;
+  BinaryWriter w;
+  w.u64(4);
+  for (std::uint32_t n : {3u, 65536u, 65536u, 1u}) w.u32(n);
+  w.u8(0);
+  w.u8(0);
+  w.u64(0);
+  w.f64(0);
+  write_container_file(scratch.path / "huge.genome", kGenomeFileKind, w.bytes());
+  try {
+    load_genome(scratch.path / "huge.genome");
+    FAIL();
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("MlpShape must be at most 268435456 parameters"), std::string::npos)
+        << e.what();
+  }
 }

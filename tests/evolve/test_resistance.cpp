@@ -56,7 +56,7 @@ TEST(ResistanceConfig, ValidationNamesTheField) {
     c.validate();
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("resistance.floor"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("ResistanceConfig.floor must be in [0, 0.95], got 0.99"), std::string::npos);
   }
   c = {};
   c.stagnation_low = 0.2;

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "support/temp_dir.hpp"
+
 #include <map>
 
 #include "anv1/evolve/anv1_strategy.hpp"
@@ -26,8 +28,7 @@ TEST(Anv1Strategy, WinnerSurvivesUnmutatedInSlotZero) {
 }
 
 TEST(Anv1Strategy, RoyalFamilyIsExactlyKMutatedWinnerClones) {
-  // With checkered crossover of the Winner with itself, a royal child differs from the Winner only
-  // by mutation; every weight it shares with the Winner is at the Winner's value. The others are
+  // A royal child is a copy of the Winner, then mutated; without mutation it equals the Winner. The others are
   // checkered children of the Winner and a partner: even slots match the Winner at even indices.
   Anv1Config cfg;
   cfg.population = 10;
@@ -92,7 +93,7 @@ TEST(Anv1Config, ValidationNamesTheField) {
     c.validate();
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("anv1.royal_family"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("Anv1Config.royal_family"), std::string::npos);
   }
   c = {};
   c.population = 1;
@@ -198,12 +199,8 @@ TEST(Strategy, SaveLoadRoundTripContinuesIdentically) {
     };
     a->tell(fit());
     a->tell(fit());
-    BinaryWriter w;
-    a->save(w);
     auto b = make();
-    BinaryReader r(w.bytes(), "state");
-    b->load(r);
-    r.expect_end();
+    b->restore(a->state());
     EXPECT_EQ(b->ask(), a->ask());
     EXPECT_EQ(b->generation(), 2);
     auto f = fit();
@@ -214,16 +211,51 @@ TEST(Strategy, SaveLoadRoundTripContinuesIdentically) {
   }
 }
 
-TEST(Strategy, LoadRejectsStateOfAnotherKindOrShape) {
+TEST(Strategy, RestoreRejectsStateOfAnotherKindOrShapeAndChangesNothing) {
   Anv1Strategy a({}, MlpShape({3, 6, 1}), 1);
-  BinaryWriter w;
-  a.save(w);
+  const std::string state = a.state();
   BatchuStrategy b({}, MlpShape({3, 6, 1}), 1);
-  BinaryReader r1(w.bytes(), "state");
-  EXPECT_THROW(b.load(r1), FormatError);
+  try {
+    b.restore(state);
+    FAIL() << "a Batchu strategy took an ANv1 state";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("state is for strategy 'anv1', not 'batchu'"), std::string::npos) << e.what();
+  }
   Anv1Strategy c({}, MlpShape({3, 5, 1}), 1);
   const Population before = c.ask();
-  BinaryReader r2(w.bytes(), "state");
-  EXPECT_THROW(c.load(r2), FormatError);
+  EXPECT_THROW(c.restore(state), FormatError);
   EXPECT_EQ(c.ask(), before);
+  EXPECT_EQ(c.generation(), 0);
+}
+
+TEST(Strategy, SaveAndLoadAFileContinueTheRunExactly) {
+  anv1::test::TempDir scratch;
+  Anv1Strategy a({}, MlpShape({3, 6, 1}), 9);
+  a.tell(std::vector<double>(50, 1.0));
+  a.save(scratch.path / "s.state");
+  Anv1Strategy b({}, MlpShape({3, 6, 1}), 123);  // another seed: everything comes from the file
+  b.load(scratch.path / "s.state");
+  std::vector<double> f(50);
+  for (std::size_t i = 0; i < f.size(); ++i) f[i] = static_cast<double>(i % 7);
+  a.tell(f);
+  b.tell(f);
+  EXPECT_EQ(b.ask(), a.ask());
+  EXPECT_EQ(b.generation(), 2);
+  EXPECT_EQ(b.mutation_resistance(), a.mutation_resistance());
+}
+
+TEST(Strategy, LoadNamesTheFileOfABrokenState) {
+  anv1::test::TempDir scratch;
+  Anv1Strategy a({}, MlpShape({3, 6, 1}), 9);
+  std::string state = a.state();
+  state[40] ^= 1;
+  atomic_write_file(scratch.path / "bad.state", state);
+  try {
+    a.load(scratch.path / "bad.state");
+    FAIL();
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("strategy state '" + (scratch.path / "bad.state").string() + "'"),
+              std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("checksum mismatch"), std::string::npos) << e.what();
+  }
 }

@@ -98,7 +98,7 @@ TEST(FlappyCli, TrainWritesTheRunFolderAndResumesToTheSameNumbers) {
   for (const char* f : {"config.json", "generations.csv", "checkpoint.bin", "champion.genome", "summary.json", "learning_curve.png"})
     EXPECT_TRUE(fs::exists(a / f)) << f;
   const std::string header = read_file(a / "generations.csv").substr(0, read_file(a / "generations.csv").find('\n'));
-  EXPECT_EQ(header, "generation,best,normalized_score,min,max,best_pipes,mean_pipes,frames,bird_frames,mutation_resistance,seconds");
+  EXPECT_EQ(header, "generation,best,normalized_score,min,best_pipes,mean_pipes,frames,bird_frames,mutation_resistance,seconds");
   nlohmann::json s = json_file(a / "summary.json");
   EXPECT_EQ(s["generations"], 4);
   EXPECT_EQ(s["network"], "3-50-1 sigmoid/sigmoid");  // the paper's hidden layer for ANv1

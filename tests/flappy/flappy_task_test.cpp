@@ -3,9 +3,9 @@
 
 #include <cstring>
 
-#include "anv1/evolve/io.hpp"
-#include "anv1/evolve/rng.hpp"
-#include "anv1/evolve/thread_pool.hpp"
+#include "anv1/core/binary.hpp"
+#include "anv1/core/rng.hpp"
+#include "anv1/core/thread_pool.hpp"
 #include "anv1/tasks/flappy_task.hpp"
 
 namespace anv1 {

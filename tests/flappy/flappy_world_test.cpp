@@ -8,7 +8,7 @@
 #include <string>
 
 #include "anv1/env/flappy.hpp"
-#include "anv1/evolve/rng.hpp"
+#include "anv1/core/rng.hpp"
 #include "flappy_reference.hpp"
 
 namespace anv1 {

@@ -13,7 +13,8 @@
 #include <vector>
 
 #include "anv1/env/head_dataset.hpp"
-#include "anv1/evolve/io.hpp"
+#include "anv1/imageio.hpp"
+#include "anv1/core/files.hpp"
 
 namespace {
 
@@ -114,7 +115,7 @@ TEST(Dataset, WritesImagesLabelsSheetAndSummary) {
     std::getline(ss, name, ',');
     EXPECT_EQ(name, anv1::cell_name(std::stoi(id)));
     EXPECT_EQ(std::stoi(id), static_cast<int>(sum.samples[i - 1].cell));
-    const anv1::Image im = anv1::read_png((fs::path(c.out) / file).string());
+    const anv1::Image im = anv1::read_image(fs::path(c.out) / file);
     EXPECT_EQ(im.width, 32);
     EXPECT_EQ(im.height, 32);
   }

@@ -10,7 +10,8 @@
 #include <thread>
 
 #include "anv1/env/head_world.hpp"
-#include "anv1/evolve/io.hpp"
+#include "anv1/core/binary.hpp"
+#include "anv1/core/files.hpp"
 
 namespace {
 

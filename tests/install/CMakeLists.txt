@@ -1,8 +1,21 @@
-# Installs the project into the build tree and builds + runs tests/install/consumer against it.
-add_test(NAME install_and_consume
-  COMMAND ${CMAKE_COMMAND}
-    -DBUILD_DIR=${PROJECT_BINARY_DIR}
-    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-    -DGENERATOR=${CMAKE_GENERATOR}
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
-set_tests_properties(install_and_consume PROPERTIES LABELS "slow" TIMEOUT 300)
+# The installed package as an outside project sees it: install once (a fixture), then build and run
+# two consumers against it: one that asks for everything, one that asks for the ANv1 core alone on a
+# machine where OpenCV, Box2D, MuJoCo and pkg-config cannot be found.
+set(ANV1_TEST_PREFIX ${PROJECT_BINARY_DIR}/test-install)
+add_test(NAME install_package
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${ANV1_TEST_PREFIX}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install.cmake)
+set_tests_properties(install_package PROPERTIES FIXTURES_SETUP anv1_installed LABELS "install;slow" TIMEOUT 300)
+
+add_test(NAME consume_all_components
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DCBUILD=${PROJECT_BINARY_DIR}/test-consumer
+          -DPREFIX=${ANV1_TEST_PREFIX} -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/consume.cmake)
+set_tests_properties(consume_all_components PROPERTIES FIXTURES_REQUIRED anv1_installed LABELS "install;slow"
+  TIMEOUT 300)
+
+add_test(NAME consume_evolve_only
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer_evolve
+          -DCBUILD=${PROJECT_BINARY_DIR}/test-consumer-evolve -DPREFIX=${ANV1_TEST_PREFIX}
+          -DGENERATOR=${CMAKE_GENERATOR} -DHIDE_PACKAGES=OpenCV,box2d,mujoco,PkgConfig -P ${CMAKE_CURRENT_SOURCE_DIR}/consume.cmake)
+set_tests_properties(consume_evolve_only PROPERTIES FIXTURES_REQUIRED anv1_installed LABELS "install;slow"
+  TIMEOUT 300)

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "anv1/imageio.hpp"
 #include "anv1/locnet/locnet.hpp"
 
 namespace fs = std::filesystem;
@@ -62,7 +63,7 @@ TEST(LocNetCli, ClassifyJsonHasClassAndTenProbabilitiesPerImage) {
     for (const char* key : {"file", "class", "class_id", "confidence", "probs", "width", "height", "channels"})
       EXPECT_TRUE(res.contains(key)) << key;
     ASSERT_EQ(res["probs"].size(), static_cast<std::size_t>(kNumCells));
-    auto p = net.classify(locnet::load_image(res["file"].get<std::string>()));
+    auto p = net.classify(anv1::read_image(res["file"].get<std::string>()));
     EXPECT_EQ(res["class_id"].get<int>(), static_cast<int>(p.cell));
     EXPECT_EQ(res["class"].get<std::string>(), cell_name(static_cast<int>(p.cell)));
     for (int k = 0; k < kNumCells; ++k)
@@ -100,7 +101,7 @@ TEST(LocNetCli, EvalJsonHasAccuracyConfusionAndWritesThePng) {
   EXPECT_EQ(j["total"].get<long>(), static_cast<long>(ref["cases"].size()));
   EXPECT_EQ(j["confusion"].size(), 10u);
   EXPECT_TRUE(fs::is_regular_file(t.path / "cm.png"));
-  Image png = locnet::load_image(t.path / "cm.png");
+  Image png = anv1::read_image(t.path / "cm.png");
   EXPECT_GT(png.width, 500);
   // Text mode prints the table.
   auto text = run("locnet eval " + t.path.string() + " --png " + (t.path / "cm2.png").string());

@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "anv1/imageio.hpp"
 #include "anv1/locnet/eval.hpp"
 #include "anv1/locnet/locnet.hpp"
 
@@ -118,7 +119,7 @@ TEST(LocNetReference, EachImageMatchesOnnxruntimeTo1e4) {
   ASSERT_LE(tol, 1e-4);
   for (const auto& c : ref["cases"]) {
     SCOPED_TRACE(c["file"].get<std::string>());
-    Image img = load_image(kData / c["file"].get<std::string>());
+    Image img = anv1::read_image(kData / c["file"].get<std::string>());
     Prediction p = net.classify(img);
     float sum = 0;
     for (int k = 0; k < kNumCells; ++k) {
@@ -135,7 +136,7 @@ TEST(LocNetReference, OneBatchedForwardMatchesOnnxruntimeTo1e4) {
   auto ref = reference();
   LocNet net = shipped();
   std::vector<Image> images;
-  for (const auto& c : ref["cases"]) images.push_back(load_image(kData / c["file"].get<std::string>()));
+  for (const auto& c : ref["cases"]) images.push_back(anv1::read_image(kData / c["file"].get<std::string>()));
   auto preds = net.classify(images);
   ASSERT_EQ(preds.size(), images.size());
   for (std::size_t i = 0; i < preds.size(); ++i)
@@ -149,7 +150,7 @@ TEST(LocNetReference, PreprocessingMatchesTheTrainingScriptsFloats) {
   auto ref = reference();
   LocNet net = shipped();
   auto expect = read_f32(kData / ref["preprocess"]["file"].get<std::string>());
-  auto got = net.preprocess(load_image(kData / ref["preprocess"]["image"].get<std::string>()));
+  auto got = net.preprocess(anv1::read_image(kData / ref["preprocess"]["image"].get<std::string>()));
   ASSERT_EQ(got.size(), expect.size());
   double worst = 0;
   for (std::size_t i = 0; i < got.size(); ++i) worst = std::max(worst, std::abs(double(got[i]) - expect[i]));
@@ -229,7 +230,7 @@ TEST(LocNetBatch, BatchOfMixedImagesEqualsOneByOne) {
   auto ref = reference();
   LocNet net = shipped();
   std::vector<Image> images;
-  for (const auto& c : ref["cases"]) images.push_back(load_image(kData / c["file"].get<std::string>()));
+  for (const auto& c : ref["cases"]) images.push_back(anv1::read_image(kData / c["file"].get<std::string>()));
   auto batch = net.classify(images);
   for (std::size_t i = 0; i < images.size(); ++i) {
     auto one = net.classify(images[i]);
@@ -253,7 +254,7 @@ TEST(LocNetThreads, OneClonePerThreadGivesTheSerialResults) {
   auto ref = reference();
   LocNet net = shipped();
   std::vector<Image> images;
-  for (const auto& c : ref["cases"]) images.push_back(load_image(kData / c["file"].get<std::string>()));
+  for (const auto& c : ref["cases"]) images.push_back(anv1::read_image(kData / c["file"].get<std::string>()));
   std::vector<Prediction> serial;
   for (const auto& im : images) serial.push_back(net.classify(im));
   constexpr int kThreads = 4;
@@ -384,13 +385,13 @@ TEST(LocNetErrors, OutputNameMustExist) {
 
 TEST(LocNetImages, UnreadableFilesAreImageErrors) {
   TempDir t;
-  EXPECT_THROW(load_image(t.path / "missing.png"), ImageError);
+  EXPECT_THROW(anv1::read_image(t.path / "missing.png"), ImageError);
   write_text(t.path / "garbage.png", "\x89PNG\r\n\x1a\n but then nothing sensible");
-  EXPECT_THROW(load_image(t.path / "garbage.png"), ImageError);
+  EXPECT_THROW(anv1::read_image(t.path / "garbage.png"), ImageError);
   std::string good = read_text(kData / "ref_0.png");
   write_text(t.path / "truncated.png", good.substr(0, good.size() / 3));
-  EXPECT_THROW(load_image(t.path / "truncated.png"), ImageError);
-  EXPECT_THROW(load_image(t.path), ImageError) << "a folder is not an image";
+  EXPECT_THROW(anv1::read_image(t.path / "truncated.png"), ImageError);
+  EXPECT_THROW(anv1::read_image(t.path), ImageError) << "a folder is not an image";
 }
 
 TEST(LocNetImages, InconsistentImagesAreRefusedNotRead) {
@@ -419,12 +420,12 @@ TEST(LocNetImages, PngRoundTripKeepsChannelsAndOrder) {
   for (int ch : {1, 3, 4}) {
     Image img(5, 3, ch);
     for (std::size_t i = 0; i < img.data.size(); ++i) img.data[i] = static_cast<std::uint8_t>(i * 17 + 3);
-    save_png(img, t.path / "x.png");
-    Image back = load_image(t.path / "x.png");
+    anv1::write_png(img, t.path / "x.png");
+    Image back = anv1::read_image(t.path / "x.png");
     EXPECT_EQ(back.channels, ch);
     EXPECT_EQ(back.width, 5);
     EXPECT_EQ(back.height, 3);
     EXPECT_EQ(back.data, img.data);
   }
-  EXPECT_THROW(save_png(Image(2, 2, 3), t.path / "no" / "such" / "dir.png"), ImageError);
+  EXPECT_THROW(anv1::write_png(Image(2, 2, 3), t.path / "no" / "such" / "dir.png"), ImageError);
 }

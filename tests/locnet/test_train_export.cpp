@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "anv1/imageio.hpp"
 #include "anv1/locnet/locnet.hpp"
 #include "support/temp_dir.hpp"
 
@@ -43,7 +44,7 @@ TEST(LocNetTraining, ExportedModelAndCardLoadInCpp) {
     EXPECT_TRUE(op == "Conv" || op == "Relu" || op == "MaxPool" || op == "Flatten" || op == "Gemm" || op == "Softmax")
         << op;
   EXPECT_EQ(card["training"]["optimizer"], "Adam");
-  auto p = net.classify(locnet::load_image(data / "ref_0.png"));
+  auto p = net.classify(anv1::read_image(data / "ref_0.png"));
   float sum = 0;
   for (float v : p.probs) sum += v;
   EXPECT_NEAR(sum, 1.f, 1e-5);

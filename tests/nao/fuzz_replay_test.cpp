@@ -2,8 +2,8 @@
 // valid messages. A crash, a non-ProtocolError exception or (in the ASan build) a memory error fails.
 #include <gtest/gtest.h>
 
-#include "anv1/evolve/rng.hpp"
-#include "anv1/nao/fuzz.hpp"
+#include "anv1/core/rng.hpp"
+#include "fuzz_entry.hpp"
 #include "anv1/nao/message.hpp"
 #include "anv1/nao/session.hpp"
 #include "anv1/nao/value.hpp"

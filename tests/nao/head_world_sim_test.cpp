@@ -2,22 +2,11 @@
 // protocol, as `anv1 nao sim` serves it.
 #include <gtest/gtest.h>
 
-#include "anv1/nao/head_world_backend.hpp"
+#include "anv1/nao_sim/head_world_backend.hpp"
 #include "anv1/nao/nao_head.hpp"
-#include "anv1/nao/sim.hpp"
+#include "anv1/nao_sim/sim.hpp"
 
 using namespace anv1::nao;
-
-TEST(ResizeImage, BoxFilterAveragesWholeBlocks) {
-  anv1::Image in(4, 2, 3);
-  for (int x = 0; x < 4; ++x)
-    for (int y = 0; y < 2; ++y) in.pixel(x, y)[0] = static_cast<std::uint8_t>(x < 2 ? 10 * (x + y) : 100);
-  anv1::Image out = resize_image(in, 2, 1);
-  EXPECT_EQ(out.pixel(0, 0)[0], 10);  // (0 + 10 + 10 + 20) / 4
-  EXPECT_EQ(out.pixel(1, 0)[0], 100);
-  anv1::Image odd = resize_image(in, 3, 2);  // not whole: nearest neighbour
-  EXPECT_EQ(odd.pixel(2, 0)[0], 100);
-}
 
 TEST(HeadWorldSim, NaoHeadCentresTheObjectThroughTheProtocol) {
   auto cfg = HeadWorldBackend::default_config();

@@ -18,7 +18,7 @@
 #include "anv1/nao/nao_head.hpp"
 #include "anv1/nao/proxies.hpp"
 #include "anv1/nao/session.hpp"
-#include "anv1/nao/sim.hpp"
+#include "anv1/nao_sim/sim.hpp"
 
 extern char** environ;
 

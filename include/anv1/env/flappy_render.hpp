@@ -7,7 +7,7 @@
 #include <string>
 
 #include "anv1/env/flappy.hpp"
-#include "anv1/image.hpp"
+#include "anv1/core/image.hpp"
 
 namespace anv1 {
 

@@ -28,9 +28,9 @@
 #include <string>
 #include <vector>
 
-#include "anv1/cells.hpp"
+#include "anv1/core/cell.hpp"
 #include "anv1/env/head_world.hpp"
-#include "anv1/image.hpp"
+#include "anv1/core/image.hpp"
 
 namespace anv1 {
 
@@ -98,11 +98,5 @@ DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(l
 /// A grid of `images` (RGB) with their labels written under each, scale x enlarged.
 Image contact_sheet(const std::vector<Image>& images, const std::vector<std::string>& labels, int columns,
                     int scale = 2);
-
-/// Writes an RGB or grey Image as PNG; throws std::runtime_error naming the file on failure.
-void write_png(const std::string& path, const Image& image);
-
-/// Reads a PNG as RGB; throws std::runtime_error naming the file on failure.
-Image read_png(const std::string& path);
 
 }  // namespace anv1

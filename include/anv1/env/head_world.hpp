@@ -23,9 +23,9 @@
 #include <string>
 #include <utility>
 
-#include "anv1/cells.hpp"
-#include "anv1/env/head_robot.hpp"
-#include "anv1/image.hpp"
+#include "anv1/core/cell.hpp"
+#include "anv1/core/head_robot.hpp"
+#include "anv1/core/image.hpp"
 
 namespace anv1 {
 

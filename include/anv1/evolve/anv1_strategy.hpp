@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <numeric>
+#include <optional>
+#include <utility>
 
 #include "anv1/evolve/operators.hpp"
 #include "anv1/evolve/resistance.hpp"
@@ -16,30 +18,25 @@ namespace anv1 {
 /// magnitude and the initialisation are ours (documented defaults).
 struct Anv1Config {
   int population = 50;
-  int royal_family = 4;                    ///< Winner x Winner children, then mutated
+  int royal_family = 4;                    ///< mutated copies of the Winner
   double mutation_magnitude = 0.5;         ///< constant perturbation size
   MutationKind mutation_kind = MutationKind::Uniform;
   ResistanceConfig resistance{};
   InitConfig init{InitKind::Uniform, 1.0};
 
-  /// Throws std::invalid_argument naming the field and the allowed range.
+  /// Throws ConfigError naming the field (Anv1Config.<field>) and the allowed range.
   void validate() const {
-    if (population < 2 || population > 1000000)
-      throw std::invalid_argument("anv1.population must be in 2..1000000, got " + std::to_string(population));
-    if (royal_family < 0 || royal_family > population - 1)
-      throw std::invalid_argument("anv1.royal_family must be in 0..population-1 (" + std::to_string(population - 1) +
-                                  "), got " + std::to_string(royal_family));
-    if (!(mutation_magnitude >= 0.0) || !std::isfinite(mutation_magnitude))
-      throw std::invalid_argument("anv1.mutation_magnitude must be finite and >= 0, got " +
-                                  std::to_string(mutation_magnitude));
-    resistance.validate();
-    init.validate();
+    require_in("Anv1Config.population", population, 2, 1000000);
+    require_in("Anv1Config.royal_family", royal_family, 0, population - 1);
+    require_at_least("Anv1Config.mutation_magnitude", mutation_magnitude, 0.0);
+    resistance.validate("Anv1Config.resistance");
+    init.validate("Anv1Config.init");
   }
 };
 
 /// The ANv1 strategy. Next generation from the told one (N individuals, Winner w = highest fitness):
 ///   slot 0            the Winner, unchanged
-///   slots 1..k        Royal Family: checkered_crossover(w, w) (= w) mutated
+///   slots 1..k        Royal Family: copies of w, mutated
 ///   slots k+1..N-1    partners = the other individuals by fitness, best first (ties by index), so the
 ///                     k worst are dropped; slot k+1+j uses partners[j] and takes the first checkered
 ///                     child (starting with the Winner) for even j, the second for odd j; then mutated.
@@ -89,24 +86,26 @@ class Anv1Strategy : public Strategy {
     }
     population_.swap(next);
   }
+  // Anv1 state after the common part: f64 resistance, u8 has-previous, f64 previous metric.
   void save_extra(BinaryWriter& w) const override {
     w.f64(resistance_.value());
     w.u8(resistance_.previous().has_value());
     w.f64(resistance_.previous().value_or(0.0));
-    w.u8(resistance_.last_stagnant());
   }
   void load_extra(BinaryReader& r) override {
-    double v = r.f64();
-    bool has_prev = r.u8() != 0;
-    double prev = r.f64();
-    bool stagnant = r.u8() != 0;
+    const double v = r.f64();
+    const bool has_prev = r.u8() != 0;
+    const double prev = r.f64();
     if (!(v >= 0.0 && v <= 1.0)) r.fail("mutation resistance " + std::to_string(v) + " outside [0, 1]");
-    resistance_.restore(v, has_prev ? std::optional<double>(prev) : std::nullopt, stagnant);
+    if (has_prev && !std::isfinite(prev)) r.fail("previous resistance metric is not finite");
+    loaded_resistance_ = {v, has_prev ? std::optional<double>(prev) : std::nullopt};
   }
+  void commit_extra() override { resistance_.restore(loaded_resistance_.first, loaded_resistance_.second); }
 
  private:
   Anv1Config cfg_;
   MutationResistance resistance_;
+  std::pair<double, std::optional<double>> loaded_resistance_;  // read by load_extra, adopted by commit_extra
 };
 
 }  // namespace anv1

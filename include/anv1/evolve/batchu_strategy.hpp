@@ -1,5 +1,6 @@
 #pragma once
-/// \file The paper's baseline, the "Batchu 2017" Flappy Bird GA (REFERENCE.md section 2), ported rule by rule.
+/// \file The paper's baseline, the "Batchu 2017" Flappy Bird GA ported rule by rule
+/// (docs/baseline.md lists the rules and where each is implemented).
 
 #include <algorithm>
 #include <numeric>
@@ -18,18 +19,13 @@ struct BatchuConfig {
   LayerSwapMode swap_mode = LayerSwapMode::Intended;  ///< Aliased = the original's as-written slip
   InitConfig init{InitKind::GlorotUniform, 1.0};      ///< Keras' Dense defaults
 
-  /// Throws std::invalid_argument naming the field and the allowed range.
+  /// Throws ConfigError naming the field (BatchuConfig.<field>) and the allowed range.
   void validate() const {
-    if (population < 2 || population > 1000000)
-      throw std::invalid_argument("batchu.population must be in 2..1000000, got " + std::to_string(population));
-    if (!(mutation_probability >= 0.0 && mutation_probability <= 1.0))
-      throw std::invalid_argument("batchu.mutation_probability must be in [0, 1], got " +
-                                  std::to_string(mutation_probability));
-    if (!(mutation_magnitude >= 0.0) || !std::isfinite(mutation_magnitude))
-      throw std::invalid_argument("batchu.mutation_magnitude must be finite and >= 0, got " +
-                                  std::to_string(mutation_magnitude));
-    if (swap_layer < 0) throw std::invalid_argument("batchu.swap_layer must be >= 0, got " + std::to_string(swap_layer));
-    init.validate();
+    require_in("BatchuConfig.population", population, 2, 1000000);
+    require_in("BatchuConfig.mutation_probability", mutation_probability, 0.0, 1.0);
+    require_at_least("BatchuConfig.mutation_magnitude", mutation_magnitude, 0.0);
+    require_at_least("BatchuConfig.swap_layer", swap_layer, 0);
+    init.validate("BatchuConfig.init");
   }
 };
 
@@ -61,9 +57,7 @@ class BatchuStrategy : public Strategy {
  public:
   BatchuStrategy(BatchuConfig cfg, MlpShape shape, std::uint64_t seed) : Strategy(std::move(shape), seed), cfg_(cfg) {
     cfg_.validate();
-    if (cfg_.swap_layer >= shape_.num_layers())
-      throw std::invalid_argument("batchu.swap_layer must be < " + std::to_string(shape_.num_layers()) + ", got " +
-                                  std::to_string(cfg_.swap_layer));
+    require_in("BatchuConfig.swap_layer", cfg_.swap_layer, 0, shape_.num_layers() - 1);
     population_ = random_population(shape_, cfg_.population, cfg_.init, rng_);
   }
   std::string name() const override { return "batchu"; }

@@ -16,20 +16,26 @@
 #include <utility>
 #include <vector>
 
-#include "anv1/evolve/io.hpp"
+#include "anv1/core/container.hpp"
+#include "anv1/core/thread_pool.hpp"
+#include "anv1/core/validate.hpp"
+#include "anv1/evolve/records.hpp"
 #include "anv1/evolve/strategy.hpp"
 #include "anv1/evolve/task.hpp"
-#include "anv1/evolve/thread_pool.hpp"
 
 namespace anv1 {
+
+/// Checkpoints. Payload: u64 seed, the generation records, the champion, the stop state, then the
+/// strategy-state container as a string (docs/file_formats.md). Version 2 is the anv1 container;
+/// version 1 (anv1 0.1) kept a max column equal to best and a checksum over the payload only.
+inline constexpr ContainerKind kCheckpointKind{"ANV1CKPT", 2, "checkpoint"};
 
 /// What happened in one generation.
 struct GenerationRecord {
   int generation = 0;       ///< 0-based
   double best = 0.0;        ///< Winner's fitness
   double mean = 0.0;        ///< the paper's normalized generational score: sum of fitness / N
-  double min = 0.0;
-  double max = 0.0;         ///< = best; kept as its own column for readers of the CSV
+  double min = 0.0;         ///< the lowest fitness
   int winner = 0;           ///< index of the Winner in this generation
   double resistance = 0.0;  ///< mutation resistance that bred this generation's offspring
   double seconds = 0.0;     ///< wall-clock time of the evaluation (the only non-reproducible column)
@@ -54,10 +60,8 @@ struct EvolutionConfig {
   std::string stop_when_description = "stop rule";
 
   void validate() const {
-    if (threads < 1 || threads > 1024)
-      throw std::invalid_argument("threads must be in 1..1024, got " + std::to_string(threads));
-    if (max_generations < 1)
-      throw std::invalid_argument("max_generations must be >= 1, got " + std::to_string(max_generations));
+    require_in("EvolutionConfig.threads", threads, 1, 1024);
+    require_at_least("EvolutionConfig.max_generations", max_generations, 1);
   }
 };
 
@@ -93,14 +97,10 @@ class Evolution {
     auto t0 = std::chrono::steady_clock::now();
     Evaluation ev = task_.evaluate(pop, ctx);
     rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (static_cast<Eigen::Index>(ev.fitness.size()) != pop.cols())
-      throw std::runtime_error("task returned " + std::to_string(ev.fitness.size()) + " fitness values for " +
-                               std::to_string(pop.cols()) + " individuals");
-    for (std::size_t i = 0; i < ev.fitness.size(); ++i)
-      if (!std::isfinite(ev.fitness[i]))
-        throw std::runtime_error("task returned a non-finite fitness for individual " + std::to_string(i));
+    if (std::string problem = fitness_problem(ev.fitness, pop.cols()); !problem.empty())
+      throw std::runtime_error("the task's evaluation: " + problem);
     rec.winner = winner_index(ev.fitness);
-    rec.best = rec.max = ev.fitness[static_cast<std::size_t>(rec.winner)];
+    rec.best = ev.fitness[static_cast<std::size_t>(rec.winner)];
     rec.min = *std::min_element(ev.fitness.begin(), ev.fitness.end());
     rec.mean = std::accumulate(ev.fitness.begin(), ev.fitness.end(), 0.0) / static_cast<double>(ev.fitness.size());
     rec.metrics = ev.metrics;
@@ -138,7 +138,7 @@ class Evolution {
   const Strategy& strategy() const { return strategy_; }
   const EvolutionConfig& config() const { return cfg_; }
 
-  /// Writes loop + strategy state atomically: "ANV1CKPT", u32 version, payload, u64 FNV-1a of the payload.
+  /// Writes loop and strategy state atomically as a checkpoint container (kCheckpointKind).
   void save_checkpoint(const std::filesystem::path& path) const {
     BinaryWriter w;
     w.u64(cfg_.seed);
@@ -148,7 +148,6 @@ class Evolution {
       w.f64(r.best);
       w.f64(r.mean);
       w.f64(r.min);
-      w.f64(r.max);
       w.u32(static_cast<std::uint32_t>(r.winner));
       w.f64(r.resistance);
       w.f64(r.seconds);
@@ -159,40 +158,20 @@ class Evolution {
       }
     }
     w.u8(has_champion_);
-    w.f32s(champion_.data(), static_cast<std::size_t>(champion_.size()));
+    write_genome(w, champion_);
     w.f64(champion_fitness_);
     w.u32(static_cast<std::uint32_t>(champion_generation_));
     w.str(stop_reason_);
     w.u8(converged_);
-    strategy_.save(w);
-    const std::string& payload = w.bytes();
-    BinaryWriter file;
-    for (char c : std::string(kMagic, 8)) file.u8(static_cast<std::uint8_t>(c));
-    file.u32(kVersion);
-    std::string out = file.bytes() + payload;
-    BinaryWriter sum;
-    sum.u64(fnv1a64(payload.data(), payload.size()));
-    atomic_write_file(path, out + sum.bytes());
+    w.str(strategy_.state());
+    write_container_file(path, kCheckpointKind, w.bytes());
   }
 
   /// Restores a checkpoint written by save_checkpoint for the same seed, strategy kind and shape.
   /// Throws FormatError (and changes nothing) on a missing, truncated, corrupted or mismatched file.
   void load_checkpoint(const std::filesystem::path& path) {
-    const std::string what = "checkpoint '" + path.string() + "'";
-    std::string bytes;
-    try {
-      bytes = read_file(path);
-    } catch (const std::runtime_error& e) {
-      throw FormatError(what + ": cannot be read");
-    }
-    if (bytes.size() < 8 + 4 + 8 || bytes.compare(0, 8, kMagic, 8) != 0)
-      throw FormatError(what + ": not an anv1 checkpoint");
-    BinaryReader head(bytes.substr(8, 4), what);
-    if (std::uint32_t v = head.u32(); v != kVersion) head.fail("unsupported version " + std::to_string(v));
-    const std::string payload = bytes.substr(12, bytes.size() - 20);
-    BinaryReader tail(bytes.substr(bytes.size() - 8), what);
-    if (tail.u64() != fnv1a64(payload.data(), payload.size())) throw FormatError(what + ": checksum mismatch (corrupted)");
-    BinaryReader r(payload, what);
+    const std::string what = std::string(kCheckpointKind.name) + " '" + path.string() + "'";
+    BinaryReader r(read_container_file(path, kCheckpointKind), what);
     if (std::uint64_t seed = r.u64(); seed != cfg_.seed)
       r.fail("was written with seed " + std::to_string(seed) + ", this run has seed " + std::to_string(cfg_.seed));
     std::vector<GenerationRecord> hist(static_cast<std::size_t>(bounded(r.u64(), r, "history")));
@@ -201,7 +180,6 @@ class Evolution {
       rec.best = r.f64();
       rec.mean = r.f64();
       rec.min = r.f64();
-      rec.max = r.f64();
       rec.winner = static_cast<int>(r.u32());
       rec.resistance = r.f64();
       rec.seconds = r.f64();
@@ -211,26 +189,19 @@ class Evolution {
         m.second = r.f64();
       }
     }
-    bool has_champ = r.u8() != 0;
-    std::vector<float> champ = r.f32s();
-    double champ_fit = r.f64();
-    auto champ_gen = static_cast<int>(r.u32());
+    const bool has_champ = r.u8() != 0;
+    Genome champ = read_genome(r, has_champ ? strategy_.shape().num_params() : 0, "champion");
+    const double champ_fit = r.f64();
+    const auto champ_gen = static_cast<int>(r.u32());
     std::string reason = r.str();
-    bool conv = r.u8() != 0;
-    // The strategy validates its own part; keep a backup so that a failure leaves this run untouched.
-    BinaryWriter backup;
-    strategy_.save(backup);
-    try {
-      strategy_.load(r);
-      r.expect_end();
-    } catch (...) {
-      BinaryReader restore(backup.bytes(), "strategy backup");
-      strategy_.load(restore);
-      throw;
-    }
+    const bool conv = r.u8() != 0;
+    const std::string state = r.str();
+    r.expect_end();
+    // The strategy validates its own part and changes nothing when it throws.
+    strategy_.restore(state, what + ": strategy state");
     history_ = std::move(hist);
     has_champion_ = has_champ;
-    champion_ = Eigen::Map<Genome>(champ.data(), static_cast<Eigen::Index>(champ.size()));
+    champion_ = std::move(champ);
     champion_fitness_ = champ_fit;
     champion_generation_ = champ_gen;
     stop_reason_ = reason;
@@ -240,8 +211,6 @@ class Evolution {
   }
 
  private:
-  static constexpr char kMagic[] = "ANV1CKPT";
-  static constexpr std::uint32_t kVersion = 1;
   static std::uint64_t bounded(std::uint64_t n, BinaryReader& r, const char* what) {
     if (n > r.remaining()) r.fail(std::string("implausible ") + what + " count " + std::to_string(n));
     return n;
@@ -265,17 +234,17 @@ class Evolution {
   bool converged_ = false;
 };
 
-/// Writes the history as CSV, atomically: generation,best,normalized_score,min,max,<metrics...>,
+/// Writes the history as CSV, atomically: generation,best,normalized_score,min,<metrics...>,
 /// mutation_resistance,seconds. normalized_score is the mean fitness (the paper's sum / N).
 inline void write_generations_csv(const std::filesystem::path& path, const std::vector<GenerationRecord>& history) {
   std::ostringstream out;
   out << std::setprecision(10);
-  out << "generation,best,normalized_score,min,max";
+  out << "generation,best,normalized_score,min";
   if (!history.empty())
     for (const auto& m : history.front().metrics) out << ',' << m.first;
   out << ",mutation_resistance,seconds\n";
   for (const auto& r : history) {
-    out << r.generation << ',' << r.best << ',' << r.mean << ',' << r.min << ',' << r.max;
+    out << r.generation << ',' << r.best << ',' << r.mean << ',' << r.min;
     for (const auto& m : r.metrics) out << ',' << m.second;
     out << ',' << r.resistance << ',' << std::setprecision(4) << r.seconds << std::setprecision(10) << '\n';
   }

@@ -9,10 +9,14 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "anv1/core/validate.hpp"
 
 namespace anv1 {
 
@@ -50,6 +54,9 @@ void apply_activation(Activation a, Eigen::MatrixBase<Derived>& x) {
   }
 }
 
+/// The most parameters an MLP may have: 2^28 (1 GiB of float32 per genome), well inside int offsets.
+inline constexpr std::int64_t kMaxMlpParams = std::int64_t{1} << 28;
+
 /// Layer sizes and activations of a fixed-topology MLP, e.g. {3, 50, 1}.
 struct MlpShape {
   std::vector<int> sizes;                      ///< input, hidden..., output; at least 2 entries
@@ -61,13 +68,18 @@ struct MlpShape {
       : sizes(std::move(s)), hidden(h), output(o) {
     validate();
   }
-  /// Throws std::invalid_argument unless there are >= 2 layers, each of 1..65536 units.
+  /// Throws ConfigError unless there are >= 2 layers of 1..65536 units each and at most
+  /// kMaxMlpParams parameters in all (counted in 64 bits, so the int offsets below cannot overflow).
   void validate() const {
-    if (sizes.size() < 2) throw std::invalid_argument("MlpShape.sizes: need at least 2 layers (input, output)");
+    require(sizes.size() >= 2, "MlpShape.sizes", "at least 2 layers (input, output)",
+            std::to_string(sizes.size()) + " layers");
     for (std::size_t i = 0; i < sizes.size(); ++i)
-      if (sizes[i] < 1 || sizes[i] > 65536)
-        throw std::invalid_argument("MlpShape.sizes[" + std::to_string(i) + "] must be in 1..65536, got " +
-                                    std::to_string(sizes[i]));
+      require_in("MlpShape.sizes[" + std::to_string(i) + "]", sizes[i], 1, 65536);
+    std::int64_t params = 0;
+    for (std::size_t i = 0; i + 1 < sizes.size(); ++i)
+      params += static_cast<std::int64_t>(sizes[i + 1]) * (static_cast<std::int64_t>(sizes[i]) + 1);
+    require(params <= kMaxMlpParams, "MlpShape", "at most " + std::to_string(kMaxMlpParams) + " parameters",
+            std::to_string(params));
   }
   int inputs() const { return sizes.front(); }
   int outputs() const { return sizes.back(); }

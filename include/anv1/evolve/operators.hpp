@@ -8,7 +8,9 @@
 
 #include "anv1/evolve/mlp.hpp"
 #include "anv1/evolve/population.hpp"
-#include "anv1/evolve/rng.hpp"
+#include "anv1/core/rng.hpp"
+
+#include "anv1/core/validate.hpp"
 
 namespace anv1 {
 
@@ -123,10 +125,8 @@ enum class InitKind {
 struct InitConfig {
   InitKind kind = InitKind::Uniform;
   double scale = 1.0;  ///< for InitKind::Uniform
-  void validate() const {
-    if (!(scale > 0.0) || !std::isfinite(scale))
-      throw std::invalid_argument("InitConfig.scale must be finite and > 0, got " + std::to_string(scale));
-  }
+  /// Throws ConfigError naming `prefix`.scale.
+  void validate(const std::string& prefix = "InitConfig") const { require_above(prefix + ".scale", scale, 0.0); }
 };
 
 /// Draws one genome of `shape`.

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "anv1/core/validate.hpp"
+
 namespace anv1 {
 
 /// Which per-generation number the resistance schedule watches.
@@ -25,16 +27,15 @@ struct ResistanceConfig {
   ResistanceMetric metric = ResistanceMetric::Winner;
 
   /// Throws std::invalid_argument naming the field and the allowed range.
-  void validate() const {
-    auto in01 = [](double v) { return v >= 0.0 && v <= 1.0; };
-    if (!in01(start)) throw std::invalid_argument("resistance.start must be in [0, 1], got " + std::to_string(start));
-    if (!(step >= 0.0 && step <= 1.0))
-      throw std::invalid_argument("resistance.step must be in [0, 1], got " + std::to_string(step));
-    if (!in01(floor) || floor > start)
-      throw std::invalid_argument("resistance.floor must be in [0, start], got " + std::to_string(floor));
-    if (!std::isfinite(stagnation_low) || !std::isfinite(stagnation_high) || stagnation_low > stagnation_high)
-      throw std::invalid_argument("resistance.stagnation_low must be <= stagnation_high (finite), got " +
-                                  std::to_string(stagnation_low) + " .. " + std::to_string(stagnation_high));
+  /// Throws ConfigError naming `prefix`.<field> and its allowed range.
+  void validate(const std::string& prefix = "ResistanceConfig") const {
+    require_in(prefix + ".start", start, 0.0, 1.0);
+    require_in(prefix + ".step", step, 0.0, 1.0);
+    require_in(prefix + ".floor", floor, 0.0, start);
+    require_finite(prefix + ".stagnation_low", stagnation_low);
+    require_finite(prefix + ".stagnation_high", stagnation_high);
+    require(stagnation_low <= stagnation_high, prefix + ".stagnation_low", "<= stagnation_high (" +
+            format_number(stagnation_high) + ")", format_number(stagnation_low));
   }
 };
 
@@ -60,18 +61,14 @@ class MutationResistance {
   const ResistanceConfig& config() const { return cfg_; }
   /// The metric of the last generation seen, if any.
   std::optional<double> previous() const { return prev_; }
-  /// Whether the last update found the generation stagnant.
-  bool last_stagnant() const { return last_stagnant_; }
 
   /// Feeds this generation's metric; the new value applies to the next generation's offspring.
   /// The first generation has nothing to compare with and leaves the value unchanged.
   void update(double metric) {
     if (!std::isfinite(metric)) throw std::invalid_argument("MutationResistance: metric must be finite");
-    last_stagnant_ = false;
     if (prev_) {
       double change = relative_change(*prev_, metric);
       if (change >= cfg_.stagnation_low && change <= cfg_.stagnation_high) {
-        last_stagnant_ = true;
         // Round to 1e-9 so that 0.95 - 9 * 0.05 lands exactly on 0.5 and not on 0.49999999999999994.
         value_ = std::max(cfg_.floor, std::round((value_ - cfg_.step) * 1e9) / 1e9);
       } else {
@@ -82,18 +79,16 @@ class MutationResistance {
   }
 
   /// Restores state saved by the accessors (checkpoints).
-  void restore(double value, std::optional<double> previous, bool last_stagnant) {
+  void restore(double value, std::optional<double> previous) {
     if (!(value >= 0.0 && value <= 1.0)) throw std::invalid_argument("MutationResistance: value outside [0, 1]");
     value_ = value;
     prev_ = previous;
-    last_stagnant_ = last_stagnant;
   }
 
  private:
   ResistanceConfig cfg_;
   double value_;
   std::optional<double> prev_;
-  bool last_stagnant_ = false;
 };
 
 }  // namespace anv1

@@ -9,17 +9,35 @@
 
 #include <cmath>
 #include <cstdint>
-#include <memory>
+#include <filesystem>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "anv1/evolve/io.hpp"
+#include "anv1/core/container.hpp"
+#include "anv1/core/rng.hpp"
 #include "anv1/evolve/mlp.hpp"
 #include "anv1/evolve/population.hpp"
-#include "anv1/evolve/rng.hpp"
+#include "anv1/evolve/records.hpp"
 
 namespace anv1 {
+
+/// Strategy states, alone (Strategy::save) or embedded in a checkpoint. Payload: str kind, shape
+/// record, u64 generation, 4 x u64 RNG state, u64 population size, genome record of the population
+/// (column after column), then the strategy's own fields (docs/file_formats.md).
+inline constexpr ContainerKind kStrategyStateKind{"ANV1STAT", 1, "strategy state"};
+
+/// What is wrong with `fitness` as the result of a population of `n`: "" when it is one finite value
+/// per individual, else the first problem ("3 fitness values for a population of 5", "the fitness of
+/// individual 2 is not finite"). Strategies and the evolution loop check with this one function.
+inline std::string fitness_problem(const std::vector<double>& fitness, Eigen::Index n) {
+  if (static_cast<Eigen::Index>(fitness.size()) != n)
+    return std::to_string(fitness.size()) + " fitness values for a population of " + std::to_string(n);
+  for (std::size_t i = 0; i < fitness.size(); ++i)
+    if (!std::isfinite(fitness[i])) return "the fitness of individual " + std::to_string(i) + " is not finite";
+  return "";
+}
 
 /// A population-based optimiser over genomes of a fixed MLP shape.
 class Strategy {
@@ -38,7 +56,6 @@ class Strategy {
   void tell(const std::vector<double>& fitness) {
     check_fitness(fitness);
     breed(fitness);
-    last_fitness_ = fitness;
     ++generation_;
   }
   /// Generations told so far.
@@ -48,68 +65,76 @@ class Strategy {
   /// Probability that a weight is NOT mutated in the offspring ask() now returns.
   virtual double mutation_resistance() const = 0;
 
-  /// Writes the whole state.
-  void save(BinaryWriter& w) const {
+  /// The whole state (kind, shape, generation, RNG, population and the subclass's own) as the bytes of
+  /// a strategy-state container; checkpoints embed it, save() writes it alone.
+  std::string state() const {
+    BinaryWriter w;
     w.str(name());
-    w.u64(shape_.sizes.size());
-    for (int s : shape_.sizes) w.u32(static_cast<std::uint32_t>(s));
-    w.u8(static_cast<std::uint8_t>(shape_.hidden));
-    w.u8(static_cast<std::uint8_t>(shape_.output));
+    write_shape(w, shape_);
     w.u64(static_cast<std::uint64_t>(generation_));
     for (int i = 0; i < 4; ++i) w.u64(rng_.state()[i]);
     w.u64(static_cast<std::uint64_t>(population_.cols()));
-    w.f32s(population_.data(), static_cast<std::size_t>(population_.size()));
-    w.f64s(last_fitness_);
+    write_genome(w, Eigen::Map<const Genome>(population_.data(), population_.size()));
     save_extra(w);
+    return encode_container(kStrategyStateKind, w.bytes());
   }
-  /// Reads a state written by save() of a strategy of the same kind, shape and population size;
-  /// throws FormatError otherwise. On error the strategy is left unchanged.
-  void load(BinaryReader& r) {
+  /// Restores a state() of a strategy of the same kind, shape and population size. Throws FormatError
+  /// starting with `what` otherwise; on any error the strategy is left unchanged.
+  void restore(const std::string& state_bytes, const std::string& what = "strategy state") {
+    BinaryReader r(decode_container(kStrategyStateKind, state_bytes, what), what);
     std::string kind = r.str();
     if (kind != name()) r.fail("state is for strategy '" + kind + "', not '" + name() + "'");
-    MlpShape s;
-    std::uint64_t layers = r.u64();
-    if (layers < 2 || layers > 64) r.fail("implausible layer count " + std::to_string(layers));
-    for (std::uint64_t i = 0; i < layers; ++i) s.sizes.push_back(static_cast<int>(r.u32()));
-    s.hidden = static_cast<Activation>(r.u8());
-    s.output = static_cast<Activation>(r.u8());
+    MlpShape s = read_shape(r);
     if (!(s == shape_)) r.fail("state is for a " + s.describe() + " net, this run uses " + shape_.describe());
-    auto gen = static_cast<int>(r.u64());
+    const std::uint64_t gen = r.u64();
+    if (gen > static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
+      r.fail("implausible generation " + std::to_string(gen));
     std::uint64_t st[4];
     for (auto& x : st) x = r.u64();
-    auto cols = static_cast<Eigen::Index>(r.u64());
-    if (cols != population_.cols())
+    const std::uint64_t cols = r.u64();
+    if (cols != static_cast<std::uint64_t>(population_.cols()))
       r.fail("state has population " + std::to_string(cols) + ", this run uses " + std::to_string(population_.cols()));
-    std::vector<float> pop = r.f32s();
-    if (static_cast<Eigen::Index>(pop.size()) != population_.size()) r.fail("population data has the wrong size");
-    std::vector<double> last = r.f64s();
+    Genome pop = read_genome(r, population_.size(), "population");
     load_extra(r);  // subclasses validate before anything below is committed
-    generation_ = gen;
+    r.expect_end();
+    generation_ = static_cast<int>(gen);
     rng_.set_state(st);
     population_ = Eigen::Map<Population>(pop.data(), population_.rows(), population_.cols());
-    last_fitness_ = std::move(last);
+    commit_extra();
+  }
+  /// Writes state() to `path` atomically.
+  void save(const std::filesystem::path& path) const { atomic_write_file(path, state()); }
+  /// Restores the state saved at `path` (see restore()).
+  void load(const std::filesystem::path& path) {
+    const std::string what = std::string(kStrategyStateKind.name) + " '" + path.string() + "'";
+    std::string bytes;
+    try {
+      bytes = read_file(path);
+    } catch (const FileError& e) {
+      throw FormatError(what + ": " + e.reason());
+    }
+    restore(bytes, what);
   }
 
  protected:
   /// Produces the next population from the current one and its fitness.
   virtual void breed(const std::vector<double>& fitness) = 0;
+  /// Appends the subclass's own state to state()'s payload.
   virtual void save_extra(BinaryWriter&) const {}
+  /// Reads and validates what save_extra wrote, keeping it aside: nothing may change yet.
   virtual void load_extra(BinaryReader&) {}
+  /// Adopts what load_extra read, once the whole state has been validated.
+  virtual void commit_extra() {}
 
   MlpShape shape_;
   Rng rng_;
   Population population_;
-  std::vector<double> last_fitness_;
   int generation_ = 0;
 
  private:
   void check_fitness(const std::vector<double>& f) const {
-    if (static_cast<Eigen::Index>(f.size()) != population_.cols())
-      throw std::invalid_argument("tell: got " + std::to_string(f.size()) + " fitness values for a population of " +
-                                  std::to_string(population_.cols()));
-    for (std::size_t i = 0; i < f.size(); ++i)
-      if (!std::isfinite(f[i]))
-        throw std::invalid_argument("tell: fitness of individual " + std::to_string(i) + " is not finite");
+    if (std::string problem = fitness_problem(f, population_.cols()); !problem.empty())
+      throw std::invalid_argument("tell: " + problem);
   }
 };
 

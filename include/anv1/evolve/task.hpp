@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "anv1/evolve/population.hpp"
-#include "anv1/evolve/thread_pool.hpp"
+#include "anv1/core/thread_pool.hpp"
 
 namespace anv1 {
 

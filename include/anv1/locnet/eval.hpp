@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "anv1/cells.hpp"
-#include "anv1/image.hpp"
+#include "anv1/core/cell.hpp"
+#include "anv1/core/image.hpp"
 #include "anv1/locnet/locnet.hpp"
 
 namespace anv1::locnet {

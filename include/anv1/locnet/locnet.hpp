@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "anv1/cells.hpp"
-#include "anv1/image.hpp"
+#include "anv1/core/cell.hpp"
+#include "anv1/core/image.hpp"
 
 namespace anv1::locnet {
 
@@ -27,10 +27,8 @@ struct ModelError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// An image file that cannot be read or decoded, or an Image whose fields disagree.
-struct ImageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+/// Images LocNet cannot use are anv1::ImageError (core/image.hpp).
+using anv1::ImageError;
 
 /// The model card (models/locnet.json): what the network expects and how it was made.
 struct ModelCard {
@@ -116,13 +114,5 @@ class LocNet {
   std::vector<Prediction> classify(const Image* images, int n);  // n >= 1 contiguous images
   std::unique_ptr<Impl> impl_;
 };
-
-/// Reads an image file (PNG, JPEG, ... as OpenCV's imgcodecs reads them) into an Image: RGB, gray
-/// (1 channel) or RGBA as stored; 16-bit files are scaled to 8 bits. Throws ImageError when the file
-/// is missing or cannot be decoded.
-Image load_image(const std::filesystem::path& path);
-
-/// Writes an RGB / gray / RGBA Image as PNG. Throws ImageError when it cannot be written.
-void save_png(const Image& image, const std::filesystem::path& path);
 
 }  // namespace anv1::locnet

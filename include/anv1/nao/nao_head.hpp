@@ -25,7 +25,7 @@
 #include <optional>
 #include <string>
 
-#include "anv1/env/head_robot.hpp"
+#include "anv1/core/head_robot.hpp"
 #include "anv1/nao/proxies.hpp"
 #include "anv1/nao/session.hpp"
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "anv1/image.hpp"
+#include "anv1/core/image.hpp"
 #include "anv1/nao/session.hpp"
 
 namespace anv1::nao {

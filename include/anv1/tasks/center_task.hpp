@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
-#include "anv1/cells.hpp"
-#include "anv1/env/head_robot.hpp"
+#include "anv1/core/cell.hpp"
+#include "anv1/core/head_robot.hpp"
 #include "anv1/evolve/mlp.hpp"
 #include "anv1/evolve/task.hpp"
 

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "anv1/evolve/rng.hpp"
+#include "anv1/core/rng.hpp"
 
 namespace anv1 {
 

@@ -1,7 +1,6 @@
 // OpenCV drawing of Flappy Bird games; OpenCV types stay in this file.
 #include "anv1/env/flappy_render.hpp"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -9,6 +8,8 @@
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+
+#include "anv1/imageio.hpp"
 
 namespace anv1 {
 
@@ -74,7 +75,7 @@ struct FlappyRecorder::Impl {
   cv::VideoWriter video;
   int frames = 0;
   int width = 0, height = 0;
-  cv::Mat bgr;  // the frame in OpenCV's channel order, reused from frame to frame
+  cv::Mat bgr;  // a video frame in OpenCV's channel order, reused from frame to frame
 };
 
 FlappyRecorder::FlappyRecorder(const std::filesystem::path& path, Kind kind, double fps) : impl_(std::make_unique<Impl>()) {
@@ -114,17 +115,14 @@ void FlappyRecorder::write(const Image& frame) {
   } else if (frame.width != s.width || frame.height != s.height) {
     throw std::invalid_argument("FlappyRecorder: frame size changed");
   }
-  cv::Mat rgb(frame.height, frame.width, CV_8UC3, const_cast<std::uint8_t*>(frame.data.data()));
-  cv::Mat& bgr = s.bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   if (s.kind == Kind::Video) {
-    s.video.write(bgr);
+    cv::Mat rgb(frame.height, frame.width, CV_8UC3, const_cast<std::uint8_t*>(frame.data.data()));
+    cv::cvtColor(rgb, s.bgr, cv::COLOR_RGB2BGR);
+    s.video.write(s.bgr);
   } else {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%06d.png", s.frames);
-    const auto file = s.path / name;
-    // cv::imwrite reports failure only through its return value.
-    if (!cv::imwrite(file.string(), bgr)) throw std::runtime_error("cannot write '" + file.string() + "'");
+    write_png(frame, s.path / name);
   }
   ++s.frames;
 }

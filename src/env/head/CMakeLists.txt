@@ -1,6 +1,6 @@
 # The MuJoCo head world (anv1::head): scene, offscreen OSMesa rendering, HeadRobot, and the LocNet
-# dataset generator. Links OSMesa only (never libEGL: MuJoCo 2.2 would pick EGL's loader, see
-# REFERENCE.md 5).
+# dataset generator. Links OSMesa only, never libEGL: MuJoCo 2.2's GL loader picks EGL whenever
+# libEGL is loaded in the process, and there is no EGL display on a headless machine.
 # The MJCF scene is compiled into the library so that an installed library works without the file.
 set(ANV1_HEAD_MJCF ${PROJECT_SOURCE_DIR}/models/head_world.xml)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ANV1_HEAD_MJCF})
@@ -15,6 +15,7 @@ add_library(anv1_head STATIC
 add_library(anv1::head ALIAS anv1_head)
 set_target_properties(anv1_head PROPERTIES EXPORT_NAME head POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(anv1_head
-  PUBLIC anv1::evolve
-  PRIVATE $<BUILD_INTERFACE:anv1_warnings> mujoco::mujoco PkgConfig::OSMESA opencv_core opencv_imgproc opencv_imgcodecs)
-install(TARGETS anv1_head EXPORT anv1Targets)
+  PUBLIC anv1::core
+  PRIVATE $<BUILD_INTERFACE:anv1_warnings> anv1::imageio mujoco::mujoco PkgConfig::OSMESA opencv_core opencv_imgproc
+          opencv_imgcodecs)
+anv1_install_component(head anv1_head)

@@ -1,6 +1,5 @@
 #include "anv1/env/head_dataset.hpp"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -15,8 +14,9 @@
 #include <sstream>
 #include <thread>
 
-#include "anv1/evolve/io.hpp"
-#include "anv1/evolve/rng.hpp"
+#include "anv1/core/files.hpp"
+#include "anv1/core/rng.hpp"
+#include "anv1/imageio.hpp"
 #include "validation.hpp"
 
 namespace anv1 {
@@ -231,7 +231,7 @@ DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(l
       Image img;
       for (long i = next++; i < c.count && !failed; i = next++) {
         DatasetSample s = make_dataset_sample(world, c, i, img);
-        write_png((out / s.file).string(), img);
+        write_png(img, out / s.file);
         if (i < n_sheet) sheet_images[static_cast<std::size_t>(i)] = img;
         sum.samples[static_cast<std::size_t>(i)] = std::move(s);
         const long d = ++done;
@@ -273,8 +273,7 @@ DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(l
       labels.push_back(std::to_string(static_cast<int>(s.cell)) + " " + cell_name(static_cast<int>(s.cell)) +
                        (s.pair >= 0 ? " *" : ""));
     }
-    write_png((out / "contact_sheet.png").string(),
-              contact_sheet(sheet_images, labels, c.sheet_columns, c.size < 96 ? 2 : 1));
+    write_png(contact_sheet(sheet_images, labels, c.sheet_columns, c.size < 96 ? 2 : 1), out / "contact_sheet.png");
   }
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::ostringstream js;
@@ -306,9 +305,8 @@ Image contact_sheet(const std::vector<Image>& images, const std::vector<std::str
     const Image& im = images[static_cast<std::size_t>(i)];
     if (im.width * scale != tw || im.height * scale != th || im.channels != 3)
       throw std::invalid_argument("contact_sheet: images must share one size and be RGB");
-    cv::Mat rgb(im.height, im.width, CV_8UC3, const_cast<std::uint8_t*>(im.data.data()));
-    cv::Mat big;
-    cv::resize(rgb, big, cv::Size(tw, th), 0, 0, cv::INTER_NEAREST);
+    const Image enlarged = enlarge(im, scale);
+    cv::Mat big(th, tw, CV_8UC3, const_cast<std::uint8_t*>(enlarged.data.data()));
     const int x = pad + (i % cols) * (tw + pad), y = pad + (i / cols) * (th + label_h + pad);
     big.copyTo(sheet(cv::Rect(x, y, tw, th)));
     // The 3x3 grid, faintly, so a reader can check the label.
@@ -321,31 +319,6 @@ Image contact_sheet(const std::vector<Image>& images, const std::vector<std::str
   }
   Image out(sheet.cols, sheet.rows, 3);
   std::memcpy(out.data.data(), sheet.data, out.data.size());
-  return out;
-}
-
-void write_png(const std::string& path, const Image& image) {
-  if (image.empty()) throw std::invalid_argument("write_png: empty image");
-  cv::Mat m;
-  if (image.channels == 3) {
-    cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.data.data()));
-    cv::cvtColor(rgb, m, cv::COLOR_RGB2BGR);
-  } else if (image.channels == 1) {
-    m = cv::Mat(image.height, image.width, CV_8UC1, const_cast<std::uint8_t*>(image.data.data()));
-  } else {
-    cv::Mat rgba(image.height, image.width, CV_8UC4, const_cast<std::uint8_t*>(image.data.data()));
-    cv::cvtColor(rgba, m, cv::COLOR_RGBA2BGRA);
-  }
-  // imwrite returns false (silently) for a missing folder: check.
-  if (!cv::imwrite(path, m)) throw std::runtime_error("cannot write PNG '" + path + "'");
-}
-
-Image read_png(const std::string& path) {
-  cv::Mat bgr = cv::imread(path, cv::IMREAD_COLOR);
-  if (bgr.empty()) throw std::runtime_error("cannot read image '" + path + "'");
-  Image out(bgr.cols, bgr.rows, 3);
-  cv::Mat rgb(bgr.rows, bgr.cols, CV_8UC3, out.data.data());
-  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
   return out;
 }
 

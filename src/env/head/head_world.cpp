@@ -10,7 +10,7 @@
 #include <sstream>
 #include <vector>
 
-#include "anv1/evolve/rng.hpp"
+#include "anv1/core/rng.hpp"
 #include "mujoco_errors.hpp"
 #include "validation.hpp"
 

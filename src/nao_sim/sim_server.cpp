@@ -21,7 +21,7 @@
 #include "anv1/nao/errors.hpp"
 #include "anv1/nao/proxies.hpp"
 #include "anv1/nao/session.hpp"
-#include "anv1/nao/sim.hpp"
+#include "anv1/nao_sim/sim.hpp"
 #include "anv1/nao/transport.hpp"
 
 namespace anv1::nao {

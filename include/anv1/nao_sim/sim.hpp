@@ -13,8 +13,8 @@
 #include <thread>
 #include <utility>
 
-#include "anv1/env/head_robot.hpp"
-#include "anv1/image.hpp"
+#include "anv1/core/head_robot.hpp"
+#include "anv1/core/image.hpp"
 #include "anv1/nao/message.hpp"
 
 namespace anv1::nao {

@@ -1,20 +1,11 @@
 #pragma once
-/// \file Atomic file writes and a small checked binary format (little-endian) for checkpoints and
-/// genome files. Readers never trust a length field: every read is bounds-checked.
+/// \file Little-endian binary records: a writer, and a reader that never trusts a length field
+/// (every read is bounds-checked, every count bounded by the bytes left before anything is allocated).
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <cstdint>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <string>
-#include <system_error>
 #include <vector>
 
 namespace anv1 {
@@ -23,54 +14,6 @@ namespace anv1 {
 struct FormatError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
-
-/// Replaces `path` with `bytes` atomically: writes a temporary file beside it, fsyncs it, renames it
-/// over the target and fsyncs the folder. A crash at any moment leaves either the old or the new file.
-inline void atomic_write_file(const std::filesystem::path& path, const std::string& bytes) {
-  namespace fs = std::filesystem;
-  fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
-  fs::path tmp = dir / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()));
-  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::system_error(errno, std::generic_category(), "cannot write '" + tmp.string() + "'");
-  const char* p = bytes.data();
-  std::size_t left = bytes.size();
-  while (left > 0) {
-    ssize_t n = ::write(fd, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw std::system_error(err, std::generic_category(), "cannot write '" + tmp.string() + "'");
-    }
-    p += n;
-    left -= static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    int err = errno;
-    ::unlink(tmp.c_str());
-    throw std::system_error(err, std::generic_category(), "cannot flush '" + tmp.string() + "'");
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    int err = errno;
-    ::unlink(tmp.c_str());
-    throw std::system_error(err, std::generic_category(), "cannot rename onto '" + path.string() + "'");
-  }
-  int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
-}
-
-/// Reads a whole file; throws std::runtime_error naming the file when it cannot be opened.
-inline std::string read_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open '" + path.string() + "'");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 /// 64-bit FNV-1a, used as a checksum that detects corrupted files.
 inline std::uint64_t fnv1a64(const void* data, std::size_t n, std::uint64_t h = 0xcbf29ce484222325ULL) {

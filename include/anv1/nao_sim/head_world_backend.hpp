@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "anv1/env/head_world.hpp"
-#include "anv1/nao/sim.hpp"
+#include "anv1/nao_sim/sim.hpp"
 
 namespace anv1::nao {
 
@@ -25,8 +25,8 @@ class HeadWorldBackend : public SimBackend {
   void set_yaw_target(double target, double fraction_max_speed) override;
   /// HeadWorld::step(seconds).
   void advance(double seconds) override;
-  /// The world's frame, resized to width x height (box filter for whole-number factors, else
-  /// nearest neighbour).
+  /// The world's frame, resized to width x height by area averaging (resize_area: a box filter for
+  /// the whole-number factors of NAOqi's resolutions).
   Image render(int width, int height) override;
   /// HeadWorld::yaw_limits().
   std::pair<double, double> yaw_limits() override;
@@ -42,8 +42,5 @@ class HeadWorldBackend : public SimBackend {
  private:
   std::unique_ptr<HeadWorld> world_;
 };
-
-/// Resizes an image: a box filter when both factors are whole numbers, else nearest neighbour.
-Image resize_image(const Image& in, int width, int height);
 
 }  // namespace anv1::nao

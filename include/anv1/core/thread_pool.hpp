@@ -12,6 +12,8 @@
 #include <thread>
 #include <vector>
 
+#include "anv1/core/validate.hpp"
+
 namespace anv1 {
 
 /// Runs index ranges on `threads` workers (the calling thread is one of them).
@@ -19,8 +21,7 @@ class ThreadPool {
  public:
   /// `threads` >= 1; 1 runs everything on the calling thread.
   explicit ThreadPool(int threads = 1) {
-    if (threads < 1 || threads > 1024)
-      throw std::invalid_argument("ThreadPool.threads must be in 1..1024, got " + std::to_string(threads));
+    require_in("ThreadPool.threads", threads, 1, 1024);
     for (int i = 1; i < threads; ++i) workers_.emplace_back([this, i] { worker_loop(i); });
   }
   ~ThreadPool() {

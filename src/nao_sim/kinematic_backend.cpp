@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "anv1/nao/sim.hpp"
+#include "anv1/nao_sim/sim.hpp"
 
 namespace anv1::nao {
 

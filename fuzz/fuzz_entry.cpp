@@ -1,5 +1,5 @@
-// The decoders' fuzz entry point (see fuzz.hpp).
-#include "anv1/nao/fuzz.hpp"
+// The decoders' fuzz entry point (see fuzz_entry.hpp).
+#include "fuzz_entry.hpp"
 
 #include <string_view>
 

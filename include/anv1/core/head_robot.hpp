@@ -7,8 +7,8 @@
 #include <optional>
 #include <string>
 
-#include "anv1/cells.hpp"
-#include "anv1/image.hpp"
+#include "anv1/core/cell.hpp"
+#include "anv1/core/image.hpp"
 
 namespace anv1 {
 

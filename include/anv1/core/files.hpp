@@ -1,0 +1,118 @@
+#pragma once
+/// \file Whole-file reads and atomic whole-file writes (POSIX). Every anv1 file goes through these two.
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+
+namespace anv1 {
+
+/// The largest file read_file accepts unless told otherwise: 4 GiB, far above any anv1 file (a
+/// checkpoint of 100,000 individuals of 251 parameters is about 100 MB).
+inline constexpr std::uint64_t kMaxFileBytes = 4ULL << 30;
+
+/// A file that cannot be read as asked. what() is "'<path>': <reason>"; reason() alone lets a caller
+/// put its own name for the file in front ("checkpoint '<path>': <reason>").
+class FileError : public std::runtime_error {
+ public:
+  FileError(const std::filesystem::path& path, std::string reason)
+      : std::runtime_error("'" + path.string() + "': " + reason), reason_(std::move(reason)) {}
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string reason_;
+};
+
+namespace detail {
+inline std::string errno_text(int err) { return std::generic_category().message(err); }
+}  // namespace detail
+
+/// Replaces `path` with `bytes` atomically: writes a temporary file beside it, fsyncs it, renames it
+/// over the target and fsyncs the folder. A crash at any moment leaves either the old or the new file.
+inline void atomic_write_file(const std::filesystem::path& path, const std::string& bytes) {
+  namespace fs = std::filesystem;
+  fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  fs::path tmp = dir / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()));
+  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::system_error(errno, std::generic_category(), "cannot write '" + tmp.string() + "'");
+  const char* p = bytes.data();
+  std::size_t left = bytes.size();
+  while (left > 0) {
+    ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      int err = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw std::system_error(err, std::generic_category(), "cannot write '" + tmp.string() + "'");
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    int err = errno;
+    ::unlink(tmp.c_str());
+    throw std::system_error(err, std::generic_category(), "cannot flush '" + tmp.string() + "'");
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    int err = errno;
+    ::unlink(tmp.c_str());
+    throw std::system_error(err, std::generic_category(), "cannot rename onto '" + path.string() + "'");
+  }
+  int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+}
+
+/// Reads a whole regular file of at most `max_bytes`. Throws FileError when it cannot be opened, is not a
+/// regular file (a folder, a FIFO, a device such as /dev/zero) or is larger, so a read never blocks on a
+/// pipe and never allocates more than the file's size.
+inline std::string read_file(const std::filesystem::path& path, std::uint64_t max_bytes = kMaxFileBytes) {
+  // O_NONBLOCK: opening a FIFO with no writer must not wait; the type is checked right after.
+  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) throw FileError(path, "cannot open (" + detail::errno_text(errno) + ")");
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    int err = errno;
+    ::close(fd);
+    throw FileError(path, "cannot stat (" + detail::errno_text(err) + ")");
+  }
+  if (!S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw FileError(path, S_ISDIR(st.st_mode) ? "is a folder, not a file" : "is not a regular file");
+  }
+  const auto size = static_cast<std::uint64_t>(st.st_size);
+  if (size > max_bytes) {
+    ::close(fd);
+    throw FileError(path, "is " + std::to_string(size) + " bytes, more than the " + std::to_string(max_bytes) +
+                              " accepted");
+  }
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  std::size_t got = 0;
+  while (got < bytes.size()) {
+    ssize_t n = ::read(fd, &bytes[got], bytes.size() - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      int err = errno;
+      ::close(fd);
+      throw FileError(path, "cannot read (" + detail::errno_text(err) + ")");
+    }
+    if (n == 0) break;  // the file shrank while being read: return what it holds now
+    got += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  bytes.resize(got);
+  return bytes;
+}
+
+}  // namespace anv1

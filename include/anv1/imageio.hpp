@@ -1,0 +1,39 @@
+#pragma once
+/// \file Image files and resizing for anv1::Image: the one place that reads and writes pictures (PNG
+/// out; PNG, JPEG and the other formats OpenCV decodes in). OpenCV stays inside the implementation.
+
+#include <filesystem>
+#include <string>
+
+#include "anv1/core/image.hpp"
+
+namespace anv1 {
+
+/// Reads an image file as 8-bit RGB (3 channels), gray (1) or RGBA (4), as stored; gray + alpha keeps
+/// the gray, 16-bit files are scaled to 8 bits. Throws ImageError naming the file when it is missing,
+/// not a regular file, larger than 256 MiB, or not a decodable image.
+Image read_image(const std::filesystem::path& path);
+
+/// Decodes image file bytes (see read_image); `what` names them in errors.
+Image decode_image(const std::string& bytes, const std::string& what);
+
+/// Writes `image` as PNG, atomically (a temporary file renamed over `path`). Throws ImageError when
+/// the image breaks its invariant or the file cannot be written (a missing folder included).
+void write_png(const Image& image, const std::filesystem::path& path);
+
+/// The PNG file bytes of `image`.
+std::string encode_png(const Image& image);
+
+/// Resizes by area averaging: each output pixel is the mean of the input pixels it covers (a box
+/// filter for whole-number factors, as a camera's downscaler does), rounded to nearest. The one resize
+/// of the project (LocNet's input, the NAO simulator's smaller resolutions). Upscaling falls back to
+/// bilinear interpolation. Throws ImageError for an invalid image or a size below 1.
+Image resize_area(const Image& image, int width, int height);
+
+/// Enlarges by a whole factor, each pixel becoming a factor x factor block (for pictures people look at).
+Image enlarge(const Image& image, int factor);
+
+/// The same pixels with 3 channels: gray is repeated, alpha dropped.
+Image to_rgb(const Image& image);
+
+}  // namespace anv1

@@ -1,0 +1,126 @@
+// Image files and resizing on OpenCV (see imageio.hpp). OpenCV holds BGR; anv1::Image holds RGB.
+#include "anv1/imageio.hpp"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cstring>
+#include <vector>
+
+#include "anv1/core/files.hpp"
+
+namespace anv1 {
+namespace {
+
+// Files larger than this are not read: a 4096 x 4096 RGBA PNG is at most about 64 MiB.
+constexpr std::uint64_t kMaxImageFileBytes = 256ULL << 20;
+
+// A view of the image's bytes as a Mat (no copy).
+cv::Mat view(const Image& image) {
+  return cv::Mat(image.height, image.width, CV_8UC(image.channels), const_cast<std::uint8_t*>(image.data.data()));
+}
+
+Image from_mat(const cv::Mat& m) {
+  Image out(m.cols, m.rows, m.channels());
+  const std::size_t row = static_cast<std::size_t>(m.cols) * m.channels();
+  for (int y = 0; y < m.rows; ++y) std::memcpy(out.data.data() + y * row, m.ptr<std::uint8_t>(y), row);
+  return out;
+}
+
+}  // namespace
+
+Image decode_image(const std::string& bytes, const std::string& what) {
+  if (bytes.empty()) throw ImageError(what + " is empty");
+  cv::Mat m;
+  try {
+    m = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data())),
+                     cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw ImageError(what + " cannot be decoded: " + e.msg);
+  }
+  if (m.empty()) throw ImageError(what + " cannot be decoded (not an image, or damaged)");
+  if (m.depth() == CV_16U) {
+    cv::Mat m8;
+    m.convertTo(m8, CV_8U, 1.0 / 257.0);
+    m = m8;
+  } else if (m.depth() != CV_8U) {
+    throw ImageError(what + " has an unsupported pixel depth");
+  }
+  cv::Mat conv;
+  switch (m.channels()) {
+    case 1: conv = m; break;
+    case 2: cv::extractChannel(m, conv, 0); break;  // gray + alpha: keep gray
+    case 3: cv::cvtColor(m, conv, cv::COLOR_BGR2RGB); break;
+    case 4: cv::cvtColor(m, conv, cv::COLOR_BGRA2RGBA); break;
+    default: throw ImageError(what + " has " + std::to_string(m.channels()) + " channels");
+  }
+  return from_mat(conv);
+}
+
+Image read_image(const std::filesystem::path& path) {
+  const std::string what = "image '" + path.string() + "'";
+  std::string bytes;
+  try {
+    bytes = read_file(path, kMaxImageFileBytes);
+  } catch (const FileError& e) {
+    throw ImageError(what + ": " + e.reason());
+  }
+  return decode_image(bytes, what);
+}
+
+std::string encode_png(const Image& image) {
+  image.validate("write_png");
+  cv::Mat src = view(image), bgr;
+  if (image.channels == 3)
+    cv::cvtColor(src, bgr, cv::COLOR_RGB2BGR);
+  else if (image.channels == 4)
+    cv::cvtColor(src, bgr, cv::COLOR_RGBA2BGRA);
+  else
+    bgr = src;
+  std::vector<unsigned char> buf;
+  try {
+    if (!cv::imencode(".png", bgr, buf)) throw ImageError("write_png: the PNG encoder failed");
+  } catch (const cv::Exception& e) {
+    throw ImageError("write_png: " + e.msg);
+  }
+  return std::string(buf.begin(), buf.end());
+}
+
+void write_png(const Image& image, const std::filesystem::path& path) {
+  const std::string bytes = encode_png(image);
+  try {
+    atomic_write_file(path, bytes);
+  } catch (const std::exception& e) {
+    throw ImageError("cannot write '" + path.string() + "': " + e.what());
+  }
+}
+
+Image resize_area(const Image& image, int width, int height) {
+  image.validate("resize_area");
+  if (width < 1 || height < 1)
+    throw ImageError("resize_area: size must be >= 1, got " + std::to_string(width) + "x" + std::to_string(height));
+  if (width == image.width && height == image.height) return image;
+  cv::Mat out;
+  cv::resize(view(image), out, cv::Size(width, height), 0, 0, cv::INTER_AREA);
+  return from_mat(out);
+}
+
+Image enlarge(const Image& image, int factor) {
+  image.validate("enlarge");
+  if (factor < 1 || factor > 64) throw ImageError("enlarge: factor must be in 1..64, got " + std::to_string(factor));
+  if (factor == 1) return image;
+  cv::Mat out;
+  cv::resize(view(image), out, cv::Size(image.width * factor, image.height * factor), 0, 0, cv::INTER_NEAREST);
+  return from_mat(out);
+}
+
+Image to_rgb(const Image& image) {
+  image.validate("to_rgb");
+  if (image.channels == 3) return image;
+  cv::Mat out;
+  cv::cvtColor(view(image), out, image.channels == 1 ? cv::COLOR_GRAY2RGB : cv::COLOR_RGBA2RGB);
+  return from_mat(out);
+}
+
+}  // namespace anv1

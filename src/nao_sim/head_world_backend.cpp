@@ -1,0 +1,34 @@
+// The MuJoCo head world behind the simulated NAO.
+#include "anv1/nao_sim/head_world_backend.hpp"
+
+#include "anv1/imageio.hpp"
+
+#include <stdexcept>
+
+namespace anv1::nao {
+
+HeadWorldConfig HeadWorldBackend::default_config() {
+  HeadWorldConfig c;
+  c.width = 640;
+  c.height = 480;
+  c.fovy_deg = 47.6;
+  return c;
+}
+
+HeadWorldBackend::HeadWorldBackend(HeadWorldConfig config) : world_(std::make_unique<HeadWorld>(std::move(config))) {}
+HeadWorldBackend::~HeadWorldBackend() = default;
+
+double HeadWorldBackend::yaw() { return world_->yaw(); }
+void HeadWorldBackend::set_yaw_target(double t, double f) { world_->set_yaw_target(t, f); }
+void HeadWorldBackend::advance(double s) { world_->step(s); }
+std::pair<double, double> HeadWorldBackend::yaw_limits() { return world_->yaw_limits(); }
+double HeadWorldBackend::max_yaw_velocity() { return world_->config().max_speed; }
+bool HeadWorldBackend::reset_scene(StartSide side, std::uint64_t seed) {
+  world_->reset(side, seed);
+  return true;
+}
+std::optional<GroundTruth> HeadWorldBackend::ground_truth() { return world_->ground_truth(); }
+
+Image HeadWorldBackend::render(int width, int height) { return resize_area(world_->render(), width, height); }
+
+}  // namespace anv1::nao
