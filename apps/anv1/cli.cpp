@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 #include <thread>
 
@@ -48,10 +47,10 @@ void write_json(const std::filesystem::path& path, const nlohmann::json& j) {
 }
 
 nlohmann::json read_json(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open '" + path.string() + "'");
+  // Run folders' JSON files are small; 64 MiB bounds a file that is not one.
+  const std::string text = anv1::read_file(path, 64ULL << 20);
   try {
-    return nlohmann::json::parse(in);
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error("'" + path.string() + "' is not valid JSON: " + e.what());
   }

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "anv1/env/flappy.hpp"
+#include "anv1/env/flappy_game.hpp"
 #include "anv1/env/flappy_render.hpp"
 #include "anv1/evolve/anv1_strategy.hpp"
 #include "anv1/evolve/batchu_strategy.hpp"

@@ -122,7 +122,7 @@ void run_locnet_eval(const EvalOptions& o) {
 
   locnet::LocNet net = open_model(o.common);
   Progress bar("locnet eval", static_cast<long>(items.size()));
-  locnet::Evaluation e = locnet::evaluate(net, items, o.common.batch, [&bar](long done) { bar.update(done); });
+  locnet::ClassificationReport e = locnet::evaluate(net, items, o.common.batch, [&bar](long done) { bar.update(done); });
   bar.finish();
   write_png(locnet::confusion_image(e), png);
 

@@ -18,7 +18,7 @@
 #include <thread>
 #include <vector>
 
-#include "anv1/env/flappy.hpp"
+#include "anv1/env/flappy_game.hpp"
 #include "anv1/evolve/population.hpp"
 #include "anv1/core/rng.hpp"
 #include "anv1/core/thread_pool.hpp"

@@ -1,13 +1,13 @@
-// Evaluation of LocNet on a labelled folder; the confusion matrix as text and as an image.
+// Evaluating LocNet on a labelled folder; the confusion matrix as text and as an image.
 #include "anv1/locnet/eval.hpp"
 
+#include "anv1/core/files.hpp"
 #include "anv1/imageio.hpp"
 
 #include <algorithm>
 #include <cctype>
 #include <cstdlib>
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -52,12 +52,20 @@ std::string lower(std::string s) {
 // Column labels of the confusion matrix, in anv1::Cell order.
 const char* const kShortNames[kNumCells] = {"TL", "TC", "TR", "L", "C", "R", "BL", "BC", "BR", "none"};
 
+// labels.csv of a million images is about 40 MB.
+constexpr std::uint64_t kMaxLabelsBytes = 256ULL << 20;
+
 }  // namespace
 
 std::vector<LabeledImage> read_labels(const std::filesystem::path& dir) {
   const auto path = dir / "labels.csv";
-  std::ifstream in(path);
-  if (!in) throw LabelsError("'" + path.string() + "' cannot be opened (a folder of `anv1 dataset` holds one)");
+  std::string text;
+  try {
+    text = read_file(path, kMaxLabelsBytes);
+  } catch (const FileError& e) {
+    throw LabelsError(std::string(e.what()) + " (a folder of `anv1 dataset` holds a labels.csv)");
+  }
+  std::istringstream in(text);
   std::string line;
   std::vector<std::vector<std::string>> rows;
   std::vector<long> line_no;
@@ -102,11 +110,11 @@ std::vector<LabeledImage> read_labels(const std::filesystem::path& dir) {
   return out;
 }
 
-Evaluation tally(const std::vector<Cell>& labels, const std::vector<Cell>& predicted) {
+ClassificationReport tally(const std::vector<Cell>& labels, const std::vector<Cell>& predicted) {
   if (labels.size() != predicted.size())
     throw std::invalid_argument("tally: " + std::to_string(labels.size()) + " labels but " +
                                 std::to_string(predicted.size()) + " predictions");
-  Evaluation e;
+  ClassificationReport e;
   for (std::size_t i = 0; i < labels.size(); ++i) {
     auto t = static_cast<std::size_t>(labels[i]), p = static_cast<std::size_t>(predicted[i]);
     e.confusion[t][p]++;
@@ -120,7 +128,7 @@ Evaluation tally(const std::vector<Cell>& labels, const std::vector<Cell>& predi
   return e;
 }
 
-Evaluation evaluate(LocNet& net, const std::vector<LabeledImage>& items, int batch,
+ClassificationReport evaluate(LocNet& net, const std::vector<LabeledImage>& items, int batch,
                     const std::function<void(long)>& progress) {
   if (batch < 1) throw std::invalid_argument("evaluate: batch must be >= 1, got " + std::to_string(batch));
   std::vector<Cell> labels, predicted;
@@ -140,7 +148,7 @@ Evaluation evaluate(LocNet& net, const std::vector<LabeledImage>& items, int bat
   return tally(labels, predicted);
 }
 
-std::string confusion_text(const Evaluation& e) {
+std::string confusion_text(const ClassificationReport& e) {
   std::ostringstream os;
   char buf[64];
   std::snprintf(buf, sizeof buf, "accuracy %.4f (%ld/%ld)\n", e.accuracy, e.correct, e.total);
@@ -171,7 +179,7 @@ std::string confusion_text(const Evaluation& e) {
   return os.str();
 }
 
-Image confusion_image(const Evaluation& e, int cell_px) {
+Image confusion_image(const ClassificationReport& e, int cell_px) {
   if (cell_px < 24 || cell_px > 200)
     throw std::invalid_argument("confusion_image: cell_px must be in [24, 200], got " + std::to_string(cell_px));
   const int left = cell_px * 3, top = cell_px + cell_px / 2 + 24, right = cell_px * 2;

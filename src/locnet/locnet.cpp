@@ -4,13 +4,13 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <fstream>
-#include <iterator>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/dnn.hpp>
 
+#include "anv1/core/files.hpp"
+#include "anv1/core/validate.hpp"
 #include "anv1/imageio.hpp"
 
 namespace anv1::locnet {
@@ -47,16 +47,20 @@ std::array<float, 3> get_triple(const json& j, const char* key, const std::files
   return {v[0].get<float>(), v[1].get<float>(), v[2].get<float>()};
 }
 
+// A model card is a few hundred bytes of JSON.
+constexpr std::uint64_t kMaxCardBytes = 1ULL << 20;
+// Model files above this are refused before reading: the shipped LocNet is about 1 MB.
+constexpr std::uint64_t kMaxModelBytes = 512ULL << 20;
+
 std::vector<char> read_bytes(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw ModelError("model file '" + path.string() + "' does not exist or is not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ModelError("cannot open model file '" + path.string() + "'");
-  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw ModelError("cannot read model file '" + path.string() + "'");
+  std::string bytes;
+  try {
+    bytes = read_file(path, kMaxModelBytes);
+  } catch (const FileError& e) {
+    throw ModelError("model file '" + path.string() + "' " + e.reason());
+  }
   if (bytes.empty()) throw ModelError("model file '" + path.string() + "' is empty");
-  return bytes;
+  return std::vector<char>(bytes.begin(), bytes.end());
 }
 
 // cv::setNumThreads is process-wide and not meant to race with itself.
@@ -68,11 +72,15 @@ std::mutex& threads_mutex() {
 }  // namespace
 
 ModelCard read_card(const std::filesystem::path& card_path) {
-  std::ifstream in(card_path);
-  if (!in) throw ModelError("model card '" + card_path.string() + "' cannot be opened");
+  std::string text;
+  try {
+    text = read_file(card_path, kMaxCardBytes);
+  } catch (const FileError& e) {
+    throw ModelError("model card '" + card_path.string() + "' " + e.reason());
+  }
   json j;
   try {
-    j = json::parse(in);
+    j = json::parse(text);
   } catch (const json::exception& e) {
     card_fail(card_path, std::string("not valid JSON: ") + e.what());
   }
@@ -227,17 +235,13 @@ struct LocNet::Impl {
   }
 };
 
-namespace {
-void validate(const LocNetConfig& c) {
-  if (c.card.empty()) throw std::invalid_argument("LocNetConfig.card: the model card path is required");
-  if (c.threads < 0 || c.threads > 256)
-    throw std::invalid_argument("LocNetConfig.threads must be in [0, 256] (0 = leave OpenCV's setting), got " +
-                                std::to_string(c.threads));
+void LocNetConfig::validate() const {
+  require(!card.empty(), "LocNetConfig.card", "a model card path", "an empty path");
+  require_in("LocNetConfig.threads", threads, 0, 256);
 }
-}  // namespace
 
 LocNet::LocNet(const LocNetConfig& config) {
-  validate(config);
+  config.validate();
   ModelCard card = read_card(config.card);
   auto bytes = std::make_shared<const std::vector<char>>(read_bytes(card.model_path));
   if (config.verify_sha256) {

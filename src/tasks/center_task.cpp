@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "anv1/core/rng.hpp"
+#include "anv1/core/validate.hpp"
 
 namespace anv1 {
 
@@ -59,12 +60,9 @@ HeadCommand best_action(const RewardFn& reward, Cell cell) {
 }
 
 void CenterConfig::validate() const {
-  if (episodes < 1 || episodes > 1000)
-    throw std::invalid_argument("center.episodes must be in 1..1000, got " + std::to_string(episodes));
-  if (hidden < 1 || hidden > 1024)
-    throw std::invalid_argument("center.hidden must be in 1..1024, got " + std::to_string(hidden));
-  if (!(step_reward > 0.0))
-    throw std::invalid_argument("center.step_reward must be > 0, got " + std::to_string(step_reward));
+  require_in("CenterConfig.episodes", episodes, 1, 1000);
+  require_in("CenterConfig.hidden", hidden, 1, 1024);
+  require_above("CenterConfig.step_reward", step_reward, 0.0);
   reward_by_name(reward);
 }
 

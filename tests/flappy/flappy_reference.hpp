@@ -7,7 +7,7 @@
 #include <unordered_set>
 #include <vector>
 
-#include "anv1/env/flappy.hpp"
+#include "anv1/env/flappy_game.hpp"
 
 namespace anv1::test {
 

@@ -7,7 +7,7 @@
 #include <functional>
 #include <string>
 
-#include "anv1/env/flappy.hpp"
+#include "anv1/env/flappy_game.hpp"
 #include "anv1/core/rng.hpp"
 #include "flappy_reference.hpp"
 

@@ -1,4 +1,4 @@
-// Evaluation: labels.csv parsing, tallies, the confusion matrix as text and image, a folder run.
+// LocNet evaluation: labels.csv parsing, tallies, the confusion matrix as text and image, a folder run.
 #include <gtest/gtest.h>
 
 #include "support/temp_dir.hpp"
@@ -71,7 +71,7 @@ TEST(LocNetLabels, BadRowsNameTheLine) {
 TEST(LocNetTally, CountsConfusionAndRecall) {
   std::vector<Cell> t = {Cell::Left, Cell::Left, Cell::Left, Cell::Right, Cell::None};
   std::vector<Cell> p = {Cell::Left, Cell::Center, Cell::Left, Cell::Right, Cell::Right};
-  Evaluation e = tally(t, p);
+  ClassificationReport e = tally(t, p);
   EXPECT_EQ(e.total, 5);
   EXPECT_EQ(e.correct, 3);
   EXPECT_DOUBLE_EQ(e.accuracy, 0.6);
@@ -85,7 +85,7 @@ TEST(LocNetTally, CountsConfusionAndRecall) {
 }
 
 TEST(LocNetTally, TextTableHasEveryClassAndCount) {
-  Evaluation e = tally({Cell::TopLeft, Cell::BottomRight, Cell::BottomRight}, {Cell::TopLeft, Cell::None, Cell::BottomRight});
+  ClassificationReport e = tally({Cell::TopLeft, Cell::BottomRight, Cell::BottomRight}, {Cell::TopLeft, Cell::None, Cell::BottomRight});
   std::string s = confusion_text(e);
   EXPECT_NE(s.find("accuracy 0.6667 (2/3)"), std::string::npos) << s;
   for (const char* n : kCellNames) EXPECT_NE(s.find(n), std::string::npos) << n;
@@ -96,7 +96,7 @@ TEST(LocNetTally, TextTableHasEveryClassAndCount) {
 }
 
 TEST(LocNetTally, ConfusionImageShadesTheCells) {
-  Evaluation e = tally({Cell::Center, Cell::Center}, {Cell::Center, Cell::Center});
+  ClassificationReport e = tally({Cell::Center, Cell::Center}, {Cell::Center, Cell::Center});
   Image img = confusion_image(e, 40);
   EXPECT_EQ(img.channels, 3);
   EXPECT_GT(img.width, 10 * 40);
@@ -129,7 +129,7 @@ TEST(LocNetEvaluate, FolderRunScoresTheRecordedClasses) {
   csv.close();
   LocNet net(LocNetConfig{kSource / "models" / "locnet.json", 1, true});
   for (int batch : {1, 4, 64}) {
-    Evaluation e = evaluate(net, read_labels(t.path), batch);
+    ClassificationReport e = evaluate(net, read_labels(t.path), batch);
     EXPECT_EQ(e.total, n);
     EXPECT_EQ(e.correct, n - 1) << "batch " << batch;
   }

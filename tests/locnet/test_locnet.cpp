@@ -284,18 +284,18 @@ TEST(LocNetErrors, ConfigFieldsAreValidated) {
     FAIL() << "threads -1 accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("threads"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("[0, 256]"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("LocNetConfig.threads must be in 0..256, got"), std::string::npos);
   }
   EXPECT_THROW(LocNet(LocNetConfig{kCard, 257, true}), std::invalid_argument);
 }
 
 TEST(LocNetErrors, MissingCardOrModelIsAModelError) {
   TempDir t;
-  EXPECT_NE(model_error_of([&] { LocNet(LocNetConfig{t.path / "nope.json", 1, true}); }).find("cannot be opened"),
+  EXPECT_NE(model_error_of([&] { LocNet(LocNetConfig{t.path / "nope.json", 1, true}); }).find("cannot open"),
             std::string::npos);
   auto card = copy_model(t.path);
   fs::remove(t.path / "locnet.onnx");
-  EXPECT_NE(model_error_of([&] { LocNet(LocNetConfig{card, 1, true}); }).find("does not exist"), std::string::npos);
+  EXPECT_NE(model_error_of([&] { LocNet(LocNetConfig{card, 1, true}); }).find("locnet.onnx' cannot open (No such file or directory)"), std::string::npos);
 }
 
 TEST(LocNetErrors, TruncatedModelIsRefusedBySha256) {

@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "anv1/env/flappy.hpp"
+#include "anv1/env/flappy_game.hpp"
 #include "anv1/core/image.hpp"
 
 namespace anv1 {

@@ -32,7 +32,7 @@ struct LabeledImage {
 std::vector<LabeledImage> read_labels(const std::filesystem::path& dir);
 
 /// Results of an evaluation. Rows of `confusion` are the true class, columns the predicted class.
-struct Evaluation {
+struct ClassificationReport {
   long total = 0;
   long correct = 0;
   double accuracy = 0;                                     ///< correct / total
@@ -43,18 +43,18 @@ struct Evaluation {
 
 /// Classifies every image (in batches of `batch`, >= 1) and tallies the results. `progress(done)`
 /// (optional) is called after each batch with the number of images classified so far.
-Evaluation evaluate(LocNet& net, const std::vector<LabeledImage>& items, int batch = 64,
+ClassificationReport evaluate(LocNet& net, const std::vector<LabeledImage>& items, int batch = 64,
                     const std::function<void(long)>& progress = {});
 
 /// Tallies predictions against labels (the same length, else std::invalid_argument).
-Evaluation tally(const std::vector<Cell>& labels, const std::vector<Cell>& predicted);
+ClassificationReport tally(const std::vector<Cell>& labels, const std::vector<Cell>& predicted);
 
 /// The confusion matrix as an aligned text table with class names (rows true, columns predicted),
 /// followed by per-class accuracy.
-std::string confusion_text(const Evaluation& e);
+std::string confusion_text(const ClassificationReport& e);
 
 /// The confusion matrix as an RGB image: row-normalised shades, counts in each cell, class names,
 /// accuracy in the title. `cell_px` in [24, 200].
-Image confusion_image(const Evaluation& e, int cell_px = 56);
+Image confusion_image(const ClassificationReport& e, int cell_px = 56);
 
 }  // namespace anv1::locnet

@@ -64,6 +64,8 @@ struct LocNetConfig {
   /// OpenCV's current setting. 1 suits callers that run one LocNet per worker thread.
   int threads = 1;
   bool verify_sha256 = true;   ///< refuse a model whose sha256 differs from the card's
+  /// Throws ConfigError naming the field (LocNetConfig.<field>) and its range.
+  void validate() const;
 };
 
 /// One classification.

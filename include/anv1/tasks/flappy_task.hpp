@@ -13,7 +13,7 @@
 #include <functional>
 #include <vector>
 
-#include "anv1/env/flappy.hpp"
+#include "anv1/env/flappy_game.hpp"
 #include "anv1/evolve/mlp.hpp"
 #include "anv1/evolve/population.hpp"
 #include "anv1/evolve/task.hpp"

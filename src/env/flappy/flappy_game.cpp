@@ -1,5 +1,5 @@
-// The Flappy Bird world on Box2D 2.4. See include/anv1/env/flappy.hpp for the units and the frame order.
-#include "anv1/env/flappy.hpp"
+// The Flappy Bird world on Box2D 2.4. See include/anv1/env/flappy_game.hpp for the units and the frame order.
+#include "anv1/env/flappy_game.hpp"
 
 #include <box2d/box2d.h>
 
@@ -10,6 +10,7 @@
 #include <string>
 
 #include "anv1/core/rng.hpp"
+#include "anv1/core/validate.hpp"
 
 namespace anv1 {
 
@@ -35,19 +36,15 @@ int death_rank(FlappyDeath d) {
   return 0;
 }
 
-std::string num(double v) {
-  std::string s = std::to_string(v);
-  while (s.size() > 1 && s.back() == '0') s.pop_back();
-  if (!s.empty() && s.back() == '.') s.pop_back();
-  return s;
-}
+std::string num(double v) { return format_number(v); }
 
-void require(bool ok, const char* field, const std::string& range, double got) {
-  if (!ok) throw std::invalid_argument(std::string("FlappyConfig.") + field + " must be " + range + ", got " + num(got));
+// ConfigError("FlappyConfig.<field> must be <range>, got <value>") unless ok.
+void require_field(bool ok, const char* field, const std::string& range, double got) {
+  require(ok, std::string("FlappyConfig.") + field, range, num(got));
 }
 
 void require_positive(float v, const char* field, float max = 1e6f) {
-  require(std::isfinite(v) && v > 0.0f && v <= max, field, "in (0, " + num(max) + "]", v);
+  require_field(std::isfinite(v) && v > 0.0f && v <= max, field, "in (0, " + num(max) + "]", v);
 }
 
 }  // namespace
@@ -55,58 +52,58 @@ void require_positive(float v, const char* field, float max = 1e6f) {
 void FlappyConfig::validate() const {
   require_positive(screen_width, "screen_width", 10000.0f);
   require_positive(screen_height, "screen_height", 10000.0f);
-  require(std::isfinite(ground_y) && ground_y > 0.0f && ground_y <= screen_height, "ground_y",
+  require_field(std::isfinite(ground_y) && ground_y > 0.0f && ground_y <= screen_height, "ground_y",
           "in (0, screen_height = " + num(screen_height) + "]", ground_y);
-  require(std::isfinite(ground_margin) && ground_margin >= 0.0f && ground_margin < ground_y, "ground_margin",
+  require_field(std::isfinite(ground_margin) && ground_margin >= 0.0f && ground_margin < ground_y, "ground_margin",
           "in [0, ground_y)", ground_margin);
   require_positive(bird_width, "bird_width", 1000.0f);
   require_positive(bird_height, "bird_height", 1000.0f);
-  require(std::isfinite(bird_x) && bird_x >= 0.0f && bird_x + bird_width <= screen_width, "bird_x",
+  require_field(std::isfinite(bird_x) && bird_x >= 0.0f && bird_x + bird_width <= screen_width, "bird_x",
           "in [0, screen_width - bird_width = " + num(screen_width - bird_width) + "]", bird_x);
   const float lowest_start = ground_y - ground_margin - bird_height;
-  require(std::isfinite(bird_start_y) && bird_start_y >= 0.0f && bird_start_y < lowest_start, "bird_start_y",
+  require_field(std::isfinite(bird_start_y) && bird_start_y >= 0.0f && bird_start_y < lowest_start, "bird_start_y",
           "in [0, ground_y - ground_margin - bird_height = " + num(lowest_start) + ") so the bird starts alive",
           bird_start_y);
-  require(std::isfinite(pixels_per_meter) && pixels_per_meter >= 1.0f && pixels_per_meter <= 1000.0f,
+  require_field(std::isfinite(pixels_per_meter) && pixels_per_meter >= 1.0f && pixels_per_meter <= 1000.0f,
           "pixels_per_meter", "in [1, 1000]", pixels_per_meter);
-  require(std::isfinite(time_step) && time_step > 0.0f && time_step <= 1.0f, "time_step", "in (0, 1] s", time_step);
+  require_field(std::isfinite(time_step) && time_step > 0.0f && time_step <= 1.0f, "time_step", "in (0, 1] s", time_step);
   // Box2D clamps a body's translation to b2_maxTranslation (2 m) per step; keep every speed below it.
   const float max_speed = 2.0f * pixels_per_meter * 0.99f;
   auto speed = [&](float v, const char* field) {
-    require(std::isfinite(v) && std::abs(v) <= max_speed, field,
+    require_field(std::isfinite(v) && std::abs(v) <= max_speed, field,
             "finite with |value| <= " + num(max_speed) + " px/frame (Box2D's 2 m per step)", v);
   };
   speed(bird_start_velocity, "bird_start_velocity");
   speed(flap_velocity, "flap_velocity");
   speed(max_fall_velocity, "max_fall_velocity");
-  require(max_fall_velocity > 0.0f, "max_fall_velocity", "> 0", max_fall_velocity);
-  require(std::isfinite(gravity) && gravity >= 0.0f && gravity <= max_fall_velocity, "gravity",
+  require_field(max_fall_velocity > 0.0f, "max_fall_velocity", "> 0", max_fall_velocity);
+  require_field(std::isfinite(gravity) && gravity >= 0.0f && gravity <= max_fall_velocity, "gravity",
           "in [0, max_fall_velocity]", gravity);
   speed(scroll_speed, "scroll_speed");
-  require(scroll_speed > 0.0f, "scroll_speed", "> 0", scroll_speed);
+  require_field(scroll_speed > 0.0f, "scroll_speed", "> 0", scroll_speed);
   require_positive(pipe_width, "pipe_width", 10000.0f);
   require_positive(pipe_length, "pipe_length", 100000.0f);
-  require(std::isfinite(pipe_gap) && pipe_gap > bird_height, "pipe_gap",
+  require_field(std::isfinite(pipe_gap) && pipe_gap > bird_height, "pipe_gap",
           "> bird_height (" + num(bird_height) + ") so the game is playable", pipe_gap);
-  require(gap_top_min >= 0, "gap_top_min", ">= 0", gap_top_min);
-  require(gap_top_max >= gap_top_min && gap_top_max + pipe_gap <= ground_y, "gap_top_max",
+  require_field(gap_top_min >= 0, "gap_top_min", ">= 0", gap_top_min);
+  require_field(gap_top_max >= gap_top_min && gap_top_max + pipe_gap <= ground_y, "gap_top_max",
           "in [gap_top_min, ground_y - pipe_gap = " + num(ground_y - pipe_gap) + "]", gap_top_max);
-  require(std::isfinite(first_pipe_x) && first_pipe_x > bird_x + bird_width, "first_pipe_x",
+  require_field(std::isfinite(first_pipe_x) && first_pipe_x > bird_x + bird_width, "first_pipe_x",
           "> bird_x + bird_width (" + num(bird_x + bird_width) + ")", first_pipe_x);
-  require(std::isfinite(second_pipe_x) && second_pipe_x > first_pipe_x, "second_pipe_x", "> first_pipe_x",
+  require_field(std::isfinite(second_pipe_x) && second_pipe_x > first_pipe_x, "second_pipe_x", "> first_pipe_x",
           second_pipe_x);
-  require(std::isfinite(spawn_trigger_x) && spawn_trigger_x > -pipe_width && spawn_trigger_x < first_pipe_x,
+  require_field(std::isfinite(spawn_trigger_x) && spawn_trigger_x > -pipe_width && spawn_trigger_x < first_pipe_x,
           "spawn_trigger_x", "in (-pipe_width, first_pipe_x)", spawn_trigger_x);
-  require(std::isfinite(spawn_x) && spawn_x > spawn_trigger_x && spawn_x <= 100000.0f, "spawn_x",
+  require_field(std::isfinite(spawn_x) && spawn_x > spawn_trigger_x && spawn_x <= 100000.0f, "spawn_x",
           "in (spawn_trigger_x, 100000]", spawn_x);
-  require(max_frames >= 1 && max_frames <= 100000000, "max_frames", "in 1..100000000", max_frames);
-  require(std::isfinite(fitness_per_frame) && std::abs(fitness_per_frame) <= 1e6, "fitness_per_frame",
+  require_field(max_frames >= 1 && max_frames <= 100000000, "max_frames", "in 1..100000000", max_frames);
+  require_field(std::isfinite(fitness_per_frame) && std::abs(fitness_per_frame) <= 1e6, "fitness_per_frame",
           "finite, |value| <= 1e6", fitness_per_frame);
-  require(std::isfinite(fitness_per_pipe) && std::abs(fitness_per_pipe) <= 1e6, "fitness_per_pipe",
+  require_field(std::isfinite(fitness_per_pipe) && std::abs(fitness_per_pipe) <= 1e6, "fitness_per_pipe",
           "finite, |value| <= 1e6", fitness_per_pipe);
   require_positive(obs_height_scale, "obs_height_scale");
   require_positive(obs_distance_scale, "obs_distance_scale");
-  require(std::isfinite(hitbox_inset) && hitbox_inset >= 0.0f && hitbox_inset < std::min(bird_width, bird_height) / 4,
+  require_field(std::isfinite(hitbox_inset) && hitbox_inset >= 0.0f && hitbox_inset < std::min(bird_width, bird_height) / 4,
           "hitbox_inset", "in [0, min(bird_width, bird_height) / 4)", hitbox_inset);
 }
 
@@ -134,7 +131,7 @@ struct PipeDraw {
 
 std::vector<int> flappy_pipe_gaps(const FlappyConfig& cfg, std::uint64_t seed, int n) {
   cfg.validate();
-  if (n < 0) throw std::invalid_argument("flappy_pipe_gaps: n must be >= 0, got " + std::to_string(n));
+  require_at_least("flappy_pipe_gaps.n", n, 0);
   PipeDraw d(cfg, seed);
   std::vector<int> out(static_cast<std::size_t>(n));
   for (int& g : out) g = d.next();
@@ -359,8 +356,7 @@ struct FlappyGame::Impl {
 
 FlappyGame::FlappyGame(const FlappyConfig& cfg, int num_birds, std::uint64_t pipe_seed) {
   cfg.validate();
-  if (num_birds < 1 || num_birds > 1000000)
-    throw std::invalid_argument("FlappyGame: num_birds must be in 1..1000000, got " + std::to_string(num_birds));
+  require_in("FlappyGame.num_birds", num_birds, 1, 1000000);
   impl_ = std::make_unique<Impl>(cfg, num_birds, pipe_seed);
 }
 
