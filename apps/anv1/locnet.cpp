@@ -9,6 +9,7 @@
 #include "anv1/imageio.hpp"
 #include "anv1/locnet/eval.hpp"
 #include "anv1/locnet/locnet.hpp"
+#include "anv1/plot.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "models.hpp"
@@ -106,6 +107,21 @@ void run_locnet_classify(const ClassifyOptions& o) {
                 preds[i].confidence);
 }
 
+// The confusion matrix as plot draws it: true classes by name, predicted ones by short name, recall.
+plot::ConfusionChart confusion_chart(const locnet::ClassificationReport& e) {
+  plot::ConfusionChart c;
+  char title[96];
+  std::snprintf(title, sizeof title, "LocNet confusion  accuracy %.2f%%  (%ld images)", 100.0 * e.accuracy, e.total);
+  c.title = title;
+  for (int t = 0; t < kNumCells; ++t) {
+    c.row_labels.push_back(kCellNames[static_cast<std::size_t>(t)]);
+    c.col_labels.push_back(kCellShortNames[static_cast<std::size_t>(t)]);
+    c.counts.emplace_back(e.confusion[static_cast<std::size_t>(t)].begin(), e.confusion[static_cast<std::size_t>(t)].end());
+    c.row_values.push_back(e.per_class_accuracy[static_cast<std::size_t>(t)]);
+  }
+  return c;
+}
+
 void run_locnet_eval(const EvalOptions& o) {
   std::vector<locnet::LabeledImage> items;
   try {
@@ -124,7 +140,7 @@ void run_locnet_eval(const EvalOptions& o) {
   Progress bar("locnet eval", static_cast<long>(items.size()));
   locnet::ClassificationReport e = locnet::evaluate(net, items, o.common.batch, [&bar](long done) { bar.update(done); });
   bar.finish();
-  write_png(locnet::confusion_image(e), png);
+  plot::save(confusion_chart(e), png.string());
 
   if (o.common.json_out) {
     json per = json::object(), support = json::object();

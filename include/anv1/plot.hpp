@@ -1,11 +1,13 @@
 #pragma once
-/// \file PNG charts for people: learning curves with spread bands, and bar charts.
-/// Drawn with OpenCV; no OpenCV type appears here.
+/// \file PNG charts for people: learning curves with spread bands, bar charts and confusion matrices.
+/// Drawn with OpenCV, written through anv1::imageio; no OpenCV type appears here.
 
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "anv1/core/image.hpp"
 
 namespace anv1::plot {
 
@@ -39,21 +41,30 @@ struct BarChart {
   int width = 900, height = 540;
 };
 
-/// A grid of values with row/column labels, e.g. a confusion matrix.
-struct Heatmap {
-  std::string title, xlabel, ylabel;
-  std::vector<std::string> row_labels, col_labels;
-  std::vector<std::vector<double>> values;  ///< rows x cols
-  int cell = 44;
+/// A confusion matrix: counts per (true row, predicted column), each cell shaded by its share of the
+/// row (the diagonal blue, errors red, empty cells white), the count written in it, and one value per
+/// row in a column at the right (e.g. recall).
+struct ConfusionChart {
+  std::string title;
+  std::vector<std::string> row_labels;    ///< the true classes, one per row
+  std::vector<std::string> col_labels;    ///< the predicted classes, one per column (short names)
+  std::vector<std::vector<long>> counts;  ///< rows x cols, >= 0
+  std::string value_label = "recall";     ///< heading of the right column
+  std::vector<double> row_values;         ///< one per row; a negative value prints "-"
+  int cell_px = 56;                       ///< side of one cell, pixels, 24..200
 };
 
 /// The default palette, in order.
 Rgb palette(int i);
 
-/// Write a chart to a PNG file; throws std::runtime_error when the file cannot be written
-/// (cv::imwrite fails silently on a missing folder, so the folder is checked first).
+/// Draws a confusion matrix as an RGB image. Throws std::invalid_argument for ragged or mislabelled
+/// counts, a negative count or cell_px outside 24..200.
+Image render(const ConfusionChart& chart);
+
+/// Write a chart to a PNG file (atomically, through anv1::write_png); throws ImageError when the file
+/// cannot be written.
 void save(const LineChart& chart, const std::string& png_path);
 void save(const BarChart& chart, const std::string& png_path);
-void save(const Heatmap& chart, const std::string& png_path);
+void save(const ConfusionChart& chart, const std::string& png_path);
 
 }  // namespace anv1::plot

@@ -6,5 +6,5 @@ set_target_properties(anv1_locnet PROPERTIES EXPORT_NAME locnet POSITION_INDEPEN
 target_link_libraries(anv1_locnet
   PUBLIC anv1::core
   PRIVATE $<BUILD_INTERFACE:anv1_warnings> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> anv1::imageio
-          opencv_core opencv_imgproc opencv_dnn)
+          opencv_core opencv_dnn)
 anv1_install_component(locnet anv1_locnet)

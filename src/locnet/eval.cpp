@@ -1,4 +1,4 @@
-// Evaluating LocNet on a labelled folder; the confusion matrix as text and as an image.
+// Evaluating LocNet on a labelled folder; the confusion matrix as text (plot draws it as a picture).
 #include "anv1/locnet/eval.hpp"
 
 #include "anv1/core/files.hpp"
@@ -9,8 +9,6 @@
 #include <cstdlib>
 #include <cstdio>
 #include <sstream>
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
 
 namespace anv1::locnet {
 namespace {
@@ -49,8 +47,6 @@ std::string lower(std::string s) {
   return s;
 }
 
-// Column labels of the confusion matrix, in anv1::Cell order.
-const char* const kShortNames[kNumCells] = {"TL", "TC", "TR", "L", "C", "R", "BL", "BC", "BR", "none"};
 
 // labels.csv of a million images is about 40 MB.
 constexpr std::uint64_t kMaxLabelsBytes = 256ULL << 20;
@@ -157,7 +153,7 @@ std::string confusion_text(const ClassificationReport& e) {
   std::snprintf(buf, sizeof buf, "%-*s", name_w, "");
   os << buf;
   // Column headers: TL TC TR L C R BL BC BR none.
-  for (const char* s : kShortNames) {
+  for (const char* s : kCellShortNames) {
     std::snprintf(buf, sizeof buf, "%*s", col_w, s);
     os << buf;
   }
@@ -177,56 +173,6 @@ std::string confusion_text(const ClassificationReport& e) {
     os << buf;
   }
   return os.str();
-}
-
-Image confusion_image(const ClassificationReport& e, int cell_px) {
-  if (cell_px < 24 || cell_px > 200)
-    throw std::invalid_argument("confusion_image: cell_px must be in [24, 200], got " + std::to_string(cell_px));
-  const int left = cell_px * 3, top = cell_px + cell_px / 2 + 24, right = cell_px * 2;
-  const int w = left + kNumCells * cell_px + right, h = top + kNumCells * cell_px + cell_px;
-  cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));  // RGB order throughout
-  const auto font = cv::FONT_HERSHEY_SIMPLEX;
-  const double fs = cell_px / 110.0;
-  auto text = [&](const std::string& s, int x, int y, double scale, cv::Scalar colour, bool centre) {
-    int base = 0;
-    cv::Size sz = cv::getTextSize(s, font, scale, 1, &base);
-    cv::Point org = centre ? cv::Point(x - sz.width / 2, y + sz.height / 2) : cv::Point(x, y + sz.height / 2);
-    cv::putText(img, s, org, font, scale, colour, 1, cv::LINE_AA);
-  };
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "LocNet confusion  accuracy %.2f%%  (%ld images)", 100.0 * e.accuracy, e.total);
-  text(buf, 8, 16, fs * 1.2, cv::Scalar(0, 0, 0), false);
-  text("predicted", left + kNumCells * cell_px / 2, 40, fs * 1.1, cv::Scalar(60, 60, 60), true);
-  text("true", 8, top - 12, fs * 1.1, cv::Scalar(60, 60, 60), false);
-  text("recall", left + kNumCells * cell_px + right / 2, top - cell_px / 3, fs, cv::Scalar(60, 60, 60), true);
-  for (int i = 0; i < kNumCells; ++i) {
-    text(kShortNames[i], left + i * cell_px + cell_px / 2, top - cell_px / 3, fs, cv::Scalar(0, 0, 0), true);
-    text(kCellNames[static_cast<std::size_t>(i)], 8, top + i * cell_px + cell_px / 2, fs, cv::Scalar(0, 0, 0), false);
-  }
-  for (int t = 0; t < kNumCells; ++t) {
-    long row_sum = e.support[static_cast<std::size_t>(t)];
-    for (int p = 0; p < kNumCells; ++p) {
-      long v = e.confusion[static_cast<std::size_t>(t)][static_cast<std::size_t>(p)];
-      double f = row_sum > 0 ? static_cast<double>(v) / static_cast<double>(row_sum) : 0.0;
-      // Diagonal in blue shades, errors in red shades; white = none.
-      cv::Scalar fill = t == p ? cv::Scalar(255 - 200 * f, 255 - 120 * f, 255) : cv::Scalar(255, 255 - 200 * f, 255 - 200 * f);
-      cv::Rect r(left + p * cell_px, top + t * cell_px, cell_px, cell_px);
-      cv::rectangle(img, r, fill, cv::FILLED);
-      cv::rectangle(img, r, cv::Scalar(200, 200, 200), 1);
-      if (v > 0) {
-        cv::Scalar ink = f > 0.6 ? cv::Scalar(255, 255, 255) : cv::Scalar(0, 0, 0);
-        text(std::to_string(v), r.x + cell_px / 2, r.y + cell_px / 2, fs, ink, true);
-      }
-    }
-    double rec = e.per_class_accuracy[static_cast<std::size_t>(t)];
-    std::snprintf(buf, sizeof buf, rec < 0 ? "-" : "%.3f", rec);
-    text(buf, left + kNumCells * cell_px + right / 2, top + t * cell_px + cell_px / 2, fs, cv::Scalar(0, 0, 0), true);
-  }
-  Image out(w, h, 3);
-  for (int y = 0; y < h; ++y)
-    std::copy(img.ptr<std::uint8_t>(y), img.ptr<std::uint8_t>(y) + static_cast<std::size_t>(w) * 3,
-              out.data.begin() + static_cast<std::ptrdiff_t>(y) * w * 3);
-  return out;
 }
 
 }  // namespace anv1::locnet

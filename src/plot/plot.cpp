@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
@@ -199,46 +200,67 @@ void save(const BarChart& c, const std::string& path) {
   write_chart(img, path);
 }
 
-void save(const Heatmap& h, const std::string& path) {
-  const int rows = static_cast<int>(h.values.size());
-  const int cols = rows ? static_cast<int>(h.values[0].size()) : 0;
-  if (static_cast<int>(h.row_labels.size()) != rows || static_cast<int>(h.col_labels.size()) != cols)
-    throw std::invalid_argument("Heatmap: labels do not match the value grid");
-  for (const auto& r : h.values)
-    if (static_cast<int>(r.size()) != cols) throw std::invalid_argument("Heatmap: ragged rows");
-  int label_w = 0;
-  for (const auto& l : h.row_labels) label_w = std::max(label_w, text_width(l));
-  const int left = label_w + 40, top = 60, cell = h.cell;
-  cv::Mat img(top + rows * cell + 110, left + cols * cell + 20, CV_8UC3, kWhite);
-  text(img, h.title, {10, 24}, 0.6);
-  double vmax = 0;
-  for (const auto& r : h.values)
-    for (double v : r) vmax = std::max(vmax, v);
-  for (int r = 0; r < rows; ++r) {
-    text(img, h.row_labels[static_cast<std::size_t>(r)], {left - 8 - text_width(h.row_labels[static_cast<std::size_t>(r)]), top + r * cell + cell / 2 + 5});
-    for (int c = 0; c < cols; ++c) {
-      double v = h.values[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)];
-      double t = vmax > 0 ? v / vmax : 0;
-      cv::Scalar col(255 - 150 * t, 255 - 120 * t, 255 - 230 * t);  // white -> blue
-      cv::Rect box(left + c * cell, top + r * cell, cell, cell);
-      cv::rectangle(img, box, col, cv::FILLED);
-      cv::rectangle(img, box, kGrid, 1);
-      std::string s = fmt(v);
-      text(img, s, {box.x + cell / 2 - text_width(s, 0.4) / 2, box.y + cell / 2 + 5}, 0.4, 1, t > 0.6 ? kWhite : kInk);
+Image render(const ConfusionChart& c) {
+  if (c.cell_px < 24 || c.cell_px > 200)
+    throw std::invalid_argument("ConfusionChart.cell_px must be in 24..200, got " + std::to_string(c.cell_px));
+  const int rows = static_cast<int>(c.counts.size());
+  const int cols = rows ? static_cast<int>(c.counts[0].size()) : 0;
+  if (rows == 0 || cols == 0) throw std::invalid_argument("ConfusionChart.counts must not be empty");
+  if (static_cast<int>(c.row_labels.size()) != rows || static_cast<int>(c.col_labels.size()) != cols ||
+      static_cast<int>(c.row_values.size()) != rows)
+    throw std::invalid_argument("ConfusionChart: one row label and row value per row, one column label per column");
+  for (const auto& r : c.counts) {
+    if (static_cast<int>(r.size()) != cols) throw std::invalid_argument("ConfusionChart.counts has ragged rows");
+    for (long v : r)
+      if (v < 0) throw std::invalid_argument("ConfusionChart.counts must be >= 0, got " + std::to_string(v));
+  }
+  const int cell_px = c.cell_px;
+  const int left = cell_px * 3, top = cell_px + cell_px / 2 + 24, right = cell_px * 2;
+  const int w = left + cols * cell_px + right, h = top + rows * cell_px + cell_px;
+  cv::Mat img(h, w, CV_8UC3, kWhite);  // drawn in RGB order: the result is an anv1::Image
+  const double fs = cell_px / 110.0;
+  auto label = [&](const std::string& s, int x, int y, double scale, cv::Scalar colour, bool centre) {
+    int base = 0;
+    cv::Size sz = cv::getTextSize(s, kFont, scale, 1, &base);
+    cv::Point org = centre ? cv::Point(x - sz.width / 2, y + sz.height / 2) : cv::Point(x, y + sz.height / 2);
+    cv::putText(img, s, org, kFont, scale, colour, 1, cv::LINE_AA);
+  };
+  const cv::Scalar black(0, 0, 0), grey(60, 60, 60);
+  label(c.title, 8, 16, fs * 1.2, black, false);
+  label("predicted", left + cols * cell_px / 2, 40, fs * 1.1, grey, true);
+  label("true", 8, top - 12, fs * 1.1, grey, false);
+  label(c.value_label, left + cols * cell_px + right / 2, top - cell_px / 3, fs, grey, true);
+  for (int i = 0; i < cols; ++i)
+    label(c.col_labels[static_cast<std::size_t>(i)], left + i * cell_px + cell_px / 2, top - cell_px / 3, fs, black,
+          true);
+  for (int t = 0; t < rows; ++t)
+    label(c.row_labels[static_cast<std::size_t>(t)], 8, top + t * cell_px + cell_px / 2, fs, black, false);
+  char buf[32];
+  for (int t = 0; t < rows; ++t) {
+    const auto& row = c.counts[static_cast<std::size_t>(t)];
+    long row_sum = 0;
+    for (long v : row) row_sum += v;
+    for (int p = 0; p < cols; ++p) {
+      const long v = row[static_cast<std::size_t>(p)];
+      const double f = row_sum > 0 ? static_cast<double>(v) / static_cast<double>(row_sum) : 0.0;
+      // RGB: the diagonal in blue shades, errors in red shades.
+      cv::Scalar fill = t == p ? cv::Scalar(255 - 200 * f, 255 - 120 * f, 255) : cv::Scalar(255, 255 - 200 * f, 255 - 200 * f);
+      cv::Rect r(left + p * cell_px, top + t * cell_px, cell_px, cell_px);
+      cv::rectangle(img, r, fill, cv::FILLED);
+      cv::rectangle(img, r, cv::Scalar(200, 200, 200), 1);
+      if (v > 0) label(std::to_string(v), r.x + cell_px / 2, r.y + cell_px / 2, fs, f > 0.6 ? kWhite : black, true);
     }
+    const double value = c.row_values[static_cast<std::size_t>(t)];
+    std::snprintf(buf, sizeof buf, value < 0 ? "-" : "%.3f", value);
+    label(buf, left + cols * cell_px + right / 2, top + t * cell_px + cell_px / 2, fs, black, true);
   }
-  for (int c = 0; c < cols; ++c) {
-    const std::string& l = h.col_labels[static_cast<std::size_t>(c)];
-    cv::Mat t(18, text_width(l, 0.4) + 4, CV_8UC3, kWhite);
-    text(t, l, {2, 13}, 0.4);
-    cv::Mat rot;
-    cv::rotate(t, rot, cv::ROTATE_90_COUNTERCLOCKWISE);
-    int x = left + c * cell + cell / 2 - rot.cols / 2, y = top + rows * cell + 4;
-    if (y + rot.rows <= img.rows && x + rot.cols <= img.cols) rot.copyTo(img(cv::Rect(x, y, rot.cols, rot.rows)));
-  }
-  text(img, h.xlabel, {left + cols * cell / 2 - text_width(h.xlabel) / 2, img.rows - 8});
-  vertical_label(img, h.ylabel, {12, top + rows * cell / 2});
-  write_chart(img, path);
+  Image out(w, h, 3);
+  for (int y = 0; y < h; ++y)
+    std::memcpy(out.data.data() + static_cast<std::size_t>(y) * w * 3, img.ptr<std::uint8_t>(y),
+                static_cast<std::size_t>(w) * 3);
+  return out;
 }
+
+void save(const ConfusionChart& c, const std::string& path) { write_png(render(c), path); }
 
 }  // namespace anv1::plot

@@ -95,22 +95,6 @@ TEST(LocNetTally, TextTableHasEveryClassAndCount) {
       << s;
 }
 
-TEST(LocNetTally, ConfusionImageShadesTheCells) {
-  ClassificationReport e = tally({Cell::Center, Cell::Center}, {Cell::Center, Cell::Center});
-  Image img = confusion_image(e, 40);
-  EXPECT_EQ(img.channels, 3);
-  EXPECT_GT(img.width, 10 * 40);
-  EXPECT_GT(img.height, 10 * 40);
-  // The Center/Center cell is fully shaded (not white); an empty off-diagonal cell stays white.
-  const int left = 40 * 3, top = 40 + 20 + 24;
-  const std::uint8_t* diag = img.pixel(left + 4 * 40 + 3, top + 4 * 40 + 3);
-  EXPECT_LT(diag[0], 100);
-  const std::uint8_t* off = img.pixel(left + 0 * 40 + 3, top + 4 * 40 + 3);
-  EXPECT_EQ(off[0], 255);
-  EXPECT_EQ(off[1], 255);
-  EXPECT_THROW(confusion_image(e, 5), std::invalid_argument);
-}
-
 TEST(LocNetEvaluate, FolderRunScoresTheRecordedClasses) {
   // The reference images labelled with onnxruntime's classes: accuracy 1; relabel one: 1 - 1/n.
   std::ifstream in(kData / "reference.json");

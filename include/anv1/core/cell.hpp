@@ -25,6 +25,10 @@ inline constexpr std::array<const char*, kNumCells> kCellNames = {
     "top-left", "top-center", "top-right", "left", "center", "right",
     "bottom-left", "bottom-center", "bottom-right", "none"};
 
+/// Short class names in id order, for table and chart columns.
+inline constexpr std::array<const char*, kNumCells> kCellShortNames = {"TL", "TC", "TR", "L", "C", "R",
+                                                                       "BL", "BC", "BR", "none"};
+
 /// Name of a class id; throws std::out_of_range for ids outside 0..9.
 inline std::string cell_name(int id) {
   if (id < 0 || id >= kNumCells) throw std::out_of_range("cell id " + std::to_string(id) + " outside 0..9");

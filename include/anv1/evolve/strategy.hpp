@@ -81,7 +81,35 @@ class Strategy {
   /// Restores a state() of a strategy of the same kind, shape and population size. Throws FormatError
   /// starting with `what` otherwise; on any error the strategy is left unchanged.
   void restore(const std::string& state_bytes, const std::string& what = "strategy state") {
-    BinaryReader r(decode_container(kStrategyStateKind, state_bytes, what), what);
+    restore_payload(decode_container(kStrategyStateKind, state_bytes, what), what);
+  }
+  /// Writes state() to `path` atomically.
+  void save(const std::filesystem::path& path) const { atomic_write_file(path, state()); }
+  /// Restores the state saved at `path` (see restore()).
+  void load(const std::filesystem::path& path) {
+    restore_payload(read_container_file(path, kStrategyStateKind),
+                    std::string(kStrategyStateKind.name) + " '" + path.string() + "'");
+  }
+
+ protected:
+  /// Produces the next population from the current one and its fitness.
+  virtual void breed(const std::vector<double>& fitness) = 0;
+  /// Appends the subclass's own state to state()'s payload.
+  virtual void save_extra(BinaryWriter&) const {}
+  /// Reads and validates what save_extra wrote, keeping it aside: nothing may change yet.
+  virtual void load_extra(BinaryReader&) {}
+  /// Adopts what load_extra read, once the whole state has been validated.
+  virtual void commit_extra() {}
+
+  MlpShape shape_;
+  Rng rng_;
+  Population population_;
+  int generation_ = 0;
+
+ private:
+  // Reads a state payload; every field is validated before anything of this strategy changes.
+  void restore_payload(const std::string& payload, const std::string& what) {
+    BinaryReader r(payload, what);
     std::string kind = r.str();
     if (kind != name()) r.fail("state is for strategy '" + kind + "', not '" + name() + "'");
     MlpShape s = read_shape(r);
@@ -102,36 +130,6 @@ class Strategy {
     population_ = Eigen::Map<Population>(pop.data(), population_.rows(), population_.cols());
     commit_extra();
   }
-  /// Writes state() to `path` atomically.
-  void save(const std::filesystem::path& path) const { atomic_write_file(path, state()); }
-  /// Restores the state saved at `path` (see restore()).
-  void load(const std::filesystem::path& path) {
-    const std::string what = std::string(kStrategyStateKind.name) + " '" + path.string() + "'";
-    std::string bytes;
-    try {
-      bytes = read_file(path);
-    } catch (const FileError& e) {
-      throw FormatError(what + ": " + e.reason());
-    }
-    restore(bytes, what);
-  }
-
- protected:
-  /// Produces the next population from the current one and its fitness.
-  virtual void breed(const std::vector<double>& fitness) = 0;
-  /// Appends the subclass's own state to state()'s payload.
-  virtual void save_extra(BinaryWriter&) const {}
-  /// Reads and validates what save_extra wrote, keeping it aside: nothing may change yet.
-  virtual void load_extra(BinaryReader&) {}
-  /// Adopts what load_extra read, once the whole state has been validated.
-  virtual void commit_extra() {}
-
-  MlpShape shape_;
-  Rng rng_;
-  Population population_;
-  int generation_ = 0;
-
- private:
   void check_fitness(const std::vector<double>& f) const {
     if (std::string problem = fitness_problem(f, population_.cols()); !problem.empty())
       throw std::invalid_argument("tell: " + problem);

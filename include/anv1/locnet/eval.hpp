@@ -1,6 +1,6 @@
 #pragma once
 /// \file Evaluating LocNet on a labelled folder (the `anv1 dataset` layout: PNGs + labels.csv):
-/// accuracy, per-class accuracy, the confusion matrix as text and as an image.
+/// accuracy, per-class accuracy and the confusion matrix as text (anv1::plot::ConfusionChart draws it).
 
 #include <array>
 #include <filesystem>
@@ -52,9 +52,5 @@ ClassificationReport tally(const std::vector<Cell>& labels, const std::vector<Ce
 /// The confusion matrix as an aligned text table with class names (rows true, columns predicted),
 /// followed by per-class accuracy.
 std::string confusion_text(const ClassificationReport& e);
-
-/// The confusion matrix as an RGB image: row-normalised shades, counts in each cell, class names,
-/// accuracy in the title. `cell_px` in [24, 200].
-Image confusion_image(const ClassificationReport& e, int cell_px = 56);
 
 }  // namespace anv1::locnet
