@@ -99,7 +99,13 @@ SAFE_OPS = {"Conv", "Relu", "MaxPool", "Flatten", "Gemm", "Softmax"}
 
 
 def check_ops(path):
-    """Refuses a graph with an operator outside the set verified with OpenCV 4.6 (REFERENCE.md 5)."""
+    """Refuses a graph with an operator outside the set verified with OpenCV 4.6's DNN module.
+
+    Verified (outputs within ~1e-6 of torch's exporter at opsets 11/13/17): Conv, Relu, MaxPool,
+    Flatten, Gemm and a 2-D Softmax. Known to break there: flatten written as view/reshape(-1) with a
+    batch above 1, Squeeze with axes as an input, ReduceMean at opset 18 (silently wrong),
+    LayerNormalization, a 4-D Softmax at opset 11.
+    """
     import onnx
     model = onnx.load(str(path))
     onnx.checker.check_model(model)

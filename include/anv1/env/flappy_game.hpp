@@ -17,7 +17,7 @@
 /// baseline's order (check for a crash, then move). Birds are filtered out of each other's collisions
 /// (collision categories), so they share one pipe sequence without interacting.
 ///
-/// One frame, in the baseline's order (REFERENCE.md section 2 and its source):
+/// One frame, in the baseline's order (docs/baseline.md gives the original's rules and constants):
 ///   1. a bird above the top of the screen (y < 0) dies, without credit for this frame;
 ///   2. every living bird earns fitness_per_frame;
 ///   3. each living bird observes and acts (flap or not);
