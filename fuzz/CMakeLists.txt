@@ -10,9 +10,12 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   return()
 endif()
 set(ANV1_NAO_SRC ${PROJECT_SOURCE_DIR}/src/nao)
+# Every source fuzz_entry.cpp reaches: the codec, framing and the protocol's records; no sockets.
 add_executable(anv1_fuzz_decoders fuzz_decoders.cpp fuzz_entry.cpp
-  ${ANV1_NAO_SRC}/value.cpp ${ANV1_NAO_SRC}/message.cpp ${ANV1_NAO_SRC}/transport.cpp
-  ${ANV1_NAO_SRC}/session.cpp ${ANV1_NAO_SRC}/proxies.cpp)
+  ${ANV1_NAO_SRC}/signature.cpp ${ANV1_NAO_SRC}/value.cpp ${ANV1_NAO_SRC}/codec.cpp
+  ${ANV1_NAO_SRC}/message.cpp ${ANV1_NAO_SRC}/reply.cpp ${ANV1_NAO_SRC}/capabilities.cpp
+  ${ANV1_NAO_SRC}/meta_object.cpp ${ANV1_NAO_SRC}/service_info.cpp ${ANV1_NAO_SRC}/camera.cpp
+  ${ANV1_NAO_SRC}/simulation_service.cpp)
 target_compile_options(anv1_fuzz_decoders PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -g)
 target_link_options(anv1_fuzz_decoders PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_libraries(anv1_fuzz_decoders PRIVATE anv1::core anv1_warnings)

@@ -1,12 +1,18 @@
 // The decoders' fuzz entry point (see fuzz_entry.hpp).
 #include "fuzz_entry.hpp"
 
+#include <algorithm>
 #include <string_view>
 
+#include "anv1/nao/camera.hpp"
+#include "anv1/nao/capabilities.hpp"
+#include "anv1/nao/codec.hpp"
 #include "anv1/nao/errors.hpp"
 #include "anv1/nao/message.hpp"
-#include "anv1/nao/proxies.hpp"
-#include "anv1/nao/session.hpp"
+#include "anv1/nao/meta_object.hpp"
+#include "anv1/nao/reply.hpp"
+#include "anv1/nao/service_info.hpp"
+#include "anv1/nao/simulation_service.hpp"
 #include "anv1/nao/value.hpp"
 
 namespace anv1::nao {
@@ -51,14 +57,23 @@ int fuzz_decoders(const std::uint8_t* data, std::size_t size) {
     }
   } catch (const ProtocolError&) {
   }
-  // Structures built from dynamics.
+  // The protocol's records.
   try {
-    Value v = decode(in, Type::parse(MetaObject::signature()));
-    (void)MetaObject::from_value(v);
+    (void)decode_meta_object(in);
+  } catch (const ProtocolError&) {
+  }
+  for (bool with_uid : {true, false}) {
+    try {
+      (void)decode_service_info(in, with_uid);
+    } catch (const ProtocolError&) {
+    }
+  }
+  try {
+    (void)decode_capability_map(in);
   } catch (const ProtocolError&) {
   }
   try {
-    (void)ServiceInfo::from_value(decode(in, Type::parse(ServiceInfo::signature())));
+    (void)ground_truth_from_value(decode(in, Type::of(Type::Kind::Dynamic)));
   } catch (const ProtocolError&) {
   }
   try {

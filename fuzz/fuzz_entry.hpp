@@ -8,8 +8,9 @@
 namespace anv1::nao {
 
 /// Runs every decoder on `data`: signature parsing, value decoding under several signatures and
-/// under a signature taken from the input itself, the message stream reader, MetaObject,
-/// ServiceInfo and ALImage parsing. Decoders may throw ProtocolError (caught here); anything else
+/// under a signature taken from the input itself, the message stream reader, and the protocol's
+/// records: metaObject, ServiceInfo (6 and 7 fields), the capability map, the ground truth and the
+/// camera image array. Decoders may throw ProtocolError (caught here); anything else
 /// (a crash, another exception, a sanitizer report) is a bug. Returns 0.
 int fuzz_decoders(const std::uint8_t* data, std::size_t size);
 

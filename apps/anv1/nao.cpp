@@ -49,8 +49,8 @@ nlohmann::json run_nao_probe(const NaoProbeOptions& o) {
   nao::CameraSettings cam;
   cam.name = "anv1_probe";
   cam.camera = o.camera;
-  cam.resolution = o.resolution;
-  cam.color_space = o.color_space;
+  cam.resolution = static_cast<nao::Resolution>(o.resolution);
+  cam.color_space = static_cast<nao::ColorSpace>(o.color_space);
   cam.validate();
   if (!o.out.empty()) {
     std::filesystem::path p(o.out);

@@ -1,17 +1,21 @@
 // The MuJoCo head world behind the simulated NAO.
 #include "anv1/nao_sim/head_world_backend.hpp"
 
+#include "anv1/core/nao_spec.hpp"
 #include "anv1/imageio.hpp"
-
-#include <stdexcept>
 
 namespace anv1::nao {
 
 HeadWorldConfig HeadWorldBackend::default_config() {
   HeadWorldConfig c;
-  c.width = 640;
-  c.height = 480;
-  c.fovy_deg = 47.6;
+  c.width = nao_spec::kTopCameraWidth;
+  c.height = nao_spec::kTopCameraHeight;
+  c.fovy_deg = nao_spec::kTopCameraVerticalFovDeg;
+  c.yaw_min = nao_spec::kHeadYawMin;
+  c.yaw_max = nao_spec::kHeadYawMax;
+  c.pitch_min = nao_spec::kHeadPitchMin;
+  c.pitch_max = nao_spec::kHeadPitchMax;
+  c.max_speed = nao_spec::kHeadYawMaxVelocity;
   return c;
 }
 

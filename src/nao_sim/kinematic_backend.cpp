@@ -1,15 +1,23 @@
 // A kinematic stand-in for the MuJoCo head world: constant-speed yaw, a pinhole view of a red disc.
+#include "anv1/nao_sim/kinematic_backend.hpp"
+
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
-#include "anv1/nao_sim/sim.hpp"
+#include "anv1/core/validate.hpp"
 
 namespace anv1::nao {
 
+namespace {
+
+// The pinhole camera's horizontal field of view: the NAO top camera's.
+const double kHorizontalFov = nao_spec::kTopCameraHorizontalFovDeg * M_PI / 180.0;
+
+}  // namespace
+
 KinematicBackend::KinematicBackend(double bearing, std::pair<double, double> limits) : bearing_(bearing), limits_(limits) {
-  if (!(limits.first < limits.second))
-    throw std::invalid_argument("KinematicBackend: limits must satisfy min < max");
+  require(limits.first < limits.second, "KinematicBackend.limits", "min < max",
+          format_number(limits.first) + ", " + format_number(limits.second));
 }
 
 void KinematicBackend::set_yaw_target(double target, double fraction) {
@@ -33,7 +41,7 @@ bool KinematicBackend::reset_scene(StartSide side, std::uint64_t seed) {
 std::optional<GroundTruth> KinematicBackend::ground_truth() {
   GroundTruth g;
   g.bearing = bearing_ - yaw_;
-  const double hfov = 60.97 * M_PI / 180.0;
+  const double hfov = kHorizontalFov;
   g.v = 0.5;
   if (std::abs(g.bearing) >= M_PI / 2.0) return g;  // behind: Cell::None
   g.u = 0.5 - std::tan(g.bearing) / (2.0 * std::tan(hfov / 2.0));
@@ -43,7 +51,7 @@ std::optional<GroundTruth> KinematicBackend::ground_truth() {
 
 Image KinematicBackend::render(int width, int height) {
   Image img(width, height, 3);
-  const double hfov = 60.97 * M_PI / 180.0;
+  const double hfov = kHorizontalFov;
   const double focal = (width / 2.0) / std::tan(hfov / 2.0);
   const double rel = bearing_ - yaw_;  // positive: object to the camera's left
   const bool visible = std::abs(rel) < M_PI / 2.0;

@@ -4,7 +4,9 @@
 
 #include <limits>
 
+#include "anv1/nao/codec.hpp"
 #include "anv1/nao/errors.hpp"
+#include "anv1/nao/signature.hpp"
 #include "anv1/nao/value.hpp"
 
 using namespace anv1::nao;

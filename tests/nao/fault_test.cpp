@@ -14,6 +14,8 @@
 #include <functional>
 #include <thread>
 
+#include "anv1/core/validate.hpp"
+#include "anv1/nao/codec.hpp"
 #include "anv1/nao/errors.hpp"
 #include "anv1/nao/message.hpp"
 #include "anv1/nao/session.hpp"
@@ -192,12 +194,24 @@ TEST(Options, OutOfRangeFieldsAreNamed) {
   try {
     o.validate();
     FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("call_timeout"), std::string::npos);
+  } catch (const anv1::ConfigError& e) {
+    EXPECT_STREQ(e.what(), "SessionOptions.call_timeout must be in 1..600000 ms, got 0 ms");
+    EXPECT_EQ(e.field(), "SessionOptions.call_timeout");
   }
   o = SessionOptions{};
   o.max_message_bytes = 10;
-  EXPECT_THROW(o.validate(), std::invalid_argument);
+  try {
+    o.validate();
+    FAIL();
+  } catch (const anv1::ConfigError& e) {
+    EXPECT_STREQ(e.what(), "SessionOptions.max_message_bytes must be in 1024..1073741824, got 10");
+  }
+  o = SessionOptions{};
+  o.connect_timeout = 600001ms;
+  EXPECT_THROW(o.validate(), anv1::ConfigError);
+  o = SessionOptions{};
+  o.call_timeout = 0ms;
+  EXPECT_THROW(Session("tcp://127.0.0.1:1", o), anv1::ConfigError);  // before any connect
   EXPECT_THROW(Session("http://127.0.0.1:1"), std::invalid_argument);
   EXPECT_THROW(parse_url("tcp://127.0.0.1:99999"), std::invalid_argument);
   EXPECT_EQ(parse_url("tcp://[::1]:9559").host, "::1");

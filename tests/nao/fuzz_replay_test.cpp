@@ -3,10 +3,14 @@
 #include <gtest/gtest.h>
 
 #include "anv1/core/rng.hpp"
-#include "fuzz_entry.hpp"
+#include "anv1/nao/capabilities.hpp"
+#include "anv1/nao/codec.hpp"
 #include "anv1/nao/message.hpp"
-#include "anv1/nao/session.hpp"
+#include "anv1/nao/meta_object.hpp"
+#include "anv1/nao/service_info.hpp"
+#include "anv1/nao/simulation_service.hpp"
 #include "anv1/nao/value.hpp"
+#include "fuzz_entry.hpp"
 
 using namespace anv1::nao;
 
@@ -31,9 +35,16 @@ TEST(FuzzReplay, MutatedValidInputsNeverCrashTheDecoders) {
   Message msg;
   msg.header.type = MessageType::Reply;
   msg.body = encode(Value("err"), Type::parse("m"));
-  const std::vector<std::string> seeds = {encode(meta.to_value(), Type::parse(MetaObject::signature())),
-                                          encode(si.to_value(), Type::parse(ServiceInfo::signature())),
-                                          encode(img, Type::parse("m")), encode_message(msg)};
+  CapabilityMap caps{{{"MessageFlags", Value(true)}, {kAuthStateKey, Value(3u)}}};
+  anv1::GroundTruth truth;
+  truth.cell = anv1::Cell::Left;
+  const std::vector<std::string> seeds = {encode_meta_object(meta),
+                                          encode_service_info(si),
+                                          encode_service_info(si, false),
+                                          encode_capability_map(caps),
+                                          encode(ground_truth_value(truth), Type::parse("m")),
+                                          encode(img, Type::parse("m")),
+                                          encode_message(msg)};
   anv1::Rng rng(777);
   for (const std::string& seed : seeds) {
     EXPECT_EQ(fuzz_decoders(reinterpret_cast<const std::uint8_t*>(seed.data()), seed.size()), 0);

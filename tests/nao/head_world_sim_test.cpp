@@ -2,15 +2,15 @@
 // protocol, as `anv1 nao sim` serves it.
 #include <gtest/gtest.h>
 
-#include "anv1/nao_sim/head_world_backend.hpp"
 #include "anv1/nao/nao_head.hpp"
-#include "anv1/nao_sim/sim.hpp"
+#include "anv1/nao_sim/head_world_backend.hpp"
+#include "anv1/nao_sim/sim_server.hpp"
 
 using namespace anv1::nao;
 
 TEST(HeadWorldSim, NaoHeadCentresTheObjectThroughTheProtocol) {
   auto cfg = HeadWorldBackend::default_config();
-  cfg.width = 320;  // cheaper than VGA for a test; the geometry (4:3, 47.6 deg vertical) is the same
+  cfg.width = 320;  // cheaper than VGA for a test; the geometry (4:3, the spec's vertical FOV) is the same
   cfg.height = 240;
   HeadWorldBackend backend(cfg);
   SimServerConfig sc;
@@ -18,7 +18,7 @@ TEST(HeadWorldSim, NaoHeadCentresTheObjectThroughTheProtocol) {
   SimServer server(backend, sc);
   server.start();
   NaoHeadConfig hc;
-  hc.camera.resolution = 0;  // 160x120, box-filtered from 320x240
+  hc.camera.resolution = Resolution::QQVGA;  // 160x120, box-filtered from 320x240
   hc.fraction_max_speed = 0.5;
   hc.settle_tolerance = 0.01;
   NaoHead head(server.url(), hc);

@@ -18,7 +18,8 @@
 #include "anv1/nao/nao_head.hpp"
 #include "anv1/nao/proxies.hpp"
 #include "anv1/nao/session.hpp"
-#include "anv1/nao_sim/sim.hpp"
+#include "anv1/nao_sim/kinematic_backend.hpp"
+#include "anv1/nao_sim/sim_server.hpp"
 
 extern char** environ;
 
@@ -199,9 +200,9 @@ TEST_F(LibqiFake, AnErrorReplyFromLibqiIsARemoteErrorWithTheMessage) {
 TEST_F(LibqiFake, ClientGetsCameraFramesAndReleasesTheSubscription) {
   Session s(url);
   VideoDevice video(s);
-  for (int cs : {11, 13}) {
+  for (ColorSpace cs : {ColorSpace::RGB, ColorSpace::BGR}) {
     CameraSettings c;
-    c.resolution = 7;
+    c.resolution = Resolution::QQQVGA;  // 80x60
     c.color_space = cs;
     CameraSubscription sub(video, c);
     anv1::Image img = sub.frame();  // libqi sends ints as l and bytes as r inside the dynamic
@@ -217,7 +218,7 @@ TEST_F(LibqiFake, ClientGetsCameraFramesAndReleasesTheSubscription) {
 
 TEST_F(LibqiFake, NaoHeadRunsAgainstRealLibqi) {
   NaoHeadConfig cfg;
-  cfg.camera.resolution = 7;
+  cfg.camera.resolution = Resolution::QQQVGA;
   cfg.yaw_increment = 0.1;
   {
     NaoHead head(url, cfg);

@@ -5,11 +5,18 @@
 #include <csignal>
 #include <thread>
 
+#include "anv1/core/nao_spec.hpp"
+#include "anv1/core/validate.hpp"
+#include "anv1/nao/codec.hpp"
 #include "anv1/nao/errors.hpp"
 #include "anv1/nao/nao_head.hpp"
 #include "anv1/nao/proxies.hpp"
+#include "anv1/nao/reply.hpp"
+#include "anv1/nao/scoped_interrupt.hpp"
 #include "anv1/nao/session.hpp"
-#include "anv1/nao_sim/sim.hpp"
+#include "anv1/nao_sim/head_world_backend.hpp"
+#include "anv1/nao_sim/kinematic_backend.hpp"
+#include "anv1/nao_sim/sim_server.hpp"
 
 using namespace anv1::nao;
 using namespace std::chrono_literals;
@@ -150,22 +157,22 @@ TEST_F(SimFixture, CameraFramesArriveAsRgbFromEveryColourSpace) {
   Session s(server->url());
   VideoDevice video(s);
   anv1::Image ref;
-  for (int cs : {11, 13, 9, 0}) {
+  for (ColorSpace cs : {ColorSpace::RGB, ColorSpace::BGR, ColorSpace::YUV422, ColorSpace::Y}) {
     CameraSettings c;
     c.color_space = cs;
-    c.resolution = 0;  // 160x120
+    c.resolution = Resolution::QQVGA;  // 160x120
     CameraSubscription sub(video, c);
     anv1::Image img = sub.frame();
     ASSERT_EQ(img.width, 160);
     ASSERT_EQ(img.height, 120);
     ASSERT_EQ(img.channels, 3);
-    if (cs == 11) ref = img;
+    if (cs == ColorSpace::RGB) ref = img;
     const std::uint8_t* centre = img.pixel(38, 60);  // the red disc: bearing 0.3 rad, 42 px left of centre
-    if (cs != 0) {
-      EXPECT_GT(centre[0], 150) << cs;
-      EXPECT_LT(centre[2], 80) << cs;
+    if (cs != ColorSpace::Y) {
+      EXPECT_GT(centre[0], 150) << static_cast<int>(cs);
+      EXPECT_LT(centre[2], 80) << static_cast<int>(cs);
     }
-    if (cs == 13) {
+    if (cs == ColorSpace::BGR) {
       EXPECT_EQ(img.data, ref.data);  // BGR converts exactly
     }
   }
@@ -238,17 +245,6 @@ TEST_F(SimFixture, ACallWithTheDynamicPayloadFlagIsDecodedAsADynamic) {
   Message r = t.read_message(Clock::now() + 2s, 1u << 20);
   ASSERT_EQ(r.header.type, MessageType::Reply) << error_text(r);
   EXPECT_EQ(decode_reply(r, Type::parse("[f]")).items().size(), 1u);
-}
-
-TEST(Replies, TheDynamicPayloadFlagOverridesTheDeclaredType) {
-  Message r;
-  r.header.type = MessageType::Reply;
-  r.header.flags = kFlagDynamicPayload;
-  r.body = encode(Value(std::int64_t{42}), Type::parse("m"));
-  EXPECT_EQ(decode_reply(r, Type::parse("i")).to_int(), 42);  // declared i, sent as a dynamic l
-  r.header.flags = 0;
-  r.body.clear();
-  EXPECT_TRUE(decode_reply(r, Type::parse("v")).is_void());
 }
 
 TEST_F(SimFixture, AServerDropsAClientThatSendsAGiganticSize) {
@@ -327,64 +323,116 @@ TEST_F(SimFixture, NaoHeadClampsToTheRobotsLimits) {
   EXPECT_NEAR(head.yaw(), 2.0857, 0.02);
 }
 
-TEST(NaoHeadConfig, OutOfRangeFieldsAreNamed) {
-  NaoHeadConfig c;
-  c.fraction_max_speed = 0.0;
+namespace {
+
+// Authenticates a raw stream (an empty capability map) and checks the reply.
+void raw_authenticate(TcpStream& t) {
+  Message auth;
+  auth.header.id = 1;
+  auth.header.type = MessageType::Call;
+  auth.header.action = kActionAuthenticate;
+  auth.body = encode(Value::map(Type::of(Type::Kind::String), Type::of(Type::Kind::Dynamic), {}), Type::parse("{sm}"));
+  t.write_all(encode_message(auth), Clock::now() + 1s);
+  ASSERT_EQ(t.read_message(Clock::now() + 2s, 1u << 20).header.type, MessageType::Reply);
+}
+
+}  // namespace
+
+TEST_F(SimFixture, CallsAndErrorRepliesAreCountedAndAFailedPostGetsNoAnswer) {
+  {
+    Session s(server->url());  // authenticate + the directory's metaObject
+    Motion motion(s);          // service("ALMotion") + its metaObject
+    EXPECT_THROW(motion.get_angles({"LeftKnee"}, true), RemoteError);
+  }
+  SimServerStats st = server->stats();
+  EXPECT_EQ(st.calls, 5u);
+  EXPECT_EQ(st.errors, 1u);
+  TcpStream t = TcpStream::connect(parse_url(server->url()), 1000ms);
+  raw_authenticate(t);
+  Message post;
+  post.header.id = 7;
+  post.header.type = MessageType::Post;
+  post.header.service = 99;  // no such service: an error, but a Post is never answered
+  post.header.object = 1;
+  Message call = post;
+  call.header.id = 8;
+  call.header.type = MessageType::Call;
+  call.header.service = 1;
+  call.header.action = 108;  // the directory's machineId
+  t.write_all(encode_message(post) + encode_message(call), Clock::now() + 1s);
+  Message r = t.read_message(Clock::now() + 2s, 1u << 20);
+  EXPECT_EQ(r.header.id, 8u);  // the first answer is the call's
+  EXPECT_EQ(r.header.type, MessageType::Reply) << error_text(r);
+  st = server->stats();
+  EXPECT_EQ(st.calls, 7u);   // + authenticate + machineId
+  EXPECT_EQ(st.errors, 2u);  // + the Post's
+}
+
+TEST_F(SimFixture, ABadSubscriptionIsAnErrorNamingTheArgument) {
+  Session s(server->url());
+  RemoteObject video = s.object("ALVideoDevice");
   try {
-    c.validate();
+    video.call("subscribeCamera", {Value("x"), Value(0), Value(3), Value(11), Value(5)});
     FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("fraction_max_speed"), std::string::npos);
+  } catch (const RemoteError& e) {
+    EXPECT_NE(std::string(e.what()).find("ALVideoDevice.subscribeCamera.resolution must be 8 (40x30), 7 (80x60), "
+                                         "0 (160x120), 1 (320x240) or 2 (640x480), got 3"),
+              std::string::npos)
+        << e.what();
   }
-  c = NaoHeadConfig{};
-  c.camera.resolution = 3;
-  EXPECT_THROW(c.validate(), std::invalid_argument);
-  SimServerConfig s;
-  s.max_clients = 0;
-  EXPECT_THROW(s.validate(), std::invalid_argument);
+  VideoDevice proxy(s);
+  CameraSettings c;
+  c.color_space = static_cast<ColorSpace>(12);
+  EXPECT_THROW(proxy.subscribe_camera(c), anv1::ConfigError);  // refused here, before any call
+  EXPECT_TRUE(subscribers(s).empty());
 }
 
-TEST(Images, PackAndConvertRoundTrip) {
-  anv1::Image rgb(8, 2, 3);
-  for (std::size_t k = 0; k < rgb.data.size(); ++k) rgb.data[k] = static_cast<std::uint8_t>(k * 13);
-  for (int cs : {11, 13}) {
-    int layers = 0;
-    std::string px = pack_image(rgb, cs, layers);
-    Value al = Value::list(Type::of(Type::Kind::Dynamic),
-                           {Value::dynamic(Value(std::int64_t{8})), Value::dynamic(Value(2.0)),  // any numeric width
-                            Value::dynamic(Value(layers)), Value::dynamic(Value(cs)), Value::dynamic(Value(0)),
-                            Value::dynamic(Value(0)), Value::dynamic(Value::raw(px))});
-    EXPECT_EQ(image_from_alimage(al).data, rgb.data) << cs;
-  }
-  anv1::Image flat(4, 2, 3);
-  for (std::size_t k = 0; k < flat.data.size(); k += 3) {
-    flat.data[k] = 200;
-    flat.data[k + 1] = 100;
-    flat.data[k + 2] = 50;
-  }
-  int layers = 0;
-  std::string yuv = pack_image(flat, 9, layers);
-  EXPECT_EQ(layers, 2);
-  Value al = Value::tuple({Value(4), Value(2), Value(2), Value(9), Value(0), Value(0), Value::raw(yuv)});
-  anv1::Image back = image_from_alimage(al);
-  for (std::size_t k = 0; k < back.data.size(); ++k) EXPECT_NEAR(back.data[k], flat.data[k], 3);
-  Value wrong = Value::tuple({Value(4), Value(2), Value(3), Value(11), Value(0), Value(0), Value::raw("short")});
-  EXPECT_THROW(image_from_alimage(wrong), ProtocolError);
+TEST_F(SimFixture, TheSimulatorsDefaultsAreTheNaoSpec) {
+  namespace spec = anv1::nao_spec;
+  Session s(server->url());
+  Motion motion(s);
+  auto head = motion.get_limits("Head");
+  ASSERT_EQ(head.size(), 2u);
+  EXPECT_FLOAT_EQ(static_cast<float>(head[0].min), static_cast<float>(spec::kHeadYawMin));
+  EXPECT_FLOAT_EQ(static_cast<float>(head[0].max), static_cast<float>(spec::kHeadYawMax));
+  EXPECT_FLOAT_EQ(static_cast<float>(head[0].max_velocity), static_cast<float>(spec::kHeadYawMaxVelocity));
+  EXPECT_FLOAT_EQ(static_cast<float>(head[1].min), static_cast<float>(spec::kHeadPitchMin));
+  EXPECT_FLOAT_EQ(static_cast<float>(head[1].max), static_cast<float>(spec::kHeadPitchMax));
+  // HeadPitch is clamped to the spec's range.
+  motion.set_stiffnesses({"HeadPitch"}, {1.0});
+  motion.set_angles({"HeadPitch"}, {2.0}, 1.0);
+  EXPECT_FLOAT_EQ(static_cast<float>(motion.get_angle("HeadPitch", true)), static_cast<float>(spec::kHeadPitchMax));
+  // The image array's field-of-view angles: half the top camera's, left and top positive.
+  RemoteObject video = s.object("ALVideoDevice");
+  const std::string handle = video.call("subscribeCamera", {Value("fov"), Value(0), Value(7), Value(11), Value(5)}).to_bytes();
+  const Value img = video.call("getImageRemote", {Value(handle)});
+  video.call("unsubscribe", {Value(handle)});
+  ASSERT_EQ(img.items().size(), 12u);
+  const double h = spec::kTopCameraHorizontalFovDeg * M_PI / 360.0, v = spec::kTopCameraVerticalFovDeg * M_PI / 360.0;
+  EXPECT_FLOAT_EQ(static_cast<float>(img.items()[8].to_double()), static_cast<float>(h));
+  EXPECT_FLOAT_EQ(static_cast<float>(img.items()[9].to_double()), static_cast<float>(v));
+  EXPECT_FLOAT_EQ(static_cast<float>(img.items()[10].to_double()), static_cast<float>(-h));
+  EXPECT_FLOAT_EQ(static_cast<float>(img.items()[11].to_double()), static_cast<float>(-v));
+  // The backends' own defaults.
+  KinematicBackend k;
+  EXPECT_EQ(k.yaw_limits(), std::make_pair(spec::kHeadYawMin, spec::kHeadYawMax));
+  EXPECT_EQ(k.max_yaw_velocity(), spec::kHeadYawMaxVelocity);
+  const anv1::HeadWorldConfig w = HeadWorldBackend::default_config();
+  EXPECT_EQ(w.width, spec::kTopCameraWidth);
+  EXPECT_EQ(w.height, spec::kTopCameraHeight);
+  EXPECT_EQ(w.fovy_deg, spec::kTopCameraVerticalFovDeg);
+  EXPECT_EQ(w.yaw_min, spec::kHeadYawMin);
+  EXPECT_EQ(w.yaw_max, spec::kHeadYawMax);
+  EXPECT_EQ(w.pitch_min, spec::kHeadPitchMin);
+  EXPECT_EQ(w.pitch_max, spec::kHeadPitchMax);
+  EXPECT_EQ(w.max_speed, spec::kHeadYawMaxVelocity);
 }
 
-TEST(MetaObjects, RoundTripAndOverloadLookup) {
-  MetaObject m;
-  m.methods = {{100, "s", "say", "(s)", ""}, {101, "v", "say", "(ss)", ""}, {102, "[f]", "getAngles", "(mb)", ""}};
-  m.signals = {{106, "serviceAdded", "(Is)"}};
-  Value v = m.to_value();
-  MetaObject back = MetaObject::from_value(decode(encode(v, Type::parse(MetaObject::signature())),
-                                                  Type::parse(MetaObject::signature())));
-  ASSERT_EQ(back.methods.size(), 3u);
-  EXPECT_EQ(back.signals.at(0).name, "serviceAdded");
-  EXPECT_EQ(back.find("say", "(ss)").uid, 101u);
-  EXPECT_EQ(back.find("getAngles").uid, 102u);
-  EXPECT_THROW(back.find("say"), NotFoundError);  // ambiguous without a signature
-  EXPECT_THROW(back.find("walk"), NotFoundError);
+TEST_F(SimFixture, TheKinematicCameraSeesThroughTheSpecsFieldOfView) {
+  // A disc at bearing b projects to u = 0.5 - tan(b) / (2 tan(hfov / 2)).
+  backend.reset_scene(anv1::StartSide::Left, 30);  // bearing 0.35 rad
+  const double hfov = anv1::nao_spec::kTopCameraHorizontalFovDeg * M_PI / 180.0;
+  EXPECT_NEAR(backend.ground_truth()->u, 0.5 - std::tan(0.35) / (2.0 * std::tan(hfov / 2.0)), 1e-12);
 }
 
 TEST(ScopedInterrupt, CtrlCRaisesTheFlagInsteadOfKillingAndTheHandlerIsRestored) {

@@ -1,5 +1,6 @@
 #pragma once
-/// \file qi messaging framing: the 28-byte header and a body of bounded size (REFERENCE.md 4).
+/// \file qi messaging framing: the 28-byte header and a body of bounded size
+/// (docs/naoqi_protocol.md, "Messages").
 /// Layer 2 of the NAOqi client: plain data and pure functions, no sockets.
 
 #include <cstddef>
@@ -59,6 +60,7 @@ const char* message_type_name(MessageType t);
 std::string encode_header(const MessageHeader& h);
 /// Header and body, with header.size set from the body; throws ProtocolError on a body over 4 GiB.
 std::string encode_message(MessageHeader header, std::string_view body);
+/// `m.header` and `m.body`, as encode_message(header, body).
 std::string encode_message(const Message& m);
 /// Parses 28 header bytes; throws ProtocolError on a wrong magic, an unknown version or type, or a
 /// size field above `max_body` (checked before anything is allocated for the body).

@@ -27,11 +27,12 @@
 
 #include "anv1/core/head_robot.hpp"
 #include "anv1/nao/proxies.hpp"
+#include "anv1/nao/scoped_interrupt.hpp"  // the cancel flag its users pass (see the example above)
 #include "anv1/nao/session.hpp"
 
 namespace anv1::nao {
 
-/// NaoHead settings; validated by the NaoHead constructor (std::invalid_argument naming the field).
+/// NaoHead settings; validated by the NaoHead constructor.
 struct NaoHeadConfig {
   SessionOptions session;          ///< timeouts, credentials, cancel flag
   CameraSettings camera;           ///< default: top camera, 320x240, RGB, 5 fps
@@ -46,7 +47,8 @@ struct NaoHeadConfig {
   /// When the robot is `anv1 nao sim` (it offers the ANV1Simulation service): reset() lets the
   /// simulator set up the scene from the seed (no person needed) and ground_truth() asks it.
   bool use_simulation_service = true;
-  /// Throws std::invalid_argument when a field is out of range.
+  /// Throws ConfigError naming the field (NaoHeadConfig.<field>, NaoHeadConfig.session.<field>, ...)
+  /// and its allowed range.
   void validate() const;
 };
 
@@ -96,20 +98,5 @@ class NaoHead : public HeadRobot {
 
 /// A NaoHead for `url` (tcp://host:port), as a HeadRobot. The factory the CLI uses for --robot.
 std::unique_ptr<HeadRobot> make_nao_head(const std::string& url, NaoHeadConfig config = {}, PlaceObject place_object = {});
-
-/// Installs SIGINT (Ctrl-C) and SIGTERM handlers that raise flag() instead of killing the
-/// process, so that waits end with InterruptedError and destructors release the robot's resources
-/// (the camera subscription); restores the previous handlers on destruction. One at a time.
-class ScopedInterrupt {
- public:
-  ScopedInterrupt();
-  ~ScopedInterrupt();
-  ScopedInterrupt(const ScopedInterrupt&) = delete;
-  ScopedInterrupt& operator=(const ScopedInterrupt&) = delete;
-  /// The flag to pass as SessionOptions::cancel.
-  const std::atomic<bool>& flag() const;
-  /// True once Ctrl-C was pressed.
-  bool raised() const { return flag().load(); }
-};
 
 }  // namespace anv1::nao

@@ -1,12 +1,15 @@
 #pragma once
 /// \file Proxies for the two NAOqi modules the experiment needs: ALMotion (the head joint) and
-/// ALVideoDevice (the camera), on top of Session. Method ids are looked up by name at run time.
+/// ALVideoDevice (the camera), on top of Session. Method ids are looked up by name at run time; the
+/// camera's codes and image array are in anv1/nao/camera.hpp.
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "anv1/core/image.hpp"
+#include "anv1/nao/camera.hpp"
+#include "anv1/nao/remote_object.hpp"
 #include "anv1/nao/session.hpp"
 
 namespace anv1::nao {
@@ -46,31 +49,6 @@ class Motion {
  private:
   RemoteObject object_;
 };
-
-/// NAOqi camera resolutions.
-enum class Resolution : int { QQQQVGA = 8, QQQVGA = 7, QQVGA = 0, QVGA = 1, VGA = 2 };
-/// NAOqi colour spaces this client converts.
-enum class ColorSpace : int { Y = 0, YUV422 = 9, RGB = 11, BGR = 13 };
-/// Width and height of a resolution; throws std::invalid_argument for unknown codes.
-std::pair<int, int> resolution_size(int resolution);
-
-/// What subscribeCamera asks for. Validated by VideoDevice::subscribe_camera.
-struct CameraSettings {
-  std::string name = "anv1";  ///< subscriber name (the robot appends a suffix), non-empty
-  int camera = 0;             ///< 0 top, 1 bottom
-  int resolution = 1;         ///< 8, 7, 0, 1 or 2 (40x30 .. 640x480); default 320x240
-  int color_space = 11;       ///< 0 (Y), 9 (YUV422), 11 (RGB) or 13 (BGR)
-  int fps = 5;                ///< 1 .. 30
-  /// Throws std::invalid_argument naming the field and the allowed values.
-  void validate() const;
-};
-
-/// Converts an ALImage value (getImageRemote's array) into an RGB Image: RGB is copied, BGR
-/// swapped, YUV422 (YUYV) and Y (grey) converted. Throws ProtocolError on a malformed array.
-Image image_from_alimage(const Value& alimage);
-/// Packs an RGB image into a colour space's bytes (the simulated NAO's camera); returns the
-/// layer count through `layers`.
-std::string pack_image(const Image& rgb, int color_space, int& layers);
 
 /// ALVideoDevice: camera subscriptions and frames.
 class VideoDevice {

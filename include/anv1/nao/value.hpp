@@ -1,67 +1,22 @@
 #pragma once
-/// \file The qi messaging value codec: type signatures, a value tree, and the binary encoding
-/// (REFERENCE.md section 4). Layer 1 of the NAOqi client; knows nothing of sockets.
+/// \file A qi value: a tree of numbers, strings, raw bytes, lists, maps, tuples, optionals and
+/// dynamics, each knowing its exact wire type. Layer 1 of the NAOqi client; the bytes are in
+/// anv1/nao/codec.hpp, the wire format in docs/naoqi_protocol.md.
 ///
-/// Encoding is driven by a target signature: a value is converted to what the peer declared (a
-/// double sent where `f` is declared goes out as 4 bytes), and the decoder keeps each value's exact
-/// wire type. Readers use the robust accessors (to_double, to_int, to_bytes, items, ...) which look
-/// through dynamics and accept any numeric width, because robots and libqi pick widths freely
-/// (libqi's Python binding sends Python numbers inside dynamics as `l` and `d`).
+/// Readers use the robust accessors (to_double, to_int, to_bytes, items, ...) which look through
+/// dynamics and accept any numeric width, because robots and libqi pick widths freely (libqi's
+/// Python binding sends Python numbers inside dynamics as `l` and `d`).
 
-#include <cstddef>
 #include <cstdint>
-#include <initializer_list>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
+#include "anv1/nao/signature.hpp"
+
 namespace anv1::nao {
-
-/// A parsed type signature, e.g. `[f]`, `{sm}`, `(sIsI[s]ss)<ServiceInfo,name,...>`.
-struct Type {
-  /// The signature character of each kind.
-  enum class Kind : char {
-    Void = 'v', Bool = 'b', Int8 = 'c', UInt8 = 'C', Int16 = 'w', UInt16 = 'W', Int32 = 'i',
-    UInt32 = 'I', Int64 = 'l', UInt64 = 'L', Float = 'f', Double = 'd', String = 's', Raw = 'r',
-    Dynamic = 'm', Object = 'o', Unknown = 'X', List = '[', Map = '{', Tuple = '(', Optional = '+'
-  };
-  Kind kind = Kind::Void;                ///< what this type is
-  std::vector<Type> children;            ///< List: element; Map: key, value; Tuple: fields; Optional: inner
-  std::string name;                      ///< a tuple's annotation name (`<Name,...>`), may be empty
-  std::vector<std::string> field_names;  ///< a tuple's annotated field names, may be empty
-
-  /// Parses one complete signature; throws ProtocolError on a malformed or too deeply nested one.
-  static Type parse(std::string_view signature);
-  /// The signature text, annotations included.
-  std::string signature() const;
-  /// True for the integer kinds (c C w W i I l L) and b is excluded.
-  bool is_integer() const;
-  /// True for f and d.
-  bool is_float() const;
-
-  /// A scalar type of `kind` (no children).
-  static Type of(Kind kind);
-  /// `[element]`.
-  static Type list(Type element);
-  /// `{key value}`.
-  static Type map(Type key, Type value);
-  /// `(fields...)`, optionally annotated `<name,field_names...>`.
-  static Type tuple(std::vector<Type> fields, std::string name = {}, std::vector<std::string> field_names = {});
-  /// `+inner`.
-  static Type optional(Type inner);
-
-  /// Structural equality, annotations ignored (they belong only to the signature text).
-  bool same_shape(const Type& other) const;
-};
-
-/// Limits the decoder enforces, so that hostile bytes cannot make it recurse or allocate unboundedly.
-struct DecodeLimits {
-  int max_depth = 64;                       ///< nesting of containers and dynamics
-  std::size_t max_signature_bytes = 4096;   ///< a dynamic's embedded signature
-  std::size_t max_zero_size_elements = 4096;  ///< count of a list of zero-byte elements (e.g. `[()]`)
-};
 
 /// A decoded or constructed qi value. Each value knows its exact wire type.
 class Value {
@@ -140,7 +95,7 @@ class Value {
   std::string to_text() const;
 
  private:
-  friend class Decoder;
+  friend class Decoder;  // the codec's decoder fills the representation in place
   Type type_;
   union {
     bool b;
@@ -152,21 +107,5 @@ class Value {
   std::vector<Value> items_;  // list elements, tuple fields, dynamic content, optional content
   std::vector<std::pair<Value, Value>> entries_;
 };
-
-/// Appends `v` encoded as type `t` to `out`, converting numbers, strings and containers to what `t`
-/// declares; a value sent as `m` carries its own signature. Throws ProtocolError when `v` does not
-/// fit `t` (a string where a number is declared, an integer out of range, a wrong tuple arity).
-void encode(const Value& v, const Type& t, std::string& out);
-/// `encode` into a new string.
-std::string encode(const Value& v, const Type& t);
-/// Encodes `v` with its own type.
-std::string encode(const Value& v);
-
-/// Decodes one value of type `t` from the front of `bytes`; sets `consumed` to the bytes used.
-/// Throws ProtocolError on truncated or malformed input; never allocates more than the input can
-/// justify.
-Value decode_prefix(std::string_view bytes, const Type& t, std::size_t& consumed, const DecodeLimits& limits = {});
-/// Decodes exactly one value of type `t` filling all of `bytes` (trailing bytes are a ProtocolError).
-Value decode(std::string_view bytes, const Type& t, const DecodeLimits& limits = {});
 
 }  // namespace anv1::nao

@@ -1,19 +1,21 @@
 #pragma once
 /// \file The MuJoCo head world (anv1::HeadWorld) as the simulated NAO's backend: what
-/// `anv1 nao sim` serves. The world renders at the NAO top camera's VGA geometry (640x480, 60.9 x
-/// 47.6 deg); smaller NAOqi resolutions are box-filtered down from it, as the robot's ISP does.
+/// `anv1 nao sim` serves. The world renders at the NAO top camera's VGA geometry (nao_spec: 640x480,
+/// 47.64 deg vertical); smaller NAOqi resolutions are box-filtered down from it, as the robot's ISP
+/// does.
 
 #include <memory>
 
 #include "anv1/env/head_world.hpp"
-#include "anv1/nao_sim/sim.hpp"
+#include "anv1/nao_sim/sim_backend.hpp"
 
 namespace anv1::nao {
 
 /// SimBackend over a HeadWorld. Used from one thread at a time (the server's).
 class HeadWorldBackend : public SimBackend {
  public:
-  /// A HeadWorld config for serving: 640x480, vertical field of view 47.6 deg.
+  /// A HeadWorld config for serving a NAO as nao_spec gives it: the top camera's 640x480 and vertical
+  /// field of view, the head's range and HeadYaw's top speed.
   static HeadWorldConfig default_config();
   /// Builds the world (loads the MJCF, makes its GL context); `config` validated by HeadWorld.
   explicit HeadWorldBackend(HeadWorldConfig config = default_config());

@@ -1,0 +1,74 @@
+#pragma once
+/// \file The simulated NAO: a qi messaging server (ServiceDirectory, ALMotion, ALVideoDevice and
+/// the ANV1Simulation scene service) over a SimBackend, so that any NAOqi client (this library,
+/// libqi, Choregraphe scripts) drives a simulated head as it would a robot. `anv1 nao sim` serves
+/// the MuJoCo head world through it; tests use a fake or the kinematic backend.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "anv1/nao_sim/sim_backend.hpp"
+
+namespace anv1::nao {
+
+/// Settings of the simulated NAO; validated by SimServer.
+struct SimServerConfig {
+  std::string listen = "tcp://127.0.0.1:9559";  ///< tcp://host:port; port 0 picks a free port
+  int max_clients = 16;                          ///< concurrent connections, 1 .. 1024
+  std::uint32_t max_message_bytes = 1u << 20;    ///< largest request body, 1 KiB .. 1 GiB
+  std::chrono::milliseconds write_timeout{5000}; ///< a client that does not read is dropped, 1 ms .. 60 s
+  bool real_time = true;          ///< advance the backend by the wall-clock time between requests
+  double max_advance = 0.5;       ///< s, longest single advance (a paused server does not jump), (0, 10]
+  /// Simulated seconds per wall-clock second, (0, 1000]: above 1 the head moves faster than a NAO's
+  /// (experiments finish sooner; NaoHead still waits for each move to settle).
+  double time_scale = 1.0;
+  bool service_info_object_uid = true;  ///< false: 6-field ServiceInfo, as older NAOqi
+  int max_subscribers = 8;        ///< camera subscriptions alive at once, 1 .. 64 (NAOqi refuses more)
+  std::string auth_user;          ///< when set, clients must send this auth_user...
+  std::string auth_token;         ///< ...and this auth_token
+  /// Throws ConfigError naming the field (SimServerConfig.<field>) and its allowed range.
+  void validate() const;
+};
+
+/// Counters, for tests and the CLI.
+struct SimServerStats {
+  std::uint64_t connections = 0;  ///< accepted so far
+  std::uint64_t calls = 0;        ///< Call messages answered (Reply or Error)
+  std::uint64_t errors = 0;       ///< Error replies made (a failed Post counts, though it is not answered)
+  int subscribers = 0;            ///< camera subscriptions alive now
+};
+
+/// The simulated NAO server. Binds in the constructor (so the port is known at once); serves on a
+/// background thread after start(), or in the caller's thread with run().
+class SimServer {
+ public:
+  /// Binds `config.listen` (validated first); `backend` must outlive the server.
+  SimServer(SimBackend& backend, SimServerConfig config = {});
+  /// Stops and joins the thread, closes every socket.
+  ~SimServer();
+  SimServer(const SimServer&) = delete;
+  SimServer& operator=(const SimServer&) = delete;
+  /// The bound port (the picked one when the config said 0).
+  std::uint16_t port() const;
+  /// tcp://host:port actually bound.
+  std::string url() const;
+  /// Serves on a background thread until stop() or destruction.
+  void start();
+  /// Serves in this thread until `stop` becomes true (checked every 20 ms) or stop() is called.
+  void run(const std::atomic<bool>& stop);
+  /// Asks the loop to end; returns at once (the destructor joins).
+  void stop();
+  /// A snapshot of the counters.
+  SimServerStats stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::thread thread_;
+};
+
+}  // namespace anv1::nao
