@@ -7,7 +7,7 @@
 
 #include "anv1/core/validate.hpp"
 #include "anv1/nao/errors.hpp"
-#include "anv1/nao/setting_checks.hpp"
+#include "anv1/core/validate.hpp"
 #include "anv1/nao/simulation_service.hpp"
 
 namespace anv1::nao {

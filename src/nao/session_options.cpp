@@ -2,7 +2,7 @@
 #include "anv1/nao/session_options.hpp"
 
 #include "anv1/core/validate.hpp"
-#include "anv1/nao/setting_checks.hpp"
+#include "anv1/core/validate.hpp"
 
 namespace anv1::nao {
 

@@ -21,7 +21,7 @@
 
 #include "anv1/core/validate.hpp"
 #include "anv1/nao/errors.hpp"
-#include "anv1/nao/setting_checks.hpp"
+#include "anv1/core/validate.hpp"
 #include "anv1/nao/transport.hpp"
 #include "dispatch.hpp"
 #include "service_table.hpp"

@@ -4,6 +4,7 @@
 ///   "Anv1Config.population must be in 2..1000000, got 1"
 /// and the CLI, which knows which flag set which field, can say the same about the user's flag.
 
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <sstream>
@@ -66,6 +67,19 @@ void require_in(const std::string& field, T value, T lo, T hi) {
 inline void require_open(const std::string& field, double value, double lo, double hi) {
   if (value > lo && value < hi) return;
   fail_setting(field, "in (" + format_number(lo) + ", " + format_number(hi) + ")", format_number(value));
+}
+
+/// Requires lo < value <= hi (floating point; NaN is outside): "in (lo, hi]".
+inline void require_in_left_open(const std::string& field, double value, double lo, double hi) {
+  if (value > lo && value <= hi) return;
+  fail_setting(field, "in (" + format_number(lo) + ", " + format_number(hi) + "]", format_number(value));
+}
+
+/// Requires lo <= value <= hi milliseconds, printed with the unit: "in lo..hi ms, got N ms".
+inline void require_ms_in(const std::string& field, std::chrono::milliseconds value, long long lo, long long hi) {
+  const long long ms = value.count();
+  if (ms >= lo && ms <= hi) return;
+  fail_setting(field, "in " + format_number(lo) + ".." + format_number(hi) + " ms", format_number(ms) + " ms");
 }
 
 /// Requires value >= lo (and finite, for floating point).
