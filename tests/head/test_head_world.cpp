@@ -475,6 +475,70 @@ TEST(HeadWorld, UnprojectInvertsProject) {
   EXPECT_NEAR(g.v, 0.7, 1e-9);
 }
 
+TEST(HeadWorld, CameraQueriesAreTheCameraGeometryOfItsPose) {
+  // Labels, placement and the pure camera functions agree: the world adds only its pose and lens.
+  HeadWorld w(small_config(80, 60));
+  w.set_pose(0.3, 0.1);
+  const anv1::CameraPose pose = w.camera_pose();
+  const anv1::CameraLens lens = w.camera_lens();
+  EXPECT_EQ(pose.position, w.camera_position());
+  const auto expect_lens = anv1::CameraLens::from_fovy(w.config().fovy_deg, 80, 60);
+  EXPECT_EQ(lens.tan_half_fovx, expect_lens.tan_half_fovx);
+  EXPECT_EQ(lens.tan_half_fovy, expect_lens.tan_half_fovy);
+  const std::array<double, 3> p{1.0, 0.2, 0.4};
+  const auto a = w.project(p), b = anv1::project_point(pose, lens, p);
+  EXPECT_EQ(a.u, b.u);
+  EXPECT_EQ(a.v, b.v);
+  EXPECT_EQ(a.cell, b.cell);
+  EXPECT_EQ(a.bearing, b.bearing);
+  EXPECT_EQ(w.unproject(0.3, 0.6, 0.9), anv1::unproject_point(pose, lens, 0.3, 0.6, 0.9));
+  ObjectSpec o = red_box(1.0, 0.3, 0.45, 0.04);
+  o.yaw = 0.5;
+  w.place_object(o);
+  const auto po = w.project_object();
+  const auto pb = anv1::project_box(pose, lens, o.position, anv1::object_box_corners(o));
+  EXPECT_EQ(po.u_min, pb.u_min);
+  EXPECT_EQ(po.u_max, pb.u_max);
+  EXPECT_EQ(po.v_min, pb.v_min);
+  EXPECT_EQ(po.v_max, pb.v_max);
+  EXPECT_EQ(po.centre.cell, pb.centre.cell);
+  EXPECT_EQ(po.fully_in_view, pb.fully_in_view);
+  ASSERT_TRUE(po.fully_in_view);
+  // A hidden object is out of view wherever it stands.
+  o.visible = false;
+  w.place_object(o);
+  EXPECT_TRUE(w.project_object().fully_out_of_view);
+  EXPECT_EQ(w.project_object().centre.cell, Cell::None);
+  EXPECT_EQ(w.ground_truth()->cell, Cell::None);
+}
+
+TEST(HeadScene, TheObjectBoxHoldsEachShapeAndTurnsWithItsYaw) {
+  ObjectSpec o = red_box(1.0, 2.0, 3.0);
+  o.half_size = {0.05, 0.01, 0.02};
+  o.shape = ObjectShape::Sphere;
+  EXPECT_EQ(anv1::object_box_half_size(o), (std::array<double, 3>{0.05, 0.05, 0.05}));
+  o.shape = ObjectShape::Cylinder;
+  EXPECT_EQ(anv1::object_box_half_size(o), (std::array<double, 3>{0.05, 0.05, 0.02}));
+  o.shape = ObjectShape::Sign;
+  EXPECT_EQ(anv1::object_box_half_size(o), o.half_size);
+  o.shape = ObjectShape::Box;
+  o.half_size = {0.1, 0.02, 0.03};
+  auto c = anv1::object_box_corners(o);
+  EXPECT_NEAR(c[1][0], 1.1, 1e-15);  // corner 1: + local x, - local y, - local z
+  EXPECT_NEAR(c[1][1], 1.98, 1e-15);
+  EXPECT_NEAR(c[1][2], 2.97, 1e-15);
+  EXPECT_NEAR(c[6][0], 0.9, 1e-15);  // corner 6: - x, + y, + z
+  EXPECT_NEAR(c[6][1], 2.02, 1e-15);
+  EXPECT_NEAR(c[6][2], 3.03, 1e-15);
+  // A quarter turn swaps the box's extents along world x and y.
+  o.yaw = kPi / 2;
+  c = anv1::object_box_corners(o);
+  for (const auto& p : c) {
+    EXPECT_NEAR(std::fabs(p[0] - 1.0), 0.02, 1e-12);
+    EXPECT_NEAR(std::fabs(p[1] - 2.0), 0.1, 1e-12);
+  }
+}
+
 TEST(HeadWorld, ObjectMovesRightInTheImageWhenTheHeadTurnsLeft) {
   HeadWorld w(small_config());
   w.place_object(red_box(1.0, 0.0, 0.5));

@@ -26,56 +26,14 @@
 #include "anv1/core/cell.hpp"
 #include "anv1/core/head_robot.hpp"
 #include "anv1/core/image.hpp"
+#include "anv1/env/camera_geometry.hpp"
+#include "anv1/env/head_scene.hpp"
 
 namespace anv1 {
 
 /// A MuJoCo error or warning (malformed MJCF, engine warning during a step, GL context failure).
 struct MujocoError : std::runtime_error {
   using std::runtime_error::runtime_error;
-};
-
-/// The object's shape. A Sign is a flat rectangular board (thin box) facing the head.
-enum class ObjectShape : int { Box = 0, Cylinder = 1, Sphere = 2, Sign = 3 };
-/// Number of object shapes.
-inline constexpr int kNumObjectShapes = 4;
-/// "box", "cylinder", "sphere", "sign".
-const char* object_shape_name(ObjectShape s);
-/// Parses a shape name; throws std::invalid_argument("unknown object type ...") otherwise.
-ObjectShape parse_object_shape(const std::string& name);
-
-/// A surface pattern, multiplied by the object's colour. The textures live in the MJCF.
-enum class ObjectTexture : int { None = 0, Checker = 1, Gradient = 2, Noise = 3 };
-/// Number of textures (None included).
-inline constexpr int kNumObjectTextures = 4;
-/// "none", "checker", "gradient", "noise".
-const char* object_texture_name(ObjectTexture t);
-/// Parses a texture name; throws std::invalid_argument otherwise.
-ObjectTexture parse_object_texture(const std::string& name);
-
-/// One object, placed explicitly (tests, the dataset) or drawn by reset().
-struct ObjectSpec {
-  ObjectShape shape = ObjectShape::Box;
-  /// Half extents in metres. Box: x, y, z. Cylinder: radius, (unused), half height.
-  /// Sphere: radius, (unused), (unused). Sign: half thickness (along its face normal, the local x
-  /// axis, so a Sign with yaw = bearing from the camera faces it), half width, half height.
-  std::array<double, 3> half_size{0.04, 0.04, 0.04};
-  std::array<double, 3> position{0.7, 0.0, 0.52};  ///< centre in world coordinates, metres
-  double yaw = 0.0;                                ///< rotation about the world z axis, radians
-  std::array<double, 3> rgb{0.85, 0.12, 0.10};     ///< colour, each in [0,1]
-  ObjectTexture texture = ObjectTexture::None;
-  bool visible = true;  ///< false: the object is not drawn at all (an empty scene)
-};
-
-/// Scene appearance that the dataset randomises: backdrop, table and light.
-struct SceneLook {
-  std::array<double, 3> backdrop_rgb{0.78, 0.80, 0.82};  ///< walls, each in [0,1]
-  std::array<double, 3> table_rgb{0.55, 0.42, 0.30};     ///< table top, each in [0,1]
-  double light_intensity = 0.7;     ///< diffuse of the key light, [0, 1.5]
-  double ambient = 0.25;            ///< ambient of the key light, [0, 1]
-  /// Key light: the azimuth (about z, from +x) of the direction it shines toward, radians; 0 shines
-  /// forward from behind the head, onto the front wall.
-  double light_azimuth = 0.3;
-  double light_elevation = 1.0;     ///< key light: its angle below the horizon, radians (0, pi/2]
 };
 
 /// Settings of a HeadWorld; every field has a default and is validated by the constructor.
@@ -119,10 +77,6 @@ struct HeadWorldConfig {
 
 /// Throws std::invalid_argument naming the first invalid field of `c` and its allowed range.
 void validate(const HeadWorldConfig& c);
-/// Throws std::invalid_argument naming the first invalid field of `o`.
-void validate(const ObjectSpec& o);
-/// Throws std::invalid_argument naming the first invalid field of `s`.
-void validate(const SceneLook& s);
 
 /// The MJCF scene compiled into the library (the text of models/head_world.xml at build time).
 const std::string& head_world_builtin_mjcf();
@@ -143,6 +97,7 @@ class HeadModel {
   /// HeadYaw range from the MJCF, rad.
   std::pair<double, double> joint_yaw_range() const;
 
+  /// The binding to MuJoCo: the mjModel and the ids of the bound names (src/env/head/head_model.hpp).
   struct Impl;
   /// Internal (used by HeadWorld).
   const Impl& impl() const { return *impl_; }
@@ -152,19 +107,9 @@ class HeadModel {
   std::unique_ptr<Impl> impl_;
 };
 
-/// The projection of the object's bounding box into the image.
-struct ObjectProjection {
-  GroundTruth centre;          ///< of the object's centre (cell None when the centre is out of view)
-  double u_min = 0, u_max = 0;  ///< bounds of the projected box corners (meaningful when all_in_front)
-  double v_min = 0, v_max = 0;
-  bool all_in_front = false;   ///< every corner lies in front of the camera
-  bool any_in_front = false;
-  /// No part of the object can be in the image: hidden, all corners behind the camera, or all in
-  /// front and beyond one image edge.
-  bool fully_out_of_view = false;
-  /// Every corner in front and inside the image.
-  bool fully_in_view = false;
-};
+/// The projection of the object's bounding box into the image (HeadWorld::project_object). A hidden
+/// object (ObjectSpec::visible false) is fully out of view and its centre's cell is None.
+using ObjectProjection = BoxProjection;
 
 /// The simulated head: implements HeadRobot, plus what a NAO simulator server needs.
 class HeadWorld final : public HeadRobot {
@@ -246,6 +191,10 @@ class HeadWorld final : public HeadRobot {
   bool object_occluded() const;
   /// Camera position in the world, m.
   std::array<double, 3> camera_position() const;
+  /// The camera's current pose, for the functions of camera_geometry.hpp.
+  CameraPose camera_pose() const;
+  /// The lens of the configured field of view and image size.
+  const CameraLens& camera_lens() const;
 
   /// The validated config.
   const HeadWorldConfig& config() const;
@@ -254,8 +203,5 @@ class HeadWorld final : public HeadRobot {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-/// A random object look (shape, size, colour, texture) drawn from `seed`; position (0.7, 0, 0.52).
-ObjectSpec random_object(std::uint64_t seed);
 
 }  // namespace anv1

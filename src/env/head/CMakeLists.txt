@@ -7,8 +7,22 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ANV1_HEAD_MJCF}
 file(READ ${ANV1_HEAD_MJCF} ANV1_HEAD_MJCF_TEXT)
 configure_file(builtin_mjcf.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_mjcf.cpp @ONLY)
 
+# Camera geometry depends on anv1::core alone: an object library of its own, so that its test links
+# neither MuJoCo nor GL.
+add_library(anv1_head_camera OBJECT camera_geometry.cpp)
+set_target_properties(anv1_head_camera PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(anv1_head_camera PUBLIC anv1::core PRIVATE $<BUILD_INTERFACE:anv1_warnings>)
+
 add_library(anv1_head STATIC
-  head_world.cpp
+  $<TARGET_OBJECTS:anv1_head_camera>
+  head_scene.cpp          # object and look values, their names and checks, the random object
+  head_world_config.cpp   # HeadWorldConfig's checks
+  head_model.cpp          # the MJCF scene and the names the library binds
+  head_servos.cpp         # the speed-limited HeadYaw / HeadPitch servos
+  object_placement.cpp    # the object's mocap pose, overlap and line of sight
+  osmesa_context.cpp      # the software GL context
+  scene_renderer.cpp      # MuJoCo's renderer, restyled per frame
+  head_world.cpp          # HeadWorld, tying these together
   mujoco_errors.cpp
   dataset.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_mjcf.cpp)

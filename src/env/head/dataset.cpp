@@ -17,6 +17,7 @@
 #include "anv1/core/files.hpp"
 #include "anv1/core/rng.hpp"
 #include "anv1/imageio.hpp"
+#include "pi.hpp"
 #include "validation.hpp"
 
 namespace anv1 {

@@ -7,8 +7,6 @@
 
 namespace anv1::head_detail {
 
-inline constexpr double kPi = 3.14159265358979323846;
-
 inline std::string fmt(double x) {
   std::ostringstream s;
   s << x;

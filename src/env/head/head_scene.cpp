@@ -1,0 +1,142 @@
+// The scene's plain values: shape and texture names, their checks, the random object, its box.
+#include "anv1/env/head_scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "anv1/core/rng.hpp"
+#include "pi.hpp"
+#include "validation.hpp"
+
+namespace anv1 {
+
+namespace {
+
+using head_detail::bad;
+using head_detail::kPi;
+
+void check_range(const char* field, double x, double lo, double hi, const char* range) {
+  if (!(x >= lo && x <= hi)) bad(field, range, x);
+}
+
+void check_rgb(const std::string& field, const std::array<double, 3>& c) {
+  for (int i = 0; i < 3; ++i)
+    if (!(c[static_cast<std::size_t>(i)] >= 0.0 && c[static_cast<std::size_t>(i)] <= 1.0))
+      bad(field + "[" + std::to_string(i) + "]", "in [0, 1]", c[static_cast<std::size_t>(i)]);
+}
+
+}  // namespace
+
+const char* object_shape_name(ObjectShape s) {
+  switch (s) {
+    case ObjectShape::Box: return "box";
+    case ObjectShape::Cylinder: return "cylinder";
+    case ObjectShape::Sphere: return "sphere";
+    case ObjectShape::Sign: return "sign";
+  }
+  return "?";
+}
+
+ObjectShape parse_object_shape(const std::string& name) {
+  for (int i = 0; i < kNumObjectShapes; ++i)
+    if (name == object_shape_name(static_cast<ObjectShape>(i))) return static_cast<ObjectShape>(i);
+  throw std::invalid_argument("unknown object type '" + name + "' (known: box, cylinder, sphere, sign)");
+}
+
+const char* object_texture_name(ObjectTexture t) {
+  switch (t) {
+    case ObjectTexture::None: return "none";
+    case ObjectTexture::Checker: return "checker";
+    case ObjectTexture::Gradient: return "gradient";
+    case ObjectTexture::Noise: return "noise";
+  }
+  return "?";
+}
+
+ObjectTexture parse_object_texture(const std::string& name) {
+  for (int i = 0; i < kNumObjectTextures; ++i)
+    if (name == object_texture_name(static_cast<ObjectTexture>(i))) return static_cast<ObjectTexture>(i);
+  throw std::invalid_argument("unknown object texture '" + name + "' (known: none, checker, gradient, noise)");
+}
+
+void validate(const ObjectSpec& o) {
+  const int shape = static_cast<int>(o.shape);
+  if (shape < 0 || shape >= kNumObjectShapes)
+    throw std::invalid_argument("object.shape: unknown object type " + std::to_string(shape) +
+                                " (known: 0 box, 1 cylinder, 2 sphere, 3 sign)");
+  const int tex = static_cast<int>(o.texture);
+  if (tex < 0 || tex >= kNumObjectTextures)
+    throw std::invalid_argument("object.texture: unknown texture " + std::to_string(tex) + " (known: 0..3)");
+  for (int i = 0; i < 3; ++i) {
+    const double h = o.half_size[static_cast<std::size_t>(i)];
+    if (!(h >= 0.001 && h <= 1.0)) bad("object.half_size[" + std::to_string(i) + "]", "in [0.001, 1] m", h);
+  }
+  for (int i = 0; i < 3; ++i)
+    if (!std::isfinite(o.position[static_cast<std::size_t>(i)]))
+      bad("object.position[" + std::to_string(i) + "]", "finite", o.position[static_cast<std::size_t>(i)]);
+  if (!std::isfinite(o.yaw)) bad("object.yaw", "finite", o.yaw);
+  check_rgb("object.rgb", o.rgb);
+}
+
+void validate(const SceneLook& s) {
+  check_rgb("look.backdrop_rgb", s.backdrop_rgb);
+  check_rgb("look.table_rgb", s.table_rgb);
+  check_range("look.light_intensity", s.light_intensity, 0.0, 1.5, "in [0, 1.5]");
+  check_range("look.ambient", s.ambient, 0.0, 1.0, "in [0, 1]");
+  if (!std::isfinite(s.light_azimuth)) bad("look.light_azimuth", "finite", s.light_azimuth);
+  if (!(s.light_elevation > 0.0 && s.light_elevation <= kPi / 2))
+    bad("look.light_elevation", "in (0, pi/2] rad", s.light_elevation);
+}
+
+ObjectSpec random_object(std::uint64_t seed) {
+  Rng rng(derive_seed(seed, {0x0b1ec7}));
+  ObjectSpec o;
+  o.shape = static_cast<ObjectShape>(rng.below(kNumObjectShapes));
+  const double a = rng.uniform(0.025, 0.065);
+  switch (o.shape) {
+    case ObjectShape::Box: o.half_size = {a, rng.uniform(0.6, 1.4) * a, rng.uniform(0.6, 1.4) * a}; break;
+    case ObjectShape::Cylinder: o.half_size = {a, a, rng.uniform(0.8, 1.6) * a}; break;
+    case ObjectShape::Sphere: o.half_size = {a, a, a}; break;
+    case ObjectShape::Sign: o.half_size = {0.004, rng.uniform(1.0, 1.6) * a, rng.uniform(0.8, 1.4) * a}; break;
+  }
+  // Saturated colours in a random hue (HSV), so the object stands out of a plain backdrop.
+  const double h = rng.uniform(0.0, 6.0), s = rng.uniform(0.55, 1.0), v = rng.uniform(0.45, 1.0);
+  const double c = v * s, x = c * (1.0 - std::fabs(std::fmod(h, 2.0) - 1.0)), m = v - c;
+  std::array<double, 3> rgb{};
+  switch (static_cast<int>(h)) {
+    case 0: rgb = {c, x, 0}; break;
+    case 1: rgb = {x, c, 0}; break;
+    case 2: rgb = {0, c, x}; break;
+    case 3: rgb = {0, x, c}; break;
+    case 4: rgb = {x, 0, c}; break;
+    default: rgb = {c, 0, x}; break;
+  }
+  for (auto& ch : rgb) ch = std::clamp(ch + m, 0.0, 1.0);
+  o.rgb = rgb;
+  o.texture = rng.bernoulli(0.5) ? ObjectTexture::None
+                                 : static_cast<ObjectTexture>(1 + rng.below(kNumObjectTextures - 1));
+  o.yaw = rng.uniform(-kPi, kPi);
+  return o;
+}
+
+std::array<double, 3> object_box_half_size(const ObjectSpec& o) {
+  std::array<double, 3> h = o.half_size;
+  if (o.shape == ObjectShape::Cylinder) h[1] = h[0];
+  if (o.shape == ObjectShape::Sphere) h[1] = h[2] = h[0];
+  return h;
+}
+
+std::array<std::array<double, 3>, 8> object_box_corners(const ObjectSpec& o) {
+  const std::array<double, 3> h = object_box_half_size(o);
+  const double cs = std::cos(o.yaw), sn = std::sin(o.yaw);
+  std::array<std::array<double, 3>, 8> corners{};
+  for (int k = 0; k < 8; ++k) {
+    const double lx = (k & 1 ? 1 : -1) * h[0], ly = (k & 2 ? 1 : -1) * h[1], lz = (k & 4 ? 1 : -1) * h[2];
+    corners[static_cast<std::size_t>(k)] = {o.position[0] + cs * lx - sn * ly, o.position[1] + sn * lx + cs * ly,
+                                            o.position[2] + lz};
+  }
+  return corners;
+}
+
+}  // namespace anv1
