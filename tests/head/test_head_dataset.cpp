@@ -140,6 +140,32 @@ TEST(Dataset, OutputIsIdenticalForAnyThreadCount) {
   EXPECT_NE(anv1::read_file(fs::path(a.out) / "labels.csv"), anv1::read_file(fs::path(d.out) / "labels.csv"));
 }
 
+TEST(Dataset, ProgressCountsEveryImageOnce) {
+  DatasetConfig c = small("progress", 12);
+  c.threads = 2;
+  std::vector<long> seen;  // progress is serialised, so no lock here
+  anv1::render_dataset(c, [&](long done) { seen.push_back(done); });
+  ASSERT_EQ(seen.size(), 12u);
+  std::sort(seen.begin(), seen.end());
+  for (std::size_t k = 0; k < seen.size(); ++k) EXPECT_EQ(seen[k], static_cast<long>(k + 1));
+}
+
+TEST(Dataset, AWorkersFailureReachesTheCaller) {
+  // Settings no pose can meet: every worker's first image throws, and render_dataset re-throws it.
+  DatasetConfig c = small("impossible", 8);
+  c.threads = 2;
+  c.min_extent = 0.99;
+  c.max_extent = 1.0;
+  c.max_redraws = 2;
+  try {
+    anv1::render_dataset(c);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no valid pose"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(fs::path(c.out) / "labels.csv"));
+}
+
 TEST(Dataset, ClassesAreBalancedToWithinOne) {
   anv1::HeadWorldConfig wc;
   wc.width = wc.height = 32;

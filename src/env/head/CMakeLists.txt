@@ -24,7 +24,8 @@ add_library(anv1_head STATIC
   scene_renderer.cpp      # MuJoCo's renderer, restyled per frame
   head_world.cpp          # HeadWorld, tying these together
   mujoco_errors.cpp
-  dataset.cpp
+  dataset.cpp             # LocNet's labelled images
+  contact_sheet.cpp       # the dataset's overview image
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_mjcf.cpp)
 add_library(anv1::head ALIAS anv1_head)
 set_target_properties(anv1_head PROPERTIES EXPORT_NAME head POSITION_INDEPENDENT_CODE ON)

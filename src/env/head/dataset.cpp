@@ -1,21 +1,18 @@
 #include "anv1/env/head_dataset.hpp"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <exception>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "anv1/core/files.hpp"
 #include "anv1/core/rng.hpp"
+#include "anv1/core/thread_pool.hpp"
 #include "anv1/imageio.hpp"
 #include "pi.hpp"
 #include "validation.hpp"
@@ -220,39 +217,28 @@ DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(l
   sum.samples.resize(static_cast<std::size_t>(c.count));
   const long n_sheet = std::min<long>(c.sheet_tiles, c.count);
   std::vector<Image> sheet_images(static_cast<std::size_t>(n_sheet));
-  std::atomic<long> next{0};
+  // One HeadWorld (and its GL context) per worker, made on the worker's thread at its first image
+  // and reused: a world costs tens of milliseconds, an image a fraction of one.
+  ThreadPool pool(static_cast<int>(std::min<long>(c.threads, c.count)));
+  std::vector<std::unique_ptr<HeadWorld>> worlds(static_cast<std::size_t>(pool.size()));
+  std::vector<Image> images(static_cast<std::size_t>(pool.size()));
   std::atomic<long> done{0};
-  std::mutex progress_mutex, error_mutex;
-  std::exception_ptr error;
-  std::atomic<bool> failed{false};
-
-  auto worker = [&]() {
-    try {
-      HeadWorld world(wc, model);
-      Image img;
-      for (long i = next++; i < c.count && !failed; i = next++) {
-        DatasetSample s = make_dataset_sample(world, c, i, img);
-        write_png(img, out / s.file);
-        if (i < n_sheet) sheet_images[static_cast<std::size_t>(i)] = img;
-        sum.samples[static_cast<std::size_t>(i)] = std::move(s);
-        const long d = ++done;
-        if (progress) {
-          std::lock_guard<std::mutex> lock(progress_mutex);
-          progress(d);
-        }
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      failed = true;
+  std::mutex progress_mutex;
+  pool.parallel_for_worker(static_cast<int>(c.count), [&](int item, int worker) {
+    const auto w = static_cast<std::size_t>(worker);
+    if (!worlds[w]) worlds[w] = std::make_unique<HeadWorld>(wc, model);
+    Image& img = images[w];
+    const long i = item;
+    DatasetSample s = make_dataset_sample(*worlds[w], c, i, img);
+    write_png(img, out / s.file);
+    if (i < n_sheet) sheet_images[static_cast<std::size_t>(i)] = img;
+    sum.samples[static_cast<std::size_t>(i)] = std::move(s);
+    const long d = ++done;
+    if (progress) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      progress(d);
     }
-  };
-  const int nt = static_cast<int>(std::min<long>(c.threads, c.count));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < nt; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  });
 
   std::string csv = "file,class_id,class_name,u,v,pair,object,texture,yaw,pitch\n";
   for (const auto& s : sum.samples) {
@@ -290,37 +276,6 @@ DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(l
   js << "}\n}\n";
   atomic_write_file(out / "dataset.json", js.str());
   return sum;
-}
-
-Image contact_sheet(const std::vector<Image>& images, const std::vector<std::string>& labels, int columns,
-                    int scale) {
-  if (images.empty()) throw std::invalid_argument("contact_sheet: images must not be empty");
-  if (labels.size() != images.size()) throw std::invalid_argument("contact_sheet: one label per image");
-  if (columns < 1) bad("columns", ">= 1", columns);
-  if (scale < 1 || scale > 8) bad("scale", "in [1, 8]", scale);
-  const int tw = images[0].width * scale, th = images[0].height * scale, label_h = 16, pad = 4;
-  const int n = static_cast<int>(images.size());
-  const int cols = std::min(columns, n), rows = (n + cols - 1) / cols;
-  cv::Mat sheet(rows * (th + label_h + pad) + pad, cols * (tw + pad) + pad, CV_8UC3, cv::Scalar(255, 255, 255));
-  for (int i = 0; i < n; ++i) {
-    const Image& im = images[static_cast<std::size_t>(i)];
-    if (im.width * scale != tw || im.height * scale != th || im.channels != 3)
-      throw std::invalid_argument("contact_sheet: images must share one size and be RGB");
-    const Image enlarged = enlarge(im, scale);
-    cv::Mat big(th, tw, CV_8UC3, const_cast<std::uint8_t*>(enlarged.data.data()));
-    const int x = pad + (i % cols) * (tw + pad), y = pad + (i / cols) * (th + label_h + pad);
-    big.copyTo(sheet(cv::Rect(x, y, tw, th)));
-    // The 3x3 grid, faintly, so a reader can check the label.
-    for (int k = 1; k < 3; ++k) {
-      cv::line(sheet, {x + k * tw / 3, y}, {x + k * tw / 3, y + th - 1}, cv::Scalar(255, 255, 255), 1);
-      cv::line(sheet, {x, y + k * th / 3}, {x + tw - 1, y + k * th / 3}, cv::Scalar(255, 255, 255), 1);
-    }
-    cv::putText(sheet, labels[static_cast<std::size_t>(i)], {x, y + th + 12}, cv::FONT_HERSHEY_PLAIN, 0.7,
-                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  }
-  Image out(sheet.cols, sheet.rows, 3);
-  std::memcpy(out.data.data(), sheet.data, out.data.size());
-  return out;
 }
 
 }  // namespace anv1
