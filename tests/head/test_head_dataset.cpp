@@ -47,36 +47,44 @@ std::vector<std::string> lines(const fs::path& p) {
 }
 
 TEST(DatasetConfig, InvalidFieldsAreNamed) {
-  auto expect_field = [](DatasetConfig c, const std::string& field) {
+  auto expect_error = [](DatasetConfig c, const std::string& message) {
     try {
-      anv1::validate(c);
-      FAIL() << field;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+      c.validate();
+      FAIL() << message;
+    } catch (const anv1::ConfigError& e) {
+      EXPECT_EQ(std::string(e.what()), message);
     }
   };
   DatasetConfig c = small("unused");
-  EXPECT_NO_THROW(anv1::validate(c));
+  EXPECT_NO_THROW(c.validate());
+  EXPECT_NO_THROW(anv1::validate(c));  // the free function, kept for older callers
   c.count = 0;
-  expect_field(c, "count");
+  expect_error(c, "DatasetConfig.count must be in 1..1000000, got 0");
+  EXPECT_THROW(anv1::validate(c), anv1::ConfigError);
   c = small("unused");
   c.size = 4;
-  expect_field(c, "size");
+  expect_error(c, "DatasetConfig.size must be in 8..1024, got 4");
   c = small("unused");
   c.margin = 0.5;
-  expect_field(c, "margin");
+  expect_error(c, "DatasetConfig.margin must be in [0, 0.15], got 0.5");
   c = small("unused");
   c.threads = 0;
-  expect_field(c, "threads");
+  expect_error(c, "DatasetConfig.threads must be in 1..256, got 0");
   c = small("unused");
   c.depth_max = 0.2;
-  expect_field(c, "depth_max");
+  expect_error(c, "DatasetConfig.depth_max must be in [depth_min, 1.4] = [0.35, 1.4], got 0.2");
   c = small("unused");
   c.max_extent = 0.01;
-  expect_field(c, "max_extent");
+  expect_error(c, "DatasetConfig.max_extent must be in [min_extent, 1] = [0.09, 1], got 0.01");
+  c = small("unused");
+  c.yaw_range = 2.1;
+  expect_error(c, "DatasetConfig.yaw_range must be in [0, 2.0857], got 2.1");
+  c = small("unused");
+  c.pitch_min = -0.7;
+  expect_error(c, "DatasetConfig.pitch_min must be in [-0.672, 0.515], got -0.7");
   c = small("unused");
   c.out = "";
-  expect_field(c, "out");
+  expect_error(c, "DatasetConfig.out must be a folder name, got \"\"");
 }
 
 TEST(Dataset, InvalidSettingsWriteNothing) {
@@ -296,6 +304,8 @@ TEST(Dataset, ContactSheetHasOneTilePerImage) {
   EXPECT_EQ(sheet.width, 4 + 3 * (32 + 4));
   EXPECT_EQ(sheet.height, 4 + 2 * (32 + 16 + 4));
   EXPECT_THROW(anv1::contact_sheet(ims, {"a"}, 3, 2), std::invalid_argument);
+  EXPECT_THROW(anv1::contact_sheet(ims, {"a", "b", "c", "d", "e"}, 0, 2), anv1::ConfigError);
+  EXPECT_THROW(anv1::contact_sheet(ims, {"a", "b", "c", "d", "e"}, 3, 9), anv1::ConfigError);
 }
 
 }  // namespace

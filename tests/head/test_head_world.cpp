@@ -122,48 +122,85 @@ std::uint64_t image_hash(const Image& im) { return anv1::fnv1a64(im.data.data(),
 // ------------------------------------------------------------------------------------- config
 
 TEST(HeadWorldConfig, InvalidFieldsAreNamedWithTheirRange) {
-  auto expect_field = [](HeadWorldConfig c, const std::string& field) {
+  // "HeadWorldConfig.<field> must be <requirement>, got <value>", the object and look inside it
+  // named by their path.
+  auto expect_field = [](HeadWorldConfig c, const std::string& field, const std::string& requirement,
+                         const std::string& got) {
     try {
-      anv1::validate(c);
+      c.validate();
       FAIL() << "no error for " << field;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("must be"), std::string::npos) << e.what();
+    } catch (const anv1::ConfigError& e) {
+      EXPECT_EQ(e.field(), "HeadWorldConfig." + field) << e.what();
+      EXPECT_EQ(e.requirement(), requirement) << e.what();
+      EXPECT_EQ(e.got(), got) << e.what();
+      EXPECT_EQ(std::string(e.what()), "HeadWorldConfig." + field + " must be " + requirement + ", got " + got);
     }
   };
   HeadWorldConfig c;
   c.width = 4;
-  expect_field(c, "width");
+  expect_field(c, "width", "in 8..1024", "4");
   c = {};
   c.height = 5000;
-  expect_field(c, "height");
+  expect_field(c, "height", "in 8..1024", "5000");
   c = {};
   c.yaw_increment = 0;
-  expect_field(c, "yaw_increment");
+  expect_field(c, "yaw_increment", "in (0, 1]", "0");
   c = {};
   c.yaw_min = 1.0;
   c.yaw_max = 0.5;
-  expect_field(c, "yaw_min");
+  expect_field(c, "yaw_min", "< yaw_max (0.5)", "1");
   c = {};
   c.start_yaw = 3.0;
-  expect_field(c, "start_yaw");
+  expect_field(c, "start_yaw", "in [yaw_min, yaw_max] = [-2.0857, 2.0857]", "3");
   c = {};
   c.fovy_deg = 0.5;
-  expect_field(c, "fovy_deg");
+  expect_field(c, "fovy_deg", "in (1, 170)", "0.5");
   c = {};
   c.settle_tolerance = 1.0;
-  expect_field(c, "settle_tolerance");
+  expect_field(c, "settle_tolerance", "in [1e-06, 0.1]", "1");
   c = {};
   c.move_speed_fraction = 1.5;
-  expect_field(c, "move_speed_fraction");
+  expect_field(c, "move_speed_fraction", "in (0, 1]", "1.5");
   c = {};
   c.object = red_box(1, 0, 0.5);
   c.object->half_size[1] = 0.0;
-  expect_field(c, "object.half_size[1]");
+  expect_field(c, "object.half_size[1]", "in [0.001, 1]", "0");
   c = {};
   c.look.backdrop_rgb[2] = 1.2;
-  expect_field(c, "look.backdrop_rgb[2]");
+  expect_field(c, "look.backdrop_rgb[2]", "in [0, 1]", "1.2");
+  c = {};
+  c.look.light_elevation = 0.0;
+  expect_field(c, "look.light_elevation", "in (0, pi/2]", "0");
+  EXPECT_NO_THROW(HeadWorldConfig{}.validate());
+  // The free function (kept for older callers) is the member.
+  c = {};
+  c.width = 4;
+  EXPECT_THROW(anv1::validate(c), anv1::ConfigError);
   EXPECT_NO_THROW(anv1::validate(HeadWorldConfig{}));
+}
+
+TEST(HeadWorldConfig, ObjectAndLookAloneNameTheirOwnType) {
+  ObjectSpec o = red_box(1, 0, 0.5);
+  o.rgb[0] = -0.1;
+  try {
+    o.validate();
+    FAIL();
+  } catch (const anv1::ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "ObjectSpec.rgb[0] must be in [0, 1], got -0.1");
+  }
+  o = red_box(1, 0, 0.5);
+  o.position[2] = std::nan("");
+  EXPECT_THROW(o.validate(), anv1::ConfigError);
+  anv1::SceneLook look;
+  look.ambient = 2.0;
+  try {
+    look.validate();
+    FAIL();
+  } catch (const anv1::ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "SceneLook.ambient must be in [0, 1], got 2");
+  }
+  EXPECT_NO_THROW(red_box(1, 0, 0.5).validate());
+  EXPECT_NO_THROW(anv1::SceneLook{}.validate());
 }
 
 TEST(HeadWorldConfig, ConstructorValidates) {
@@ -229,7 +266,8 @@ TEST(HeadWorld, UnknownObjectTypeIsAClearError) {
     w.place_object(o);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("unknown object type 7"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()),
+              "ObjectSpec.shape must be a known object type (0 box, 1 cylinder, 2 sphere, 3 sign), got 7");
   }
 }
 
@@ -635,8 +673,12 @@ TEST(HeadWorld, ConfiguredLimitsClampCommands) {
 TEST(HeadWorld, SetYawTargetMovesAtTheRequestedSpeed) {
   HeadWorldConfig c = small_config();
   HeadWorld w(c);
-  EXPECT_THROW(w.set_yaw_target(1.0, 0.0), std::invalid_argument);
-  EXPECT_THROW(w.set_yaw_target(1.0, 1.5), std::invalid_argument);
+  EXPECT_THROW(w.set_yaw_target(1.0, 0.0), anv1::ConfigError);
+  EXPECT_THROW(w.set_yaw_target(1.0, 1.5), anv1::ConfigError);
+  EXPECT_THROW(w.set_yaw_target(std::nan(""), 1.0), anv1::ConfigError);
+  EXPECT_THROW(w.set_pitch_target(0.1, 2.0), anv1::ConfigError);
+  EXPECT_THROW(w.step(-1.0), anv1::ConfigError);
+  EXPECT_THROW(w.set_pose(0.0, std::nan("")), anv1::ConfigError);
   w.set_yaw_target(1.0, 0.1);  // 0.827 rad/s
   w.step(0.5);
   EXPECT_LT(w.yaw(), 0.1 * c.max_speed * 0.5 + 0.01);

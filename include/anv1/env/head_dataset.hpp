@@ -34,7 +34,7 @@
 
 namespace anv1 {
 
-/// Settings of a dataset; validated by render_dataset (std::invalid_argument naming the field).
+/// Settings of a dataset; validated by render_dataset.
 struct DatasetConfig {
   std::string out;                 ///< output folder (created; must not already hold labels.csv)
   long count = 1500;               ///< images, [1, 1000000]
@@ -56,9 +56,13 @@ struct DatasetConfig {
   int sheet_columns = 8;           ///< [1, 40]
   std::string mjcf_xml;            ///< scene override (see HeadWorldConfig)
   std::string mjcf_path;           ///< scene override
+
+  /// Throws ConfigError ("DatasetConfig.<field> must be <requirement>, got <value>") for the first
+  /// field outside its range.
+  void validate() const;
 };
 
-/// Throws std::invalid_argument naming the first invalid field of `c` and its allowed range.
+/// c.validate(), for callers written before it was a member (apps/anv1).
 void validate(const DatasetConfig& c);
 
 /// One labelled image.

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <string>
 
+#include "anv1/core/validate.hpp"
+
 namespace anv1 {
 
 /// The object's shape. A Sign is a flat rectangular board (thin box) facing the head.
@@ -39,10 +41,11 @@ struct ObjectSpec {
   std::array<double, 3> rgb{0.85, 0.12, 0.10};     ///< colour, each in [0,1]
   ObjectTexture texture = ObjectTexture::None;     ///< a known texture
   bool visible = true;  ///< false: the object is not drawn at all (an empty scene)
-};
 
-/// Throws std::invalid_argument naming the first invalid field of `o`.
-void validate(const ObjectSpec& o);
+  /// Throws ConfigError ("ObjectSpec.<field> must be <requirement>, got <value>") for the first
+  /// field outside its range.
+  void validate() const;
+};
 
 /// Scene appearance that the dataset randomises: backdrop, table and light.
 struct SceneLook {
@@ -54,10 +57,11 @@ struct SceneLook {
   /// forward from behind the head, onto the front wall.
   double light_azimuth = 0.3;
   double light_elevation = 1.0;     ///< key light: its angle below the horizon, radians (0, pi/2]
-};
 
-/// Throws std::invalid_argument naming the first invalid field of `s`.
-void validate(const SceneLook& s);
+  /// Throws ConfigError ("SceneLook.<field> must be <requirement>, got <value>") for the first
+  /// field outside its range.
+  void validate() const;
+};
 
 /// A random object look (shape, size, colour, texture, yaw) drawn from `seed`; position (0.7, 0, 0.52).
 ObjectSpec random_object(std::uint64_t seed);

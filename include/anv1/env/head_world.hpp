@@ -36,7 +36,8 @@ struct MujocoError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Settings of a HeadWorld; every field has a default and is validated by the constructor.
+/// Settings of a HeadWorld; every field has a default and is validated by the constructor (the
+/// ranges in the comments are what validate() accepts).
 struct HeadWorldConfig {
   /// MJCF text to load; when empty, `mjcf_path` is read; when both are empty, the scene built into
   /// the library (models/head_world.xml at build time) is used.
@@ -73,9 +74,13 @@ struct HeadWorldConfig {
   /// or right start lies 12-20 deg off the axis, so one 10 deg move always centres the object.
   double start_jitter = 0.04;
   SceneLook look;                     ///< appearance (reset() does not change it)
+
+  /// Throws ConfigError ("HeadWorldConfig.<field> must be <requirement>, got <value>", e.g.
+  /// "HeadWorldConfig.look.ambient ...") for the first field outside its range.
+  void validate() const;
 };
 
-/// Throws std::invalid_argument naming the first invalid field of `c` and its allowed range.
+/// c.validate(), for callers written before it was a member (apps/anv1).
 void validate(const HeadWorldConfig& c);
 
 /// The MJCF scene compiled into the library (the text of models/head_world.xml at build time).

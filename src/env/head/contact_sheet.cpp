@@ -5,20 +5,18 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "anv1/core/validate.hpp"
 #include "anv1/env/head_dataset.hpp"
 #include "anv1/imageio.hpp"
-#include "validation.hpp"
 
 namespace anv1 {
-
-using head_detail::bad;
 
 Image contact_sheet(const std::vector<Image>& images, const std::vector<std::string>& labels, int columns,
                     int scale) {
   if (images.empty()) throw std::invalid_argument("contact_sheet: images must not be empty");
   if (labels.size() != images.size()) throw std::invalid_argument("contact_sheet: one label per image");
-  if (columns < 1) bad("columns", ">= 1", columns);
-  if (scale < 1 || scale > 8) bad("scale", "in [1, 8]", scale);
+  require_at_least("contact_sheet.columns", columns, 1);
+  require_in("contact_sheet.scale", scale, 1, 8);
   const int tw = images[0].width * scale, th = images[0].height * scale, label_h = 16, pad = 4;
   const int n = static_cast<int>(images.size());
   const int cols = std::min(columns, n), rows = (n + cols - 1) / cols;

@@ -13,16 +13,14 @@
 #include "anv1/core/files.hpp"
 #include "anv1/core/rng.hpp"
 #include "anv1/core/thread_pool.hpp"
+#include "anv1/core/validate.hpp"
 #include "anv1/imageio.hpp"
 #include "pi.hpp"
-#include "validation.hpp"
 
 namespace anv1 {
 
 namespace {
 
-using head_detail::bad;
-using head_detail::fmt;
 using head_detail::kPi;
 
 // Plain, muted colours for walls and tables: any hue, low to moderate saturation.
@@ -98,27 +96,41 @@ std::string sample_file(long index) {
 
 }  // namespace
 
-void validate(const DatasetConfig& c) {
-  if (c.out.empty()) throw std::invalid_argument("out must name a folder");
-  if (c.count < 1 || c.count > 1000000) bad("count", "in [1, 1000000]", static_cast<double>(c.count));
-  if (c.size < 8 || c.size > 1024) bad("size", "in [8, 1024]", c.size);
-  if (c.threads < 1 || c.threads > 256) bad("threads", "in [1, 256]", c.threads);
-  if (!(c.margin >= 0.0 && c.margin <= 0.15)) bad("margin", "in [0, 0.15]", c.margin);
-  if (!(c.pair_fraction >= 0.0 && c.pair_fraction <= 1.0)) bad("pair_fraction", "in [0, 1]", c.pair_fraction);
-  if (!(c.absent_fraction >= 0.0 && c.absent_fraction <= 1.0))
-    bad("absent_fraction", "in [0, 1]", c.absent_fraction);
-  if (!(c.depth_min >= 0.15 && c.depth_min <= 1.4)) bad("depth_min", "in [0.15, 1.4] m", c.depth_min);
-  if (!(c.depth_max >= c.depth_min && c.depth_max <= 1.4)) bad("depth_max", "in [depth_min, 1.4] m", c.depth_max);
-  if (!(c.yaw_range >= 0.0 && c.yaw_range <= 2.0857)) bad("yaw_range", "in [0, 2.0857] rad", c.yaw_range);
-  if (!(c.pitch_min >= -0.672 && c.pitch_min <= 0.515)) bad("pitch_min", "in [-0.672, 0.515] rad", c.pitch_min);
-  if (!(c.pitch_max >= c.pitch_min && c.pitch_max <= 0.515))
-    bad("pitch_max", "in [pitch_min, 0.515] rad", c.pitch_max);
-  if (!(c.min_extent >= 0.0 && c.min_extent <= 1.0)) bad("min_extent", "in [0, 1]", c.min_extent);
-  if (!(c.max_extent >= c.min_extent && c.max_extent <= 1.0)) bad("max_extent", "in [min_extent, 1]", c.max_extent);
-  if (c.max_redraws < 1 || c.max_redraws > 100000) bad("max_redraws", "in [1, 100000]", c.max_redraws);
-  if (c.sheet_tiles < 0 || c.sheet_tiles > 400) bad("sheet_tiles", "in [0, 400]", c.sheet_tiles);
-  if (c.sheet_columns < 1 || c.sheet_columns > 40) bad("sheet_columns", "in [1, 40]", c.sheet_columns);
+namespace {
+
+std::string field(const char* name) { return std::string("DatasetConfig.") + name; }
+
+// lo <= x <= hi where lo is another field: "in [<lo_name>, hi] = [lo, hi]".
+void require_from(const char* name, double x, const char* lo_name, double lo, double hi) {
+  require(x >= lo && x <= hi, field(name),
+          std::string("in [") + lo_name + ", " + format_number(hi) + "] = [" + format_number(lo) + ", " +
+              format_number(hi) + "]",
+          format_number(x));
 }
+
+}  // namespace
+
+void DatasetConfig::validate() const {
+  require(!out.empty(), field("out"), "a folder name", "\"\"");
+  require_in(field("count"), count, 1L, 1000000L);
+  require_in(field("size"), size, 8, 1024);
+  require_in(field("threads"), threads, 1, 256);
+  require_in(field("margin"), margin, 0.0, 0.15);
+  require_in(field("pair_fraction"), pair_fraction, 0.0, 1.0);
+  require_in(field("absent_fraction"), absent_fraction, 0.0, 1.0);
+  require_in(field("depth_min"), depth_min, 0.15, 1.4);
+  require_from("depth_max", depth_max, "depth_min", depth_min, 1.4);
+  require_in(field("yaw_range"), yaw_range, 0.0, 2.0857);
+  require_in(field("pitch_min"), pitch_min, -0.672, 0.515);
+  require_from("pitch_max", pitch_max, "pitch_min", pitch_min, 0.515);
+  require_in(field("min_extent"), min_extent, 0.0, 1.0);
+  require_from("max_extent", max_extent, "min_extent", min_extent, 1.0);
+  require_in(field("max_redraws"), max_redraws, 1, 100000);
+  require_in(field("sheet_tiles"), sheet_tiles, 0, 400);
+  require_in(field("sheet_columns"), sheet_columns, 1, 40);
+}
+
+void validate(const DatasetConfig& c) { c.validate(); }
 
 DatasetSample make_dataset_sample(HeadWorld& world, const DatasetConfig& c, long index, Image& image) {
   if (world.config().width != c.size || world.config().height != c.size)
@@ -198,7 +210,7 @@ DatasetSample make_dataset_sample(HeadWorld& world, const DatasetConfig& c, long
 
 DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(long)>& progress) {
   namespace fs = std::filesystem;
-  validate(c);
+  c.validate();
   const fs::path out(c.out);
   if (fs::exists(out / "labels.csv"))
     throw std::invalid_argument("out: '" + c.out + "' already holds a dataset (labels.csv); choose another folder");

@@ -7,23 +7,16 @@
 
 #include "anv1/core/rng.hpp"
 #include "pi.hpp"
-#include "validation.hpp"
+#include "scene_checks.hpp"
 
 namespace anv1 {
 
 namespace {
 
-using head_detail::bad;
 using head_detail::kPi;
 
-void check_range(const char* field, double x, double lo, double hi, const char* range) {
-  if (!(x >= lo && x <= hi)) bad(field, range, x);
-}
-
 void check_rgb(const std::string& field, const std::array<double, 3>& c) {
-  for (int i = 0; i < 3; ++i)
-    if (!(c[static_cast<std::size_t>(i)] >= 0.0 && c[static_cast<std::size_t>(i)] <= 1.0))
-      bad(field + "[" + std::to_string(i) + "]", "in [0, 1]", c[static_cast<std::size_t>(i)]);
+  for (std::size_t i = 0; i < 3; ++i) require_in(field + "[" + std::to_string(i) + "]", c[i], 0.0, 1.0);
 }
 
 }  // namespace
@@ -60,34 +53,37 @@ ObjectTexture parse_object_texture(const std::string& name) {
   throw std::invalid_argument("unknown object texture '" + name + "' (known: none, checker, gradient, noise)");
 }
 
-void validate(const ObjectSpec& o) {
+namespace head_detail {
+
+void check_object(const ObjectSpec& o, const std::string& prefix) {
   const int shape = static_cast<int>(o.shape);
-  if (shape < 0 || shape >= kNumObjectShapes)
-    throw std::invalid_argument("object.shape: unknown object type " + std::to_string(shape) +
-                                " (known: 0 box, 1 cylinder, 2 sphere, 3 sign)");
-  const int tex = static_cast<int>(o.texture);
-  if (tex < 0 || tex >= kNumObjectTextures)
-    throw std::invalid_argument("object.texture: unknown texture " + std::to_string(tex) + " (known: 0..3)");
-  for (int i = 0; i < 3; ++i) {
-    const double h = o.half_size[static_cast<std::size_t>(i)];
-    if (!(h >= 0.001 && h <= 1.0)) bad("object.half_size[" + std::to_string(i) + "]", "in [0.001, 1] m", h);
-  }
-  for (int i = 0; i < 3; ++i)
-    if (!std::isfinite(o.position[static_cast<std::size_t>(i)]))
-      bad("object.position[" + std::to_string(i) + "]", "finite", o.position[static_cast<std::size_t>(i)]);
-  if (!std::isfinite(o.yaw)) bad("object.yaw", "finite", o.yaw);
-  check_rgb("object.rgb", o.rgb);
+  require(shape >= 0 && shape < kNumObjectShapes, prefix + ".shape",
+          "a known object type (0 box, 1 cylinder, 2 sphere, 3 sign)", std::to_string(shape));
+  const int texture = static_cast<int>(o.texture);
+  require(texture >= 0 && texture < kNumObjectTextures, prefix + ".texture",
+          "a known texture (0 none, 1 checker, 2 gradient, 3 noise)", std::to_string(texture));
+  for (std::size_t i = 0; i < 3; ++i)
+    require_in(prefix + ".half_size[" + std::to_string(i) + "]", o.half_size[i], 0.001, 1.0);
+  for (std::size_t i = 0; i < 3; ++i) require_finite(prefix + ".position[" + std::to_string(i) + "]", o.position[i]);
+  require_finite(prefix + ".yaw", o.yaw);
+  check_rgb(prefix + ".rgb", o.rgb);
 }
 
-void validate(const SceneLook& s) {
-  check_rgb("look.backdrop_rgb", s.backdrop_rgb);
-  check_rgb("look.table_rgb", s.table_rgb);
-  check_range("look.light_intensity", s.light_intensity, 0.0, 1.5, "in [0, 1.5]");
-  check_range("look.ambient", s.ambient, 0.0, 1.0, "in [0, 1]");
-  if (!std::isfinite(s.light_azimuth)) bad("look.light_azimuth", "finite", s.light_azimuth);
-  if (!(s.light_elevation > 0.0 && s.light_elevation <= kPi / 2))
-    bad("look.light_elevation", "in (0, pi/2] rad", s.light_elevation);
+void check_look(const SceneLook& s, const std::string& prefix) {
+  check_rgb(prefix + ".backdrop_rgb", s.backdrop_rgb);
+  check_rgb(prefix + ".table_rgb", s.table_rgb);
+  require_in(prefix + ".light_intensity", s.light_intensity, 0.0, 1.5);
+  require_in(prefix + ".ambient", s.ambient, 0.0, 1.0);
+  require_finite(prefix + ".light_azimuth", s.light_azimuth);
+  require(s.light_elevation > 0.0 && s.light_elevation <= kPi / 2, prefix + ".light_elevation", "in (0, pi/2]",
+          format_number(s.light_elevation));
 }
+
+}  // namespace head_detail
+
+void ObjectSpec::validate() const { head_detail::check_object(*this, "ObjectSpec"); }
+
+void SceneLook::validate() const { head_detail::check_look(*this, "SceneLook"); }
 
 ObjectSpec random_object(std::uint64_t seed) {
   Rng rng(derive_seed(seed, {0x0b1ec7}));

@@ -9,19 +9,18 @@
 #include <memory>
 
 #include "anv1/core/rng.hpp"
+#include "anv1/core/validate.hpp"
 #include "head_model.hpp"
 #include "head_servos.hpp"
 #include "mujoco_errors.hpp"
 #include "object_placement.hpp"
 #include "pi.hpp"
 #include "scene_renderer.hpp"
-#include "validation.hpp"
 
 namespace anv1 {
 
 namespace {
 
-using head_detail::bad;
 using head_detail::kPi;
 
 struct DataDeleter {
@@ -112,7 +111,7 @@ HeadWorld::HeadWorld(HeadWorldConfig config)
     : HeadWorld(config, HeadModel::load(config.mjcf_xml, config.mjcf_path)) {}
 
 HeadWorld::HeadWorld(HeadWorldConfig config, std::shared_ptr<const HeadModel> model) {
-  validate(config);
+  config.validate();
   if (!model) throw std::invalid_argument("model must not be null");
   detail::install_mujoco_handlers();
   impl_ = std::make_unique<Impl>(std::move(config), std::move(model));
@@ -178,17 +177,22 @@ std::optional<GroundTruth> HeadWorld::ground_truth() {
   return project_object().centre;
 }
 
+namespace {
+void require_speed_fraction(const char* method, double fraction_max_speed) {
+  require(fraction_max_speed > 0.0 && fraction_max_speed <= 1.0, std::string(method) + ".fraction_max_speed",
+          "in (0, 1]", format_number(fraction_max_speed));
+}
+}  // namespace
+
 void HeadWorld::set_yaw_target(double rad, double fraction_max_speed) {
-  if (!std::isfinite(rad)) bad("yaw target", "finite", rad);
-  if (!(fraction_max_speed > 0.0 && fraction_max_speed <= 1.0))
-    bad("fraction_max_speed", "in (0, 1]", fraction_max_speed);
+  require_finite("HeadWorld::set_yaw_target.rad", rad);
+  require_speed_fraction("HeadWorld::set_yaw_target", fraction_max_speed);
   impl_->servos.set_yaw_target(rad, fraction_max_speed);
 }
 
 void HeadWorld::set_pitch_target(double rad, double fraction_max_speed) {
-  if (!std::isfinite(rad)) bad("pitch target", "finite", rad);
-  if (!(fraction_max_speed > 0.0 && fraction_max_speed <= 1.0))
-    bad("fraction_max_speed", "in (0, 1]", fraction_max_speed);
+  require_finite("HeadWorld::set_pitch_target.rad", rad);
+  require_speed_fraction("HeadWorld::set_pitch_target", fraction_max_speed);
   impl_->servos.set_pitch_target(rad, fraction_max_speed);
 }
 
@@ -196,7 +200,7 @@ double HeadWorld::yaw_target() const { return impl_->servos.yaw_target(); }
 
 void HeadWorld::step(double seconds) {
   Impl& I = *impl_;
-  if (!(seconds >= 0.0 && seconds <= 3600.0)) bad("seconds", "in [0, 3600]", seconds);
+  require_in("HeadWorld::step.seconds", seconds, 0.0, 3600.0);
   const long n = std::lround(seconds / I.m()->opt.timestep);
   for (long i = 0; i < n; ++i) I.servos.step(I.m(), I.d.get());
   I.forward();
@@ -215,8 +219,8 @@ bool HeadWorld::settle() {
 }
 
 void HeadWorld::set_pose(double yaw, double pitch) {
-  if (!std::isfinite(yaw)) bad("yaw", "finite", yaw);
-  if (!std::isfinite(pitch)) bad("pitch", "finite", pitch);
+  require_finite("HeadWorld::set_pose.yaw", yaw);
+  require_finite("HeadWorld::set_pose.pitch", pitch);
   impl_->set_pose(yaw, pitch);
 }
 
@@ -225,7 +229,7 @@ std::pair<double, double> HeadWorld::pitch_limits() const { return {impl_->cfg.p
 double HeadWorld::sim_time() const { return impl_->d->time; }
 
 void HeadWorld::place_object(const ObjectSpec& object) {
-  validate(object);
+  object.validate();
   impl_->object = object;
   impl_->sync_object();
   impl_->forward();
@@ -234,7 +238,7 @@ void HeadWorld::place_object(const ObjectSpec& object) {
 const ObjectSpec& HeadWorld::object() const { return impl_->object; }
 
 void HeadWorld::set_look(const SceneLook& look) {
-  validate(look);
+  look.validate();
   impl_->look = look;
 }
 

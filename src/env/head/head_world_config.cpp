@@ -1,53 +1,61 @@
-// HeadWorldConfig's checks.
-#include <cmath>
+// HeadWorldConfig's checks: "HeadWorldConfig.<field> must be <requirement>, got <value>".
+#include <string>
 
+#include "anv1/core/validate.hpp"
 #include "anv1/env/head_world.hpp"
 #include "pi.hpp"
-#include "validation.hpp"
+#include "scene_checks.hpp"
 
 namespace anv1 {
 
 namespace {
 
-using head_detail::bad;
-using head_detail::fmt;
 using head_detail::kPi;
 
-void check_range(const char* field, double x, double lo, double hi, const char* range) {
-  if (!(x >= lo && x <= hi)) bad(field, range, x);
+std::string field(const char* name) { return std::string("HeadWorldConfig.") + name; }
+
+// lo < x <= hi, as "in (lo, hi]".
+void require_left_open(const char* name, double x, double lo, double hi) {
+  require(x > lo && x <= hi, field(name), "in (" + format_number(lo) + ", " + format_number(hi) + "]",
+          format_number(x));
+}
+
+// lo <= x <= hi, where the bounds are named (pi, other fields) rather than printed.
+void require_named_range(const char* name, double x, double lo, double hi, const std::string& range) {
+  require(x >= lo && x <= hi, field(name), "in " + range, format_number(x));
 }
 
 }  // namespace
 
-void validate(const HeadWorldConfig& c) {
-  if (c.width < 8 || c.width > 1024) bad("width", "in [8, 1024]", c.width);
-  if (c.height < 8 || c.height > 1024) bad("height", "in [8, 1024]", c.height);
-  if (!(c.fovy_deg > 1.0 && c.fovy_deg < 170.0)) bad("fovy_deg", "in (1, 170) degrees", c.fovy_deg);
-  if (!(c.yaw_increment > 0.0 && c.yaw_increment <= 1.0)) bad("yaw_increment", "in (0, 1] rad", c.yaw_increment);
-  check_range("yaw_min", c.yaw_min, -kPi, kPi, "in [-pi, pi] rad");
-  check_range("yaw_max", c.yaw_max, -kPi, kPi, "in [-pi, pi] rad");
-  if (!(c.yaw_min < c.yaw_max)) bad("yaw_min", "< yaw_max (" + fmt(c.yaw_max) + ")", c.yaw_min);
-  check_range("pitch_min", c.pitch_min, -kPi / 2, kPi / 2, "in [-pi/2, pi/2] rad");
-  check_range("pitch_max", c.pitch_max, -kPi / 2, kPi / 2, "in [-pi/2, pi/2] rad");
-  if (!(c.pitch_min < c.pitch_max)) bad("pitch_min", "< pitch_max (" + fmt(c.pitch_max) + ")", c.pitch_min);
-  if (!(c.start_yaw >= c.yaw_min && c.start_yaw <= c.yaw_max))
-    bad("start_yaw", "in [yaw_min, yaw_max] = [" + fmt(c.yaw_min) + ", " + fmt(c.yaw_max) + "]", c.start_yaw);
-  if (!(c.start_pitch >= c.pitch_min && c.start_pitch <= c.pitch_max))
-    bad("start_pitch", "in [pitch_min, pitch_max] = [" + fmt(c.pitch_min) + ", " + fmt(c.pitch_max) + "]",
-        c.start_pitch);
-  if (!(c.max_speed > 0.0 && c.max_speed <= 50.0)) bad("max_speed", "in (0, 50] rad/s", c.max_speed);
-  if (!(c.move_speed_fraction > 0.0 && c.move_speed_fraction <= 1.0))
-    bad("move_speed_fraction", "in (0, 1]", c.move_speed_fraction);
-  check_range("settle_tolerance", c.settle_tolerance, 1e-6, 0.1, "in [1e-6, 0.1] rad");
-  check_range("settle_velocity", c.settle_velocity, 1e-6, 1.0, "in [1e-6, 1] rad/s");
-  if (!(c.settle_timeout > 0.0 && c.settle_timeout <= 60.0)) bad("settle_timeout", "in (0, 60] s", c.settle_timeout);
-  if (!(c.start_depth_min > 0.1 && c.start_depth_min <= 1.5))
-    bad("start_depth_min", "in (0.1, 1.5] m", c.start_depth_min);
-  if (!(c.start_depth_max >= c.start_depth_min && c.start_depth_max <= 1.5))
-    bad("start_depth_max", "in [start_depth_min, 1.5] m", c.start_depth_max);
-  check_range("start_jitter", c.start_jitter, 0.0, 0.1, "in [0, 0.1]");
-  if (c.object) validate(*c.object);
-  validate(c.look);
+void HeadWorldConfig::validate() const {
+  require_in(field("width"), width, 8, 1024);
+  require_in(field("height"), height, 8, 1024);
+  require_open(field("fovy_deg"), fovy_deg, 1.0, 170.0);
+  require_left_open("yaw_increment", yaw_increment, 0.0, 1.0);
+  require_named_range("yaw_min", yaw_min, -kPi, kPi, "[-pi, pi]");
+  require_named_range("yaw_max", yaw_max, -kPi, kPi, "[-pi, pi]");
+  require(yaw_min < yaw_max, field("yaw_min"), "< yaw_max (" + format_number(yaw_max) + ")", format_number(yaw_min));
+  require_named_range("pitch_min", pitch_min, -kPi / 2, kPi / 2, "[-pi/2, pi/2]");
+  require_named_range("pitch_max", pitch_max, -kPi / 2, kPi / 2, "[-pi/2, pi/2]");
+  require(pitch_min < pitch_max, field("pitch_min"), "< pitch_max (" + format_number(pitch_max) + ")",
+          format_number(pitch_min));
+  require_named_range("start_yaw", start_yaw, yaw_min, yaw_max,
+                      "[yaw_min, yaw_max] = [" + format_number(yaw_min) + ", " + format_number(yaw_max) + "]");
+  require_named_range("start_pitch", start_pitch, pitch_min, pitch_max,
+                      "[pitch_min, pitch_max] = [" + format_number(pitch_min) + ", " + format_number(pitch_max) + "]");
+  require_left_open("max_speed", max_speed, 0.0, 50.0);
+  require_left_open("move_speed_fraction", move_speed_fraction, 0.0, 1.0);
+  require_in(field("settle_tolerance"), settle_tolerance, 1e-6, 0.1);
+  require_in(field("settle_velocity"), settle_velocity, 1e-6, 1.0);
+  require_left_open("settle_timeout", settle_timeout, 0.0, 60.0);
+  require_left_open("start_depth_min", start_depth_min, 0.1, 1.5);
+  require_named_range("start_depth_max", start_depth_max, start_depth_min, 1.5,
+                      "[start_depth_min, 1.5] = [" + format_number(start_depth_min) + ", 1.5]");
+  require_in(field("start_jitter"), start_jitter, 0.0, 0.1);
+  if (object) head_detail::check_object(*object, field("object"));
+  head_detail::check_look(look, field("look"));
 }
+
+void validate(const HeadWorldConfig& c) { c.validate(); }
 
 }  // namespace anv1
