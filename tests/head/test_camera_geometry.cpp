@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 
+#include "anv1/core/nao_spec.hpp"
 #include "anv1/env/camera_geometry.hpp"
 
 namespace {
@@ -43,9 +44,10 @@ TEST(CameraLens, FromFovyFollowsTheAspectRatio) {
   const CameraLens square = CameraLens::from_fovy(47.6, 64, 64);
   EXPECT_NEAR(square.tan_half_fovy, std::tan(23.8 * kPi / 180.0), 1e-15);
   EXPECT_DOUBLE_EQ(square.tan_half_fovx, square.tan_half_fovy);
-  // 4:3, the NAO top camera's image: about 60.9 degrees across.
-  const CameraLens vga = CameraLens::from_fovy(47.6, 640, 480);
-  EXPECT_NEAR(2.0 * std::atan(vga.tan_half_fovx) * 180.0 / kPi, 60.9, 0.1);
+  // The NAO top camera's 4:3 image: its vertical field of view gives its horizontal one.
+  const CameraLens vga = CameraLens::from_fovy(anv1::nao_spec::kTopCameraVerticalFovDeg,
+                                               anv1::nao_spec::kTopCameraWidth, anv1::nao_spec::kTopCameraHeight);
+  EXPECT_NEAR(2.0 * std::atan(vga.tan_half_fovx) * 180.0 / kPi, anv1::nao_spec::kTopCameraHorizontalFovDeg, 0.01);
   EXPECT_DOUBLE_EQ(vga.tan_half_fovx, vga.tan_half_fovy * 4.0 / 3.0);
 }
 

@@ -81,7 +81,7 @@ TEST(DatasetConfig, InvalidFieldsAreNamed) {
   expect_error(c, "DatasetConfig.yaw_range must be in [0, 2.0857], got 2.1");
   c = small("unused");
   c.pitch_min = -0.7;
-  expect_error(c, "DatasetConfig.pitch_min must be in [-0.672, 0.515], got -0.7");
+  expect_error(c, "DatasetConfig.pitch_min must be in [-0.671952, 0.514872], got -0.7");  // NAO's pitch range
   c = small("unused");
   c.out = "";
   expect_error(c, "DatasetConfig.out must be a folder name, got \"\"");

@@ -12,6 +12,7 @@
 #include "anv1/env/head_world.hpp"
 #include "anv1/core/binary.hpp"
 #include "anv1/core/files.hpp"
+#include "anv1/core/nao_spec.hpp"
 
 namespace {
 
@@ -24,6 +25,7 @@ using anv1::ObjectShape;
 using anv1::ObjectSpec;
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kYawMax = anv1::nao_spec::kHeadYawMax;  // the default command clamp
 // Recorded from a known-good render (see GoldenRenderOfAFixedScene).
 constexpr double GOLDEN_R = 188.42, GOLDEN_G = 175.39, GOLDEN_B = 172.49, GOLDEN_PIXELS = 144;
 constexpr double GOLDEN_TOP = 206.43, GOLDEN_BOTTOM = 135.32;  // mean grey of the top and bottom thirds
@@ -151,7 +153,7 @@ TEST(HeadWorldConfig, InvalidFieldsAreNamedWithTheirRange) {
   expect_field(c, "yaw_min", "< yaw_max (0.5)", "1");
   c = {};
   c.start_yaw = 3.0;
-  expect_field(c, "start_yaw", "in [yaw_min, yaw_max] = [-2.0857, 2.0857]", "3");
+  expect_field(c, "start_yaw", "in [yaw_min, yaw_max] = [-2.0857, 2.0857]", "3");  // NAO's yaw range
   c = {};
   c.fovy_deg = 0.5;
   expect_field(c, "fovy_deg", "in (1, 170)", "0.5");
@@ -458,10 +460,12 @@ TEST(HeadWorld, ResetTurnsASignToFaceTheCamera) {
 // ------------------------------------------------------------------------------------- projection
 
 TEST(HeadWorld, LabelsAgreeWithTheProjectionOfHandPlacedObjects) {
-  // Camera at (0, 0, 0.5) looking along +x, fovy 47.6 deg on a square image: an object at
-  // (x, y, z) projects to u = 0.5 - y / x / (2 tan(fovy/2)), v = 0.5 - (z - 0.5) / x / (2 tan(fovy/2)).
+  // Camera at (0, 0, 0.5) looking along +x, the default fovy (the NAO top camera's) on a square
+  // image: an object at (x, y, z) projects to u = 0.5 - y / x / (2 tan(fovy/2)),
+  // v = 0.5 - (z - 0.5) / x / (2 tan(fovy/2)).
   HeadWorld w(small_config(96, 96));
-  const double t = std::tan(47.6 * kPi / 360.0);
+  ASSERT_EQ(w.config().fovy_deg, anv1::nao_spec::kTopCameraVerticalFovDeg);
+  const double t = std::tan(anv1::nao_spec::kTopCameraVerticalFovDeg * kPi / 360.0);
   const double x = 1.0;
   int checked = 0;
   for (int row = 0; row < 3; ++row)
@@ -493,10 +497,10 @@ TEST(HeadWorld, LabelsAgreeWithTheProjectionOfHandPlacedObjects) {
 }
 
 TEST(HeadWorld, LabelsFollowTheAspectRatio) {
-  // 4:3 image: the horizontal field of view widens to about 60.9 deg (the NAO top camera).
+  // 4:3 image: the horizontal field of view widens to the NAO top camera's.
   HeadWorld w(small_config(80, 60));
-  const double tx = std::tan(47.6 * kPi / 360.0) * 80.0 / 60.0;
-  EXPECT_NEAR(2.0 * std::atan(tx) * 180.0 / kPi, 60.9, 0.3);
+  const double tx = std::tan(anv1::nao_spec::kTopCameraVerticalFovDeg * kPi / 360.0) * 80.0 / 60.0;
+  EXPECT_NEAR(2.0 * std::atan(tx) * 180.0 / kPi, anv1::nao_spec::kTopCameraHorizontalFovDeg, 0.01);
   const double u = 0.9;
   w.place_object(red_box(1.0, -(u - 0.5) * 2.0 * tx, 0.5, 0.02));
   EXPECT_NEAR(w.ground_truth()->u, u, 1e-9);
@@ -643,18 +647,18 @@ TEST(HeadWorld, MovesChangeTheYawByTheIncrementAndStopAtTheLimits) {
   double expect = 0.0;
   for (int i = 0; i < 10; ++i) {
     w.apply(HeadCommand::MoveLeft);
-    expect = std::min(expect + 0.3, 2.0857);
+    expect = std::min(expect + 0.3, kYawMax);
     EXPECT_NEAR(w.yaw(), expect, 2 * tol) << "move " << i;
   }
-  EXPECT_NEAR(w.yaw(), 2.0857, 2 * tol);
-  EXPECT_LE(w.yaw_target(), 2.0857);
+  EXPECT_NEAR(w.yaw(), kYawMax, 2 * tol);
+  EXPECT_LE(w.yaw_target(), kYawMax);
   const double at_limit = w.yaw();
   w.apply(HeadCommand::NoMovement);
   EXPECT_NEAR(w.yaw(), at_limit, 2 * tol);
   for (int i = 0; i < 20; ++i) w.apply(HeadCommand::MoveRight);
-  EXPECT_NEAR(w.yaw(), -2.0857, 2 * tol);
+  EXPECT_NEAR(w.yaw(), -kYawMax, 2 * tol);
   w.apply(HeadCommand::MoveLeft);
-  EXPECT_NEAR(w.yaw(), -2.0857 + 0.3, 2 * tol);
+  EXPECT_NEAR(w.yaw(), -kYawMax + 0.3, 2 * tol);
 }
 
 TEST(HeadWorld, ConfiguredLimitsClampCommands) {
@@ -705,8 +709,8 @@ TEST(HeadWorld, PitchMovesTheViewUpAndDown) {
 TEST(HeadWorld, SetPoseIsInstantAndClamped) {
   HeadWorld w(small_config());
   w.set_pose(5.0, -5.0);
-  EXPECT_DOUBLE_EQ(w.yaw(), 2.0857);
-  EXPECT_DOUBLE_EQ(w.pitch(), -0.672);
+  EXPECT_DOUBLE_EQ(w.yaw(), kYawMax);
+  EXPECT_DOUBLE_EQ(w.pitch(), anv1::nao_spec::kHeadPitchMin);
   EXPECT_TRUE(w.settle());
 }
 

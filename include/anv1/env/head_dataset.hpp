@@ -46,9 +46,9 @@ struct DatasetConfig {
   double absent_fraction = 0.25;   ///< of class-9 images, the share with no object at all, [0, 1]
   double depth_min = 0.35;         ///< object distance along the camera axis, m, [0.15, 1.4]
   double depth_max = 1.1;          ///< m, [depth_min, 1.4]
-  double yaw_range = 1.2;          ///< head yaw drawn uniformly in +-yaw_range, rad, [0, 2.0857]
+  double yaw_range = 1.2;          ///< head yaw drawn uniformly in +-yaw_range, rad, [0, kHeadYawMax]
   double pitch_min = -0.35;        ///< head pitch drawn in [pitch_min, pitch_max], rad, within
-  double pitch_max = 0.35;         ///< [-0.672, 0.515]
+  double pitch_max = 0.35;         ///< [kHeadPitchMin, kHeadPitchMax] (anv1/core/nao_spec.hpp)
   double min_extent = 0.09;        ///< smallest object in view: projected box side / image side, [0, 1]
   double max_extent = 0.3;         ///< largest (about a cell), [min_extent, 1]
   int max_redraws = 500;           ///< per image; more means the settings cannot be met, [1, 100000]

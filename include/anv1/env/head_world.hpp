@@ -26,6 +26,7 @@
 #include "anv1/core/cell.hpp"
 #include "anv1/core/head_robot.hpp"
 #include "anv1/core/image.hpp"
+#include "anv1/core/nao_spec.hpp"
 #include "anv1/env/camera_geometry.hpp"
 #include "anv1/env/head_scene.hpp"
 
@@ -46,17 +47,17 @@ struct HeadWorldConfig {
 
   int width = 64;   ///< image width, pixels, [8, 1024]
   int height = 64;  ///< image height, pixels, [8, 1024]
-  /// Vertical field of view, degrees, (1, 170); NAO top camera 47.6. The horizontal one follows
-  /// from the aspect ratio (60.9 deg for a 4:3 image, 47.6 for the default square image).
-  double fovy_deg = 47.6;
+  /// Vertical field of view, degrees, (1, 170); the NAO top camera's. The horizontal one follows
+  /// from the aspect ratio (61.0 deg for a 4:3 image, 47.64 for the default square image).
+  double fovy_deg = nao_spec::kTopCameraVerticalFovDeg;
   bool shadows = false;    ///< shadow mapping (about 8x slower on llvmpipe)
   bool antialias = false;  ///< 4x multisampling
 
   double yaw_increment = 0.17453292519943295;  ///< rad added per Move, (0, 1]; default 10 deg
-  double yaw_min = -2.0857;                    ///< command clamp, rad, within [-pi, pi], < yaw_max
-  double yaw_max = 2.0857;                     ///< command clamp, rad
-  double pitch_min = -0.672;                   ///< rad, < pitch_max, within [-pi/2, pi/2]
-  double pitch_max = 0.515;                    ///< rad
+  double yaw_min = nao_spec::kHeadYawMin;      ///< command clamp, rad, within [-pi, pi], < yaw_max
+  double yaw_max = nao_spec::kHeadYawMax;      ///< command clamp, rad
+  double pitch_min = nao_spec::kHeadPitchMin;  ///< rad, < pitch_max, within [-pi/2, pi/2]
+  double pitch_max = nao_spec::kHeadPitchMax;  ///< rad
   double start_yaw = 0.0;                      ///< reset() yaw, rad, within [yaw_min, yaw_max]
   double start_pitch = 0.0;                    ///< reset() pitch, rad, within [pitch_min, pitch_max]
   double max_speed = 8.27;                     ///< joint speed at fraction 1, rad/s (NAO HeadYaw), (0, 50]

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "anv1/core/files.hpp"
+#include "anv1/core/nao_spec.hpp"
 #include "anv1/core/rng.hpp"
 #include "anv1/core/thread_pool.hpp"
 #include "anv1/core/validate.hpp"
@@ -120,9 +121,9 @@ void DatasetConfig::validate() const {
   require_in(field("absent_fraction"), absent_fraction, 0.0, 1.0);
   require_in(field("depth_min"), depth_min, 0.15, 1.4);
   require_from("depth_max", depth_max, "depth_min", depth_min, 1.4);
-  require_in(field("yaw_range"), yaw_range, 0.0, 2.0857);
-  require_in(field("pitch_min"), pitch_min, -0.672, 0.515);
-  require_from("pitch_max", pitch_max, "pitch_min", pitch_min, 0.515);
+  require_in(field("yaw_range"), yaw_range, 0.0, nao_spec::kHeadYawMax);
+  require_in(field("pitch_min"), pitch_min, nao_spec::kHeadPitchMin, nao_spec::kHeadPitchMax);
+  require_from("pitch_max", pitch_max, "pitch_min", pitch_min, nao_spec::kHeadPitchMax);
   require_in(field("min_extent"), min_extent, 0.0, 1.0);
   require_from("max_extent", max_extent, "min_extent", min_extent, 1.0);
   require_in(field("max_redraws"), max_redraws, 1, 100000);
