@@ -48,7 +48,7 @@ struct HeadWorldConfig {
   int width = 64;   ///< image width, pixels, [8, 1024]
   int height = 64;  ///< image height, pixels, [8, 1024]
   /// Vertical field of view, degrees, (1, 170); the NAO top camera's. The horizontal one follows
-  /// from the aspect ratio (61.0 deg for a 4:3 image, 47.64 for the default square image).
+  /// from the aspect ratio (60.97 deg for a 4:3 image, 47.64 for the default square image).
   double fovy_deg = nao_spec::kTopCameraVerticalFovDeg;
   bool shadows = false;    ///< shadow mapping (about 8x slower on llvmpipe)
   bool antialias = false;  ///< 4x multisampling
