@@ -26,6 +26,9 @@
 #include "anv1/core/cell.hpp"
 #include "anv1/core/head_robot.hpp"
 #include "anv1/core/image.hpp"
+#include "anv1/core/nao_spec.hpp"
+#include "anv1/env/camera_geometry.hpp"
+#include "anv1/env/head_scene.hpp"
 
 namespace anv1 {
 
@@ -34,51 +37,8 @@ struct MujocoError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// The object's shape. A Sign is a flat rectangular board (thin box) facing the head.
-enum class ObjectShape : int { Box = 0, Cylinder = 1, Sphere = 2, Sign = 3 };
-/// Number of object shapes.
-inline constexpr int kNumObjectShapes = 4;
-/// "box", "cylinder", "sphere", "sign".
-const char* object_shape_name(ObjectShape s);
-/// Parses a shape name; throws std::invalid_argument("unknown object type ...") otherwise.
-ObjectShape parse_object_shape(const std::string& name);
-
-/// A surface pattern, multiplied by the object's colour. The textures live in the MJCF.
-enum class ObjectTexture : int { None = 0, Checker = 1, Gradient = 2, Noise = 3 };
-/// Number of textures (None included).
-inline constexpr int kNumObjectTextures = 4;
-/// "none", "checker", "gradient", "noise".
-const char* object_texture_name(ObjectTexture t);
-/// Parses a texture name; throws std::invalid_argument otherwise.
-ObjectTexture parse_object_texture(const std::string& name);
-
-/// One object, placed explicitly (tests, the dataset) or drawn by reset().
-struct ObjectSpec {
-  ObjectShape shape = ObjectShape::Box;
-  /// Half extents in metres. Box: x, y, z. Cylinder: radius, (unused), half height.
-  /// Sphere: radius, (unused), (unused). Sign: half thickness (along its face normal, the local x
-  /// axis, so a Sign with yaw = bearing from the camera faces it), half width, half height.
-  std::array<double, 3> half_size{0.04, 0.04, 0.04};
-  std::array<double, 3> position{0.7, 0.0, 0.52};  ///< centre in world coordinates, metres
-  double yaw = 0.0;                                ///< rotation about the world z axis, radians
-  std::array<double, 3> rgb{0.85, 0.12, 0.10};     ///< colour, each in [0,1]
-  ObjectTexture texture = ObjectTexture::None;
-  bool visible = true;  ///< false: the object is not drawn at all (an empty scene)
-};
-
-/// Scene appearance that the dataset randomises: backdrop, table and light.
-struct SceneLook {
-  std::array<double, 3> backdrop_rgb{0.78, 0.80, 0.82};  ///< walls, each in [0,1]
-  std::array<double, 3> table_rgb{0.55, 0.42, 0.30};     ///< table top, each in [0,1]
-  double light_intensity = 0.7;     ///< diffuse of the key light, [0, 1.5]
-  double ambient = 0.25;            ///< ambient of the key light, [0, 1]
-  /// Key light: the azimuth (about z, from +x) of the direction it shines toward, radians; 0 shines
-  /// forward from behind the head, onto the front wall.
-  double light_azimuth = 0.3;
-  double light_elevation = 1.0;     ///< key light: its angle below the horizon, radians (0, pi/2]
-};
-
-/// Settings of a HeadWorld; every field has a default and is validated by the constructor.
+/// Settings of a HeadWorld; every field has a default and is validated by the constructor (the
+/// ranges in the comments are what validate() accepts).
 struct HeadWorldConfig {
   /// MJCF text to load; when empty, `mjcf_path` is read; when both are empty, the scene built into
   /// the library (models/head_world.xml at build time) is used.
@@ -87,17 +47,17 @@ struct HeadWorldConfig {
 
   int width = 64;   ///< image width, pixels, [8, 1024]
   int height = 64;  ///< image height, pixels, [8, 1024]
-  /// Vertical field of view, degrees, (1, 170); NAO top camera 47.6. The horizontal one follows
-  /// from the aspect ratio (60.9 deg for a 4:3 image, 47.6 for the default square image).
-  double fovy_deg = 47.6;
+  /// Vertical field of view, degrees, (1, 170); the NAO top camera's. The horizontal one follows
+  /// from the aspect ratio (60.97 deg for a 4:3 image, 47.64 for the default square image).
+  double fovy_deg = nao_spec::kTopCameraVerticalFovDeg;
   bool shadows = false;    ///< shadow mapping (about 8x slower on llvmpipe)
   bool antialias = false;  ///< 4x multisampling
 
   double yaw_increment = 0.17453292519943295;  ///< rad added per Move, (0, 1]; default 10 deg
-  double yaw_min = -2.0857;                    ///< command clamp, rad, within [-pi, pi], < yaw_max
-  double yaw_max = 2.0857;                     ///< command clamp, rad
-  double pitch_min = -0.672;                   ///< rad, < pitch_max, within [-pi/2, pi/2]
-  double pitch_max = 0.515;                    ///< rad
+  double yaw_min = nao_spec::kHeadYawMin;      ///< command clamp, rad, within [-pi, pi], < yaw_max
+  double yaw_max = nao_spec::kHeadYawMax;      ///< command clamp, rad
+  double pitch_min = nao_spec::kHeadPitchMin;  ///< rad, < pitch_max, within [-pi/2, pi/2]
+  double pitch_max = nao_spec::kHeadPitchMax;  ///< rad
   double start_yaw = 0.0;                      ///< reset() yaw, rad, within [yaw_min, yaw_max]
   double start_pitch = 0.0;                    ///< reset() pitch, rad, within [pitch_min, pitch_max]
   double max_speed = 8.27;                     ///< joint speed at fraction 1, rad/s (NAO HeadYaw), (0, 50]
@@ -115,14 +75,14 @@ struct HeadWorldConfig {
   /// or right start lies 12-20 deg off the axis, so one 10 deg move always centres the object.
   double start_jitter = 0.04;
   SceneLook look;                     ///< appearance (reset() does not change it)
+
+  /// Throws ConfigError ("HeadWorldConfig.<field> must be <requirement>, got <value>", e.g.
+  /// "HeadWorldConfig.look.ambient ...") for the first field outside its range.
+  void validate() const;
 };
 
-/// Throws std::invalid_argument naming the first invalid field of `c` and its allowed range.
+/// c.validate(), for callers written before it was a member (apps/anv1).
 void validate(const HeadWorldConfig& c);
-/// Throws std::invalid_argument naming the first invalid field of `o`.
-void validate(const ObjectSpec& o);
-/// Throws std::invalid_argument naming the first invalid field of `s`.
-void validate(const SceneLook& s);
 
 /// The MJCF scene compiled into the library (the text of models/head_world.xml at build time).
 const std::string& head_world_builtin_mjcf();
@@ -143,6 +103,7 @@ class HeadModel {
   /// HeadYaw range from the MJCF, rad.
   std::pair<double, double> joint_yaw_range() const;
 
+  /// The binding to MuJoCo: the mjModel and the ids of the bound names (src/env/head/head_model.hpp).
   struct Impl;
   /// Internal (used by HeadWorld).
   const Impl& impl() const { return *impl_; }
@@ -152,19 +113,9 @@ class HeadModel {
   std::unique_ptr<Impl> impl_;
 };
 
-/// The projection of the object's bounding box into the image.
-struct ObjectProjection {
-  GroundTruth centre;          ///< of the object's centre (cell None when the centre is out of view)
-  double u_min = 0, u_max = 0;  ///< bounds of the projected box corners (meaningful when all_in_front)
-  double v_min = 0, v_max = 0;
-  bool all_in_front = false;   ///< every corner lies in front of the camera
-  bool any_in_front = false;
-  /// No part of the object can be in the image: hidden, all corners behind the camera, or all in
-  /// front and beyond one image edge.
-  bool fully_out_of_view = false;
-  /// Every corner in front and inside the image.
-  bool fully_in_view = false;
-};
+/// The projection of the object's bounding box into the image (HeadWorld::project_object). A hidden
+/// object (ObjectSpec::visible false) is fully out of view and its centre's cell is None.
+using ObjectProjection = BoxProjection;
 
 /// The simulated head: implements HeadRobot, plus what a NAO simulator server needs.
 class HeadWorld final : public HeadRobot {
@@ -246,6 +197,10 @@ class HeadWorld final : public HeadRobot {
   bool object_occluded() const;
   /// Camera position in the world, m.
   std::array<double, 3> camera_position() const;
+  /// The camera's current pose, for the functions of camera_geometry.hpp.
+  CameraPose camera_pose() const;
+  /// The lens of the configured field of view and image size.
+  const CameraLens& camera_lens() const;
 
   /// The validated config.
   const HeadWorldConfig& config() const;
@@ -254,8 +209,5 @@ class HeadWorld final : public HeadRobot {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-/// A random object look (shape, size, colour, texture) drawn from `seed`; position (0.7, 0, 0.52).
-ObjectSpec random_object(std::uint64_t seed);
 
 }  // namespace anv1

@@ -1,30 +1,27 @@
 #include "anv1/env/head_dataset.hpp"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <exception>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "anv1/core/files.hpp"
+#include "anv1/core/nao_spec.hpp"
 #include "anv1/core/rng.hpp"
+#include "anv1/core/thread_pool.hpp"
+#include "anv1/core/validate.hpp"
 #include "anv1/imageio.hpp"
-#include "validation.hpp"
+#include "pi.hpp"
 
 namespace anv1 {
 
 namespace {
 
-using head_detail::bad;
-using head_detail::fmt;
 using head_detail::kPi;
 
 // Plain, muted colours for walls and tables: any hue, low to moderate saturation.
@@ -100,27 +97,41 @@ std::string sample_file(long index) {
 
 }  // namespace
 
-void validate(const DatasetConfig& c) {
-  if (c.out.empty()) throw std::invalid_argument("out must name a folder");
-  if (c.count < 1 || c.count > 1000000) bad("count", "in [1, 1000000]", static_cast<double>(c.count));
-  if (c.size < 8 || c.size > 1024) bad("size", "in [8, 1024]", c.size);
-  if (c.threads < 1 || c.threads > 256) bad("threads", "in [1, 256]", c.threads);
-  if (!(c.margin >= 0.0 && c.margin <= 0.15)) bad("margin", "in [0, 0.15]", c.margin);
-  if (!(c.pair_fraction >= 0.0 && c.pair_fraction <= 1.0)) bad("pair_fraction", "in [0, 1]", c.pair_fraction);
-  if (!(c.absent_fraction >= 0.0 && c.absent_fraction <= 1.0))
-    bad("absent_fraction", "in [0, 1]", c.absent_fraction);
-  if (!(c.depth_min >= 0.15 && c.depth_min <= 1.4)) bad("depth_min", "in [0.15, 1.4] m", c.depth_min);
-  if (!(c.depth_max >= c.depth_min && c.depth_max <= 1.4)) bad("depth_max", "in [depth_min, 1.4] m", c.depth_max);
-  if (!(c.yaw_range >= 0.0 && c.yaw_range <= 2.0857)) bad("yaw_range", "in [0, 2.0857] rad", c.yaw_range);
-  if (!(c.pitch_min >= -0.672 && c.pitch_min <= 0.515)) bad("pitch_min", "in [-0.672, 0.515] rad", c.pitch_min);
-  if (!(c.pitch_max >= c.pitch_min && c.pitch_max <= 0.515))
-    bad("pitch_max", "in [pitch_min, 0.515] rad", c.pitch_max);
-  if (!(c.min_extent >= 0.0 && c.min_extent <= 1.0)) bad("min_extent", "in [0, 1]", c.min_extent);
-  if (!(c.max_extent >= c.min_extent && c.max_extent <= 1.0)) bad("max_extent", "in [min_extent, 1]", c.max_extent);
-  if (c.max_redraws < 1 || c.max_redraws > 100000) bad("max_redraws", "in [1, 100000]", c.max_redraws);
-  if (c.sheet_tiles < 0 || c.sheet_tiles > 400) bad("sheet_tiles", "in [0, 400]", c.sheet_tiles);
-  if (c.sheet_columns < 1 || c.sheet_columns > 40) bad("sheet_columns", "in [1, 40]", c.sheet_columns);
+namespace {
+
+std::string field(const char* name) { return std::string("DatasetConfig.") + name; }
+
+// lo <= x <= hi where lo is another field: "in [<lo_name>, hi] = [lo, hi]".
+void require_from(const char* name, double x, const char* lo_name, double lo, double hi) {
+  require(x >= lo && x <= hi, field(name),
+          std::string("in [") + lo_name + ", " + format_number(hi) + "] = [" + format_number(lo) + ", " +
+              format_number(hi) + "]",
+          format_number(x));
 }
+
+}  // namespace
+
+void DatasetConfig::validate() const {
+  require(!out.empty(), field("out"), "a folder name", "\"\"");
+  require_in(field("count"), count, 1L, 1000000L);
+  require_in(field("size"), size, 8, 1024);
+  require_in(field("threads"), threads, 1, 256);
+  require_in(field("margin"), margin, 0.0, 0.15);
+  require_in(field("pair_fraction"), pair_fraction, 0.0, 1.0);
+  require_in(field("absent_fraction"), absent_fraction, 0.0, 1.0);
+  require_in(field("depth_min"), depth_min, 0.15, 1.4);
+  require_from("depth_max", depth_max, "depth_min", depth_min, 1.4);
+  require_in(field("yaw_range"), yaw_range, 0.0, nao_spec::kHeadYawMax);
+  require_in(field("pitch_min"), pitch_min, nao_spec::kHeadPitchMin, nao_spec::kHeadPitchMax);
+  require_from("pitch_max", pitch_max, "pitch_min", pitch_min, nao_spec::kHeadPitchMax);
+  require_in(field("min_extent"), min_extent, 0.0, 1.0);
+  require_from("max_extent", max_extent, "min_extent", min_extent, 1.0);
+  require_in(field("max_redraws"), max_redraws, 1, 100000);
+  require_in(field("sheet_tiles"), sheet_tiles, 0, 400);
+  require_in(field("sheet_columns"), sheet_columns, 1, 40);
+}
+
+void validate(const DatasetConfig& c) { c.validate(); }
 
 DatasetSample make_dataset_sample(HeadWorld& world, const DatasetConfig& c, long index, Image& image) {
   if (world.config().width != c.size || world.config().height != c.size)
@@ -200,7 +211,7 @@ DatasetSample make_dataset_sample(HeadWorld& world, const DatasetConfig& c, long
 
 DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(long)>& progress) {
   namespace fs = std::filesystem;
-  validate(c);
+  c.validate();
   const fs::path out(c.out);
   if (fs::exists(out / "labels.csv"))
     throw std::invalid_argument("out: '" + c.out + "' already holds a dataset (labels.csv); choose another folder");
@@ -219,39 +230,28 @@ DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(l
   sum.samples.resize(static_cast<std::size_t>(c.count));
   const long n_sheet = std::min<long>(c.sheet_tiles, c.count);
   std::vector<Image> sheet_images(static_cast<std::size_t>(n_sheet));
-  std::atomic<long> next{0};
+  // One HeadWorld (and its GL context) per worker, made on the worker's thread at its first image
+  // and reused: a world costs tens of milliseconds, an image a fraction of one.
+  ThreadPool pool(static_cast<int>(std::min<long>(c.threads, c.count)));
+  std::vector<std::unique_ptr<HeadWorld>> worlds(static_cast<std::size_t>(pool.size()));
+  std::vector<Image> images(static_cast<std::size_t>(pool.size()));
   std::atomic<long> done{0};
-  std::mutex progress_mutex, error_mutex;
-  std::exception_ptr error;
-  std::atomic<bool> failed{false};
-
-  auto worker = [&]() {
-    try {
-      HeadWorld world(wc, model);
-      Image img;
-      for (long i = next++; i < c.count && !failed; i = next++) {
-        DatasetSample s = make_dataset_sample(world, c, i, img);
-        write_png(img, out / s.file);
-        if (i < n_sheet) sheet_images[static_cast<std::size_t>(i)] = img;
-        sum.samples[static_cast<std::size_t>(i)] = std::move(s);
-        const long d = ++done;
-        if (progress) {
-          std::lock_guard<std::mutex> lock(progress_mutex);
-          progress(d);
-        }
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      failed = true;
+  std::mutex progress_mutex;
+  pool.parallel_for_worker(static_cast<int>(c.count), [&](int item, int worker) {
+    const auto w = static_cast<std::size_t>(worker);
+    if (!worlds[w]) worlds[w] = std::make_unique<HeadWorld>(wc, model);
+    Image& img = images[w];
+    const long i = item;
+    DatasetSample s = make_dataset_sample(*worlds[w], c, i, img);
+    write_png(img, out / s.file);
+    if (i < n_sheet) sheet_images[static_cast<std::size_t>(i)] = img;
+    sum.samples[static_cast<std::size_t>(i)] = std::move(s);
+    const long d = ++done;
+    if (progress) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      progress(d);
     }
-  };
-  const int nt = static_cast<int>(std::min<long>(c.threads, c.count));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < nt; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  });
 
   std::string csv = "file,class_id,class_name,u,v,pair,object,texture,yaw,pitch\n";
   for (const auto& s : sum.samples) {
@@ -289,37 +289,6 @@ DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(l
   js << "}\n}\n";
   atomic_write_file(out / "dataset.json", js.str());
   return sum;
-}
-
-Image contact_sheet(const std::vector<Image>& images, const std::vector<std::string>& labels, int columns,
-                    int scale) {
-  if (images.empty()) throw std::invalid_argument("contact_sheet: images must not be empty");
-  if (labels.size() != images.size()) throw std::invalid_argument("contact_sheet: one label per image");
-  if (columns < 1) bad("columns", ">= 1", columns);
-  if (scale < 1 || scale > 8) bad("scale", "in [1, 8]", scale);
-  const int tw = images[0].width * scale, th = images[0].height * scale, label_h = 16, pad = 4;
-  const int n = static_cast<int>(images.size());
-  const int cols = std::min(columns, n), rows = (n + cols - 1) / cols;
-  cv::Mat sheet(rows * (th + label_h + pad) + pad, cols * (tw + pad) + pad, CV_8UC3, cv::Scalar(255, 255, 255));
-  for (int i = 0; i < n; ++i) {
-    const Image& im = images[static_cast<std::size_t>(i)];
-    if (im.width * scale != tw || im.height * scale != th || im.channels != 3)
-      throw std::invalid_argument("contact_sheet: images must share one size and be RGB");
-    const Image enlarged = enlarge(im, scale);
-    cv::Mat big(th, tw, CV_8UC3, const_cast<std::uint8_t*>(enlarged.data.data()));
-    const int x = pad + (i % cols) * (tw + pad), y = pad + (i / cols) * (th + label_h + pad);
-    big.copyTo(sheet(cv::Rect(x, y, tw, th)));
-    // The 3x3 grid, faintly, so a reader can check the label.
-    for (int k = 1; k < 3; ++k) {
-      cv::line(sheet, {x + k * tw / 3, y}, {x + k * tw / 3, y + th - 1}, cv::Scalar(255, 255, 255), 1);
-      cv::line(sheet, {x, y + k * th / 3}, {x + tw - 1, y + k * th / 3}, cv::Scalar(255, 255, 255), 1);
-    }
-    cv::putText(sheet, labels[static_cast<std::size_t>(i)], {x, y + th + 12}, cv::FONT_HERSHEY_PLAIN, 0.7,
-                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  }
-  Image out(sheet.cols, sheet.rows, 3);
-  std::memcpy(out.data.data(), sheet.data, out.data.size());
-  return out;
 }
 
 }  // namespace anv1
