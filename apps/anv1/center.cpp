@@ -3,10 +3,14 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <iostream>
+#include <limits>
 
+#include "anv1/core/validate.hpp"
 #include "anv1/env/head_world.hpp"
 #include "anv1/evolve/anv1_strategy.hpp"
 #include "anv1/evolve/genome_io.hpp"
@@ -24,67 +28,55 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-nlohmann::json to_json(const CenterOptions& o) {
-  return {{"command", "center"},     {"robot", o.robot},
-          {"start", o.start},        {"seed", o.seed},
-          {"pop", o.pop},            {"hidden", o.hidden},
-          {"episodes", o.episodes},  {"max_generations", o.max_generations},
-          {"converge_count", o.converge_count}, {"increment_deg", o.increment_deg},
-          {"perception", o.perception}, {"judge", o.judge},
-          {"reward", o.reward},      {"model", o.model},
-          {"image_size", o.image_size}};
-}
-
-CenterOptions from_json(const nlohmann::json& j, CenterOptions o) {
-  try {
-    if (j.at("command").get<std::string>() != "center") throw UsageError("the run to resume is not a center run");
-    o.robot = j.at("robot").get<std::string>();
-    o.start = j.at("start").get<std::string>();
-    o.seed = j.at("seed").get<std::uint64_t>();
-    o.pop = j.at("pop").get<int>();
-    o.hidden = j.at("hidden").get<int>();
-    o.episodes = j.at("episodes").get<int>();
-    o.max_generations = j.at("max_generations").get<int>();
-    o.converge_count = j.at("converge_count").get<int>();
-    o.increment_deg = j.at("increment_deg").get<double>();
-    o.perception = j.at("perception").get<std::string>();
-    o.judge = j.at("judge").get<std::string>();
-    o.reward = j.at("reward").get<std::string>();
-    o.model = j.at("model").get<std::string>();
-    o.image_size = j.at("image_size").get<int>();
-  } catch (const nlohmann::json::exception& e) {
-    throw UsageError(std::string("config.json of the run to resume is incomplete: ") + e.what());
-  }
-  return o;
-}
-
 bool is_sim(const CenterOptions& o) { return o.robot == "sim"; }
-
-void validate(const CenterOptions& o) {
-  if (!is_sim(o) && o.robot.rfind("tcp://", 0) != 0)
-    throw UsageError("--robot must be sim or tcp://host:port, got '" + o.robot + "'");
-  parse_start_side(o.start);
-  if (o.pop < 2 || o.pop > 10000) throw UsageError("--pop must be in 2..10000, got " + std::to_string(o.pop));
-  if (o.converge_count < 1 || o.converge_count > o.pop)
-    throw UsageError("--converge-count must be in 1..pop, got " + std::to_string(o.converge_count));
-  if (o.max_generations < 1) throw UsageError("--max-generations must be >= 1");
-  if (!(o.increment_deg > 0.0 && o.increment_deg <= 45.0))
-    throw UsageError("--increment must be in (0, 45] degrees, got " + std::to_string(o.increment_deg));
-  if (o.image_size < 8 || o.image_size > 640) throw UsageError("--image-size must be in 8..640");
-  parse_perception(o.perception);
-  parse_judge(o.judge);
-}
 
 CenterConfig task_config(const CenterOptions& o) {
   CenterConfig c;
-  c.start = parse_start_side(o.start);
+  c.start = o.start;
   c.episodes = o.episodes;
   c.hidden = o.hidden;
-  c.perception = parse_perception(o.perception);
-  c.judge = parse_judge(o.judge);
+  c.perception = o.perception;
+  c.judge = o.judge;
   c.reward = o.reward;
   c.validate();
   return c;
+}
+
+Anv1Config strategy_config(const CenterOptions& o) {
+  Anv1Config c;
+  c.population = o.pop;
+  c.royal_family = std::min(4, std::max(o.pop, 1) - 1);  // max: no overflow for a bad --pop, refused below
+  c.validate();
+  return c;
+}
+
+EvolutionConfig evolution_config(const CenterOptions& o, const CenterConfig& tc, int threads) {
+  EvolutionConfig ec;
+  ec.seed = o.seed;
+  ec.threads = threads;
+  ec.max_generations = o.max_generations;
+  ec.stop_when = stop_when_count_at_least(tc.max_fitness(), o.converge_count);
+  ec.stop_when_description = std::to_string(o.converge_count) + " of " + std::to_string(o.pop) + " at the maximum";
+  ec.validate();
+  return ec;
+}
+
+// The simulated head's settings (validated: HeadWorldConfig.width and .height are --image-size).
+HeadWorldConfig head_world_config(const CenterOptions& o) {
+  HeadWorldConfig hc;
+  hc.width = hc.height = o.image_size;
+  hc.yaw_increment = o.increment_deg * kPi / 180.0;
+  validate(hc);
+  return hc;
+}
+
+// The values only the command takes, in the library's words.
+void check_cli_values(const CenterOptions& o) {
+  require(is_sim(o) || o.robot.rfind("tcp://", 0) == 0, "--robot", "sim or tcp://host:port", "'" + o.robot + "'");
+  require_in("--converge-count", o.converge_count, 1, std::max(o.pop, 1));
+  // Degrees here, radians in the robots' configs (which allow up to 1 rad): the one check of the flag.
+  require(o.increment_deg > 0.0 && o.increment_deg <= kCenterMaxIncrementDeg, "--increment",
+          "in (0, " + format_number(kCenterMaxIncrementDeg) + "] degrees", format_number(o.increment_deg));
 }
 
 // Builds the workers: one simulated head (+ LocNet clone) per thread, or the one robot.
@@ -96,9 +88,8 @@ struct Workers {
 
 Workers make_workers(const CenterOptions& o, int threads) {
   Workers w;
-  const Perception perception = parse_perception(o.perception);
   std::shared_ptr<locnet::LocNet> base;
-  if (perception == Perception::LocNet) {
+  if (o.perception == Perception::LocNet) {
     w.model_card = o.model.empty() ? default_model_file("locnet.json").string() : o.model;
     locnet::LocNetConfig lc;
     lc.card = w.model_card;
@@ -112,10 +103,7 @@ Workers make_workers(const CenterOptions& o, int threads) {
   };
   const double increment = o.increment_deg * kPi / 180.0;
   if (is_sim(o)) {
-    HeadWorldConfig hc;
-    hc.width = hc.height = o.image_size;
-    hc.yaw_increment = increment;
-    validate(hc);
+    const HeadWorldConfig hc = head_world_config(o);
     auto model = HeadModel::load("");
     w.factory = [hc, model, classifier]() {
       CenterWorker cw;
@@ -150,22 +138,28 @@ Workers make_workers(const CenterOptions& o, int threads) {
 
 }  // namespace
 
+void check_center(const CenterOptions& o) {
+  const CenterConfig tc = task_config(o);
+  (void)strategy_config(o);
+  check_cli_values(o);  // after --pop, whose range --converge-count's depends on
+  (void)evolution_config(o, tc, is_sim(o) ? resolve_threads(o.threads) : 1);
+  if (is_sim(o)) (void)head_world_config(o);
+}
+
 nlohmann::json run_center(const CenterOptions& given) {
   CenterOptions o = given;
   const std::optional<RunFolder> resumed = resume_folder(o.out, o.resume);
   if (resumed) {
-    o = from_json(resumed->config, o);
+    o = resumed_options(*resumed, "center", o);
     o.out = o.resume;
   }
   if (o.out.empty()) throw UsageError("--out DIR is required");
-  validate(o);
   const CenterConfig tc = task_config(o);
-  const int threads = is_sim(o) ? resolve_threads(o.threads) : 1;
-
-  Anv1Config ac;
-  ac.population = o.pop;
-  ac.royal_family = std::min(4, o.pop - 1);
-  ac.validate();
+  const Anv1Config ac = strategy_config(o);
+  check_cli_values(o);  // after --pop, whose range --converge-count's depends on
+  const int resolved_threads = resolve_threads(o.threads);
+  const int threads = is_sim(o) ? resolved_threads : 1;  // one robot: one individual at a time
+  const EvolutionConfig ec = evolution_config(o, tc, threads);
   Workers workers = make_workers(o, threads);  // loads the model: a bad one fails before any write
 
   CenterTask task(tc, workers.factory, workers.max_workers);
@@ -174,22 +168,17 @@ nlohmann::json run_center(const CenterOptions& given) {
   if (!has_truth && (tc.perception == Perception::Oracle || tc.judge == Judge::Truth))
     throw UsageError("--perception oracle and --judge truth need a robot with ground truth (--robot sim, or "
                      "`anv1 nao sim`); " + o.robot + " has none");
-  const RunFolder folder = resumed ? *resumed : RunFolder::create(o.out, to_json(o));
+  nlohmann::json config = o;
+  config["command"] = "center";
+  const RunFolder folder = resumed ? *resumed : RunFolder::create(o.out, config);
   Anv1Strategy strategy(ac, tc.shape(), o.seed);
-  EvolutionConfig ec;
-  ec.seed = o.seed;
-  ec.threads = threads;
-  ec.max_generations = o.max_generations;
-  ec.stop_when = stop_when_count_at_least(tc.max_fitness(), o.converge_count);
-  ec.stop_when_description =
-      std::to_string(o.converge_count) + " of " + std::to_string(o.pop) + " at the maximum";
   Evolution ev(strategy, task, ec);
 
   RunReport report;
-  report.title = "center (" + o.start + " start, " + o.perception + ")";
+  report.title = "center (" + name_of(o.start) + " start, " + name_of(o.perception) + ")";
   report.fitness_label = "reward (max " + std::to_string(static_cast<int>(tc.max_fitness())) + ")";
   report.extend_summary = [&](nlohmann::json& s) {
-    s["start"] = o.start;
+    s["start"] = o.start;  // by name, as in config.json
     s["perception"] = o.perception;
     s["judge"] = o.judge;
     s["reward"] = o.reward;
@@ -228,37 +217,70 @@ nlohmann::json run_center(const CenterOptions& given) {
   return summary;
 }
 
+namespace {
+
+// Library field -> flag.
+const FlagNames kCenterFlags = {
+    {"Anv1Config.population", "--pop"},
+    {"CenterConfig.hidden", "--hidden"},
+    {"CenterConfig.episodes", "--episodes"},
+    {"EvolutionConfig.max_generations", "--max-generations"},
+    {"EvolutionConfig.threads", "--threads"},
+    {"ThreadPool.threads", "--threads"},
+    {"HeadWorldConfig.width", "--image-size"},
+    {"HeadWorldConfig.height", "--image-size"},
+};
+
+// `help` with what check_center requires of `flag` (set to a bad value by `spoil`).
+std::string center_help(const std::string& flag, const std::string& help,
+                        const std::function<void(CenterOptions&)>& spoil) {
+  return with_requirement(help, requirement_of(kCenterFlags, flag, [&] {
+                            CenterOptions o;
+                            spoil(o);
+                            check_center(o);
+                          }));
+}
+
+}  // namespace
+
 void setup_center(CLI::App& root) {
+  constexpr int kBadInt = std::numeric_limits<int>::min();
   auto o = std::make_shared<CenterOptions>();
   CLI::App* c = root.add_subcommand("center", "Evolve a head controller that centres an object (sim or NAO)");
   c->add_option("--robot", o->robot, "sim, or tcp://host:port of a NAO (or of `anv1 nao sim`)")->capture_default_str();
-  c->add_option("--start", o->start, "Where the object starts: left, center or right")
-      ->check(CLI::IsMember({"left", "center", "right"}))
-      ->capture_default_str();
+  add_enum_option(*c, "--start", o->start, "Where the object starts: left, center or right");
   add_seed(*c, o->seed);
-  c->add_option("--pop", o->pop, "Population size")->capture_default_str();
-  c->add_option("--hidden", o->hidden, "Control net hidden units (10 -> hidden -> 3)")->capture_default_str();
-  c->add_option("--episodes", o->episodes, "Perceive-act steps per individual")->capture_default_str();
-  c->add_option("--max-generations", o->max_generations, "Give up after this many generations")->capture_default_str();
-  c->add_option("--converge-count", o->converge_count, "Converged when this many score the maximum")
+  c->add_option("--pop", o->pop, center_help("--pop", "Population size", [](auto& x) { x.pop = kBadInt; }))
       ->capture_default_str();
-  c->add_option("--increment", o->increment_deg, "HeadYaw change per move, degrees")->capture_default_str();
-  c->add_option("--perception", o->perception, "locnet (the camera through LocNet) or oracle (sim ground truth)")
-      ->check(CLI::IsMember({"locnet", "oracle"}))
+  c->add_option("--hidden", o->hidden,
+                center_help("--hidden", "Control net hidden units (10 -> hidden -> 3)", [](auto& x) { x.hidden = kBadInt; }))
       ->capture_default_str();
-  c->add_option("--judge", o->judge,
-                "Reward judged on: auto (ground truth in the sim, perception on a robot), perceived, truth")
-      ->check(CLI::IsMember({"auto", "perceived", "truth"}))
+  c->add_option("--episodes", o->episodes,
+                center_help("--episodes", "Perceive-act steps per individual", [](auto& x) { x.episodes = kBadInt; }))
       ->capture_default_str();
-  c->add_option("--reward", o->reward, "center (the paper) or left-third (another behaviour)")
-      ->check(CLI::IsMember({"center", "left-third"}))
+  c->add_option("--max-generations", o->max_generations,
+                center_help("--max-generations", "Give up after this many generations",
+                            [](auto& x) { x.max_generations = kBadInt; }))
       ->capture_default_str();
+  c->add_option("--converge-count", o->converge_count,
+                "Converged when this many score the maximum; must be in 1..pop")
+      ->capture_default_str();
+  c->add_option("--increment", o->increment_deg,
+                center_help("--increment", "HeadYaw change per move",
+                            [](auto& x) { x.increment_deg = std::numeric_limits<double>::quiet_NaN(); }))
+      ->capture_default_str();
+  add_enum_option(*c, "--perception", o->perception, "locnet (the camera through LocNet) or oracle (sim ground truth)");
+  add_enum_option(*c, "--judge", o->judge,
+                  "Reward judged on: auto (ground truth in the sim, perception on a robot), perceived, truth");
+  add_enum_option(*c, "--reward", o->reward, "center (the paper) or left-third (another behaviour)");
   c->add_option("--model", o->model, "LocNet model card (default: the shipped models/locnet.json)");
-  c->add_option("--image-size", o->image_size, "Simulated camera image side, pixels")->capture_default_str();
+  c->add_option("--image-size", o->image_size,
+                center_help("--image-size", "Simulated camera image side, pixels", [](auto& x) { x.image_size = kBadInt; }))
+      ->capture_default_str();
   add_threads(*c, o->threads);
   add_out(*c, o->out, false, "Run folder (config.json, generations.csv, champion, summary.json, PNG)");
   c->add_option("--resume", o->resume, "Continue the run in this folder from its checkpoint");
-  c->callback([o] { run_center(*o); });
+  c->callback([o] { naming_flags(kCenterFlags, [&] { run_center(*o); }); });
 }
 
 }  // namespace anv1::cli

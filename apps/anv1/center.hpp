@@ -6,12 +6,14 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "enums.hpp"
+
 namespace anv1::cli {
 
 /// Every option of `anv1 center`.
 struct CenterOptions {
   std::string robot = "sim";       ///< "sim" or tcp://host:port (a NAO, or `anv1 nao sim`)
-  std::string start = "left";
+  StartSide start = StartSide::Left;
   std::uint64_t seed = 1;
   int pop = 15;
   int hidden = 10;
@@ -20,9 +22,9 @@ struct CenterOptions {
   int converge_count = 7;          ///< stop when this many score the maximum
   double increment_deg = 15.0;       ///< about one column of the 47.6 deg view: one move takes the object from the
                                     ///< middle of a side column to the middle of the centre column
-  std::string perception = "locnet";
-  std::string judge = "auto";
-  std::string reward = "center";
+  Perception perception = Perception::LocNet;
+  Judge judge = Judge::Auto;
+  Reward reward = Reward::Center;
   std::string model;               ///< LocNet card; empty = the shipped models/locnet.json
   int image_size = 64;             ///< simulator camera, pixels (square)
   int threads = 0;
@@ -31,8 +33,21 @@ struct CenterOptions {
   bool quiet = false;              ///< no line on stdout (reproduce collects the summaries)
 };
 
+/// config.json's settings of a centering run (with "command" and "version" beside); --resume reads
+/// every one back.
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CenterOptions, robot, start, seed, pop, hidden, episodes, max_generations,
+                                   converge_count, increment_deg, perception, judge, reward, model, image_size)
+
+/// Most HeadYaw change per move, degrees: about the camera's 47.6 deg horizontal view, so that one move
+/// cannot carry the object from one side of the view past the other.
+inline constexpr double kCenterMaxIncrementDeg = 45.0;
+
+/// Checks every value of `o` that needs no robot and no model (ConfigError naming the library field,
+/// or --robot, --converge-count, --increment), without writing anything; run_center does the same first.
+void check_center(const CenterOptions& o);
+
 /// Validates, runs (or resumes) and writes the run folder; returns summary.json's content.
-/// Throws UsageError / std::invalid_argument for bad options before anything is written.
+/// Throws ConfigError / UsageError for bad options before anything is written.
 nlohmann::json run_center(const CenterOptions& options);
 
 }  // namespace anv1::cli

@@ -7,9 +7,40 @@
 #include <thread>
 
 #include "anv1/core/files.hpp"
+#include "anv1/core/validate.hpp"
 #include "anv1/version.hpp"
 
 namespace anv1::cli {
+
+void naming_flags(const FlagNames& flags, const std::function<void()>& command) {
+  try {
+    command();
+  } catch (const ConfigError& e) {
+    const auto flag = flags.find(e.field());
+    if (flag == flags.end()) throw;
+    throw ConfigError(flag->second, e.requirement(), e.got());
+  }
+}
+
+std::string requirement_of(const FlagNames& flags, const std::string& flag, const std::function<void()>& refuse) {
+  try {
+    naming_flags(flags, refuse);
+  } catch (const ConfigError& e) {
+    if (e.field() == flag) return e.requirement();
+  } catch (const std::invalid_argument& e) {
+    // A config not yet on ConfigError words its message the same way: "<field> must be R, got V".
+    const std::string what = e.what();
+    const std::size_t must = what.find(" must be "), got = what.rfind(", got ");
+    if (must != std::string::npos && got != std::string::npos && got > must) return what.substr(must + 9, got - must - 9);
+  } catch (...) {
+    // Not a range check: the help says nothing about it.
+  }
+  return "";
+}
+
+std::string with_requirement(const std::string& help, const std::string& requirement) {
+  return requirement.empty() ? help : help + "; must be " + requirement;
+}
 
 void add_seed(CLI::App& app, std::uint64_t& seed) {
   app.add_option("--seed", seed, "Random seed; the same seed gives the same run")->capture_default_str();
@@ -17,7 +48,6 @@ void add_seed(CLI::App& app, std::uint64_t& seed) {
 
 void add_threads(CLI::App& app, int& threads) {
   app.add_option("--threads", threads, "Worker threads (0 = all cores); results do not depend on it")
-      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
 }
 
@@ -27,6 +57,7 @@ void add_out(CLI::App& app, std::string& out, bool required, const std::string& 
 }
 
 int resolve_threads(int threads) {
+  require_at_least("--threads", threads, 0);
   if (threads > 0) return threads;
   unsigned hw = std::thread::hardware_concurrency();
   return hw == 0 ? 1 : static_cast<int>(hw);

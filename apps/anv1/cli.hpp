@@ -1,31 +1,58 @@
 #pragma once
 /// \file Conventions shared by every `anv1` subcommand: common options, usage errors (exit 2),
-/// run folders, JSON output and a terminal-only progress display.
+/// library settings errors named by the user's flag, run folders, JSON output and a terminal-only
+/// progress display.
+///
+/// Each value is checked once. A value the library takes is checked by the library config it lands in
+/// (anv1::ConfigError, "<Config.field> must be <requirement>, got <value>"); the command runs under
+/// naming_flags with its table from field to flag, so that the user reads "--pop must be in
+/// 2..1000000, got 1". A value only the CLI uses is checked by the command, in the same words
+/// (require_in("--seeds", ...) from anv1/core/validate.hpp). Both exit 2, before anything is written.
 
 #include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 
 namespace anv1::cli {
 
-/// Bad usage found after parsing (a value out of range, a file of the wrong kind): exit code 2.
+/// Bad usage found after parsing that is no setting's range (a file of the wrong kind, --out with
+/// --resume): exit code 2. A value out of range is an anv1::ConfigError (also exit 2).
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The flag that sets each library field, for one command: {"Anv1Config.population", "--pop"}, ...
+using FlagNames = std::map<std::string, std::string>;
+
+/// Runs `command`. A ConfigError about a field in `flags` leaves as the same ConfigError about the flag
+/// ("Anv1Config.population must be in 2..1000000, got 1" -> "--pop must be in 2..1000000, got 1");
+/// every other exception leaves as it came.
+void naming_flags(const FlagNames& flags, const std::function<void()>& command);
+
+/// What the check of `flag` requires, as it says when it refuses a value (e.g. "in 2..1000000"), for
+/// --help: `refuse` runs the command's checks (and nothing else: no run, no write) with a bad value for
+/// `flag`. So the help states the one check's range rather than a copy of it. Empty when `refuse` does
+/// not fail with a "<flag> must be R, got V" error (after `flags`).
+std::string requirement_of(const FlagNames& flags, const std::string& flag, const std::function<void()>& refuse);
+/// `help` followed by "; must be <requirement>" (nothing when the requirement is empty).
+std::string with_requirement(const std::string& help, const std::string& requirement);
+
 /// Adds --seed S.
 void add_seed(CLI::App& app, std::uint64_t& seed);
-/// Adds --threads T (0 = all cores); validated >= 0.
+/// Adds --threads T (0 = all cores).
 void add_threads(CLI::App& app, int& threads);
 /// Adds --out DIR (required when `required`).
 void add_out(CLI::App& app, std::string& out, bool required, const std::string& what = "output folder");
 
-/// Threads to use for --threads T: T, or all hardware threads when T is 0.
+/// Threads to use for --threads T: T, or all hardware threads when T is 0. A negative T is a
+/// ConfigError naming --threads; the upper bound is the library's (EvolutionConfig, ThreadPool, ...).
 int resolve_threads(int threads);
 
 /// Makes `dir` ready for a new run: creates it, or refuses (UsageError) when it already holds a run

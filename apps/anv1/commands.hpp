@@ -6,7 +6,7 @@
 
 namespace anv1::cli {
 
-void setup_flappy(CLI::App& root);   // flappy.cpp: flappy train | play | compare
+void setup_flappy(CLI::App& root);   // flappy.cpp: flappy train | play | compare (flappy_train.cpp, ...)
 void setup_dataset(CLI::App& root);  // dataset.cpp: render LocNet training images
 void setup_locnet(CLI::App& root);   // locnet.cpp: locnet classify | eval
 void setup_center(CLI::App& root);   // center.cpp: the object-centering experiment

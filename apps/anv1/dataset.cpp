@@ -1,5 +1,8 @@
 // `anv1 dataset`: renders LocNet's labelled training images from the MuJoCo head world.
+#include <algorithm>
 #include <cstdio>
+#include <functional>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -25,7 +28,21 @@ struct DatasetOptions {
   std::string mjcf;
 };
 
-void run_dataset(const DatasetOptions& o) {
+// Library field -> flag.
+const FlagNames kDatasetFlags = {
+    {"DatasetConfig.out", "--out"},
+    {"DatasetConfig.count", "--count"},
+    {"DatasetConfig.size", "--size"},
+    {"DatasetConfig.threads", "--threads"},
+    {"DatasetConfig.margin", "--margin"},
+    {"DatasetConfig.pair_fraction", "--pairs"},
+    {"DatasetConfig.absent_fraction", "--absent"},
+    {"DatasetConfig.sheet_tiles", "--sheet"},
+    {"DatasetConfig.mjcf_path", "--mjcf"},
+};
+
+// The generator's settings, validated (bad values exit 2 before anything is written).
+DatasetConfig dataset_config(const DatasetOptions& o) {
   DatasetConfig c;
   c.out = o.out;
   c.count = o.count;
@@ -37,7 +54,23 @@ void run_dataset(const DatasetOptions& o) {
   c.absent_fraction = o.absent;
   c.sheet_tiles = o.sheet;
   c.mjcf_path = o.mjcf;
-  validate(c);  // bad values exit 2 before anything is written
+  validate(c);
+  return c;
+}
+
+// `help` with what DatasetConfig requires of `flag` (set to a bad value by `spoil`).
+std::string dataset_help(const std::string& flag, const std::string& help,
+                         const std::function<void(DatasetOptions&)>& spoil) {
+  return with_requirement(help, requirement_of(kDatasetFlags, flag, [&] {
+                            DatasetOptions o;
+                            o.out = "probe";
+                            spoil(o);
+                            (void)dataset_config(o);
+                          }));
+}
+
+void run_dataset(const DatasetOptions& o) {
+  const DatasetConfig c = dataset_config(o);
   Progress bar("dataset", c.count);
   const DatasetSummary s = render_dataset(c, [&](long done) { bar.update(done); });
   bar.finish();
@@ -74,27 +107,37 @@ void setup_dataset(CLI::App& root) {
       "the object's projected centre (row-major from top-left), 9 = none. Poses whose centre lies within "
       "--margin of a cell border are re-drawn, never labelled. Prints a JSON summary with the class balance.");
   add_out(*app, opts->out, true, "Output folder (must not already hold labels.csv)");
-  app->add_option("--count", opts->count, "Number of images")->check(CLI::Range(1L, 1000000L))->capture_default_str();
-  app->add_option("--size", opts->size, "Image side in pixels (square)")->check(CLI::Range(8, 1024))->capture_default_str();
+  constexpr long kBadLong = std::numeric_limits<long>::min();
+  constexpr int kBadInt = std::numeric_limits<int>::min();
+  const double bad = std::numeric_limits<double>::quiet_NaN();
+  app->add_option("--count", opts->count, dataset_help("--count", "Number of images", [](auto& o) { o.count = kBadLong; }))
+      ->capture_default_str();
+  app->add_option("--size", opts->size,
+                  dataset_help("--size", "Image side in pixels (square)", [](auto& o) { o.size = kBadInt; }))
+      ->capture_default_str();
   add_seed(*app, opts->seed);
   add_threads(*app, opts->threads);
   app->add_option("--margin", opts->margin,
-                  "Border rule: re-draw a pose whose projected centre is within this fraction of the image of a "
-                  "cell border or edge")
-      ->check(CLI::Range(0.0, 0.15))
+                  dataset_help("--margin",
+                               "Border rule: re-draw a pose whose projected centre is within this fraction of the "
+                               "image of a cell border or edge",
+                               [bad](auto& o) { o.margin = bad; }))
       ->capture_default_str();
   app->add_option("--pairs", opts->pairs,
-                  "Probability that images 2k and 2k+1 are an adversarial pair (same object and backdrop, other cell)")
-      ->check(CLI::Range(0.0, 1.0))
+                  dataset_help("--pairs",
+                               "Probability that images 2k and 2k+1 are an adversarial pair (same object and "
+                               "backdrop, other cell)",
+                               [bad](auto& o) { o.pairs = bad; }))
       ->capture_default_str();
-  app->add_option("--absent", opts->absent, "Share of class-9 images with no object at all (else: object out of view)")
-      ->check(CLI::Range(0.0, 1.0))
+  app->add_option("--absent", opts->absent,
+                  dataset_help("--absent", "Share of class-9 images with no object at all (else: object out of view)",
+                               [bad](auto& o) { o.absent = bad; }))
       ->capture_default_str();
-  app->add_option("--sheet", opts->sheet, "Images on contact_sheet.png (0 = none)")
-      ->check(CLI::Range(0, 400))
+  app->add_option("--sheet", opts->sheet,
+                  dataset_help("--sheet", "Images on contact_sheet.png (0 = none)", [](auto& o) { o.sheet = kBadInt; }))
       ->capture_default_str();
   app->add_option("--mjcf", opts->mjcf, "MJCF scene to use instead of the built-in one")->check(CLI::ExistingFile);
-  app->callback([opts]() { run_dataset(*opts); });
+  app->callback([opts]() { naming_flags(kDatasetFlags, [&] { run_dataset(*opts); }); });
 }
 
 }  // namespace anv1::cli

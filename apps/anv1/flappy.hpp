@@ -4,8 +4,10 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <utility>
-#include <vector>
+
+#include "anv1/env/flappy_game.hpp"
+#include "anv1/evolve/operators.hpp"
+#include "enums.hpp"
 
 namespace anv1::cli {
 
@@ -22,7 +24,7 @@ inline constexpr double kFlappyAnv1MutationMagnitude = 3.0;
 
 /// `anv1 flappy train`: one evolution run into a run folder.
 struct FlappyTrainOptions {
-  std::string algo = "anv1";  ///< anv1 | batchu
+  StrategyKind algo = StrategyKind::Anv1;
   int pop = 50;
   int hidden = 0;             ///< 0 = the paper's: 50 for anv1, 7 for batchu
   int generations = 75;
@@ -32,13 +34,22 @@ struct FlappyTrainOptions {
   double mutation_magnitude = kFlappyAnv1MutationMagnitude;  ///< anv1: a mutated weight gets U(-m, m) (not fixed by the paper)
   double init_scale = kFlappyAnv1InitScale;  ///< anv1: initial parameters ~ U(-s, s) (not fixed by the paper)
   double resistance_floor = 0.0;  ///< anv1: lowest mutation resistance (0: the paper's schedule, no floor)
-  std::string crossover = "aliased";  ///< batchu: aliased (the original code as written, kBaselineCrossover) | intended
+  LayerSwapMode crossover = LayerSwapMode::Aliased;  ///< batchu: Aliased is the original code as written
   std::string out;
   std::string resume;
   bool quiet = false;  ///< do not print the summary
 };
-/// Runs (or resumes) a training run; returns summary.json's content. Bad input: UsageError before any write.
+/// config.json's settings of a training run (with "command", "network", "game" and "version" beside);
+/// --resume reads them back, all but generations, which the command line may raise.
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FlappyTrainOptions, algo, pop, hidden, generations, seed, max_frames,
+                                   mutation_magnitude, init_scale, resistance_floor, crossover)
+/// Runs (or resumes) a training run; returns summary.json's content. Bad input: ConfigError (a value out of
+/// range, naming the library field) or UsageError, before any write.
 nlohmann::json run_flappy_train(const FlappyTrainOptions& o);
+
+/// Most seeds `anv1 flappy compare` runs (per algorithm); most --scale of `anv1 flappy play`.
+inline constexpr int kFlappyMaxSeeds = 1000;
+inline constexpr int kFlappyMaxScale = 8;
 
 /// `anv1 flappy play`: one genome on the pipes of generation `generation` of a run with seed `seed`.
 struct FlappyPlayOptions {
@@ -51,7 +62,10 @@ struct FlappyPlayOptions {
   int scale = 1;
   bool quiet = false;
 };
-/// Plays and returns {pipes, frames, fitness, death, ...}. Bad input: UsageError before any write.
+/// Checks the values of `o` (ConfigError naming FlappyConfig.max_frames, --generation or --scale;
+/// UsageError for --video with --frames) without reading or writing a file; returns the game to play.
+FlappyConfig check_flappy_play(const FlappyPlayOptions& o);
+/// Plays and returns {pipes, frames, fitness, death, ...}. Bad input: ConfigError or UsageError before any write.
 nlohmann::json run_flappy_play(const FlappyPlayOptions& o);
 
 /// `anv1 flappy compare`: ANv1 (3-50-1) and the baseline (3-7-1) over seeds first_seed, first_seed+1, ...
@@ -65,15 +79,17 @@ struct FlappyCompareOptions {
   double anv1_mutation_magnitude = kFlappyAnv1MutationMagnitude;  ///< ANv1: a mutated weight gets U(-m, m)
   double anv1_init_scale = kFlappyAnv1InitScale;  ///< ANv1: initial parameters ~ U(-s, s)
   double anv1_resistance_floor = 0.0;              ///< ANv1: lowest mutation resistance (the paper's: none)
-  std::string baseline_crossover = "aliased";      ///< baseline: aliased (the original code as written) | intended
+  LayerSwapMode baseline_crossover = LayerSwapMode::Aliased;  ///< baseline: Aliased is the original code as written
   std::string out;
   bool quiet = false;
 };
-/// Percentiles lo_q and hi_q of the median of `values` over `resamples` bootstrap resamples (draws
-/// with replacement, as many as values), seeded: the spread a median over this many seeds has.
-/// Throws std::invalid_argument on empty values, quantiles outside 0 <= lo_q <= hi_q <= 1, resamples < 1.
-std::pair<double, double> bootstrap_median_interval(const std::vector<double>& values, double lo_q, double hi_q,
-                                                    int resamples, std::uint64_t seed);
+/// config.json's settings of a comparison (with "command", the two hidden sizes and "version" beside).
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FlappyCompareOptions, seeds, first_seed, generations, pop, max_frames,
+                                   anv1_mutation_magnitude, anv1_init_scale, anv1_resistance_floor,
+                                   baseline_crossover)
+/// Checks every setting of a comparison (ConfigError naming the library field, or --seeds) without
+/// running or writing anything; run_flappy_compare does the same first.
+void check_flappy_compare(const FlappyCompareOptions& o);
 
 /// Runs the comparison; returns summary.json's content (key "ratio").
 nlohmann::json run_flappy_compare(const FlappyCompareOptions& o);

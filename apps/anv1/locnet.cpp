@@ -1,11 +1,13 @@
 // `anv1 locnet classify | eval`: LocNet (ONNX through OpenCV DNN) on image files or a labelled folder.
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "anv1/core/validate.hpp"
 #include "anv1/imageio.hpp"
 #include "anv1/locnet/eval.hpp"
 #include "anv1/locnet/locnet.hpp"
@@ -38,16 +40,26 @@ struct EvalOptions {
   std::string png;  ///< confusion matrix image; empty = DIR/locnet_confusion.png
 };
 
-fs::path card_path(const LocnetCommon& c) {
-  fs::path p = c.model.empty() ? default_model_file("locnet.json") : fs::path(c.model);
-  if (!fs::is_regular_file(p)) throw UsageError("model card '" + p.string() + "' not found (use --model CARD)");
-  return p;
+// Most images per forward pass: bounds the batch's memory (4096 x 3 x 64 x 64 floats is 200 MB).
+constexpr int kMaxBatch = 4096;
+
+// Library field -> flag.
+const FlagNames kLocnetFlags = {{"LocNetConfig.threads", "--threads"}};
+
+// The model's settings, validated (LocNetConfig.threads, and --batch, which only the command takes),
+// before any image is read; the card is looked for by open_model.
+locnet::LocNetConfig model_config(const LocnetCommon& c) {
+  require_in("--batch", c.batch, 1, kMaxBatch);
+  locnet::LocNetConfig cfg;
+  cfg.card = c.model.empty() ? default_model_file("locnet.json") : fs::path(c.model);
+  cfg.threads = resolve_threads(c.threads);
+  cfg.validate();
+  return cfg;
 }
 
-locnet::LocNet open_model(const LocnetCommon& c) {
-  locnet::LocNetConfig cfg;
-  cfg.card = card_path(c);
-  cfg.threads = resolve_threads(c.threads);
+locnet::LocNet open_model(const locnet::LocNetConfig& cfg) {
+  if (!fs::is_regular_file(cfg.card))
+    throw UsageError("model card '" + cfg.card.string() + "' not found (use --model CARD)");
   return locnet::LocNet(cfg);
 }
 
@@ -62,13 +74,25 @@ json model_json(const locnet::LocNet& net) {
 }
 
 void add_common(CLI::App& app, LocnetCommon& c) {
+  // --help states what model_config requires of each value.
+  const std::string threads = requirement_of(kLocnetFlags, "--threads", [] {
+    LocnetCommon bad;
+    bad.threads = std::numeric_limits<int>::max();
+    (void)model_config(bad);
+  });
+  const std::string batch = requirement_of(kLocnetFlags, "--batch", [] {
+    LocnetCommon bad;
+    bad.batch = std::numeric_limits<int>::max();
+    (void)model_config(bad);
+  });
   app.add_option("--model", c.model, "Model card (locnet.json; its .onnx lies beside it). Default: the shipped model");
-  app.add_option("--threads", c.threads, "OpenCV threads (0 = all cores)")->check(CLI::Range(0, 256))->capture_default_str();
-  app.add_option("--batch", c.batch, "Images per forward pass")->check(CLI::Range(1, 4096))->capture_default_str();
+  app.add_option("--threads", c.threads, with_requirement("OpenCV threads (0 = all cores)", threads))->capture_default_str();
+  app.add_option("--batch", c.batch, with_requirement("Images per forward pass", batch))->capture_default_str();
   app.add_flag("--json", c.json_out, "Print one JSON object instead of text");
 }
 
 void run_locnet_classify(const ClassifyOptions& o) {
+  const locnet::LocNetConfig cfg = model_config(o.common);
   // Read every input first: a bad image stops the run before anything is printed.
   std::vector<Image> images;
   images.reserve(o.images.size());
@@ -79,7 +103,7 @@ void run_locnet_classify(const ClassifyOptions& o) {
       throw UsageError(e.what());
     }
   }
-  locnet::LocNet net = open_model(o.common);
+  locnet::LocNet net = open_model(cfg);
   std::vector<locnet::Prediction> preds;
   for (std::size_t i = 0; i < images.size(); i += static_cast<std::size_t>(o.common.batch)) {
     std::vector<Image> chunk(images.begin() + static_cast<std::ptrdiff_t>(i),
@@ -107,6 +131,7 @@ void run_locnet_classify(const ClassifyOptions& o) {
 }
 
 void run_locnet_eval(const EvalOptions& o) {
+  const locnet::LocNetConfig cfg = model_config(o.common);
   std::vector<locnet::LabeledImage> items;
   try {
     items = locnet::read_labels(o.dir);
@@ -120,7 +145,7 @@ void run_locnet_eval(const EvalOptions& o) {
   fs::path png_dir = png.parent_path().empty() ? fs::path(".") : png.parent_path();
   if (!fs::is_directory(png_dir)) throw UsageError("folder '" + png_dir.string() + "' for --png does not exist");
 
-  locnet::LocNet net = open_model(o.common);
+  locnet::LocNet net = open_model(cfg);
   Progress bar("locnet eval", static_cast<long>(items.size()));
   locnet::ClassificationReport e = locnet::evaluate(net, items, o.common.batch, [&bar](long done) { bar.update(done); });
   bar.finish();
@@ -167,7 +192,7 @@ void setup_locnet(CLI::App& root) {
       "file, class, confidence per line; --json: class and the 10 probabilities per image.");
   cl->add_option("images", c->images, "Image files")->required()->check(CLI::ExistingFile);
   add_common(*cl, c->common);
-  cl->callback([c]() { run_locnet_classify(*c); });
+  cl->callback([c]() { naming_flags(kLocnetFlags, [&] { run_locnet_classify(*c); }); });
 
   auto e = std::make_shared<EvalOptions>();
   CLI::App* ev = app->add_subcommand(
@@ -177,7 +202,7 @@ void setup_locnet(CLI::App& root) {
   ev->add_option("dir", e->dir, "Folder with labels.csv")->required()->check(CLI::ExistingDirectory);
   ev->add_option("--png", e->png, "Confusion matrix image to write (default: DIR/locnet_confusion.png)");
   add_common(*ev, e->common);
-  ev->callback([e]() { run_locnet_eval(*e); });
+  ev->callback([e]() { naming_flags(kLocnetFlags, [&] { run_locnet_eval(*e); }); });
 }
 
 }  // namespace anv1::cli

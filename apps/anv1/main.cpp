@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "anv1: error: %s\n", one_line(e.what()).c_str());
     return 2;
   } catch (const std::invalid_argument& e) {
-    // Config validation (a field out of range) is bad usage too.
+    // A value out of range (anv1::ConfigError, under the user's flag: see naming_flags) is bad usage too.
     std::fprintf(stderr, "anv1: error: %s\n", one_line(e.what()).c_str());
     return 2;
   } catch (const std::exception& e) {

@@ -1,10 +1,13 @@
 // `anv1 nao probe URL` and `anv1 nao sim --listen URL`: talk to a NAO, or be one.
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <thread>
 
+#include "anv1/core/validate.hpp"
 #include "anv1/imageio.hpp"
 #include "anv1/nao/errors.hpp"
 #include "anv1/nao_sim/head_world_backend.hpp"
@@ -14,6 +17,7 @@
 #include "anv1/nao_sim/sim.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
+#include "enums.hpp"
 
 namespace anv1::cli {
 
@@ -29,10 +33,30 @@ struct NaoProbeOptions {
   int camera = 0;
 };
 
+/// What `anv1 nao sim` simulates.
+enum class SimBackendKind {
+  Mujoco,    ///< the MuJoCo head world
+  Kinematic  ///< no physics, a red disc
+};
+NLOHMANN_JSON_SERIALIZE_ENUM(SimBackendKind, {{SimBackendKind::Mujoco, "mujoco"}, {SimBackendKind::Kinematic, "kinematic"}})
+
+}  // namespace
+
+template <>
+struct EnumNames<SimBackendKind> {
+  static constexpr SimBackendKind values[] = {SimBackendKind::Mujoco, SimBackendKind::Kinematic};
+};
+
+namespace {
+
+// Most --timeout (ms) and --duration (s): the values only the command takes.
+constexpr int kMaxTimeoutMs = 600000;
+constexpr double kMaxDurationS = 1e7;
+
 struct NaoSimOptions {
   std::string listen = "tcp://127.0.0.1:9559";
-  std::string backend = "mujoco";
-  std::string start = "center";
+  SimBackendKind backend = SimBackendKind::Mujoco;
+  StartSide start = StartSide::Center;
   std::uint64_t seed = 1;
   double duration = 0.0;  ///< seconds; 0 = until Ctrl-C
   double time_scale = 1.0;
@@ -45,7 +69,8 @@ struct NaoSimOptions {
 nlohmann::json run_nao_probe(const NaoProbeOptions& o) {
   // Validate everything before touching the network or the disk.
   (void)nao::parse_url(o.url);
-  if (o.timeout_ms < 1 || o.timeout_ms > 600000) throw UsageError("--timeout must be in 1..600000 ms");
+  // SessionOptions checks the same range, but in its own words (no ConfigError to name the flag by).
+  require_in("--timeout", o.timeout_ms, 1, kMaxTimeoutMs);
   nao::CameraSettings cam;
   cam.name = "anv1_probe";
   cam.camera = o.camera;
@@ -88,8 +113,15 @@ nlohmann::json run_nao_probe(const NaoProbeOptions& o) {
   return j;
 }
 
-// Serves a simulated NAO until Ctrl-C / SIGTERM or --duration.
-void run_nao_sim(const NaoSimOptions& o) {
+// Library field -> flag.
+const FlagNames kNaoSimFlags = {
+    {"SimServerConfig.listen", "--listen"},
+    {"SimServerConfig.max_clients", "--max-clients"},
+    {"SimServerConfig.time_scale", "--time-scale"},
+};
+
+// The server's settings, validated, and the values only the command takes.
+nao::SimServerConfig sim_config(const NaoSimOptions& o) {
   nao::SimServerConfig sc;
   sc.listen = o.listen;
   sc.max_clients = o.max_clients;
@@ -98,15 +130,20 @@ void run_nao_sim(const NaoSimOptions& o) {
   sc.auth_user = o.auth_user;
   sc.auth_token = o.auth_token;
   sc.validate();
-  const StartSide start = parse_start_side(o.start);
-  if (!(o.duration >= 0.0 && o.duration <= 1e7)) throw UsageError("--duration must be in 0..1e7 s");
+  require_in("--duration", o.duration, 0.0, kMaxDurationS);
   if (o.auth_user.empty() != o.auth_token.empty()) throw UsageError("--auth-user and --auth-token go together");
+  return sc;
+}
+
+// Serves a simulated NAO until Ctrl-C / SIGTERM or --duration.
+void run_nao_sim(const NaoSimOptions& o) {
+  const nao::SimServerConfig sc = sim_config(o);
   std::unique_ptr<nao::SimBackend> backend;
-  if (o.backend == "mujoco")
+  if (o.backend == SimBackendKind::Mujoco)
     backend = std::make_unique<nao::HeadWorldBackend>();
   else
     backend = std::make_unique<nao::KinematicBackend>();
-  backend->reset_scene(start, o.seed);
+  backend->reset_scene(o.start, o.seed);
   nao::ScopedInterrupt stop;
   nao::SimServer server(*backend, sc);
   std::cout << nlohmann::json{{"listening", server.url()}, {"backend", o.backend}, {"start", o.start}, {"seed", o.seed}}.dump()
@@ -138,7 +175,9 @@ void setup_nao(CLI::App& root) {
   probe->add_option("--out", p->out, "Save one top-camera frame to this PNG file");
   probe->add_option("--user", p->user, "auth_user (NAOqi 2.9 / Pepper)");
   probe->add_option("--token", p->token, "auth_token (NAOqi 2.9 / Pepper)");
-  probe->add_option("--timeout", p->timeout_ms, "Connect and call timeout, ms")->capture_default_str();
+  probe->add_option("--timeout", p->timeout_ms,
+                    "Connect and call timeout, ms; must be in 1.." + std::to_string(kMaxTimeoutMs))
+      ->capture_default_str();
   probe->add_option("--resolution", p->resolution, "NAOqi resolution: 8 40x30, 7 80x60, 0 160x120, 1 320x240, 2 640x480")
       ->capture_default_str();
   probe->add_option("--color-space", p->color_space, "NAOqi colour space: 11 RGB, 13 BGR, 9 YUV422, 0 Y")
@@ -149,23 +188,36 @@ void setup_nao(CLI::App& root) {
   auto s = std::make_shared<NaoSimOptions>();
   CLI::App* sim = nao->add_subcommand(
       "sim", "Serve the simulated head as a NAO (ServiceDirectory, ALMotion, ALVideoDevice) until Ctrl-C");
+  // --help states what sim_config requires of each value.
+  auto sim_help = [](const std::string& flag, const std::string& help,
+                     const std::function<void(NaoSimOptions&)>& spoil) {
+    return with_requirement(help, requirement_of(kNaoSimFlags, flag, [&] {
+                              NaoSimOptions bad;
+                              spoil(bad);
+                              (void)sim_config(bad);
+                            }));
+  };
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   sim->add_option("--listen", s->listen, "tcp://host:port to listen on; port 0 picks one (printed as JSON)")
       ->capture_default_str();
-  sim->add_option("--backend", s->backend, "mujoco (the head world) or kinematic (no physics, a red disc)")
-      ->check(CLI::IsMember({"mujoco", "kinematic"}))
-      ->capture_default_str();
-  sim->add_option("--start", s->start, "Initial scene: object left, center or right")
-      ->check(CLI::IsMember({"left", "center", "right"}))
-      ->capture_default_str();
+  add_enum_option(*sim, "--backend", s->backend, "mujoco (the head world) or kinematic (no physics, a red disc)");
+  add_enum_option(*sim, "--start", s->start, "Initial scene: object left, center or right");
   add_seed(*sim, s->seed);
-  sim->add_option("--duration", s->duration, "Stop after this many seconds (0 = until Ctrl-C)")->capture_default_str();
-  sim->add_option("--max-clients", s->max_clients, "Concurrent connections")->capture_default_str();
-  sim->add_option("--time-scale", s->time_scale, "Simulated seconds per real second (> 1: a faster head)")
+  sim->add_option("--duration", s->duration,
+                  sim_help("--duration", "Stop after this many seconds (0 = until Ctrl-C)", [](auto& b) { b.duration = kNaN; }))
+      ->capture_default_str();
+  sim->add_option("--max-clients", s->max_clients,
+                  sim_help("--max-clients", "Concurrent connections",
+                           [](auto& b) { b.max_clients = std::numeric_limits<int>::min(); }))
+      ->capture_default_str();
+  sim->add_option("--time-scale", s->time_scale,
+                  sim_help("--time-scale", "Simulated seconds per real second (> 1: a faster head)",
+                           [](auto& b) { b.time_scale = kNaN; }))
       ->capture_default_str();
   sim->add_flag("--old-service-info", s->old_service_info, "Send 6-field ServiceInfo, as NAOqi before 2.5");
   sim->add_option("--auth-user", s->auth_user, "Require this auth_user");
   sim->add_option("--auth-token", s->auth_token, "Require this auth_token");
-  sim->callback([s] { run_nao_sim(*s); });
+  sim->callback([s] { naming_flags(kNaoSimFlags, [&] { run_nao_sim(*s); }); });
 }
 
 }  // namespace anv1::cli

@@ -6,13 +6,17 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <limits>
 #include <sstream>
 
 #include "anv1/core/files.hpp"
+#include "anv1/core/validate.hpp"
 #include "anv1/plot.hpp"
 #include "center.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
+#include "enums.hpp"
 #include "flappy.hpp"
 #include "run_folder.hpp"
 
@@ -29,8 +33,39 @@ struct ReproduceOptions {
   int center_seeds = 3;
   bool skip_flappy = false;
   bool skip_center = false;
-  std::string perception = "locnet";
+  Perception perception = Perception::LocNet;
 };
+/// config.json's settings (with "command" and "version" beside).
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ReproduceOptions, seed, flappy_seeds, flappy_generations, center_seeds, perception)
+
+// Library field -> flag (the experiments' other settings are the paper's, fixed).
+const FlagNames kReproduceFlags = {
+    {"EvolutionConfig.max_generations", "--generations"},
+    {"EvolutionConfig.threads", "--threads"},
+    {"ThreadPool.threads", "--threads"},
+};
+
+// The experiments' options; `start` and `k` pick one centering run.
+FlappyCompareOptions flappy_options(const ReproduceOptions& o, const std::filesystem::path& dir) {
+  FlappyCompareOptions f;
+  f.seeds = o.flappy_seeds;  // --seeds: compare's check names the same flag
+  f.generations = o.flappy_generations;
+  f.first_seed = o.seed;
+  f.threads = o.threads;
+  f.out = (dir / "flappy").string();
+  f.quiet = true;
+  return f;
+}
+CenterOptions center_options(const ReproduceOptions& o, StartSide start, int k, const std::filesystem::path& dir) {
+  CenterOptions c;
+  c.start = start;
+  c.seed = o.seed + static_cast<std::uint64_t>(k);
+  c.threads = o.threads;
+  c.perception = o.perception;
+  c.out = (dir / (name_of(start) + "_seed" + std::to_string(c.seed))).string();
+  c.quiet = true;
+  return c;
+}
 
 std::string fmt(const char* f, double v) {
   char b[64];
@@ -45,22 +80,17 @@ nlohmann::json run_center_suite(const ReproduceOptions& o, const std::filesystem
   std::vector<plot::Rgb> colors;
   int converged = 0, within5 = 0, total = 0;
   Progress progress("center", 3L * o.center_seeds);
-  for (const char* start : {"left", "center", "right"}) {
+  for (StartSide side : EnumNames<StartSide>::values) {
+    const std::string start = name_of(side);
     for (int k = 0; k < o.center_seeds; ++k) {
-      CenterOptions c;
-      c.start = start;
-      c.seed = o.seed + static_cast<std::uint64_t>(k);
-      c.threads = o.threads;
-      c.perception = o.perception;
-      c.out = (dir / (std::string(start) + "_seed" + std::to_string(c.seed))).string();
-      c.quiet = true;
+      const CenterOptions c = center_options(o, side, k, dir);
       nlohmann::json s = run_center(c);
       const bool conv = s["converged"].get<bool>();
       const int g = s["generations"].get<int>();
       converged += conv;
       within5 += conv && g <= 5;
       ++total;
-      labels.push_back(std::string(start) + " s" + std::to_string(c.seed));
+      labels.push_back(start + " s" + std::to_string(c.seed));
       gens.push_back(conv ? g : std::nan(""));
       colors.push_back(plot::palette(start[0] == 'l' ? 0 : start[0] == 'c' ? 2 : 3));
       runs.push_back({{"start", start},
@@ -70,7 +100,7 @@ nlohmann::json run_center_suite(const ReproduceOptions& o, const std::filesystem
                       {"closing_check_all_centered", s.value("closing_check_all_centered", false)},
                       {"closing_check", s.value("closing_check", nlohmann::json::object())},
                       {"folder", c.out}});
-      progress.update(total, std::string(start) + " seed " + std::to_string(c.seed) + ": " + std::to_string(g));
+      progress.update(total, start + " seed " + std::to_string(c.seed) + ": " + std::to_string(g));
     }
   }
   progress.finish();
@@ -137,14 +167,13 @@ nlohmann::json run_center_suite(const ReproduceOptions& o, const std::filesystem
 
 void run_reproduce(const ReproduceOptions& o) {
   namespace fs = std::filesystem;
-  if (o.flappy_seeds < 1 || o.center_seeds < 1) throw UsageError("--seeds and --center-seeds must be >= 1");
-  if (o.flappy_generations < 1) throw UsageError("--generations must be >= 1");
-  const RunFolder folder = RunFolder::create(o.out, {{"command", "reproduce"},
-                                                     {"seed", o.seed},
-                                                     {"flappy_seeds", o.flappy_seeds},
-                                                     {"flappy_generations", o.flappy_generations},
-                                                     {"center_seeds", o.center_seeds},
-                                                     {"perception", o.perception}});
+  // Every experiment's settings checked before the first is run or anything written.
+  check_flappy_compare(flappy_options(o, o.out));
+  require_at_least("--center-seeds", o.center_seeds, 1);
+  check_center(center_options(o, StartSide::Left, 0, o.out));
+  nlohmann::json config = o;
+  config["command"] = "reproduce";
+  const RunFolder folder = RunFolder::create(o.out, config);
   const fs::path& dir = folder.dir;
   std::ostringstream md;
   md << "# anv1 reproduce: the experiments of Aly & Dugan\n\n"
@@ -152,14 +181,7 @@ void run_reproduce(const ReproduceOptions& o) {
      << "the folders beside this report hold the CSVs, checkpoints and champions.\n\n";
   nlohmann::json summary = {{"version", version()}, {"seed", o.seed}};
   if (!o.skip_flappy) {
-    FlappyCompareOptions f;
-    f.seeds = o.flappy_seeds;
-    f.generations = o.flappy_generations;
-    f.first_seed = o.seed;
-    f.threads = o.threads;
-    f.out = (dir / "flappy").string();
-    f.quiet = true;
-    nlohmann::json fs_ = run_flappy_compare(f);
+    nlohmann::json fs_ = run_flappy_compare(flappy_options(o, dir));
     summary["flappy"] = fs_;
     md << "## Flappy Bird: ANv1 against the Batchu 2017 baseline\n\n"
        << "ANv1 3-50-1, baseline 3-7-1, population 50, " << o.flappy_generations << " generations, "
@@ -186,15 +208,27 @@ void setup_reproduce(CLI::App& root) {
   add_out(*c, o->out, true, "Folder for the report and every run");
   add_seed(*c, o->seed);
   add_threads(*c, o->threads);
-  c->add_option("--seeds", o->flappy_seeds, "Flappy comparison seeds")->capture_default_str();
-  c->add_option("--generations", o->flappy_generations, "Flappy generations per run")->capture_default_str();
-  c->add_option("--center-seeds", o->center_seeds, "Centering seeds per start (3 starts)")->capture_default_str();
-  c->add_option("--perception", o->perception, "Centering perception: locnet (the paper) or oracle")
-      ->check(CLI::IsMember({"locnet", "oracle"}))
+  constexpr int kBadInt = std::numeric_limits<int>::min();
+  auto range = [](const std::string& flag, const std::function<void(ReproduceOptions&)>& spoil) {
+    return requirement_of(kReproduceFlags, flag, [&] {
+      ReproduceOptions r;
+      spoil(r);
+      check_flappy_compare(flappy_options(r, "."));
+    });
+  };
+  c->add_option("--seeds", o->flappy_seeds,
+                with_requirement("Flappy comparison seeds", range("--seeds", [](auto& r) { r.flappy_seeds = kBadInt; })))
       ->capture_default_str();
+  c->add_option("--generations", o->flappy_generations,
+                with_requirement("Flappy generations per run",
+                                 range("--generations", [](auto& r) { r.flappy_generations = kBadInt; })))
+      ->capture_default_str();
+  c->add_option("--center-seeds", o->center_seeds, "Centering seeds per start (3 starts); must be >= 1")
+      ->capture_default_str();
+  add_enum_option(*c, "--perception", o->perception, "Centering perception: locnet (the paper) or oracle");
   c->add_flag("--skip-flappy", o->skip_flappy, "Only the centering experiments");
   c->add_flag("--skip-center", o->skip_center, "Only the Flappy comparison");
-  c->callback([o] { run_reproduce(*o); });
+  c->callback([o] { naming_flags(kReproduceFlags, [&] { run_reproduce(*o); }); });
 }
 
 }  // namespace anv1::cli

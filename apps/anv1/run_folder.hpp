@@ -10,6 +10,7 @@
 #include <string>
 
 #include "anv1/evolve/loop.hpp"
+#include "cli.hpp"
 
 namespace anv1::cli {
 
@@ -29,6 +30,28 @@ struct RunFolder {
 /// For `--resume DIR`: refuses an --out other than DIR and opens DIR, whose config.json values replace
 /// the command line's. Empty when `resume` is empty (a new run).
 std::optional<RunFolder> resume_folder(const std::string& out, const std::string& resume);
+
+/// The options a resumed run was started with: `given` with every value config.json records (the
+/// fields Options' NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE names) read back. UsageError when config.json is
+/// not a `command` run, lacks one of them, or holds one this build would not write back the same (an
+/// enum name it does not know, which nlohmann would otherwise read as the first).
+template <class Options>
+Options resumed_options(const RunFolder& folder, const std::string& command, Options given) {
+  const nlohmann::json& j = folder.config;
+  try {
+    if (j.at("command").get<std::string>() != command)
+      throw UsageError("the run to resume is not a " + command + " run");
+    j.get_to(given);
+    const nlohmann::json back = given;
+    for (const auto& item : back.items())
+      if (j.at(item.key()) != item.value())
+        throw UsageError("config.json of the run to resume holds " + item.key() + " = " + j.at(item.key()).dump() +
+                         ", which this build does not know");
+  } catch (const nlohmann::json::exception& e) {
+    throw UsageError(std::string("config.json of the run to resume is incomplete: ") + e.what());
+  }
+  return given;
+}
 
 /// What run_in_folder draws and writes beyond the generic columns.
 struct RunReport {

@@ -45,10 +45,25 @@ double reward_left_third(Cell cell, HeadCommand action) {
   return action == correct ? 100.0 : 0.0;
 }
 
-RewardFn reward_by_name(const std::string& name) {
-  if (name == "center") return reward_center;
-  if (name == "left-third") return reward_left_third;
-  throw std::invalid_argument("reward must be center or left-third, got '" + name + "'");
+Reward parse_reward(const std::string& s) {
+  if (s == "center") return Reward::Center;
+  if (s == "left-third") return Reward::LeftThird;
+  throw std::invalid_argument("reward must be center or left-third, got '" + s + "'");
+}
+const char* reward_name(Reward r) {
+  switch (r) {
+    case Reward::Center: return "center";
+    case Reward::LeftThird: return "left-third";
+  }
+  return "?";
+}
+
+RewardFn reward_function(Reward r) {
+  switch (r) {
+    case Reward::Center: return reward_center;
+    case Reward::LeftThird: return reward_left_third;
+  }
+  throw std::invalid_argument("reward_function: no reward " + std::to_string(static_cast<int>(r)));
 }
 
 HeadCommand best_action(const RewardFn& reward, Cell cell) {
@@ -63,7 +78,8 @@ void CenterConfig::validate() const {
   require_in("CenterConfig.episodes", episodes, 1, 1000);
   require_in("CenterConfig.hidden", hidden, 1, 1024);
   require_above("CenterConfig.step_reward", step_reward, 0.0);
-  reward_by_name(reward);
+  require(reward == Reward::Center || reward == Reward::LeftThird, "CenterConfig.reward", "center or left-third",
+          std::to_string(static_cast<int>(reward)));
 }
 
 MlpShape CenterConfig::shape() const {
@@ -75,7 +91,7 @@ CenterTask::CenterTask(CenterConfig config, WorkerFactory make_worker, int max_w
   config_.validate();
   if (!make_worker_) throw std::invalid_argument("CenterTask: a worker factory is required");
   if (max_workers_ < 1) throw std::invalid_argument("CenterTask: max_workers must be >= 1");
-  RewardFn base = reward_by_name(config_.reward);
+  RewardFn base = reward_function(config_.reward);
   const double scale = config_.step_reward / 100.0;
   reward_ = [base, scale](Cell c, HeadCommand a) { return scale * base(c, a); };
 }

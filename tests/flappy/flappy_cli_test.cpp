@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "anv1/evolve/genome_io.hpp"
 
@@ -90,6 +92,128 @@ TEST(FlappyCli, BadOptionsAreOneLineExitTwoAndWriteNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// stderr of a run, without the trailing newline.
+std::string error_line(const Result& r) {
+  std::string e = r.err;
+  while (!e.empty() && e.back() == '\n') e.pop_back();
+  return e;
+}
+
+// Exit 2, exactly one line "anv1: error: <message>" on stderr, and `out` not created.
+void expect_refused(const std::string& args, const fs::path& out, const std::string& message) {
+  const Result r = run(args + " --out '" + out.string() + "'");
+  EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+  EXPECT_EQ(lines(r.err), 1) << args << ": " << r.err;
+  EXPECT_EQ(error_line(r), "anv1: error: " + message) << args;
+  EXPECT_FALSE(fs::exists(out)) << args;
+}
+
+// A value out of range is refused by the one check of the library config it lands in, under the user's
+// flag: "--pop must be in 2..1000000, got 1" (not "Anv1Config.population ..."), and nothing is written.
+TEST(FlappyCli, OutOfRangeValuesNameTheFlagAndWriteNothing) {
+  const fs::path out = scratch("flag_named");
+  const std::string train = "flappy train ";
+  expect_refused(train + "--pop 1", out, "--pop must be in 2..1000000, got 1");
+  expect_refused(train + "--algo batchu --pop 1", out, "--pop must be in 2..1000000, got 1");
+  expect_refused(train + "--pop 1000001", out, "--pop must be in 2..1000000, got 1000001");
+  expect_refused(train + "--hidden -3", out, "--hidden must be in 1..65536, got -3");
+  expect_refused(train + "--hidden 65537", out, "--hidden must be in 1..65536, got 65537");
+  expect_refused(train + "--generations 0", out, "--generations must be >= 1, got 0");
+  expect_refused(train + "--max-frames 0", out, "--max-frames must be in 1..100000000, got 0");
+  expect_refused(train + "--mutation-magnitude -1", out, "--mutation-magnitude must be finite and >= 0, got -1");
+  expect_refused(train + "--init-scale 0", out, "--init-scale must be finite and > 0, got 0");
+  expect_refused(train + "--resistance-floor 0.99", out, "--resistance-floor must be in [0, 0.95], got 0.99");
+  // The anv1 settings are recorded in config.json whatever the algorithm, so they are checked too.
+  expect_refused(train + "--algo batchu --init-scale -2", out, "--init-scale must be finite and > 0, got -2");
+  expect_refused(train + "--threads -1", out, "--threads must be >= 0, got -1");
+  expect_refused(train + "--threads 5000", out, "--threads must be in 1..1024, got 5000");
+
+  const std::string compare = "flappy compare ";
+  expect_refused(compare + "--seeds 0", out, "--seeds must be in 1..1000, got 0");
+  expect_refused(compare + "--pop 1", out, "--pop must be in 2..1000000, got 1");
+  expect_refused(compare + "--generations 0", out, "--generations must be >= 1, got 0");
+  expect_refused(compare + "--max-frames 0", out, "--max-frames must be in 1..100000000, got 0");
+  expect_refused(compare + "--anv1-mutation-magnitude -1", out, "--anv1-mutation-magnitude must be finite and >= 0, got -1");
+  expect_refused(compare + "--anv1-init-scale 0", out, "--anv1-init-scale must be finite and > 0, got 0");
+  expect_refused(compare + "--anv1-resistance-floor 1", out, "--anv1-resistance-floor must be in [0, 0.95], got 1");
+
+  // play writes a video or frames: refused before either.
+  const fs::path dir = scratch("flag_named_play");
+  fs::create_directories(dir);
+  GenomeFile g;
+  g.shape = MlpShape({3, 2, 1});
+  g.genome = Genome::Zero(g.shape.num_params());
+  save_genome(dir / "g.genome", g);
+  const std::string play = "flappy play --genome '" + (dir / "g.genome").string() + "' ";
+  for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--scale 9", "--scale must be in 1..8, got 9"},
+           {"--generation -1", "--generation must be >= 0, got -1"},
+           {"--max-frames 0", "--max-frames must be in 1..100000000, got 0"}}) {
+    const Result r = run(play + args + " --video '" + (dir / "x.avi").string() + "'");
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_EQ(error_line(r), "anv1: error: " + message) << args;
+    EXPECT_FALSE(fs::exists(dir / "x.avi")) << args;
+  }
+  const Result both = run(play + "--video '" + (dir / "x.avi").string() + "' --frames '" + (dir / "f").string() + "'");
+  EXPECT_EQ(both.code, 2);
+  EXPECT_EQ(error_line(both), "anv1: error: give --video FILE or --frames DIR, not both");
+  EXPECT_FALSE(fs::exists(dir / "x.avi"));
+  EXPECT_FALSE(fs::exists(dir / "f"));
+}
+
+// A name outside an enum's table fails the parse: exit 2, one line naming the flag and the names.
+TEST(FlappyCli, UnknownNamesAreRefusedWithTheNamesThatExist) {
+  const fs::path out = scratch("bad_enum");
+  expect_refused("flappy train --algo neat", out, "--algo must be one of anv1, batchu, got 'neat'");
+  expect_refused("flappy train --crossover swapped", out, "--crossover must be one of intended, aliased, got 'swapped'");
+  expect_refused("flappy compare --baseline-crossover 1", out,
+                 "--baseline-crossover must be one of intended, aliased, got '1'");  // not the enum's integer
+  expect_refused("reproduce --perception sonar", out, "--perception must be one of locnet, oracle, got 'sonar'");
+}
+
+// --help states the range the check enforces: the requirement of each refusal above.
+TEST(FlappyCli, HelpStatesTheRangesTheChecksEnforce) {
+  struct Case {
+    const char* command;
+    const char* bad;
+  };
+  const fs::path out = scratch("help_ranges");
+  for (const Case& c : {Case{"flappy train", "--pop 1"}, Case{"flappy train", "--hidden -1"}, Case{"flappy train", "--generations 0"},
+                        Case{"flappy train", "--max-frames 0"}, Case{"flappy train", "--init-scale 0"},
+                        Case{"flappy train", "--mutation-magnitude -1"}, Case{"flappy train", "--resistance-floor 1"},
+                        Case{"flappy compare", "--seeds 0"}, Case{"flappy compare", "--pop 1"},
+                        Case{"flappy compare", "--anv1-init-scale 0"}, Case{"flappy play", "--scale 0"},
+                        Case{"reproduce", "--seeds 0"}, Case{"reproduce", "--generations 0"}}) {
+    const std::string command = c.command;
+    const std::string rest = command == "flappy play" ? " --genome x" : " --out '" + out.string() + "'";
+    const Result r = run(command + " " + c.bad + rest);
+    ASSERT_EQ(r.code, 2) << c.command << " " << c.bad;
+    const std::string flag = std::string(c.bad).substr(0, std::string(c.bad).find(' '));
+    const std::size_t must = r.err.find(" must be "), got = r.err.rfind(", got ");
+    ASSERT_NE(must, std::string::npos) << r.err;
+    ASSERT_NE(got, std::string::npos) << r.err;
+    ASSERT_EQ(r.err.find("anv1: error: " + flag + " must be "), 0u) << r.err;
+    const std::string requirement = r.err.substr(must + 1, got - must - 1);  // "must be in 2..1000000"
+    const std::string help = run(std::string(c.command) + " --help").out;
+    const std::size_t line = help.find("  " + flag + " ");
+    ASSERT_NE(line, std::string::npos) << flag;
+    const std::size_t next = help.find("\n  -", line + 1);
+    EXPECT_NE(help.substr(line, next - line).find(requirement), std::string::npos)
+        << c.command << " --help of " << flag << " lacks '" << requirement << "':\n" << help.substr(line, next - line);
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// reproduce checks both experiments' settings before it writes its folder or runs anything.
+TEST(FlappyCli, ReproduceChecksEverySettingBeforeWriting) {
+  const fs::path out = scratch("reproduce_bad");
+  expect_refused("reproduce --seeds 0", out, "--seeds must be in 1..1000, got 0");
+  expect_refused("reproduce --skip-flappy --seeds 1001", out, "--seeds must be in 1..1000, got 1001");
+  expect_refused("reproduce --generations 0", out, "--generations must be >= 1, got 0");
+  expect_refused("reproduce --center-seeds 0", out, "--center-seeds must be >= 1, got 0");
+  expect_refused("reproduce --threads 5000 --skip-flappy", out, "--threads must be in 1..1024, got 5000");
+}
+
 TEST(FlappyCli, TrainWritesTheRunFolderAndResumesToTheSameNumbers) {
   const fs::path a = scratch("train_a"), b = scratch("train_b");
   const std::string common = "flappy train --algo anv1 --pop 12 --seed 3 --max-frames 400 --threads 2";
@@ -102,6 +226,21 @@ TEST(FlappyCli, TrainWritesTheRunFolderAndResumesToTheSameNumbers) {
   nlohmann::json s = json_file(a / "summary.json");
   EXPECT_EQ(s["generations"], 4);
   EXPECT_EQ(s["network"], "3-50-1 sigmoid/sigmoid");  // the paper's hidden layer for ANv1
+  // config.json: every resolved value (enums by name, the paper's hidden size), plus "version".
+  const nlohmann::json config = json_file(a / "config.json");
+  std::vector<std::string> keys;
+  for (const auto& item : config.items()) keys.push_back(item.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"algo", "command", "crossover", "game", "generations", "hidden",
+                                            "init_scale", "max_frames", "mutation_magnitude", "network", "pop",
+                                            "resistance_floor", "seed", "version"}));
+  EXPECT_EQ(config["algo"], "anv1");
+  EXPECT_EQ(config["crossover"], "aliased");
+  EXPECT_EQ(config["hidden"], 50);
+  EXPECT_EQ(config["pop"], 12);
+  EXPECT_EQ(config["seed"], 3);
+  EXPECT_EQ(config["max_frames"], 400);
+  EXPECT_EQ(config["init_scale"], 30.0);
+  EXPECT_EQ(config["mutation_magnitude"], 3.0);
 
   // Stopped at 2 then resumed to 4 gives the uninterrupted run's numbers.
   ASSERT_EQ(run(common + " --generations 2 --out '" + b.string() + "' --quiet").code, 0);
@@ -119,6 +258,38 @@ TEST(FlappyCli, TrainWritesTheRunFolderAndResumesToTheSameNumbers) {
   const fs::path c = scratch("train_c");
   ASSERT_EQ(run("flappy train --algo batchu --pop 10 --generations 2 --max-frames 300 --quiet --out '" + c.string() + "'").code, 0);
   EXPECT_EQ(json_file(c / "summary.json")["network"], "3-7-1 sigmoid/sigmoid");
+}
+
+// The enums a run was started with come back from config.json on --resume: a baseline run with the
+// intended crossover resumed is the uninterrupted run, not one with the default (aliased) crossover.
+TEST(FlappyCli, ResumeReadsTheEnumsBackFromConfigJson) {
+  const fs::path a = scratch("resume_enum_a"), b = scratch("resume_enum_b");
+  const std::string common = "flappy train --algo batchu --crossover intended --pop 10 --seed 5 --max-frames 300 --quiet";
+  ASSERT_EQ(run(common + " --generations 4 --out '" + a.string() + "'").code, 0);
+  ASSERT_EQ(run(common + " --generations 2 --out '" + b.string() + "'").code, 0);
+  EXPECT_EQ(json_file(b / "config.json")["crossover"], "intended");
+  EXPECT_EQ(json_file(b / "config.json")["algo"], "batchu");
+  const Result r = run("flappy train --resume '" + b.string() + "' --generations 4 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(csv_without_seconds(a / "generations.csv"), csv_without_seconds(b / "generations.csv"));
+  EXPECT_EQ(read_file(a / "champion.genome"), read_file(b / "champion.genome"));
+  EXPECT_EQ(json_file(b / "summary.json")["algorithm"], "batchu");
+}
+
+// A config.json holding a name this build does not know is refused, not read as the enum's first value.
+TEST(FlappyCli, ResumeRefusesAConfigJsonItCannotReadBack) {
+  const fs::path dir = scratch("resume_bad_config");
+  ASSERT_EQ(run("flappy train --pop 6 --generations 1 --max-frames 100 --quiet --out '" + dir.string() + "'").code, 0);
+  nlohmann::json config = json_file(dir / "config.json");
+  config["crossover"] = "swapped";
+  std::ofstream(dir / "config.json") << config.dump(2);
+  const std::string before = read_file(dir / "generations.csv");
+  expect_usage_error(run("flappy train --resume '" + dir.string() + "' --generations 2"), "crossover");
+  config["crossover"] = "aliased";
+  config.erase("pop");
+  std::ofstream(dir / "config.json") << config.dump(2);
+  expect_usage_error(run("flappy train --resume '" + dir.string() + "' --generations 2"), "incomplete");
+  EXPECT_EQ(read_file(dir / "generations.csv"), before);
 }
 
 TEST(FlappyCli, PlayReplaysAGenomeAndRendersIt) {

@@ -17,6 +17,23 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 [ "$(wc -l <"$work/err")" -eq 1 ] || fail "error is not one line: $(cat "$work/err")"
 [ ! -e "$work/bad" ] || fail "bad usage wrote $work/bad"
 
+# Every out-of-range value: exit 2, one line naming the value, nothing written; --help states the range
+# the check enforces (the requirement in the error, "must be in ...").
+for bad in "--count 0" "--size 4" "--margin 0.5" "--pairs 2" "--absent -1" "--sheet 401" "--threads -1"; do
+  "$anv1" dataset --out "$work/bad" $bad 2>"$work/err"; rc=$?
+  [ $rc -eq 2 ] || fail "$bad gave exit $rc, want 2"
+  [ "$(wc -l <"$work/err")" -eq 1 ] || fail "$bad: error is not one line: $(cat "$work/err")"
+  [ ! -e "$work/bad" ] || fail "$bad wrote $work/bad"
+  grep -q "must be .*, got " "$work/err" || fail "$bad: error names no range: $(cat "$work/err")"
+  requirement=$(sed -n 's/.* \(must be .*\), got .*/\1/p' "$work/err")
+  flag=${bad%% *}
+  [ "$flag" = "--threads" ] && continue  # the library's bound is on the resolved count; 0 = all cores
+  "$anv1" dataset --help | grep -F -- "  $flag " | grep -qF -- "$requirement" ||
+    fail "--help of $flag does not say '$requirement'"
+done
+"$anv1" dataset --out "$work/bad" --threads -1 2>"$work/err"
+grep -qx -- "anv1: error: --threads must be >= 0, got -1" "$work/err" || fail "--threads -1: $(cat "$work/err")"
+
 "$anv1" dataset --out "$work/a" --count 24 --size 32 --seed 3 --threads 1 >"$work/a.json" || fail "run a failed"
 [ "$(ls "$work/a"/*.png | wc -l)" -eq 25 ] || fail "want 24 images + contact sheet"
 [ "$(wc -l <"$work/a/labels.csv")" -eq 25 ] || fail "labels.csv rows"

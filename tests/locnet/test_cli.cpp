@@ -11,6 +11,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "anv1/imageio.hpp"
 #include "anv1/locnet/locnet.hpp"
@@ -129,6 +131,27 @@ TEST(LocNetCli, BadInputIsExit2WithOneLineOnStderr) {
   std::ofstream(t.path / "labels.csv") << "file,class_id\nnothere.png,3\n";
   EXPECT_EQ(run("locnet eval " + t.path.string() + " --json", &err).code, 2);
   EXPECT_FALSE(fs::exists(t.path / "locnet_confusion.png"));
+}
+
+// Out-of-range values are refused under the user's flag, by the one check of each (LocNetConfig for
+// --threads, the command for --batch), before any image is read; --help states the same ranges.
+TEST(LocNetCli, OutOfRangeValuesNameTheFlag) {
+  TempDir t;
+  const std::string image = (kData / "ref_0.png").string();
+  for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--threads 300", "--threads must be in 0..256, got 300"},
+           {"--threads -3", "--threads must be >= 0, got -3"},
+           {"--batch 0", "--batch must be in 1..4096, got 0"},
+           {"--batch 4097", "--batch must be in 1..4096, got 4097"}}) {
+    std::string err;
+    EXPECT_EQ(run("locnet classify " + image + " " + args, &err).code, 2) << args;
+    EXPECT_EQ(err, "anv1: error: " + message + "\n") << args;
+    EXPECT_EQ(run("locnet eval " + t.path.string() + " " + args, &err).code, 2) << args;
+    EXPECT_EQ(err, "anv1: error: " + message + "\n") << args;
+  }
+  const std::string help = run("locnet classify --help").out;
+  EXPECT_NE(help.find("must be in 0..256"), std::string::npos) << help;
+  EXPECT_NE(help.find("must be in 1..4096"), std::string::npos) << help;
 }
 
 TEST(LocNetCli, DamagedModelIsExit1) {

@@ -4,7 +4,52 @@
 set -euo pipefail
 anv1=$1
 work=$(mktemp -d)
-trap 'kill "$sim" 2>/dev/null || true; rm -rf "$work"' EXIT
+sim=
+trap '[ -n "$sim" ] && kill "$sim" 2>/dev/null; rm -rf "$work"' EXIT
+
+# Bad values: exit 2, the one line naming the user's flag (the library's check, or the command's own for
+# values only it takes), nothing written.
+refused() {  # refused "MESSAGE" ARGS...
+  local want=$1 rc=0
+  shift
+  "$anv1" center "$@" --out "$work/bad" 2>"$work/err" || rc=$?
+  [ $rc -eq 2 ] || { echo "center $*: exit $rc, want 2: $(cat "$work/err")"; exit 1; }
+  [ "$(cat "$work/err")" = "anv1: error: $want" ] || { echo "center $*: '$(cat "$work/err")', want '$want'"; exit 1; }
+  [ ! -e "$work/bad" ] || { echo "center $*: wrote $work/bad"; exit 1; }
+}
+refused "--pop must be in 2..1000000, got 1" --pop 1
+refused "--hidden must be in 1..1024, got 0" --hidden 0
+refused "--episodes must be in 1..1000, got 1001" --episodes 1001
+refused "--max-generations must be >= 1, got 0" --max-generations 0
+refused "--converge-count must be in 1..15, got 16" --converge-count 16
+refused "--increment must be in (0, 45] degrees, got 50" --increment 50
+refused "--threads must be >= 0, got -1" --threads -1
+refused "--robot must be sim or tcp://host:port, got 'udp://nao'" --robot udp://nao
+refused "--start must be one of left, center, right, got 'up'" --start up
+refused "--perception must be one of locnet, oracle, got 'sonar'" --perception sonar
+refused "--judge must be one of auto, perceived, truth, got 'maybe'" --judge maybe
+refused "--reward must be one of center, left-third, got 'spin'" --reward spin
+"$anv1" center --help | grep -F -- "--pop " | grep -qF "must be in 2..1000000" || { echo "--help lacks --pop's range"; exit 1; }
+
+# The enums go to config.json by name and come back on --resume: a run stopped after 2 generations
+# and continued to 4 (config.json's limit raised, as a longer run's would be) is the 4-generation run.
+common=(--start right --perception oracle --judge perceived --reward left-third --seed 4 --converge-count 15 --threads 2)
+"$anv1" center "${common[@]}" --max-generations 4 --out "$work/whole" >/dev/null
+"$anv1" center "${common[@]}" --max-generations 2 --out "$work/part" >/dev/null
+python3 - "$work/part/config.json" <<'PY'
+import json, sys
+c = json.load(open(sys.argv[1]))
+want = {"start": "right", "perception": "oracle", "judge": "perceived", "reward": "left-third", "robot": "sim",
+        "max_generations": 2, "converge_count": 15, "pop": 15, "seed": 4, "command": "center"}
+assert all(c[k] == v for k, v in want.items()), c
+assert set(c) == set(want) | {"episodes", "hidden", "image_size", "increment_deg", "model", "version"}, sorted(c)
+c["max_generations"] = 4
+json.dump(c, open(sys.argv[1], "w"), indent=2)
+PY
+"$anv1" center --resume "$work/part" >/dev/null
+diff <(sed 's/,[^,]*$//' "$work/whole/generations.csv") <(sed 's/,[^,]*$//' "$work/part/generations.csv") ||
+  { echo "resumed centering run differs from the uninterrupted one"; exit 1; }
+cmp -s "$work/whole/champion.genome" "$work/part/champion.genome" || { echo "resumed champion differs"; exit 1; }
 "$anv1" nao sim --listen tcp://127.0.0.1:0 --start left --time-scale 20 --duration 240 >"$work/sim.json" 2>"$work/sim.err" &
 sim=$!
 for _ in $(seq 100); do

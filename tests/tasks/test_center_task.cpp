@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "anv1/core/validate.hpp"
 #include "anv1/env/head_world.hpp"
 #include "anv1/evolve/anv1_strategy.hpp"
 #include "anv1/evolve/loop.hpp"
@@ -82,7 +83,15 @@ TEST(CenterReward, LeftThirdRewardAsksForAnotherBehaviour) {
   EXPECT_EQ(reward_left_third(Cell::Right, HeadCommand::MoveRight), 100);
   EXPECT_EQ(reward_left_third(Cell::Left, HeadCommand::MoveLeft), 0);
   EXPECT_EQ(reward_left_third(Cell::None, HeadCommand::NoMovement), 0);
-  EXPECT_THROW(reward_by_name("right-third"), std::invalid_argument);
+  EXPECT_THROW(parse_reward("right-third"), std::invalid_argument);
+  EXPECT_EQ(reward_function(Reward::LeftThird)(Cell::Left, HeadCommand::NoMovement), 100);
+  EXPECT_EQ(reward_function(Reward::Center)(Cell::Left, HeadCommand::MoveLeft), 100);
+}
+
+TEST(CenterReward, NamesRoundTrip) {
+  for (Reward r : {Reward::Center, Reward::LeftThird}) EXPECT_EQ(parse_reward(reward_name(r)), r);
+  for (Perception p : {Perception::LocNet, Perception::Oracle}) EXPECT_EQ(parse_perception(perception_name(p)), p);
+  for (Judge j : {Judge::Auto, Judge::Perceived, Judge::Truth}) EXPECT_EQ(parse_judge(judge_name(j)), j);
 }
 
 TEST(CenterTask, PerfectControllerScoresTheMaximumFromEveryStart) {
@@ -137,8 +146,8 @@ TEST(CenterTask, ValidatesItsConfigAndGenomeLength) {
   c.episodes = 0;
   EXPECT_THROW(c.validate(), std::invalid_argument);
   c = {};
-  c.reward = "spin";
-  EXPECT_THROW(c.validate(), std::invalid_argument);
+  c.reward = static_cast<Reward>(7);
+  EXPECT_THROW(c.validate(), ConfigError);
   CenterConfig ok;
   CenterTask t = fake_task(ok);
   EXPECT_THROW(t.run_episode(Genome::Zero(5), StartSide::Left, 5, 1), std::invalid_argument);

@@ -55,8 +55,17 @@ double reward_center(Cell cell, HeadCommand action);
 /// Another behaviour from another reward (the paper's point): keep the object in the left third.
 /// left column -> No Movement, centre or right column -> Move Right (the object drifts left in view).
 double reward_left_third(Cell cell, HeadCommand action);
-/// A reward by name: "center" | "left-third"; throws std::invalid_argument otherwise.
-RewardFn reward_by_name(const std::string& name);
+
+/// Which behaviour the reward asks for.
+enum class Reward {
+  Center,    ///< reward_center (the paper)
+  LeftThird  ///< reward_left_third
+};
+/// "center" | "left-third"; throws std::invalid_argument otherwise.
+Reward parse_reward(const std::string& s);
+const char* reward_name(Reward r);
+/// The reward function of `r`; throws std::invalid_argument for a value outside the enum.
+RewardFn reward_function(Reward r);
 /// The action a reward pays most for in `cell` (NoMovement when all pay the same, e.g. for None).
 HeadCommand best_action(const RewardFn& reward, Cell cell);
 
@@ -75,7 +84,7 @@ struct CenterConfig {
   Activation hidden_activation = Activation::Tanh;
   Perception perception = Perception::LocNet;
   Judge judge = Judge::Auto;
-  std::string reward = "center";           ///< reward_by_name
+  Reward reward = Reward::Center;
   double step_reward = 100.0;              ///< what reward_center pays; max fitness = episodes * this
 
   void validate() const;

@@ -1,0 +1,187 @@
+// `anv1 flappy compare`: the paper's first experiment, ANv1 (3-50-1) against the Batchu 2017 baseline
+// (3-7-1) over several seeds, with the ratio of their normalized scores.
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "anv1/core/thread_pool.hpp"
+#include "anv1/core/validate.hpp"
+#include "anv1/plot.hpp"
+#include "anv1/tasks/flappy_task.hpp"
+#include "cli.hpp"
+#include "flappy.hpp"
+#include "flappy_run.hpp"
+#include "run_folder.hpp"
+#include "statistics.hpp"
+
+namespace anv1::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr StrategyKind kAlgos[] = {StrategyKind::Anv1, StrategyKind::Batchu};
+constexpr std::size_t kNumAlgos = std::size(kAlgos);
+
+// One training run per (seed, algorithm), seed-major: runs[2 s] is ANv1, runs[2 s + 1] the baseline.
+struct CompareRun {
+  FlappyTrainOptions options;
+  FlappyRun settings;
+};
+
+// Every run's settings, validated: nothing is run or written before all of them pass.
+std::vector<CompareRun> compare_runs(const FlappyCompareOptions& o) {
+  require_in("--seeds", o.seeds, 1, kFlappyMaxSeeds);  // only the CLI has a number of seeds
+  std::vector<CompareRun> runs;
+  for (int s = 0; s < o.seeds; ++s)
+    for (StrategyKind a : kAlgos) {
+      FlappyTrainOptions t;
+      t.algo = a;
+      t.pop = o.pop;
+      t.hidden = paper_hidden(a);
+      t.generations = o.generations;
+      t.seed = o.first_seed + static_cast<std::uint64_t>(s);
+      t.max_frames = o.max_frames;
+      t.mutation_magnitude = o.anv1_mutation_magnitude;
+      t.init_scale = o.anv1_init_scale;
+      t.resistance_floor = o.anv1_resistance_floor;
+      t.crossover = o.baseline_crossover;
+      runs.push_back({t, flappy_run(t, 1)});  // one thread per run; the runs share the pool
+    }
+  return runs;
+}
+
+}  // namespace
+
+void check_flappy_compare(const FlappyCompareOptions& o) { (void)compare_runs(o); }
+
+nlohmann::json run_flappy_compare(const FlappyCompareOptions& o) {
+  const std::vector<CompareRun> runs = compare_runs(o);
+  if (o.out.empty()) throw UsageError("--out DIR is required");
+  ThreadPool pool(std::min<int>(resolve_threads(o.threads), static_cast<int>(runs.size())));
+  nlohmann::json config = o;
+  config["command"] = "flappy compare";
+  config["anv1_hidden"] = paper_hidden(StrategyKind::Anv1);
+  config["batchu_hidden"] = paper_hidden(StrategyKind::Batchu);
+  const RunFolder folder = RunFolder::create(o.out, config);
+  const fs::path& dir = folder.dir;
+
+  // One run per work item, each on one thread (runs are independent; results do not depend on it).
+  std::vector<std::vector<GenerationRecord>> histories(runs.size());
+  std::atomic<long> finished{0};
+  std::mutex progress_mutex;
+  Progress progress("flappy compare", static_cast<long>(runs.size()));
+  pool.parallel_for(static_cast<int>(runs.size()), [&](int i) {
+    const CompareRun& run = runs[static_cast<std::size_t>(i)];
+    const std::string algo = name_of(run.options.algo), seed = std::to_string(run.options.seed);
+    std::unique_ptr<Strategy> strategy = run.settings.make_strategy();
+    FlappyTask task(run.settings.game, strategy->shape());
+    Evolution ev(*strategy, task, run.settings.evolution);
+    ev.run();
+    write_generations_csv(dir / (algo + "_seed" + seed + ".csv"), ev.history());
+    histories[static_cast<std::size_t>(i)] = ev.history();
+    std::lock_guard<std::mutex> lk(progress_mutex);
+    progress.update(++finished, algo + " seed " + seed + " done");
+  });
+  progress.finish();
+
+  // Normalized score (mean fitness) per generation: median and inter-quartile band across seeds.
+  plot::LineChart chart;
+  chart.title = "Flappy Bird: normalized score, median and 25-75% over " + std::to_string(o.seeds) + " seeds";
+  chart.xlabel = "generation";
+  chart.ylabel = "normalized score (mean fitness)";
+  chart.log_y = true;
+  for (std::size_t a = 0; a < kNumAlgos; ++a) {
+    plot::Series s;
+    s.label = kAlgos[a] == StrategyKind::Anv1 ? "ANv1 3-50-1" : "Batchu 3-7-1";
+    s.color = plot::palette(static_cast<int>(a));
+    for (int g = 0; g < o.generations; ++g) {
+      std::vector<double> v;
+      for (std::size_t i = a; i < runs.size(); i += kNumAlgos) v.push_back(histories[i][static_cast<std::size_t>(g)].mean);
+      s.x.push_back(g);
+      s.y.push_back(quantile(v, 0.5));
+      s.lo.push_back(quantile(v, 0.25));
+      s.hi.push_back(quantile(v, 0.75));
+    }
+    chart.series.push_back(s);
+  }
+  plot::save(chart, (dir / "compare.png").string());
+
+  nlohmann::json per_seed = nlohmann::json::array();
+  std::vector<double> ratios, finals[2];
+  // Context for a noisy statistic (the final generation is one game on one pipe sequence per run):
+  // the ratio of each seed's normalized scores averaged over all generations.
+  std::vector<double> ratios_all_generations;
+  const auto last = static_cast<std::size_t>(o.generations - 1);
+  for (int s = 0; s < o.seeds; ++s) {
+    const auto& h_anv1 = histories[static_cast<std::size_t>(2 * s)];
+    const auto& h_base = histories[static_cast<std::size_t>(2 * s + 1)];
+    const double fa = h_anv1[last].mean, fb = h_base[last].mean;
+    const double r = fa / fb;  // fb >= 1: every bird lives at least one frame
+    ratios.push_back(r);
+    finals[0].push_back(fa);
+    finals[1].push_back(fb);
+    double mean_a = 0, mean_b = 0;
+    for (const auto& r2 : h_anv1) mean_a += r2.mean / static_cast<double>(h_anv1.size());
+    for (const auto& r2 : h_base) mean_b += r2.mean / static_cast<double>(h_base.size());
+    ratios_all_generations.push_back(mean_a / mean_b);
+    per_seed.push_back({{"seed", runs[static_cast<std::size_t>(2 * s)].options.seed},
+                        {"anv1_final_normalized_score", fa},
+                        {"batchu_final_normalized_score", fb},
+                        {"ratio", r},
+                        {"anv1_final_best_pipes", metric(h_anv1[last], "best_pipes")},
+                        {"batchu_final_best_pipes", metric(h_base[last], "best_pipes")},
+                        {"anv1_mean_over_generations", mean_a},
+                        {"batchu_mean_over_generations", mean_b}});
+  }
+  double seconds = 0;
+  for (const auto& h : histories)
+    for (const auto& r : h) seconds += r.seconds;
+  const double ratio = quantile(ratios, 0.5);
+  const std::pair<double, double> boot = bootstrap_median_interval(ratios, 0.05, 0.95, 10000, 0xb007);
+  const double seeds_anv1_ahead =
+      static_cast<double>(std::count_if(ratios.begin(), ratios.end(), [](double r) { return r > 1.0; })) / ratios.size();
+  nlohmann::json summary = {
+      {"ratio", ratio},
+      {"ratio_definition", "median over seeds of (ANv1 / baseline) normalized score (mean fitness) at the final generation"},
+      {"paper_claim", "ratio >= 1.7 (the paper reports 1.7x to 7.1x)"},
+      {"claim_met", ratio >= 1.7},
+      {"ratio_min", *std::min_element(ratios.begin(), ratios.end())},
+      {"ratio_max", *std::max_element(ratios.begin(), ratios.end())},
+      {"ratio_over_all_generations", quantile(ratios_all_generations, 0.5)},
+      {"ratio_over_all_generations_definition",
+       "median over seeds of (ANv1 / baseline) normalized score averaged over all generations"},
+      {"fraction_of_seeds_anv1_ahead", seeds_anv1_ahead},
+      {"ratio_bootstrap_5_95", {boot.first, boot.second}},
+      {"ratio_bootstrap_definition",
+       "5th and 95th percentiles of the median ratio over 10000 resamples (with replacement) of the per-seed "
+       "ratios: how far the statistic could move with another draw of as many seeds"},
+      {"anv1_final_normalized_score_median", quantile(finals[0], 0.5)},
+      {"batchu_final_normalized_score_median", quantile(finals[1], 0.5)},
+      {"per_seed", per_seed},
+      {"generations", o.generations},
+      {"seeds", o.seeds},
+      {"pop", o.pop},
+      {"max_frames", o.max_frames},
+      {"baseline_crossover", o.baseline_crossover},
+      {"evaluation_cpu_seconds", seconds},
+      {"threads", pool.size()},
+      {"version", version()}};
+  write_json(dir / "summary.json", summary);
+  if (!o.quiet)
+    std::printf("%s\n", nlohmann::json{{"ratio", ratio},
+                                       {"claim_met", ratio >= 1.7},
+                                       {"anv1_final_median", quantile(finals[0], 0.5)},
+                                       {"batchu_final_median", quantile(finals[1], 0.5)},
+                                       {"out", dir.string()}}
+                            .dump()
+                            .c_str());
+  return summary;
+}
+
+}  // namespace anv1::cli

@@ -1,0 +1,77 @@
+// `anv1 flappy train`: one evolution run (ANv1 or the Batchu 2017 baseline) into a run folder.
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "anv1/tasks/flappy_task.hpp"
+#include "cli.hpp"
+#include "flappy.hpp"
+#include "flappy_run.hpp"
+#include "run_folder.hpp"
+
+namespace anv1::cli {
+
+namespace {
+
+// config.json: every setting, the resolved network and the game's physics.
+nlohmann::json config_json(const FlappyTrainOptions& o, const FlappyRun& run) {
+  const FlappyConfig& game = run.game;
+  nlohmann::json j = o;
+  j["command"] = "flappy train";
+  j["network"] = run.shape.describe();
+  j["game"] = {{"screen", {game.screen_width, game.screen_height}},
+               {"ground_y", game.ground_y},
+               {"pipe_gap", game.pipe_gap},
+               {"gap_top_range", {game.gap_top_min, game.gap_top_max}},
+               {"scroll_speed", game.scroll_speed},
+               {"flap_velocity", game.flap_velocity},
+               {"gravity", game.gravity},
+               {"max_fall_velocity", game.max_fall_velocity},
+               {"fitness_per_frame", game.fitness_per_frame},
+               {"fitness_per_pipe", game.fitness_per_pipe},
+               {"first_pipe_read_early", game.first_pipe_read_early},
+               {"pixels_per_meter", game.pixels_per_meter},
+               {"time_step", game.time_step}};
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json run_flappy_train(const FlappyTrainOptions& given) {
+  FlappyTrainOptions o = given;
+  const std::optional<RunFolder> resumed = resume_folder(o.out, o.resume);
+  if (resumed) {
+    o = resumed_options(*resumed, "flappy train", o);
+    o.generations = given.generations;  // may be raised on resume
+    o.out = o.resume;
+  }
+  if (o.out.empty()) throw UsageError("--out DIR is required (or --resume DIR)");
+  if (o.hidden == 0) o.hidden = paper_hidden(o.algo);
+  // Every value checked by the config it lands in, and the game and task built, before a file is written.
+  const FlappyRun run = flappy_run(o, resolve_threads(o.threads));
+  std::unique_ptr<Strategy> strategy = run.make_strategy();
+  FlappyTask task(run.game, strategy->shape());
+
+  const RunFolder folder = resumed ? *resumed : RunFolder::create(o.out, config_json(o, run));
+  Evolution ev(*strategy, task, run.evolution);
+  RunReport report;
+  report.title = "flappy " + name_of(o.algo) + " " + strategy->shape().describe() + " seed " + std::to_string(o.seed);
+  report.fitness_label = "fitness (+1/frame, +25/pipe)";
+  report.extend_summary = [&](nlohmann::json& s) {
+    const GenerationRecord& last = ev.history().back();
+    s["final_best_pipes"] = metric(last, "best_pipes");
+    s["final_mean_pipes"] = metric(last, "mean_pipes");
+    double best_pipes = 0;
+    for (const auto& r : ev.history()) best_pipes = std::max(best_pipes, metric(r, "best_pipes"));
+    s["best_pipes_any_generation"] = best_pipes;
+    s["max_frames"] = o.max_frames;
+    s["replay"] = "anv1 flappy play --genome " + (folder.dir / "champion.genome").string() + " --seed " +
+                  std::to_string(o.seed) + " --generation " + std::to_string(ev.champion_generation());
+  };
+  nlohmann::json summary = run_in_folder(ev, folder, resumed.has_value(), report);
+  if (!o.quiet) std::printf("%s\n", summary.dump().c_str());
+  return summary;
+}
+
+}  // namespace anv1::cli
