@@ -55,11 +55,11 @@
         <joint name="HeadYaw" type="hinge" axis="0 0 1" range="-2.0857 2.0857"/>
         <inertial pos="0 0 0" mass="0.08" diaginertia="0.0001 0.0001 0.0001"/>
         <body name="head" pos="0 0 0">
-          <joint name="HeadPitch" type="hinge" axis="0 1 0" range="-0.672 0.515"/>
+          <joint name="HeadPitch" type="hinge" axis="0 1 0" range="-0.671952 0.514872"/>
           <!-- head mass ~0.6 kg, centre of mass on the axes so that gravity needs no holding torque -->
           <inertial pos="0 0 0" mass="0.6" diaginertia="0.0026 0.0025 0.0016"/>
           <geom type="sphere" pos="0 0 0.05" size="0.065" group="3" rgba="0.9 0.9 0.9 1"/>
-          <camera name="CameraTop" pos="0.0539 0 0.0679" xyaxes="0 -1 0 0 0 1" fovy="47.6"/>
+          <camera name="CameraTop" pos="0.0539 0 0.0679" xyaxes="0 -1 0 0 0 1" fovy="47.64"/>
         </body>
       </body>
     </body>
@@ -72,6 +72,6 @@
   <actuator>
     <!-- stiff position servos; the library moves their set points at a bounded speed -->
     <position name="HeadYaw_pos" joint="HeadYaw" kp="12" ctrlrange="-2.0857 2.0857"/>
-    <position name="HeadPitch_pos" joint="HeadPitch" kp="12" ctrlrange="-0.672 0.515"/>
+    <position name="HeadPitch_pos" joint="HeadPitch" kp="12" ctrlrange="-0.671952 0.514872"/>
   </actuator>
 </mujoco>

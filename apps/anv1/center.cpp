@@ -66,7 +66,7 @@ HeadWorldConfig head_world_config(const CenterOptions& o) {
   HeadWorldConfig hc;
   hc.width = hc.height = o.image_size;
   hc.yaw_increment = o.increment_deg * kPi / 180.0;
-  validate(hc);
+  hc.validate();
   return hc;
 }
 

@@ -20,7 +20,7 @@ struct CenterOptions {
   int episodes = 5;
   int max_generations = 50;
   int converge_count = 7;          ///< stop when this many score the maximum
-  double increment_deg = 15.0;       ///< about one column of the 47.6 deg view: one move takes the object from the
+  double increment_deg = 15.0;       ///< about one column of the 47.64 deg view: one move takes the object from the
                                     ///< middle of a side column to the middle of the centre column
   Perception perception = Perception::LocNet;
   Judge judge = Judge::Auto;
@@ -38,7 +38,7 @@ struct CenterOptions {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CenterOptions, robot, start, seed, pop, hidden, episodes, max_generations,
                                    converge_count, increment_deg, perception, judge, reward, model, image_size)
 
-/// Most HeadYaw change per move, degrees: about the camera's 47.6 deg horizontal view, so that one move
+/// Most HeadYaw change per move, degrees: about the camera's 47.64 deg view (square sim images), so that one move
 /// cannot carry the object from one side of the view past the other.
 inline constexpr double kCenterMaxIncrementDeg = 45.0;
 

@@ -54,7 +54,7 @@ DatasetConfig dataset_config(const DatasetOptions& o) {
   c.absent_fraction = o.absent;
   c.sheet_tiles = o.sheet;
   c.mjcf_path = o.mjcf;
-  validate(c);
+  c.validate();
   return c;
 }
 

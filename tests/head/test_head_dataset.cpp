@@ -57,10 +57,8 @@ TEST(DatasetConfig, InvalidFieldsAreNamed) {
   };
   DatasetConfig c = small("unused");
   EXPECT_NO_THROW(c.validate());
-  EXPECT_NO_THROW(anv1::validate(c));  // the free function, kept for older callers
   c.count = 0;
   expect_error(c, "DatasetConfig.count must be in 1..1000000, got 0");
-  EXPECT_THROW(anv1::validate(c), anv1::ConfigError);
   c = small("unused");
   c.size = 4;
   expect_error(c, "DatasetConfig.size must be in 8..1024, got 4");

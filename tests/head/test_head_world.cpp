@@ -69,11 +69,6 @@ TEST(HeadWorldConfig, InvalidFieldsAreNamedWithTheirRange) {
   c.look.light_elevation = 0.0;
   expect_field(c, "look.light_elevation", "in (0, pi/2]", "0");
   EXPECT_NO_THROW(HeadWorldConfig{}.validate());
-  // The free function (kept for older callers) is the member.
-  c = {};
-  c.width = 4;
-  EXPECT_THROW(anv1::validate(c), anv1::ConfigError);
-  EXPECT_NO_THROW(anv1::validate(HeadWorldConfig{}));
 }
 
 TEST(HeadWorldConfig, ObjectAndLookAloneNameTheirOwnType) {

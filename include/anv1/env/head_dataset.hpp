@@ -62,9 +62,6 @@ struct DatasetConfig {
   void validate() const;
 };
 
-/// c.validate(), for callers written before it was a member (apps/anv1).
-void validate(const DatasetConfig& c);
-
 /// One labelled image.
 struct DatasetSample {
   long index = 0;

@@ -60,7 +60,7 @@ struct HeadWorldConfig {
   double pitch_max = nao_spec::kHeadPitchMax;  ///< rad
   double start_yaw = 0.0;                      ///< reset() yaw, rad, within [yaw_min, yaw_max]
   double start_pitch = 0.0;                    ///< reset() pitch, rad, within [pitch_min, pitch_max]
-  double max_speed = 8.27;                     ///< joint speed at fraction 1, rad/s (NAO HeadYaw), (0, 50]
+  double max_speed = nao_spec::kHeadYawMaxVelocity;  ///< joint speed at fraction 1, rad/s (NAO HeadYaw), (0, 50]
   double move_speed_fraction = 0.5;            ///< fraction of max_speed apply() moves at, (0, 1]
   double settle_tolerance = 0.002;             ///< |target - yaw| to count as settled, rad, [1e-6, 0.1]
   double settle_velocity = 0.02;               ///< |yaw rate| to count as settled, rad/s, [1e-6, 1]
@@ -80,9 +80,6 @@ struct HeadWorldConfig {
   /// "HeadWorldConfig.look.ambient ...") for the first field outside its range.
   void validate() const;
 };
-
-/// c.validate(), for callers written before it was a member (apps/anv1).
-void validate(const HeadWorldConfig& c);
 
 /// The MJCF scene compiled into the library (the text of models/head_world.xml at build time).
 const std::string& head_world_builtin_mjcf();

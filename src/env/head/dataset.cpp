@@ -131,7 +131,6 @@ void DatasetConfig::validate() const {
   require_in(field("sheet_columns"), sheet_columns, 1, 40);
 }
 
-void validate(const DatasetConfig& c) { c.validate(); }
 
 DatasetSample make_dataset_sample(HeadWorld& world, const DatasetConfig& c, long index, Image& image) {
   if (world.config().width != c.size || world.config().height != c.size)

@@ -56,6 +56,5 @@ void HeadWorldConfig::validate() const {
   head_detail::check_look(look, field("look"));
 }
 
-void validate(const HeadWorldConfig& c) { c.validate(); }
 
 }  // namespace anv1
