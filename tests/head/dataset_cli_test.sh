@@ -25,6 +25,8 @@ for bad in "--count 0" "--size 4" "--margin 0.5" "--pairs 2" "--absent -1" "--sh
   [ "$(wc -l <"$work/err")" -eq 1 ] || fail "$bad: error is not one line: $(cat "$work/err")"
   [ ! -e "$work/bad" ] || fail "$bad wrote $work/bad"
   grep -q "must be .*, got " "$work/err" || fail "$bad: error names no range: $(cat "$work/err")"
+  # The user's flag, not the library's field (DatasetConfig.count), starts the message.
+  grep -q "^anv1: error: ${bad%% *} must be " "$work/err" || fail "$bad: error does not name the flag: $(cat "$work/err")"
   requirement=$(sed -n 's/.* \(must be .*\), got .*/\1/p' "$work/err")
   flag=${bad%% *}
   [ "$flag" = "--threads" ] && continue  # the library's bound is on the resolved count; 0 = all cores

@@ -68,6 +68,11 @@ def main():
             b = subprocess.run([anv1] + args, capture_output=True, text=True, timeout=30)
             if b.returncode != 2 or len(b.stderr.strip().splitlines()) != 1:
                 fail("%r: rc %d stderr %r" % (args, b.returncode, b.stderr))
+        # A range error names the user's flag, not the library's field (SimServerConfig.max_clients).
+        b = subprocess.run([anv1, "nao", "sim", "--listen", "tcp://127.0.0.1:0", "--max-clients", "0"],
+                           capture_output=True, text=True, timeout=30)
+        if b.stderr.strip() != "anv1: error: --max-clients must be in 1..1024, got 0":
+            fail("--max-clients 0: %r" % b.stderr)
         # an unreachable robot: exit 1 with a clear line
         c = subprocess.run([anv1, "nao", "probe", "tcp://127.0.0.1:1", "--timeout", "500"], capture_output=True,
                            text=True, timeout=30)
