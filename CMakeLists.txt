@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(anv1 VERSION 0.1.0 DESCRIPTION "Accelerated Neuroevolution for robot learning" LANGUAGES CXX)
+project(anv1 VERSION 0.2.0 DESCRIPTION "Accelerated Neuroevolution for robot learning" LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
