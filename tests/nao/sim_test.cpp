@@ -224,8 +224,10 @@ TEST_F(SimFixture, CallsBeforeAuthenticationAreRefused) {
   EXPECT_NE(error_text(r).find("Not authenticated"), std::string::npos);
 }
 
-TEST_F(SimFixture, ACallWithTheDynamicPayloadFlagIsDecodedAsADynamic) {
-  TcpStream t = TcpStream::connect(parse_url(server->url()), 1000ms);
+namespace {
+
+// Authenticates a raw stream (an empty capability map) and checks the reply.
+void raw_authenticate(TcpStream& t) {
   Message auth;
   auth.header.id = 1;
   auth.header.type = MessageType::Call;
@@ -233,6 +235,13 @@ TEST_F(SimFixture, ACallWithTheDynamicPayloadFlagIsDecodedAsADynamic) {
   auth.body = encode(Value::map(Type::of(Type::Kind::String), Type::of(Type::Kind::Dynamic), {}), Type::parse("{sm}"));
   t.write_all(encode_message(auth), Clock::now() + 1s);
   ASSERT_EQ(t.read_message(Clock::now() + 2s, 1u << 20).header.type, MessageType::Reply);
+}
+
+}  // namespace
+
+TEST_F(SimFixture, ACallWithTheDynamicPayloadFlagIsDecodedAsADynamic) {
+  TcpStream t = TcpStream::connect(parse_url(server->url()), 1000ms);
+  ASSERT_NO_FATAL_FAILURE(raw_authenticate(t));
   Message call;
   call.header.id = 2;
   call.header.type = MessageType::Call;
@@ -323,20 +332,6 @@ TEST_F(SimFixture, NaoHeadClampsToTheRobotsLimits) {
   EXPECT_NEAR(head.yaw(), 2.0857, 0.02);
 }
 
-namespace {
-
-// Authenticates a raw stream (an empty capability map) and checks the reply.
-void raw_authenticate(TcpStream& t) {
-  Message auth;
-  auth.header.id = 1;
-  auth.header.type = MessageType::Call;
-  auth.header.action = kActionAuthenticate;
-  auth.body = encode(Value::map(Type::of(Type::Kind::String), Type::of(Type::Kind::Dynamic), {}), Type::parse("{sm}"));
-  t.write_all(encode_message(auth), Clock::now() + 1s);
-  ASSERT_EQ(t.read_message(Clock::now() + 2s, 1u << 20).header.type, MessageType::Reply);
-}
-
-}  // namespace
 
 TEST_F(SimFixture, CallsAndErrorRepliesAreCountedAndAFailedPostGetsNoAnswer) {
   {
