@@ -352,3 +352,63 @@ TEST(FlappyGame, FrameCapEndsTheGame) {
 
 }  // namespace
 }  // namespace anv1
+
+namespace {
+
+// The flap of bird `bird` in frame `frame` of a seeded random flapper: a function of both alone, so a
+// bird flies the same way whatever game it is in.
+bool random_flap(int bird, int frame) {
+  return (anv1::derive_seed(99, {static_cast<std::uint64_t>(bird), static_cast<std::uint64_t>(frame)}) % 9) == 0;
+}
+
+}  // namespace
+
+TEST(FlappyGame, BirdsInAnyWorldPlayAsIfTheyWereAlone) {
+  // Birds are spread over Box2D worlds of birds_per_world(); a bird in the third world must play exactly
+  // as it would alone in a game of one.
+  anv1::FlappyConfig c;
+  c.max_frames = 600;
+  const int n = 2 * anv1::FlappyGame::birds_per_world() + 22;
+  anv1::FlappyGame many(c, n, 5);
+  std::vector<std::uint8_t> flap(static_cast<std::size_t>(n));
+  while (!many.done()) {
+    for (int i = 0; i < n; ++i) flap[static_cast<std::size_t>(i)] = random_flap(i, many.frame());
+    many.step(flap);
+  }
+  const int per = anv1::FlappyGame::birds_per_world();
+  for (int i : {0, per - 1, per, 2 * per, n - 1}) {
+    anv1::FlappyGame alone(c, 1, 5);
+    std::vector<std::uint8_t> one(1);
+    while (!alone.done()) {
+      one[0] = random_flap(i, alone.frame());
+      alone.step(one);
+    }
+    const anv1::FlappyBird& a = alone.bird(0);
+    const anv1::FlappyBird& b = many.bird(i);
+    EXPECT_EQ(a.y, b.y) << "bird " << i;
+    EXPECT_EQ(a.death, b.death) << "bird " << i;
+    EXPECT_EQ(a.death_frame, b.death_frame) << "bird " << i;
+    EXPECT_EQ(a.fitness, b.fitness) << "bird " << i;
+  }
+}
+
+TEST(FlappyGame, BroadPhaseWorkPerBirdDoesNotGrowWithThePopulation) {
+  // All birds start on one spot: in a single world the broad phase would propose ~N/2 pairs per bird
+  // and frame (2000 birds: ~1000, 40 times population 50's). Split over worlds, a bird of a population
+  // of 2000 costs at most twice what one of 50 does.
+  anv1::FlappyConfig c;
+  c.max_frames = 20;
+  auto pairs_per_bird_frame = [&](int n) {
+    anv1::FlappyGame game(c, n, 1);
+    const std::vector<std::uint8_t> none(static_cast<std::size_t>(n), 0);
+    long long bird_frames = 0;
+    while (!game.done()) {
+      bird_frames += game.alive();
+      game.step(none);
+    }
+    return static_cast<double>(game.candidate_pairs()) / static_cast<double>(bird_frames);
+  };
+  const double small = pairs_per_bird_frame(50), large = pairs_per_bird_frame(2000);
+  EXPECT_GT(small, 1.0) << "the counter counts the birds' overlapping pairs";
+  EXPECT_LT(large, 2.0 * small) << "population 50: " << small << " pairs per bird-frame, 2000: " << large;
+}

@@ -121,7 +121,11 @@ struct FlappyPipe {
 /// that seed meets, in order.
 std::vector<int> flappy_pipe_gaps(const FlappyConfig& cfg, std::uint64_t seed, int n);
 
-/// One game: `num_birds` birds in one Box2D world, one pipe sequence from `pipe_seed`.
+/// One game: `num_birds` birds, one pipe sequence from `pipe_seed`. The birds live in Box2D worlds of at
+/// most birds_per_world() birds, each world with its own ground, ceiling and copy of the pipes, so the
+/// cost per bird-frame does not grow with the population (in one world, Box2D's broad phase would pair
+/// every two overlapping birds before the collision filter drops the pair). Birds never interact, so
+/// the split changes no number.
 /// Not copyable; one per thread (several games with the same seed on several threads are equivalent
 /// to one game with all their birds, since birds never interact).
 class FlappyGame {
@@ -158,6 +162,11 @@ class FlappyGame {
   std::vector<FlappyPipe> pipes() const;
   /// Gap tops of every pipe created so far (a prefix of flappy_pipe_gaps for this seed).
   const std::vector<int>& gap_history() const;
+  /// Fixture pairs Box2D's broad phase has proposed to the collision filter since the game began, over
+  /// all worlds: the work that would grow as N^2 if all birds shared one world.
+  long long candidate_pairs() const;
+  /// The most birds one Box2D world holds.
+  static int birds_per_world();
 
  private:
   struct Impl;

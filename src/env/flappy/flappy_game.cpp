@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -138,21 +139,77 @@ std::vector<int> flappy_pipe_gaps(const FlappyConfig& cfg, std::uint64_t seed, i
   return out;
 }
 
+// Counts the fixture pairs the broad phase proposes (they all reach the filter: no two fixtures of one
+// body, no pair twice), then applies Box2D's own category/mask rule.
+class PairCounter : public b2ContactFilter {
+ public:
+  bool ShouldCollide(b2Fixture* a, b2Fixture* b) override {
+    ++pairs;
+    return b2ContactFilter::ShouldCollide(a, b);
+  }
+  long long pairs = 0;
+};
+
 struct FlappyGame::Impl {
+  // Birds never meet, but Box2D's broad phase proposes every two overlapping fixtures before the
+  // collision filter drops the pair, and all birds start on one spot: one world of N birds stores
+  // ~N^2/2 pairs per step (quadratic time, and a crash near N = 100000). So birds live in worlds of at
+  // most kBirdsPerWorld, each with its own ground, ceiling and copy of the pipe sequence. A bird's
+  // contacts, and so its game, depend only on its own body and the world's fixed bodies: every number
+  // is the same as in one world.
+  static constexpr int kBirdsPerWorld = 64;
+
+  // One Box2D world: its share of the birds and one body per pipe of the game, in the game's order.
+  struct World {
+    World() : world(b2Vec2(0.0f, 0.0f)) {
+      world.SetAllowSleeping(false);      // a bird at the top of its arc has velocity 0 for a frame
+      world.SetContinuousPhysics(false);  // sensors only: no time of impact needed
+      world.SetContactFilter(&counter);
+    }
+    b2World world;
+    PairCounter counter;
+    std::deque<b2Body*> pipes;
+    std::vector<b2Body*> parked;
+  };
+
   struct Pipe {
-    b2Body* body = nullptr;
     FlappyPipe state;
     bool spawned_next = false;  // this pipe already triggered its successor
   };
 
   Impl(const FlappyConfig& c, int n, std::uint64_t seed)
-      : cfg(c), world(b2Vec2(0.0f, 0.0f)), draw(c, seed), birds(static_cast<std::size_t>(n)),
-        bodies(static_cast<std::size_t>(n)), m_per_px(1.0f / c.pixels_per_meter),
-        v_per_px_frame(1.0f / (c.pixels_per_meter * c.time_step)) {
-    world.SetAllowSleeping(false);  // a bird at the top of its arc has velocity 0 for a frame
-    world.SetContinuousPhysics(false);  // sensors only: no time of impact needed
+      : cfg(c), draw(c, seed), birds(static_cast<std::size_t>(n)), bodies(static_cast<std::size_t>(n)),
+        m_per_px(1.0f / c.pixels_per_meter), v_per_px_frame(1.0f / (c.pixels_per_meter * c.time_step)) {
+    const int nworlds = (n + kBirdsPerWorld - 1) / kBirdsPerWorld;
+    for (int w = 0; w < nworlds; ++w) {
+      worlds.push_back(std::make_unique<World>());
+      add_fixed_bodies(worlds.back()->world);
+    }
+    // Birds: dynamic, gravity off, one zero-density sensor box each (density 0 keeps the centre of
+    // mass at the body origin, so positions stay exact).
+    const float inset = cfg.hitbox_inset;
+    for (std::size_t i = 0; i < birds.size(); ++i) {
+      b2BodyDef bd;
+      bd.type = b2_dynamicBody;
+      bd.fixedRotation = true;
+      bd.gravityScale = 0.0f;
+      bd.position = to_world(cfg.bird_x, cfg.bird_start_y);
+      bd.userData.pointer = i;
+      b2Body* b = worlds[i / kBirdsPerWorld]->world.CreateBody(&bd);
+      add_box(b, 0.0f + inset, cfg.bird_width - inset, 0.0f + inset, cfg.bird_height - inset, kBirdCategory, 0, true);
+      bodies[i] = b;
+      birds[i].y = cfg.bird_start_y;
+      birds[i].velocity = cfg.bird_start_velocity;
+    }
+    alive = static_cast<int>(birds.size());
 
-    // Static ground and ceiling reach far beyond the screen sideways.
+    spawn(cfg.first_pipe_x);
+    spawn(cfg.second_pipe_x);
+    update_next_pipe();
+  }
+
+  // Static ground and ceiling, reaching far beyond the screen sideways.
+  void add_fixed_bodies(b2World& world) {
     const float wide = 4.0f * (cfg.screen_width + cfg.spawn_x) * m_per_px;
     {
       b2BodyDef bd;
@@ -167,28 +224,6 @@ struct FlappyGame::Impl {
       b2Body* ceiling = world.CreateBody(&bd);
       add_box(ceiling, -wide, wide, -cfg.screen_height - cfg.pipe_length, 0.0f, kCeilingCategory, kTagCeiling, false);
     }
-
-    // Birds: dynamic, gravity off, one zero-density sensor box each (density 0 keeps the centre of
-    // mass at the body origin, so positions stay exact).
-    const float inset = cfg.hitbox_inset;
-    for (std::size_t i = 0; i < birds.size(); ++i) {
-      b2BodyDef bd;
-      bd.type = b2_dynamicBody;
-      bd.fixedRotation = true;
-      bd.gravityScale = 0.0f;
-      bd.position = to_world(cfg.bird_x, cfg.bird_start_y);
-      bd.userData.pointer = i;
-      b2Body* b = world.CreateBody(&bd);
-      add_box(b, 0.0f + inset, cfg.bird_width - inset, 0.0f + inset, cfg.bird_height - inset, kBirdCategory, 0, true);
-      bodies[i] = b;
-      birds[i].y = cfg.bird_start_y;
-      birds[i].velocity = cfg.bird_start_velocity;
-    }
-    alive = static_cast<int>(birds.size());
-
-    spawn(cfg.first_pipe_x);
-    spawn(cfg.second_pipe_x);
-    update_next_pipe();
   }
 
   b2Vec2 to_world(float x_px, float y_px) const { return b2Vec2(x_px * m_per_px, -y_px * m_per_px); }
@@ -213,29 +248,32 @@ struct FlappyGame::Impl {
     body->CreateFixture(&fd);
   }
 
-  // Places a pipe pair (a kinematic body with two boxes) at x with the next gap of the sequence;
-  // bodies of pipes that left the screen are reused.
+  // Places a pipe pair (a kinematic body with two boxes, in every world) at x with the next gap of
+  // the sequence; bodies of pipes that left the screen are reused.
   void spawn(float x) {
     const int gap = draw.next();
     gaps.push_back(gap);
-    b2Body* body = nullptr;
-    if (!parked.empty()) {
-      body = parked.back();
-      parked.pop_back();
-      body->SetEnabled(true);
-      body->SetTransform(to_world(x, static_cast<float>(gap)), 0.0f);
-    } else {
-      b2BodyDef bd;
-      bd.type = b2_kinematicBody;
-      bd.position = to_world(x, static_cast<float>(gap));
-      body = world.CreateBody(&bd);
-      // Upper pipe ends at the gap's top, the lower one starts pipe_gap below it.
-      add_box(body, 0.0f, cfg.pipe_width, -cfg.pipe_length, 0.0f, kPipeCategory, kTagPipe, false);
-      add_box(body, 0.0f, cfg.pipe_width, cfg.pipe_gap, cfg.pipe_gap + cfg.pipe_length, kPipeCategory, kTagPipe, false);
+    for (auto& w : worlds) {
+      b2Body* body = nullptr;
+      if (!w->parked.empty()) {
+        body = w->parked.back();
+        w->parked.pop_back();
+        body->SetEnabled(true);
+        body->SetTransform(to_world(x, static_cast<float>(gap)), 0.0f);
+      } else {
+        b2BodyDef bd;
+        bd.type = b2_kinematicBody;
+        bd.position = to_world(x, static_cast<float>(gap));
+        body = w->world.CreateBody(&bd);
+        // Upper pipe ends at the gap's top, the lower one starts pipe_gap below it.
+        add_box(body, 0.0f, cfg.pipe_width, -cfg.pipe_length, 0.0f, kPipeCategory, kTagPipe, false);
+        add_box(body, 0.0f, cfg.pipe_width, cfg.pipe_gap, cfg.pipe_gap + cfg.pipe_length, kPipeCategory, kTagPipe,
+                false);
+      }
+      body->SetLinearVelocity(b2Vec2(-cfg.scroll_speed * v_per_px_frame, 0.0f));
+      w->pipes.push_back(body);
     }
-    body->SetLinearVelocity(b2Vec2(-cfg.scroll_speed * v_per_px_frame, 0.0f));
     Pipe p;
-    p.body = body;
     p.state.x = x;
     p.state.gap_top = static_cast<float>(gap);
     pipes.push_back(p);
@@ -278,7 +316,7 @@ struct FlappyGame::Impl {
     for (const Pipe& p : pipes) pre_x.push_back(p.state.x);
 
     // 2. Collide (on the positions before the move), then integrate. Sensors need no solver iterations.
-    world.Step(cfg.time_step, 1, 1);
+    for (auto& w : worlds) w->world.Step(cfg.time_step, 1, 1);
 
     // 3. Deaths from the contacts of the collide phase; frame credit.
     for (std::size_t i = 0; i < birds.size(); ++i) {
@@ -322,28 +360,37 @@ struct FlappyGame::Impl {
       if (b.alive || b.death_frame == frame)
         b.fitness = b.frames * cfg.fitness_per_frame + b.pipes * cfg.fitness_per_pipe;
 
-    // 5. Pipes after the move (Box2D's positions), new and leaving ones.
-    for (Pipe& p : pipes) p.state.x = p.body->GetPosition().x * cfg.pixels_per_meter;
+    // 5. Pipes after the move (Box2D's positions, the same in every world), new and leaving ones.
+    for (std::size_t k = 0; k < pipes.size(); ++k)
+      pipes[k].state.x = worlds.front()->pipes[k]->GetPosition().x * cfg.pixels_per_meter;
     if (!pipes.empty() && !pipes.front().spawned_next && pipes.front().state.x < cfg.spawn_trigger_x) {
       pipes.front().spawned_next = true;
       spawn(cfg.spawn_x);
     }
     if (!pipes.empty() && pipes.front().state.x < -cfg.pipe_width) {
-      pipes.front().body->SetEnabled(false);
-      parked.push_back(pipes.front().body);
+      for (auto& w : worlds) {
+        w->pipes.front()->SetEnabled(false);
+        w->parked.push_back(w->pipes.front());
+        w->pipes.pop_front();
+      }
       pipes.pop_front();
     }
     update_next_pipe();
     ++frame;
   }
 
+  long long candidate_pairs() const {
+    long long n = 0;
+    for (const auto& w : worlds) n += w->counter.pairs;
+    return n;
+  }
+
   FlappyConfig cfg;
-  b2World world;
+  std::vector<std::unique_ptr<World>> worlds;
   PipeDraw draw;
   std::vector<FlappyBird> birds;
-  std::vector<b2Body*> bodies;
+  std::vector<b2Body*> bodies;  // bird i's body, in world i / kBirdsPerWorld
   std::deque<Pipe> pipes;
-  std::vector<b2Body*> parked;
   std::vector<float> pre_x;
   std::vector<int> gaps;
   float m_per_px;
@@ -397,5 +444,9 @@ std::vector<FlappyPipe> FlappyGame::pipes() const {
 }
 
 const std::vector<int>& FlappyGame::gap_history() const { return impl_->gaps; }
+
+long long FlappyGame::candidate_pairs() const { return impl_->candidate_pairs(); }
+
+int FlappyGame::birds_per_world() { return Impl::kBirdsPerWorld; }
 
 }  // namespace anv1

@@ -1,0 +1,136 @@
+// Flappy cost per bird-frame as the population grows: populations 50, 1000, 10000 and 100000 in one
+// run, one thread, each bird a 3-50-1 policy that plays. Prints JSON: per population the seconds per
+// bird-frame (the fastest of --rounds rounds), its ratio to population 50's measured in the same run,
+// the broad-phase pairs per bird-frame (a clock-free measure of the same cost) and the peak RSS.
+//   flappy_scaling [--frames F] [--rounds R] [--pops 50,1000,10000,100000]
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "anv1/core/rng.hpp"
+#include "anv1/env/flappy_game.hpp"
+#include "anv1/evolve/mlp.hpp"
+#include "anv1/evolve/population.hpp"
+
+using namespace anv1;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// A 3-H-1 sigmoid genome that flaps when the bird's top is more than `margin_px` below the gap centre,
+// so games last as a trained population's do; the other hidden units carry small random weights.
+Genome playing_genome(const MlpShape& s, float margin_px, Rng& rng) {
+  Genome g = Genome::Zero(s.num_params());
+  const int h = s.sizes[1];
+  for (int i = 0; i < g.size(); ++i) g[i] = static_cast<float>(rng.uniform(-0.05, 0.05));
+  const float k = 512.0f;
+  g[s.weight_offset(0) + 0 * h + 0] = k;
+  g[s.weight_offset(0) + 1 * h + 0] = 0;
+  g[s.weight_offset(0) + 2 * h + 0] = -k;
+  g[s.bias_offset(0) + 0] = -margin_px;
+  for (int j = 0; j < h; ++j) g[s.weight_offset(1) + j] = 0.0f;
+  g[s.weight_offset(1) + 0] = -40.0f;
+  g[s.bias_offset(1)] = 20.0f;
+  return g;
+}
+
+struct Measure {
+  double seconds = 0;
+  long long bird_frames = 0;
+  long long pairs = 0;
+};
+
+// One game of `pop` birds for at most `frames` frames: observe, forward, step (what FlappyTask does).
+Measure play(int pop, int frames) {
+  const MlpShape shape({3, 50, 1});
+  Rng rng(7);
+  std::vector<Genome> genomes;
+  genomes.reserve(static_cast<std::size_t>(pop));
+  for (int i = 0; i < pop; ++i) genomes.push_back(playing_genome(shape, static_cast<float>(-10 + (i % 41)), rng));
+  FlappyConfig cfg;
+  cfg.max_frames = frames;
+  Mlp net(shape);
+  const auto t0 = Clock::now();
+  FlappyGame game(cfg, pop, 3);
+  std::vector<std::uint8_t> flap(static_cast<std::size_t>(pop));
+  float obs[3], out[1];
+  Measure m;
+  while (!game.done()) {
+    for (int i = 0; i < pop; ++i) {
+      if (!game.bird(i).alive) continue;
+      game.observe(i, obs);
+      net.forward_unchecked(genomes[static_cast<std::size_t>(i)].data(), obs, out);
+      flap[static_cast<std::size_t>(i)] = out[0] <= 0.5f;
+      ++m.bird_frames;
+    }
+    game.step(flap);
+  }
+  m.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  m.pairs = game.candidate_pairs();
+  return m;
+}
+
+long peak_rss_kb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int frames = 300, rounds = 3;
+  std::vector<int> pops = {50, 1000, 10000, 100000};
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--frames" && i + 1 < argc) frames = std::atoi(argv[++i]);
+    else if (a == "--rounds" && i + 1 < argc) rounds = std::atoi(argv[++i]);
+    else if (a == "--pops" && i + 1 < argc) {
+      pops.clear();
+      std::stringstream ss(argv[++i]);
+      for (std::string t; std::getline(ss, t, ',');) pops.push_back(std::atoi(t.c_str()));
+    } else {
+      std::fprintf(stderr, "usage: flappy_scaling [--frames F] [--rounds R] [--pops 50,1000,...]\n");
+      return 2;
+    }
+  }
+  if (frames < 1 || rounds < 1 || pops.empty() || pops.front() < 1) {
+    std::fprintf(stderr, "flappy_scaling: frames, rounds and populations must be >= 1\n");
+    return 2;
+  }
+  // Rounds interleave the populations, so a slow moment of a shared host hits them alike.
+  std::vector<Measure> best(pops.size());
+  for (int r = 0; r < rounds; ++r)
+    for (std::size_t k = 0; k < pops.size(); ++k) {
+      Measure m = play(pops[k], frames);
+      if (r == 0 || m.seconds / m.bird_frames < best[k].seconds / best[k].bird_frames) best[k] = m;
+    }
+  nlohmann::json runs = nlohmann::json::array();
+  const double ref = best[0].seconds / static_cast<double>(best[0].bird_frames);
+  for (std::size_t k = 0; k < pops.size(); ++k) {
+    const double per = best[k].seconds / static_cast<double>(best[k].bird_frames);
+    runs.push_back({{"population", pops[k]},
+                    {"bird_frames", best[k].bird_frames},
+                    {"ns_per_bird_frame", per * 1e9},
+                    {"ratio_to_first", per / ref},
+                    {"pairs_per_bird_frame", static_cast<double>(best[k].pairs) / static_cast<double>(best[k].bird_frames)}});
+  }
+  nlohmann::json j = {{"bench", "flappy_scaling"},
+                      {"frames_per_game", frames},
+                      {"rounds", rounds},
+                      {"threads", 1},
+                      {"birds_per_world", FlappyGame::birds_per_world()},
+                      {"reference", "the first population's cost per bird-frame, same run"},
+                      {"runs", runs},
+                      {"peak_rss_mb", static_cast<double>(peak_rss_kb()) / 1024.0}};
+  std::printf("%s\n", j.dump(2).c_str());
+  return 0;
+}
