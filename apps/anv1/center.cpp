@@ -4,18 +4,25 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <limits>
+#include <optional>
+#include <stdexcept>
 
 #include "anv1/core/validate.hpp"
 #include "anv1/env/head_world.hpp"
 #include "anv1/evolve/anv1_strategy.hpp"
 #include "anv1/evolve/genome_io.hpp"
 #include "anv1/locnet/locnet.hpp"
+#include "anv1/nao/errors.hpp"
 #include "anv1/nao/nao_head.hpp"
+#include "anv1/nao/scoped_interrupt.hpp"
 #include "anv1/tasks/center_task.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
@@ -86,7 +93,8 @@ struct Workers {
   std::string model_card;
 };
 
-Workers make_workers(const CenterOptions& o, int threads) {
+// `cancel`: raised by Ctrl-C / SIGTERM while a robot run is under way (null for the simulated head).
+Workers make_workers(const CenterOptions& o, int threads, const std::atomic<bool>* cancel) {
   Workers w;
   std::shared_ptr<locnet::LocNet> base;
   if (o.perception == Perception::LocNet) {
@@ -115,17 +123,21 @@ Workers make_workers(const CenterOptions& o, int threads) {
   } else {
     nao::NaoHeadConfig nc;
     nc.yaw_increment = increment;
+    nc.session.auth_user = o.user;
+    nc.session.auth_token = o.token;
+    nc.session.cancel = cancel;
     nc.validate();
     const std::string url = o.robot;
     const bool ask_person = isatty(STDIN_FILENO) == 1;
-    w.factory = [url, nc, classifier, ask_person]() {
+    w.factory = [url, nc, classifier, ask_person, cancel]() {
       CenterWorker cw;
       nao::PlaceObject place;
       if (ask_person)
-        place = [](StartSide s) {
+        place = [cancel](StartSide s) {
           std::fprintf(stderr, "place the object to the %s of the robot's view and press Enter\n", start_side_name(s));
           std::string line;
-          std::getline(std::cin, line);
+          std::getline(std::cin, line);  // a signal ends the read (no SA_RESTART)
+          if (cancel && cancel->load()) throw nao::InterruptedError("waiting for the object to be placed interrupted");
         };
       cw.robot = nao::make_nao_head(url, nc, place);
       cw.classify = classifier();
@@ -134,6 +146,36 @@ Workers make_workers(const CenterOptions& o, int threads) {
     w.max_workers = 1;
   }
   return w;
+}
+
+/// Ctrl-C or SIGTERM stopped a robot run; what() is the one line for the user. Thrown out of
+/// run_center, so the robot's camera is released while it unwinds.
+struct CenterInterrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// What the head is left doing, for the interrupted line: NaoHead's destructor unsubscribes the camera
+// and leaves the stiffness on, so the head does not drop.
+constexpr const char* kHeadLeft = "the camera is released; HeadYaw stays stiff at its last commanded angle";
+
+// The interrupted line for a run stopped in `ev`; also readies the folder for the next command: a
+// new run with no generation saved loses its config.json (this command wrote it), so that the same
+// command starts it again. `login`: the robot wanted credentials, which are not stored.
+std::string interrupted_run(const Evolution& ev, const RunFolder& folder, bool resumed, bool login) {
+  const int saved = static_cast<int>(ev.history().size());
+  const std::string resume =
+      "resume with: anv1 center --resume " + folder.dir.string() + (login ? " (and --user/--token)" : "");
+  if (ev.done())
+    return "interrupted in the closing check after generation " + std::to_string(saved) + "; " + resume + "; " +
+           kHeadLeft;
+  if (saved == 0 && !resumed) {
+    std::error_code ec;
+    std::filesystem::remove(folder.dir / "config.json", ec);
+    return "interrupted at generation 1, before any was saved; run the same command to start again; " +
+           std::string(kHeadLeft);
+  }
+  return "interrupted at generation " + std::to_string(saved + 1) + " (" + std::to_string(saved) +
+         " saved); " + resume + "; " + kHeadLeft;
 }
 
 }  // namespace
@@ -160,11 +202,21 @@ nlohmann::json run_center(const CenterOptions& given) {
   const int resolved_threads = resolve_threads(o.threads);
   const int threads = is_sim(o) ? resolved_threads : 1;  // one robot: one individual at a time
   const EvolutionConfig ec = evolution_config(o, tc, threads);
-  Workers workers = make_workers(o, threads);  // loads the model: a bad one fails before any write
+  // On a robot, Ctrl-C and SIGTERM end waits (InterruptedError) instead of the process, so that the
+  // camera subscription is released as this unwinds; the sim has nothing to release.
+  std::optional<nao::ScopedInterrupt> ctrl_c;
+  if (!is_sim(o)) ctrl_c.emplace();
+  // Loads the model: a bad one fails before any write.
+  Workers workers = make_workers(o, threads, ctrl_c ? &ctrl_c->flag() : nullptr);
 
   CenterTask task(tc, workers.factory, workers.max_workers);
   // Connect to the robot and load the models now: a bad URL or model fails before anything is written.
-  const bool has_truth = task.prepare(threads);
+  bool has_truth = false;
+  try {
+    has_truth = task.prepare(threads);
+  } catch (const nao::InterruptedError&) {
+    throw CenterInterrupted("interrupted while connecting to " + o.robot + "; nothing was written");
+  }
   if (!has_truth && (tc.perception == Perception::Oracle || tc.judge == Judge::Truth))
     throw UsageError("--perception oracle and --judge truth need a robot with ground truth (--robot sim, or "
                      "`anv1 nao sim`); " + o.robot + " has none");
@@ -207,7 +259,12 @@ nlohmann::json run_center(const CenterOptions& given) {
       s["closing_check_all_centered"] = all;
     }
   };
-  nlohmann::json summary = run_in_folder(ev, folder, resumed.has_value(), report);
+  nlohmann::json summary;
+  try {
+    summary = run_in_folder(ev, folder, resumed.has_value(), report);
+  } catch (const nao::InterruptedError&) {
+    throw CenterInterrupted(interrupted_run(ev, folder, resumed.has_value(), !o.user.empty() || !o.token.empty()));
+  }
   if (!o.quiet) {
     std::printf("%s after %d generation(s) (%s); champion reward %.0f of %.0f; %s\n",
                 summary["converged"].get<bool>() ? "converged" : "did not converge",
@@ -280,7 +337,19 @@ void setup_center(CLI::App& root) {
   add_threads(*c, o->threads);
   add_out(*c, o->out, false, "Run folder (config.json, generations.csv, champion, summary.json, PNG)");
   c->add_option("--resume", o->resume, "Continue the run in this folder from its checkpoint");
-  c->callback([o] { naming_flags(kCenterFlags, [&] { run_center(*o); }); });
+  c->add_option("--user", o->user, "auth_user for --robot tcp://... (NAOqi 2.9 / Pepper, `anv1 nao sim --auth-user`)");
+  c->add_option("--token", o->token, "auth_token for --robot tcp://... (not stored in config.json)");
+  c->callback([o] {
+    try {
+      naming_flags(kCenterFlags, [&] { run_center(*o); });
+    } catch (const CenterInterrupted& e) {
+      // run_center has unwound, so the robot is released. 130 is the shell's code for Ctrl-C, which
+      // main's mapping of exceptions (to 1 and 2) lacks; nothing of main's is left to do.
+      std::fprintf(stderr, "anv1: %s\n", e.what());
+      std::fflush(stderr);
+      std::exit(130);
+    }
+  });
 }
 
 }  // namespace anv1::cli

@@ -31,6 +31,9 @@ struct CenterOptions {
   std::string out;
   std::string resume;
   bool quiet = false;              ///< no line on stdout (reproduce collects the summaries)
+  /// The robot's auth_user and auth_token (NAOqi 2.9, `anv1 nao sim --auth-user`). Not in config.json:
+  /// credentials are not stored; --resume takes them from its own command line.
+  std::string user, token;
 };
 
 /// config.json's settings of a centering run (with "command" and "version" beside); --resume reads
