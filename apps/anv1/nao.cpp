@@ -62,6 +62,7 @@ struct NaoSimOptions {
   double time_scale = 1.0;
   int max_clients = 16;
   bool old_service_info = false;
+  bool allow_remote = false;  ///< serve a non-loopback --listen without credentials
   std::string auth_user, auth_token;
 };
 
@@ -129,6 +130,7 @@ nao::SimServerConfig sim_config(const NaoSimOptions& o) {
   sc.service_info_object_uid = !o.old_service_info;
   sc.auth_user = o.auth_user;
   sc.auth_token = o.auth_token;
+  sc.allow_remote = o.allow_remote;
   sc.validate();
   require_in("--duration", o.duration, 0.0, kMaxDurationS);
   if (o.auth_user.empty() != o.auth_token.empty()) throw UsageError("--auth-user and --auth-token go together");
@@ -146,13 +148,21 @@ void run_nao_sim(const NaoSimOptions& o) {
   backend->reset_scene(o.start, o.seed);
   nao::ScopedInterrupt stop;
   nao::SimServer server(*backend, sc);
+  if (!server.loopback_only())  // allowed by --allow-remote or credentials, but never silently
+    std::fprintf(stderr, "anv1: warning: %s is reachable from other machines%s\n", server.url().c_str(),
+                 sc.auth_user.empty() ? " without authentication: anyone there can move the head and read the camera"
+                                      : "; clients must authenticate with the --auth-user and --auth-token given");
   std::cout << nlohmann::json{{"listening", server.url()}, {"backend", o.backend}, {"start", o.start}, {"seed", o.seed}}.dump()
             << std::endl;
   if (o.duration > 0.0) {
     server.start();
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.duration);
-    while (std::chrono::steady_clock::now() < end && !stop.raised()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    while (std::chrono::steady_clock::now() < end && !stop.raised()) {
+      server.check();  // a loop that died is a failure, not a quiet end
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
     server.stop();
+    server.check();
   } else {
     server.run(stop.flag());
   }
@@ -198,7 +208,9 @@ void setup_nao(CLI::App& root) {
                             }));
   };
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  sim->add_option("--listen", s->listen, "tcp://host:port to listen on; port 0 picks one (printed as JSON)")
+  sim->add_option("--listen", s->listen,
+                  "tcp://host:port to listen on; port 0 picks one (printed as JSON). Loopback only, unless "
+                  "--allow-remote or --auth-user/--auth-token")
       ->capture_default_str();
   add_enum_option(*sim, "--backend", s->backend, "mujoco (the head world) or kinematic (no physics, a red disc)");
   add_enum_option(*sim, "--start", s->start, "Initial scene: object left, center or right");
@@ -215,6 +227,9 @@ void setup_nao(CLI::App& root) {
                            [](auto& b) { b.time_scale = kNaN; }))
       ->capture_default_str();
   sim->add_flag("--old-service-info", s->old_service_info, "Send 6-field ServiceInfo, as NAOqi before 2.5");
+  sim->add_flag("--allow-remote", s->allow_remote,
+                "Allow a --listen address other than loopback without credentials (anyone on the network can "
+                "then move the head)");
   sim->add_option("--auth-user", s->auth_user, "Require this auth_user");
   sim->add_option("--auth-token", s->auth_token, "Require this auth_token");
   sim->callback([s] { naming_flags(kNaoSimFlags, [&] { run_nao_sim(*s); }); });

@@ -1,6 +1,7 @@
 // The simulated NAO's socket loop: one poll() loop serving every client, so the backend is touched
-// from one thread only and stop() is prompt (a pipe wakes the loop). What a message means is
-// dispatch.cpp's; the services are in their own files.
+// from one thread only and stop() is prompt (a pipe wakes the loop). Each client has deadlines (a
+// message must finish, a full server evicts the longest idle), so stalled peers cannot lock others
+// out. What a message means is dispatch.cpp's; the services are in their own files.
 #include "anv1/nao_sim/sim_server.hpp"
 
 #include <arpa/inet.h>
@@ -15,13 +16,14 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <exception>
 #include <mutex>
 #include <stdexcept>
 #include <vector>
 
 #include "anv1/core/validate.hpp"
 #include "anv1/nao/errors.hpp"
-#include "anv1/core/validate.hpp"
+#include "anv1/nao/reply.hpp"
 #include "anv1/nao/transport.hpp"
 #include "dispatch.hpp"
 #include "service_table.hpp"
@@ -29,15 +31,76 @@
 
 namespace anv1::nao {
 
+namespace {
+
+// A file descriptor closed on destruction, so that no way out of the constructor leaks one.
+class Fd {
+ public:
+  Fd() = default;
+  explicit Fd(int fd) : fd_(fd) {}
+  ~Fd() { reset(); }
+  Fd(Fd&& o) noexcept : fd_(o.fd_) { o.fd_ = -1; }
+  Fd& operator=(Fd&& o) noexcept {
+    if (this != &o) {
+      reset();
+      fd_ = o.fd_;
+      o.fd_ = -1;
+    }
+    return *this;
+  }
+  Fd(const Fd&) = delete;
+  Fd& operator=(const Fd&) = delete;
+  int get() const { return fd_; }
+  void reset() {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+  }
+
+ private:
+  int fd_ = -1;
+};
+
+bool is_loopback(const in_addr& v4) { return (ntohl(v4.s_addr) >> 24) == 127; }
+
+bool is_loopback(const in6_addr& v6) {
+  if (IN6_IS_ADDR_LOOPBACK(&v6)) return true;
+  return IN6_IS_ADDR_V4MAPPED(&v6) && v6.s6_addr[12] == 127;
+}
+
+bool is_loopback(const sockaddr* a) {
+  if (a->sa_family == AF_INET) return is_loopback(reinterpret_cast<const sockaddr_in*>(a)->sin_addr);
+  if (a->sa_family == AF_INET6) return is_loopback(reinterpret_cast<const sockaddr_in6*>(a)->sin6_addr);
+  return false;
+}
+
+// A listen host that can only be loopback, judged from its text (a name other than localhost may
+// resolve anywhere, so it is not).
+bool is_loopback_host(const std::string& host) {
+  if (host == "localhost") return true;
+  in_addr v4{};
+  if (::inet_pton(AF_INET, host.c_str(), &v4) == 1) return is_loopback(v4);
+  in6_addr v6{};
+  return ::inet_pton(AF_INET6, host.c_str(), &v6) == 1 && is_loopback(v6);
+}
+
+}  // namespace
+
 void SimServerConfig::validate() const {
+  Url u;
   try {
-    (void)parse_url(listen);
+    u = parse_url(listen);
   } catch (const std::invalid_argument&) {
     fail_setting("SimServerConfig.listen", "a URL tcp://host:port", "'" + listen + "'");
   }
+  require(allow_remote || (!auth_user.empty() && !auth_token.empty()) || is_loopback_host(u.host),
+          "SimServerConfig.listen",
+          "a loopback address (127.0.0.1, ::1, localhost) unless remote clients are allowed or credentials required",
+          "'" + listen + "'");
   require_in("SimServerConfig.max_clients", max_clients, 1, 1024);
   require_in("SimServerConfig.max_message_bytes", max_message_bytes, std::uint32_t{1024}, std::uint32_t{1} << 30);
   require_ms_in("SimServerConfig.write_timeout", write_timeout, 1, 60000);
+  require_ms_in("SimServerConfig.read_timeout", read_timeout, 1, 600000);
+  require_ms_in("SimServerConfig.idle_timeout", idle_timeout, 1, 3600000);
   require_in_left_open("SimServerConfig.max_advance", max_advance, 0.0, 10.0);
   require_in_left_open("SimServerConfig.time_scale", time_scale, 0.0, 1000.0);
   require_in("SimServerConfig.max_subscribers", max_subscribers, 1, 64);
@@ -45,17 +108,24 @@ void SimServerConfig::validate() const {
 
 struct SimServer::Impl {
   struct Client {
-    int fd = -1;
+    Fd fd;
     MessageStreamReader reader;
     bool authenticated = false;
-    explicit Client(int f, std::uint32_t max) : fd(f), reader(max) {}
+    bool spoke = false;                  ///< a whole message has arrived
+    Clock::time_point last_message;      ///< connected, or the last whole message arrived
+    Clock::time_point message_started;   ///< first byte of the message under way
+    Client(Fd f, std::uint32_t max, Clock::time_point now)
+        : fd(std::move(f)), reader(max), last_message(now), message_started(now) {}
   };
 
   Impl(SimBackend& b, SimServerConfig c) : backend(b), cfg(std::move(c)) {
     cfg.validate();
     credentials = sim::Credentials{cfg.auth_user, cfg.auth_token};
+    int p[2];
+    if (::pipe2(p, O_CLOEXEC | O_NONBLOCK) != 0) throw NetworkError(std::string("pipe: ") + std::strerror(errno));
+    wake_read = Fd(p[0]);
+    wake_write = Fd(p[1]);
     bind_listen();
-    if (::pipe2(wake, O_CLOEXEC | O_NONBLOCK) != 0) throw NetworkError(std::string("pipe: ") + std::strerror(errno));
     sim::add_service_directory(services, bound.to_string(), cfg.service_info_object_uid);
     sim::add_motion(services, backend, motion);
     video.max_subscribers = cfg.max_subscribers;
@@ -66,26 +136,22 @@ struct SimServer::Impl {
     sim::add_video_device(services, backend, video);
     sim::add_simulation(services, backend, motion);
   }
-  ~Impl() {
-    for (auto& c : clients) ::close(c.fd);
-    if (listen_fd >= 0) ::close(listen_fd);
-    if (wake[0] >= 0) ::close(wake[0]);
-    if (wake[1] >= 0) ::close(wake[1]);
-  }
 
   SimBackend& backend;
   SimServerConfig cfg;
   sim::Credentials credentials;
   Url bound;
-  int listen_fd = -1;
-  int wake[2] = {-1, -1};
+  bool bound_loopback = false;
+  Fd listen_fd, wake_read, wake_write;
   std::atomic<bool> stopping{false};
   std::vector<Client> clients;
+  std::vector<Client> refusing;  ///< past max_clients: each gets an Error for its first call, then closes
   sim::ServiceTable services;
   sim::MotionState motion;
   sim::VideoState video;
   mutable std::mutex stats_mutex;
   SimServerStats stats;
+  std::exception_ptr failure;  ///< what ended start()'s loop; under stats_mutex
   Clock::time_point last_advance = Clock::now();
 
   void bind_listen() {
@@ -97,30 +163,39 @@ struct SimServer::Impl {
     addrinfo* res = nullptr;
     int rc = ::getaddrinfo(u.host.c_str(), std::to_string(u.port).c_str(), &hints, &res);
     if (rc != 0) throw NetworkError("cannot resolve listen address '" + u.host + "': " + ::gai_strerror(rc));
+    const bool remote_ok = cfg.allow_remote || (!cfg.auth_user.empty() && !cfg.auth_token.empty());
     std::string err = "no address";
     for (addrinfo* ai = res; ai; ai = ai->ai_next) {
-      int fd = ::socket(ai->ai_family, ai->ai_socktype | SOCK_CLOEXEC | SOCK_NONBLOCK, ai->ai_protocol);
-      if (fd < 0) continue;
-      int one = 1;
-      ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-      if (::bind(fd, ai->ai_addr, ai->ai_addrlen) != 0 || ::listen(fd, 16) != 0) {
+      // validate() judged the text; this is what the name resolved to (localhost could be anything).
+      if (!remote_ok && !is_loopback(ai->ai_addr)) {
+        err = "not a loopback address";
+        continue;
+      }
+      Fd fd(::socket(ai->ai_family, ai->ai_socktype | SOCK_CLOEXEC | SOCK_NONBLOCK, ai->ai_protocol));
+      if (fd.get() < 0) {
         err = std::strerror(errno);
-        ::close(fd);
+        continue;
+      }
+      int one = 1;
+      ::setsockopt(fd.get(), SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+      if (::bind(fd.get(), ai->ai_addr, ai->ai_addrlen) != 0 || ::listen(fd.get(), 16) != 0) {
+        err = std::strerror(errno);
         continue;
       }
       sockaddr_storage ss{};
       socklen_t len = sizeof ss;
-      ::getsockname(fd, reinterpret_cast<sockaddr*>(&ss), &len);
+      ::getsockname(fd.get(), reinterpret_cast<sockaddr*>(&ss), &len);
       char host[NI_MAXHOST], serv[NI_MAXSERV];
       ::getnameinfo(reinterpret_cast<sockaddr*>(&ss), len, host, sizeof host, serv, sizeof serv,
                     NI_NUMERICHOST | NI_NUMERICSERV);
       bound.host = host;
       bound.port = static_cast<std::uint16_t>(std::stoi(serv));
-      listen_fd = fd;
+      bound_loopback = is_loopback(reinterpret_cast<sockaddr*>(&ss));
+      listen_fd = std::move(fd);
       break;
     }
     ::freeaddrinfo(res);
-    if (listen_fd < 0) throw NetworkError("cannot listen on " + cfg.listen + ": " + err);
+    if (listen_fd.get() < 0) throw NetworkError("cannot listen on " + cfg.listen + ": " + err);
   }
 
   // ---- the loop ------------------------------------------------------------------------------
@@ -147,32 +222,113 @@ struct SimServer::Impl {
     return true;
   }
 
-  // Reads what is there; returns false when the client must be dropped.
-  bool serve_client(Client& c) {
+  // Reads what is there and answers it (a refused client: its first call gets the refusal); returns
+  // false when the client must be dropped.
+  bool serve_client(Client& c, bool refuse) {
     char buf[65536];
     for (int rounds = 0; rounds < 64; ++rounds) {  // bounded: other clients get their turn
-      ssize_t n = ::recv(c.fd, buf, sizeof buf, 0);
+      ssize_t n = ::recv(c.fd.get(), buf, sizeof buf, 0);
       if (n == 0) return false;
       if (n < 0) {
         if (errno == EINTR) continue;
         return errno == EAGAIN || errno == EWOULDBLOCK;
       }
+      const auto now = Clock::now();
+      if (!c.reader.in_message()) c.message_started = now;
       try {
         c.reader.feed(std::string_view(buf, static_cast<std::size_t>(n)));
       } catch (const ProtocolError&) {
         return false;  // not a qi peer, or a message over the limit: the stream cannot be resynchronised
       }
       while (c.reader.has_message()) {
-        const sim::Dispatched d = sim::dispatch(services, credentials, c.authenticated, c.reader.pop());
+        c.spoke = true;
+        c.last_message = c.message_started = now;  // the rest of this read begins the next message
+        const Message m = c.reader.pop();
+        if (refuse) {
+          if (m.header.type != MessageType::Call) continue;
+          send_all(c.fd.get(), encode_message(reply_to(m, MessageType::Error, encode_error_text(refusal()))));
+          return false;
+        }
+        const sim::Dispatched d = sim::dispatch(services, credentials, c.authenticated, m);
         if (d.call || d.error) {
           std::lock_guard<std::mutex> l(stats_mutex);
           if (d.call) ++stats.calls;
           if (d.error) ++stats.errors;
         }
-        if (d.answer && !send_all(c.fd, encode_message(d.reply))) return false;
+        if (d.answer && !send_all(c.fd.get(), encode_message(d.reply))) return false;
       }
     }
     return true;
+  }
+
+  std::string refusal() const {
+    return "anv1 nao sim is full: " + std::to_string(cfg.max_clients) +
+           " clients are connected (its max_clients); try again when one leaves";
+  }
+
+  // A client past its deadlines: a message (or, for a newcomer, the first one) that takes longer
+  // than read_timeout. Refused clients get the same time to send the call their refusal answers.
+  bool stalled(const Client& c, Clock::time_point now) const {
+    if (c.reader.in_message()) return now - c.message_started > cfg.read_timeout;
+    return !c.spoke && now - c.last_message > cfg.read_timeout;
+  }
+
+  void drop_where(std::vector<Client>& list, const std::vector<bool>& drop, bool count) {
+    // Counted before the sockets close, so that a peer that sees its end also sees it counted.
+    if (count) {
+      std::lock_guard<std::mutex> l(stats_mutex);
+      stats.dropped += static_cast<std::uint64_t>(std::count(drop.begin(), drop.end(), true));
+    }
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      if (drop[k]) continue;
+      if (kept != k) list[kept] = std::move(list[k]);
+      ++kept;
+    }
+    list.erase(list.begin() + static_cast<std::ptrdiff_t>(kept), list.end());
+  }
+
+  // Makes room for a newcomer on a full server: the client silent for longest goes, if it has been
+  // silent for idle_timeout. False when none has.
+  bool evict_idle(Clock::time_point now) {
+    auto idlest = clients.end();
+    for (auto it = clients.begin(); it != clients.end(); ++it)
+      if (!it->reader.in_message() && (idlest == clients.end() || it->last_message < idlest->last_message)) idlest = it;
+    if (idlest == clients.end() || now - idlest->last_message < cfg.idle_timeout) return false;
+    {
+      std::lock_guard<std::mutex> l(stats_mutex);
+      ++stats.dropped;
+    }
+    clients.erase(idlest);
+    return true;
+  }
+
+  void accept_clients() {
+    for (int k = 0; k < 16; ++k) {
+      Fd fd(::accept4(listen_fd.get(), nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC));
+      if (fd.get() < 0) break;
+      int one = 1;
+      ::setsockopt(fd.get(), IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+      const auto now = Clock::now();
+      if (static_cast<int>(clients.size()) >= cfg.max_clients && !evict_idle(now)) {
+        std::lock_guard<std::mutex> l(stats_mutex);
+        ++stats.refused;
+        // Kept until its first call is answered with the refusal (bounded: as many as clients).
+        if (static_cast<int>(refusing.size()) < cfg.max_clients)
+          refusing.emplace_back(std::move(fd), cfg.max_message_bytes, now);
+        continue;
+      }
+      clients.emplace_back(std::move(fd), cfg.max_message_bytes, now);
+      std::lock_guard<std::mutex> l(stats_mutex);
+      ++stats.connections;
+    }
+  }
+
+  // After a failure: every peer sees its connection end now instead of waiting on a dead loop.
+  void close_sockets() {
+    clients.clear();
+    refusing.clear();
+    listen_fd.reset();
   }
 
   void advance_backend() {
@@ -183,12 +339,22 @@ struct SimServer::Impl {
   }
 
   void loop(const std::atomic<bool>* external_stop) {
+    try {
+      serve(external_stop);
+    } catch (...) {
+      close_sockets();
+      throw;
+    }
+  }
+
+  void serve(const std::atomic<bool>* external_stop) {
     last_advance = Clock::now();
     while (!stopping.load() && !(external_stop && external_stop->load())) {
       std::vector<pollfd> fds;
-      fds.push_back({listen_fd, POLLIN, 0});
-      fds.push_back({wake[0], POLLIN, 0});
-      for (const Client& c : clients) fds.push_back({c.fd, POLLIN, 0});
+      fds.push_back({listen_fd.get(), POLLIN, 0});
+      fds.push_back({wake_read.get(), POLLIN, 0});
+      for (const Client& c : clients) fds.push_back({c.fd.get(), POLLIN, 0});
+      for (const Client& c : refusing) fds.push_back({c.fd.get(), POLLIN, 0});
       int rc = ::poll(fds.data(), fds.size(), 20);
       advance_backend();
       if (rc < 0) {
@@ -197,34 +363,25 @@ struct SimServer::Impl {
       }
       if (fds[1].revents) {
         char b[64];
-        while (::read(wake[0], b, sizeof b) > 0) {
+        while (::read(wake_read.get(), b, sizeof b) > 0) {
         }
       }
-      // Clients first (their indices match fds), then new connections.
-      std::vector<std::size_t> drop;
-      for (std::size_t k = 0; k < clients.size(); ++k) {
-        if (fds[k + 2].revents == 0) continue;
-        if (!serve_client(clients[k])) drop.push_back(k);
-      }
-      for (auto it = drop.rbegin(); it != drop.rend(); ++it) {
-        ::close(clients[*it].fd);
-        clients.erase(clients.begin() + static_cast<std::ptrdiff_t>(*it));
-      }
-      if (fds[0].revents & POLLIN) {
-        for (int k = 0; k < 16; ++k) {
-          int fd = ::accept4(listen_fd, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
-          if (fd < 0) break;
-          if (static_cast<int>(clients.size()) >= cfg.max_clients) {
-            ::close(fd);
-            continue;
-          }
-          int one = 1;
-          ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
-          clients.emplace_back(fd, cfg.max_message_bytes);
-          std::lock_guard<std::mutex> l(stats_mutex);
-          ++stats.connections;
+      // Clients first (their indices match fds), then the refused, then deadlines, then newcomers.
+      const auto served = [&](std::vector<Client>& list, std::size_t first, bool refuse) {
+        std::vector<bool> drop(list.size(), false);
+        const auto now = Clock::now();
+        for (std::size_t k = 0; k < list.size(); ++k) {
+          if (fds[first + k].revents != 0 && !serve_client(list[k], refuse)) drop[k] = true;
+          else if (stalled(list[k], now)) drop[k] = true;
         }
-      }
+        return drop;
+      };
+      const std::size_t n_clients = clients.size();
+      std::vector<bool> drop_clients = served(clients, 2, false);
+      std::vector<bool> drop_refused = served(refusing, 2 + n_clients, true);
+      drop_where(clients, drop_clients, true);
+      drop_where(refusing, drop_refused, false);
+      if (fds[0].revents & POLLIN) accept_clients();
     }
   }
 };
@@ -239,16 +396,28 @@ SimServer::~SimServer() {
 
 std::uint16_t SimServer::port() const { return impl_->bound.port; }
 std::string SimServer::url() const { return impl_->bound.to_string(); }
+bool SimServer::loopback_only() const { return impl_->bound_loopback; }
 
 void SimServer::start() {
   if (thread_.joinable()) throw std::logic_error("SimServer::start: already started");
   thread_ = std::thread([this] {
     try {
       impl_->loop(nullptr);
-    } catch (const std::exception&) {
-      // poll() itself failed: nothing to serve with; clients see their connection close.
+    } catch (...) {
+      // The sockets are closed (clients see it); check() tells the owner why.
+      std::lock_guard<std::mutex> l(impl_->stats_mutex);
+      impl_->failure = std::current_exception();
     }
   });
+}
+
+void SimServer::check() const {
+  std::exception_ptr f;
+  {
+    std::lock_guard<std::mutex> l(impl_->stats_mutex);
+    f = impl_->failure;
+  }
+  if (f) std::rethrow_exception(f);
 }
 
 void SimServer::run(const std::atomic<bool>& stop_flag) { impl_->loop(&stop_flag); }
@@ -256,7 +425,7 @@ void SimServer::run(const std::atomic<bool>& stop_flag) { impl_->loop(&stop_flag
 void SimServer::stop() {
   impl_->stopping.store(true);
   char b = 1;
-  ssize_t n = ::write(impl_->wake[1], &b, 1);
+  ssize_t n = ::write(impl_->wake_write.get(), &b, 1);
   (void)n;
 }
 

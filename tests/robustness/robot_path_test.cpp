@@ -1,5 +1,5 @@
 // The robot path through the real CLI: `anv1 center --robot tcp://...` against `anv1 nao sim` on
-// loopback, stopped by Ctrl-C or SIGTERM, and with credentials.
+// loopback, stopped by Ctrl-C or SIGTERM, with credentials, and `nao sim`'s listen address guard.
 // Every process is bounded in time and killed by the case that started it.
 #include <fcntl.h>
 #include <spawn.h>
@@ -214,6 +214,26 @@ TEST(RobotPath, CenterAuthenticatesWithUserAndToken) {
   // The credentials are not stored with the run.
   EXPECT_EQ(text_of(s.path / "run" / "config.json").find("s3cret"), std::string::npos);
   EXPECT_NE(sim.stop().find("\"subscribers_left\":0"), std::string::npos);
+}
+
+// Item 14: a listen address other than loopback is refused without --allow-remote or credentials.
+TEST(RobotPath, NaoSimRefusesToServeOtherMachinesUnasked) {
+  CliResult r = run_cli("nao sim --backend kinematic --listen tcp://0.0.0.0:0 --duration 0.05");
+  expect_one_line_error(r, 2,
+                        "anv1: error: --listen must be a loopback address (127.0.0.1, ::1, localhost) unless remote "
+                        "clients are allowed or credentials required, got 'tcp://0.0.0.0:0'");
+  EXPECT_TRUE(r.out.empty()) << r.out;  // never listened
+}
+
+// Item 14: allowed (here with credentials, so the few milliseconds it listens are authenticated), it
+// says so in one line.
+TEST(RobotPath, NaoSimWarnsWhenOtherMachinesCanReachIt) {
+  CliResult r = run_cli(
+      "nao sim --backend kinematic --listen tcp://0.0.0.0:0 --duration 0.05 --auth-user nao --auth-token s3cret");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(line_count(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("anv1: warning: tcp://0.0.0.0:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("is reachable from other machines; clients must authenticate"), std::string::npos) << r.err;
 }
 
 }  // namespace anv1::robustness

@@ -82,6 +82,9 @@ class MessageStreamReader {
   Message pop();
   /// Bytes buffered for the message being read.
   std::size_t buffered() const { return partial_.size(); }
+  /// True while a message is under way: some of its bytes have arrived, not all (a whole header
+  /// whose body has not begun counts, though nothing of it is buffered).
+  bool in_message() const { return have_header_ || !partial_.empty(); }
 
  private:
   std::uint32_t max_body_;

@@ -21,6 +21,17 @@ struct SimServerConfig {
   int max_clients = 16;                          ///< concurrent connections, 1 .. 1024
   std::uint32_t max_message_bytes = 1u << 20;    ///< largest request body, 1 KiB .. 1 GiB
   std::chrono::milliseconds write_timeout{5000}; ///< a client that does not read is dropped, 1 ms .. 60 s
+  /// A client must finish each message within this of its first byte, and its first message within
+  /// this of connecting, or it is dropped: a few stalled peers cannot hold every place. 1 ms .. 10 min.
+  std::chrono::milliseconds read_timeout{5000};
+  /// When the server is full, a newcomer takes the place of the connection that has sent nothing
+  /// for longest, if that is at least this long; otherwise it is refused with an Error saying so.
+  /// 1 ms .. 1 h.
+  std::chrono::milliseconds idle_timeout{30000};
+  /// Serve a listen address other than loopback (127.0.0.0/8, ::1, localhost) without credentials.
+  /// Off: such an address needs auth_user and auth_token, so that nobody on the network drives the
+  /// head unasked.
+  bool allow_remote = false;
   bool real_time = true;          ///< advance the backend by the wall-clock time between requests
   double max_advance = 0.5;       ///< s, longest single advance (a paused server does not jump), (0, 10]
   /// Simulated seconds per wall-clock second, (0, 1000]: above 1 the head moves faster than a NAO's
@@ -40,6 +51,8 @@ struct SimServerStats {
   std::uint64_t calls = 0;        ///< Call messages answered (Reply or Error)
   std::uint64_t errors = 0;       ///< Error replies made (a failed Post counts, though it is not answered)
   int subscribers = 0;            ///< camera subscriptions alive now
+  std::uint64_t refused = 0;      ///< connections turned away: the server was full
+  std::uint64_t dropped = 0;      ///< clients dropped for stalling (read_timeout) or idling (idle_timeout)
 };
 
 /// The simulated NAO server. Binds in the constructor (so the port is known at once); serves on a
@@ -56,9 +69,15 @@ class SimServer {
   std::uint16_t port() const;
   /// tcp://host:port actually bound.
   std::string url() const;
-  /// Serves on a background thread until stop() or destruction.
+  /// True when only this machine can connect (bound to a loopback address).
+  bool loopback_only() const;
+  /// Serves on a background thread until stop() or destruction. Should the loop fail (poll, the
+  /// backend), it closes every socket, so clients see the end at once, and check() reports why.
   void start();
-  /// Serves in this thread until `stop` becomes true (checked every 20 ms) or stop() is called.
+  /// Rethrows what ended start()'s loop, if anything did; returns while it serves or after stop().
+  void check() const;
+  /// Serves in this thread until `stop` becomes true (checked every 20 ms) or stop() is called;
+  /// a failure of the loop closes every socket and leaves as an exception.
   void run(const std::atomic<bool>& stop);
   /// Asks the loop to end; returns at once (the destructor joins).
   void stop();
