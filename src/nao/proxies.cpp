@@ -113,7 +113,8 @@ CameraSubscription::~CameraSubscription() {
   try {
     release();
   } catch (...) {
-    // Nothing to report to from a destructor; the robot drops subscriptions of closed connections.
+    // Nothing to report to from a destructor. A subscription left behind may stay on the robot until
+    // unsubscribed (`anv1 nao sim` keeps it and counts it in subscribers_left).
   }
 }
 
