@@ -149,8 +149,20 @@ void check_center(const CenterOptions& o) {
 nlohmann::json run_center(const CenterOptions& given) {
   CenterOptions o = given;
   const std::optional<RunFolder> resumed = resume_folder(o.out, o.resume);
+  std::optional<RunFolder> folder_to_resume = resumed;
   if (resumed) {
+    // A setting given with --resume that the run was not started with is refused, not ignored.
+    refuse_conflicts(*resumed, given, given.given,
+                     {{"--robot", "robot"}, {"--start", "start"}, {"--seed", "seed"}, {"--pop", "pop"},
+                      {"--hidden", "hidden"}, {"--episodes", "episodes"}, {"--converge-count", "converge_count"},
+                      {"--increment", "increment_deg"}, {"--perception", "perception"}, {"--judge", "judge"},
+                      {"--reward", "reward"}, {"--model", "model"}, {"--image-size", "image_size"}});
     o = resumed_options(*resumed, "center", o);
+    // The run continues as configured; an explicit --max-generations sets the new limit.
+    if (given.given.count("--max-generations")) {
+      o.max_generations = given.max_generations;
+      folder_to_resume->config["max_generations"] = o.max_generations;
+    }
     o.out = o.resume;
   }
   if (o.out.empty()) throw UsageError("--out DIR is required");
@@ -158,7 +170,10 @@ nlohmann::json run_center(const CenterOptions& given) {
   const Anv1Config ac = strategy_config(o);
   check_cli_values(o);  // after --pop, whose range --converge-count's depends on
   const int resolved_threads = resolve_threads(o.threads);
-  const int threads = is_sim(o) ? resolved_threads : 1;  // one robot: one individual at a time
+  // Workers: one per individual at most (more would only cost a MuJoCo world and a LocNet each); one
+  // robot: one individual at a time.
+  const int threads = is_sim(o) ? std::min(resolved_threads, std::max(o.pop, 1)) : 1;
+  if (is_sim(o)) (void)evolution_config(o, tc, resolved_threads);  // --threads' range holds as given
   const EvolutionConfig ec = evolution_config(o, tc, threads);
   Workers workers = make_workers(o, threads);  // loads the model: a bad one fails before any write
 
@@ -170,11 +185,12 @@ nlohmann::json run_center(const CenterOptions& given) {
                      "`anv1 nao sim`); " + o.robot + " has none");
   nlohmann::json config = o;
   config["command"] = "center";
-  const RunFolder folder = resumed ? *resumed : RunFolder::create(o.out, config);
+  const RunFolder folder = resumed ? *folder_to_resume : RunFolder::create(o.out, config);
   Anv1Strategy strategy(ac, tc.shape(), o.seed);
   Evolution ev(strategy, task, ec);
 
   RunReport report;
+  report.generations_flag = "--max-generations";
   report.title = "center (" + name_of(o.start) + " start, " + name_of(o.perception) + ")";
   report.fitness_label = "reward (max " + std::to_string(static_cast<int>(tc.max_fitness())) + ")";
   report.extend_summary = [&](nlohmann::json& s) {
@@ -184,6 +200,7 @@ nlohmann::json run_center(const CenterOptions& given) {
     s["reward"] = o.reward;
     s["robot"] = o.robot;
     s["max_fitness"] = tc.max_fitness();
+    s["workers"] = threads;
     s["at_max_final"] = metric(ev.history().back(), "at_max");
     if (!workers.model_card.empty()) s["model"] = workers.model_card;
     // Closing check: the champion from every start, judged by the simulator's ground truth.
@@ -280,7 +297,10 @@ void setup_center(CLI::App& root) {
   add_threads(*c, o->threads);
   add_out(*c, o->out, false, "Run folder (config.json, generations.csv, champion, summary.json, PNG)");
   c->add_option("--resume", o->resume, "Continue the run in this folder from its checkpoint");
-  c->callback([o] { naming_flags(kCenterFlags, [&] { run_center(*o); }); });
+  c->callback([o, c] {
+    o->given = given_flags(*c);
+    naming_flags(kCenterFlags, [&] { run_center(*o); });
+  });
 }
 
 }  // namespace anv1::cli

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 
 #include "enums.hpp"
@@ -31,10 +32,12 @@ struct CenterOptions {
   std::string out;
   std::string resume;
   bool quiet = false;              ///< no line on stdout (reproduce collects the summaries)
+  std::set<std::string> given;     ///< flags given on the command line: with --resume, a setting given is checked
 };
 
 /// config.json's settings of a centering run (with "command" and "version" beside); --resume reads
-/// every one back.
+/// every one back, except --max-generations when given, which sets the new limit (config.json records
+/// it). Another setting given with --resume must match the recorded one.
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CenterOptions, robot, start, seed, pop, hidden, episodes, max_generations,
                                    converge_count, increment_deg, perception, judge, reward, model, image_size)
 

@@ -11,6 +11,7 @@
 #include "enums.hpp"
 #include "flappy.hpp"
 #include "flappy_run.hpp"
+#include "run_folder.hpp"
 
 namespace anv1::cli {
 
@@ -85,7 +86,7 @@ void setup_train(CLI::App& flappy) {
                     train_help("--hidden", "Hidden neurons (default or 0: the paper's, 50 for anv1, 7 for batchu)",
                                [](auto& o) { o.hidden = kBadInt; }));
   train->add_option("--generations", t->generations,
-                    train_help("--generations", "Generations to run (may be raised on --resume)",
+                    train_help("--generations", "Generations to run (with --resume: the new limit; without, the run's own)",
                                [](auto& o) { o.generations = kBadInt; }))
       ->capture_default_str();
   add_seed(*train, t->seed);
@@ -112,7 +113,10 @@ void setup_train(CLI::App& flappy) {
   add_out(*train, t->out, false, "Run folder (must not hold a run yet)");
   train->add_option("--resume", t->resume, "Continue the run in this folder from its checkpoint");
   train->add_flag("--quiet", t->quiet, "Do not print the summary");
-  train->callback([t] { naming_flags(kTrainFlags, [&] { run_flappy_train(*t); }); });
+  train->callback([t, train] {
+    t->given = given_flags(*train);
+    naming_flags(kTrainFlags, [&] { run_flappy_train(*t); });
+  });
 }
 
 void setup_play(CLI::App& flappy) {

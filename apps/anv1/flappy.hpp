@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 
 #include "anv1/env/flappy_game.hpp"
@@ -38,9 +39,11 @@ struct FlappyTrainOptions {
   std::string out;
   std::string resume;
   bool quiet = false;  ///< do not print the summary
+  std::set<std::string> given;  ///< flags given on the command line: with --resume, a setting given is checked
 };
 /// config.json's settings of a training run (with "command", "network", "game" and "version" beside);
-/// --resume reads them back, all but generations, which the command line may raise.
+/// --resume reads them back: a run continues as configured, unless --generations is given, which raises
+/// the limit (and config.json then records it). Another setting given with --resume must match.
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FlappyTrainOptions, algo, pop, hidden, generations, seed, max_frames,
                                    mutation_magnitude, init_scale, resistance_floor, crossover)
 /// Runs (or resumes) a training run; returns summary.json's content. Bad input: ConfigError (a value out of

@@ -41,9 +41,20 @@ nlohmann::json config_json(const FlappyTrainOptions& o, const FlappyRun& run) {
 nlohmann::json run_flappy_train(const FlappyTrainOptions& given) {
   FlappyTrainOptions o = given;
   const std::optional<RunFolder> resumed = resume_folder(o.out, o.resume);
+  std::optional<RunFolder> folder_to_resume = resumed;
   if (resumed) {
+    // A setting given with --resume that the run was not started with is refused, not ignored.
+    refuse_conflicts(*resumed, given, given.given,
+                     {{"--algo", "algo"}, {"--pop", "pop"}, {"--hidden", "hidden"}, {"--seed", "seed"},
+                      {"--max-frames", "max_frames"}, {"--mutation-magnitude", "mutation_magnitude"},
+                      {"--init-scale", "init_scale"}, {"--resistance-floor", "resistance_floor"},
+                      {"--crossover", "crossover"}});
     o = resumed_options(*resumed, "flappy train", o);
-    o.generations = given.generations;  // may be raised on resume
+    // The run continues as configured; an explicit --generations raises (or sets) the limit.
+    if (given.given.count("--generations")) {
+      o.generations = given.generations;
+      folder_to_resume->config["generations"] = o.generations;
+    }
     o.out = o.resume;
   }
   if (o.out.empty()) throw UsageError("--out DIR is required (or --resume DIR)");
@@ -53,7 +64,7 @@ nlohmann::json run_flappy_train(const FlappyTrainOptions& given) {
   std::unique_ptr<Strategy> strategy = run.make_strategy();
   FlappyTask task(run.game, strategy->shape());
 
-  const RunFolder folder = resumed ? *resumed : RunFolder::create(o.out, config_json(o, run));
+  const RunFolder folder = resumed ? *folder_to_resume : RunFolder::create(o.out, config_json(o, run));
   Evolution ev(*strategy, task, run.evolution);
   RunReport report;
   report.title = "flappy " + name_of(o.algo) + " " + strategy->shape().describe() + " seed " + std::to_string(o.seed);

@@ -5,9 +5,12 @@
 
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "anv1/evolve/loop.hpp"
 #include "cli.hpp"
@@ -19,13 +22,33 @@ struct RunFolder {
   std::filesystem::path dir;
   nlohmann::json config;  ///< as written to config.json: every resolved value, plus "version"
 
-  /// A new run: refuses a folder that already holds one (UsageError), creates it, writes config.json.
+  /// A new run: refuses a folder that already holds one or any file a run writes (UsageError), so that
+  /// nothing is overwritten; removes dead processes' temporaries; creates it, writes config.json.
   static RunFolder create(const std::filesystem::path& dir, nlohmann::json config);
-  /// An existing run, for --resume: needs config.json and checkpoint.bin (UsageError otherwise).
+  /// An existing run, for --resume: needs config.json (UsageError otherwise). Without checkpoint.bin
+  /// (killed in generation 0) the run starts over from generation 0 in the folder. Removes temporaries
+  /// that killed processes left behind.
   static RunFolder open(const std::filesystem::path& dir);
 
   std::filesystem::path checkpoint() const { return dir / "checkpoint.bin"; }
+  /// Whether a generation completed (checkpoint.bin exists): resume from it, else start at generation 0.
+  bool has_checkpoint() const;
+  /// Rewrites config.json from `config` (a resumed run whose generation limit was raised records it).
+  void save_config() const;
 };
+
+/// Removes the atomic-write temporaries in `dir` (".<name>.tmp.<pid>" or ".<name>.tmp.<pid>.<n>") whose
+/// process no longer exists: a killed process leaves its temporary behind for good. Returns how many.
+int remove_stale_temporaries(const std::filesystem::path& dir);
+
+/// The flags given on the command line (CLI11 counted them), by their long name ("--pop").
+std::set<std::string> given_flags(const CLI::App& app);
+
+/// For a resumed run: refuses (UsageError) a flag in `given` that `flag_keys` maps to a config.json key
+/// whose recorded value differs from `options[key]` ("--pop 20 conflicts with the run in DIR, started
+/// with pop = 50"), since --resume continues a run as it was started.
+void refuse_conflicts(const RunFolder& folder, const nlohmann::json& options, const std::set<std::string>& given,
+                      const std::map<std::string, std::string>& flag_keys);
 
 /// For `--resume DIR`: refuses an --out other than DIR and opens DIR, whose config.json values replace
 /// the command line's. Empty when `resume` is empty (a new run).
@@ -56,13 +79,16 @@ Options resumed_options(const RunFolder& folder, const std::string& command, Opt
 /// What run_in_folder draws and writes beyond the generic columns.
 struct RunReport {
   std::string title;                 ///< learning-curve title
+  std::string generations_flag = "--generations";  ///< the flag that sets the generation limit
   std::string fitness_label = "fitness";
   /// Adds task-specific keys to summary.json after the run.
   std::function<void(nlohmann::json& summary)> extend_summary;
 };
 
 /// Runs (or resumes, when `resume`) `ev` to its stop, keeping the folder's CSV and checkpoint current
-/// after every generation, with a progress line on a terminal. Returns summary.json's content.
+/// after every generation, with a progress line on a terminal. Returns summary.json's content. On resume,
+/// refuses (UsageError) a generation limit below the generations already run, then rewrites config.json
+/// (folder.config) so that it records the limit the run continues under.
 nlohmann::json run_in_folder(Evolution& ev, const RunFolder& folder, bool resume, const RunReport& report);
 
 /// Draws best and normalized score per generation from a history.

@@ -1,0 +1,190 @@
+// Items 5-8, 10 (temporaries), 17, 18, 24, 25 and the run-folder part of 9: run folders resume as
+// configured, refuse what they would ignore or overwrite, and never end in a folder nothing can continue.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_case.hpp"
+
+namespace anv1::robustness {
+
+namespace {
+
+// A small, fast Flappy run; `extra` adds flags.
+std::string train(const fs::path& dir, const std::string& extra) {
+  return "flappy train --pop 6 --max-frames 100 --threads 1 --quiet --out '" + dir.string() + "' " + extra;
+}
+
+nlohmann::json json_of(const fs::path& p) { return nlohmann::json::parse(read_file(p)); }
+
+// Data rows of a generations.csv.
+int csv_rows(const fs::path& p) { return line_count(read_file(p)) - 1; }
+
+// The CSV without its last (wall-clock seconds) column, which no rerun reproduces.
+std::string csv_without_seconds(const fs::path& p) {
+  std::string in = read_file(p), out;
+  std::size_t start = 0;
+  while (start < in.size()) {
+    std::size_t end = in.find('\n', start);
+    if (end == std::string::npos) end = in.size();
+    const std::string line = in.substr(start, end - start);
+    out += line.substr(0, line.rfind(',')) + "\n";
+    start = end + 1;
+  }
+  return out;
+}
+
+// Pretends the run in `dir` was started with a limit of `generations` and killed where it stopped.
+void raise_recorded_limit(const fs::path& dir, const std::string& key, int generations) {
+  nlohmann::json c = json_of(dir / "config.json");
+  c[key] = generations;
+  atomic_write_file(dir / "config.json", c.dump(2));
+}
+
+// A pid no process has: a child that has exited and been reaped.
+pid_t dead_pid() {
+  const pid_t pid = ::fork();
+  if (pid == 0) ::_exit(0);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return pid;
+}
+
+}  // namespace
+
+// Item 5: a 6-generation run killed at 2 continues to 6 (not to the default 75 nor one generation).
+TEST(RunFolders, ResumeWithoutGenerationsContinuesAsConfigured) {
+  Scratch s;
+  const fs::path dir = s.path / "run";
+  ASSERT_EQ(run_cli(train(dir, "--generations 2")).code, 0);
+  raise_recorded_limit(dir, "generations", 6);
+  const CliResult r = run_cli("flappy train --quiet --resume '" + dir.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(csv_rows(dir / "generations.csv"), 6);
+  EXPECT_EQ(json_of(dir / "summary.json")["generations"], 6);
+  EXPECT_EQ(json_of(dir / "config.json")["generations"], 6);
+}
+
+// Item 5: an explicit --generations extends the run and config.json records the new limit.
+TEST(RunFolders, ResumeWithGenerationsExtendsAndRecordsIt) {
+  Scratch s;
+  const fs::path dir = s.path / "run";
+  ASSERT_EQ(run_cli(train(dir, "--generations 2")).code, 0);
+  ASSERT_EQ(run_cli("flappy train --quiet --resume '" + dir.string() + "' --generations 4").code, 0);
+  EXPECT_EQ(csv_rows(dir / "generations.csv"), 4);
+  EXPECT_EQ(json_of(dir / "config.json")["generations"], 4);
+  // Resumed again without the flag, it is done: the recorded limit is 4, not the default 75.
+  ASSERT_EQ(run_cli("flappy train --quiet --resume '" + dir.string() + "'").code, 0);
+  EXPECT_EQ(csv_rows(dir / "generations.csv"), 4);
+}
+
+// Item 5: a limit below the generations already run is refused, and the folder is left as it was.
+TEST(RunFolders, ResumeRefusesALimitBelowTheGenerationsRun) {
+  Scratch s;
+  const fs::path dir = s.path / "run";
+  ASSERT_EQ(run_cli(train(dir, "--generations 3")).code, 0);
+  const std::string before = tree_hash(dir);
+  expect_one_line_error(run_cli("flappy train --resume '" + dir.string() + "' --generations 2"), 2,
+                        "--generations 2 is below the 3 generations");
+  EXPECT_EQ(tree_hash(dir), before);
+}
+
+// Item 5: `center --resume --max-generations N` sets the new limit (it used to be ignored).
+TEST(RunFolders, CenterResumeHonoursMaxGenerations) {
+  Scratch s;
+  const fs::path dir = s.path / "center";
+  const std::string common = "center --perception oracle --pop 4 --converge-count 4 --threads 1 ";
+  ASSERT_EQ(run_cli(common + "--max-generations 1 --out '" + dir.string() + "'").code, 0);
+  if (json_of(dir / "summary.json")["converged"].get<bool>()) GTEST_SKIP() << "converged in generation 0";
+  const CliResult r = run_cli("center --resume '" + dir.string() + "' --max-generations 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const int gens = json_of(dir / "summary.json")["generations"].get<int>();
+  EXPECT_EQ(gens, 2);
+  EXPECT_EQ(json_of(dir / "config.json")["max_generations"], 2);
+}
+
+// Item 6: --seed, --pop, --algo given with --resume that differ from the run's are refused, not ignored.
+TEST(RunFolders, ResumeRefusesConflictingSettings) {
+  Scratch s;
+  const fs::path dir = s.path / "run";
+  ASSERT_EQ(run_cli(train(dir, "--generations 1 --seed 3")).code, 0);
+  const std::string before = tree_hash(dir), resume = "flappy train --resume '" + dir.string() + "' ";
+  expect_one_line_error(run_cli(resume + "--seed 4"), 2, "--seed 4 conflicts with the run");
+  expect_one_line_error(run_cli(resume + "--pop 20"), 2, "started with pop = 6");
+  expect_one_line_error(run_cli(resume + "--algo batchu"), 2, "--algo batchu conflicts");
+  EXPECT_EQ(tree_hash(dir), before);
+  // The same value is no conflict.
+  EXPECT_EQ(run_cli(resume + "--seed 3 --pop 6 --quiet").code, 0);
+}
+
+// Item 7: a run killed in generation 0 (config.json, no checkpoint) resumes from generation 0 and gives
+// the uninterrupted run's numbers.
+TEST(RunFolders, RunKilledInGenerationZeroResumes) {
+  Scratch s;
+  const fs::path a = s.path / "a", b = s.path / "b";
+  ASSERT_EQ(run_cli(train(a, "--generations 2")).code, 0);
+  ASSERT_EQ(run_cli(train(b, "--generations 2")).code, 0);
+  for (const char* f : {"checkpoint.bin", "generations.csv", "champion.genome", "summary.json", "learning_curve.png"})
+    fs::remove(b / f);
+  expect_one_line_error(run_cli(train(b, "--generations 2")), 2, "use --resume");
+  const CliResult r = run_cli("flappy train --quiet --resume '" + b.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(csv_without_seconds(a / "generations.csv"), csv_without_seconds(b / "generations.csv"));
+}
+
+// Item 7: a bad value is refused before anything is created, so no dead-end folder is left.
+TEST(RunFolders, BadValuesCreateNoFolder) {
+  Scratch s;
+  const fs::path dir = s.path / "none";
+  expect_one_line_error(run_cli("flappy train --threads 100000 --out '" + dir.string() + "'"), 2, "--threads must be in 1..1024");
+  expect_one_line_error(run_cli("reproduce --seeds 2000 --out '" + dir.string() + "'"), 2, "--seeds must be in");
+  expect_one_line_error(run_cli("center --threads 5000 --out '" + dir.string() + "'"), 2,
+                        "--threads must be in 1..1024, got 5000");
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+// Item 9 (run folders): a folder holding a run's output file, even without config.json, is not written to.
+TEST(RunFolders, NewRunRefusesAFolderHoldingOutputs) {
+  Scratch s;
+  const fs::path dir = s.path / "mine";
+  fs::create_directories(dir);
+  atomic_write_file(dir / "summary.json", "{\"mine\": true}\n");
+  const std::string before = tree_hash(dir);
+  expect_one_line_error(run_cli(train(dir, "--generations 1")), 2, "already holds summary.json");
+  expect_one_line_error(
+      run_cli("flappy compare --seeds 1 --generations 1 --pop 4 --max-frames 50 --out '" + dir.string() + "'"), 2,
+      "already holds summary.json");
+  EXPECT_EQ(tree_hash(dir), before);
+}
+
+// Item 10: temporaries of killed writers are removed when a run folder is resumed; a living
+// process's temporary and files that only look alike are kept.
+TEST(RunFolders, ResumeRemovesDeadProcessesTemporaries) {
+  Scratch s;
+  const fs::path dir = s.path / "run";
+  ASSERT_EQ(run_cli(train(dir, "--generations 1")).code, 0);
+  const std::string dead = std::to_string(dead_pid()), alive = std::to_string(::getpid());
+  for (const std::string& f : {".checkpoint.bin.tmp." + dead, ".generations.csv.tmp." + dead + ".7",
+                               ".summary.json.tmp." + alive, ".notes.tmp.x" + dead, "checkpoint.bin.tmp." + dead})
+    atomic_write_file(dir / f, "partial");
+  ASSERT_EQ(run_cli("flappy train --quiet --resume '" + dir.string() + "' --generations 2").code, 0);
+  EXPECT_FALSE(fs::exists(dir / (".checkpoint.bin.tmp." + dead)));
+  EXPECT_FALSE(fs::exists(dir / (".generations.csv.tmp." + dead + ".7")));
+  EXPECT_TRUE(fs::exists(dir / (".summary.json.tmp." + alive)));
+  EXPECT_TRUE(fs::exists(dir / (".notes.tmp.x" + dead)));
+  EXPECT_TRUE(fs::exists(dir / ("checkpoint.bin.tmp." + dead)));
+}
+
+// Item 17: a centering run uses min(--threads, population) workers, not one world per thread asked for.
+TEST(RunFolders, CenterWorkersAreAtMostThePopulation) {
+  Scratch s;
+  const fs::path dir = s.path / "center";
+  const CliResult r = run_cli("center --perception oracle --pop 4 --converge-count 4 --max-generations 1 "
+                              "--threads 1024 --out '" + dir.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json_of(dir / "summary.json")["workers"], 4);
+}
+
+}  // namespace anv1::robustness
