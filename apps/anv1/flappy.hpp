@@ -90,6 +90,12 @@ struct FlappyCompareOptions {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FlappyCompareOptions, seeds, first_seed, generations, pop, max_frames,
                                    anv1_mutation_magnitude, anv1_init_scale, anv1_resistance_floor,
                                    baseline_crossover)
+/// The smallest comparison whose summary judges the paper's claim (ratio >= 1.7): the paper's population
+/// and generations over at least 10 seeds. Below it summary.json's claim_met is null ("not assessed").
+inline constexpr int kClaimMinSeeds = 10;
+inline constexpr int kClaimMinPop = 50;
+inline constexpr int kClaimMinGenerations = 75;
+
 /// Checks every setting of a comparison (ConfigError naming the library field, or --seeds) without
 /// running or writing anything; run_flappy_compare does the same first.
 void check_flappy_compare(const FlappyCompareOptions& o);

@@ -146,11 +146,24 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& o) {
   const std::pair<double, double> boot = bootstrap_median_interval(ratios, 0.05, 0.95, 10000, 0xb007);
   const double seeds_anv1_ahead =
       static_cast<double>(std::count_if(ratios.begin(), ratios.end(), [](double r) { return r > 1.0; })) / ratios.size();
+  // The paper's claim is about its own experiment's size; a smaller comparison (a smoke test, one seed,
+  // a population of 2) neither meets nor misses it.
+  const bool assessed = o.seeds >= kClaimMinSeeds && o.pop >= kClaimMinPop && o.generations >= kClaimMinGenerations;
+  const nlohmann::json claim_met = assessed ? nlohmann::json(ratio >= 1.7) : nlohmann::json(nullptr);
+  const std::string assessment =
+      assessed ? "assessed: at least " + std::to_string(kClaimMinSeeds) + " seeds, population " +
+                     std::to_string(kClaimMinPop) + ", " + std::to_string(kClaimMinGenerations) + " generations"
+               : "not assessed: " + std::to_string(o.seeds) + " seed(s), population " + std::to_string(o.pop) + ", " +
+                     std::to_string(o.generations) + " generations; the claim needs at least " +
+                     std::to_string(kClaimMinSeeds) + " seeds, population " + std::to_string(kClaimMinPop) + " and " +
+                     std::to_string(kClaimMinGenerations) + " generations (the paper's experiment)";
   nlohmann::json summary = {
       {"ratio", ratio},
       {"ratio_definition", "median over seeds of (ANv1 / baseline) normalized score (mean fitness) at the final generation"},
       {"paper_claim", "ratio >= 1.7 (the paper reports 1.7x to 7.1x)"},
-      {"claim_met", ratio >= 1.7},
+      {"claim_met", claim_met},
+      {"claim_assessed", assessed},
+      {"claim_assessment", assessment},
       {"ratio_min", *std::min_element(ratios.begin(), ratios.end())},
       {"ratio_max", *std::max_element(ratios.begin(), ratios.end())},
       {"ratio_over_all_generations", quantile(ratios_all_generations, 0.5)},
@@ -175,7 +188,7 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& o) {
   write_json(dir / "summary.json", summary);
   if (!o.quiet)
     std::printf("%s\n", nlohmann::json{{"ratio", ratio},
-                                       {"claim_met", ratio >= 1.7},
+                                       {"claim_met", claim_met},
                                        {"anv1_final_median", quantile(finals[0], 0.5)},
                                        {"batchu_final_median", quantile(finals[1], 0.5)},
                                        {"out", dir.string()}}

@@ -168,6 +168,8 @@ nlohmann::json run_center_suite(const ReproduceOptions& o, const std::filesystem
 void run_reproduce(const ReproduceOptions& o) {
   namespace fs = std::filesystem;
   // Every experiment's settings checked before the first is run or anything written.
+  if (o.skip_flappy && o.skip_center)
+    throw UsageError("--skip-flappy with --skip-center leaves no experiment to run; give at most one");
   check_flappy_compare(flappy_options(o, o.out));
   require_at_least("--center-seeds", o.center_seeds, 1);
   check_center(center_options(o, StartSide::Left, 0, o.out));
@@ -186,7 +188,8 @@ void run_reproduce(const ReproduceOptions& o) {
     md << "## Flappy Bird: ANv1 against the Batchu 2017 baseline\n\n"
        << "ANv1 3-50-1, baseline 3-7-1, population 50, " << o.flappy_generations << " generations, "
        << o.flappy_seeds << " seeds. Paper: ANv1's normalized generational score 1.7x to 7.1x the baseline's.\n\n"
-       << "Measured: median ratio at the final generation **" << fmt("%.2f", fs_.value("ratio", 0.0)) << "x**.\n\n"
+       << "Measured: median ratio at the final generation **" << fmt("%.2f", fs_.value("ratio", 0.0)) << "x**; the paper's claim "
+       << fs_.value("claim_assessment", std::string()) << ".\n\n"
        << "![normalized score per generation](flappy/compare.png)\n\n";
   }
   if (!o.skip_center) {

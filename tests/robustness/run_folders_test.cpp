@@ -188,3 +188,31 @@ TEST(RunFolders, CenterWorkersAreAtMostThePopulation) {
 }
 
 }  // namespace anv1::robustness
+
+namespace anv1::robustness {
+
+// Item 25: with both experiments skipped there is nothing to reproduce: refused, nothing created.
+TEST(RunFolders, ReproduceRefusesSkippingEverything) {
+  Scratch s;
+  const fs::path dir = s.path / "r";
+  expect_one_line_error(run_cli("reproduce --skip-flappy --skip-center --out '" + dir.string() + "'"), 2,
+                        "leaves no experiment to run");
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+// Item 25: a comparison far smaller than the paper's neither meets nor misses its claim.
+TEST(RunFolders, SmallComparisonDoesNotAssessTheClaim) {
+  Scratch s;
+  const fs::path dir = s.path / "cmp";
+  const CliResult r =
+      run_cli("flappy compare --seeds 1 --generations 2 --pop 2 --max-frames 50 --threads 1 --out '" + dir.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json summary = json_of(dir / "summary.json");
+  EXPECT_TRUE(summary["claim_met"].is_null()) << summary["claim_met"];
+  EXPECT_EQ(summary["claim_assessed"], false);
+  EXPECT_NE(summary["claim_assessment"].get<std::string>().find("not assessed: 1 seed(s), population 2"),
+            std::string::npos);
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["claim_met"].is_null()) << r.out;
+}
+
+}  // namespace anv1::robustness
