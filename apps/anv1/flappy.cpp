@@ -122,11 +122,12 @@ void setup_train(CLI::App& flappy) {
 void setup_play(CLI::App& flappy) {
   auto p = std::make_shared<FlappyPlayOptions>();
   CLI::App* play = flappy.add_subcommand(
-      "play", "Replay a genome on the pipes of generation G of a run with seed S; prints its score as JSON");
+      "play", "Replay a genome on the pipes of generation G of a run with seed S (a run's champion.genome: by default "
+      "the game the champion scored in); prints its score as JSON");
   play->add_option("--genome", p->genome, "Genome file (e.g. DIR/champion.genome)")->required();
   add_seed(*play, p->seed);
   play->add_option("--generation", p->generation,
-                   play_help("--generation", "Which generation's pipes (with --seed)", [](auto& o) { o.generation = kBadInt; }))
+                   play_help("--generation", "Which generation's pipes (with --seed; default for a run's champion: its generation)", [](auto& o) { o.generation = kBadInt; }))
       ->capture_default_str();
   play->add_option("--max-frames", p->max_frames, play_help("--max-frames", "Frame cap", [](auto& o) { o.max_frames = kBadInt; }))
       ->capture_default_str();
@@ -134,7 +135,10 @@ void setup_play(CLI::App& flappy) {
   play->add_option("--frames", p->frames, "Write PNG frames into this folder (not with --video)");
   play->add_option("--scale", p->scale, play_help("--scale", "Enlarge the 288x512 screen", [](auto& o) { o.scale = kBadInt; }))
       ->capture_default_str();
-  play->callback([p] { naming_flags(kPlayFlags, [&] { run_flappy_play(*p); }); });
+  play->callback([p, play] {
+    p->given = given_flags(*play);
+    naming_flags(kPlayFlags, [&] { run_flappy_play(*p); });
+  });
 }
 
 void setup_compare(CLI::App& flappy) {

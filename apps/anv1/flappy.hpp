@@ -54,7 +54,9 @@ nlohmann::json run_flappy_train(const FlappyTrainOptions& o);
 inline constexpr int kFlappyMaxSeeds = 1000;
 inline constexpr int kFlappyMaxScale = 8;
 
-/// `anv1 flappy play`: one genome on the pipes of generation `generation` of a run with seed `seed`.
+/// `anv1 flappy play`: one genome on the pipes of generation `generation` of a run with seed `seed`. For a
+/// run's champion.genome (a training run folder's), --seed, --generation and --max-frames not given are
+/// the run's: the champion replays the very game it scored its fitness on.
 struct FlappyPlayOptions {
   std::string genome;
   std::uint64_t seed = 1;
@@ -64,6 +66,7 @@ struct FlappyPlayOptions {
   std::string frames;  ///< folder for PNG frames (must not hold frames)
   int scale = 1;
   bool quiet = false;
+  std::set<std::string> given;  ///< flags given on the command line; the others may come from the run
 };
 /// Checks the values of `o` (ConfigError naming FlappyConfig.max_frames, --generation or --scale;
 /// UsageError for --video with --frames) without reading or writing a file; returns the game to play.

@@ -23,8 +23,36 @@ FlappyConfig check_flappy_play(const FlappyPlayOptions& o) {
   return game;
 }
 
-nlohmann::json run_flappy_play(const FlappyPlayOptions& o) {
+namespace {
+
+// For DIR/champion.genome of a finished training run: the options with the run's seed, max frames and
+// champion generation where the command line gave none, and where they came from ("" when nothing did).
+std::string champion_game(FlappyPlayOptions& o) {
   namespace fs = std::filesystem;
+  const fs::path genome(o.genome), dir = genome.parent_path();
+  if (genome.filename() != "champion.genome") return "";
+  std::error_code ec;
+  if (!fs::is_regular_file(dir / "config.json", ec) || !fs::is_regular_file(dir / "summary.json", ec)) return "";
+  try {
+    const nlohmann::json config = read_json(dir / "config.json"), summary = read_json(dir / "summary.json");
+    if (config.value("command", "") != "flappy train") return "";
+    if (!o.given.count("--seed")) o.seed = config.at("seed").get<std::uint64_t>();
+    if (!o.given.count("--max-frames")) o.max_frames = config.at("max_frames").get<int>();
+    if (!o.given.count("--generation")) o.generation = summary.at("champion_generation").get<int>();
+  } catch (const std::exception& e) {
+    throw UsageError("cannot read the run of '" + o.genome + "' (give --seed and --generation): " + e.what());
+  }
+  return o.given.count("--seed") && o.given.count("--max-frames") && o.given.count("--generation")
+             ? ""
+             : (dir / "summary.json").string();
+}
+
+}  // namespace
+
+nlohmann::json run_flappy_play(const FlappyPlayOptions& given) {
+  namespace fs = std::filesystem;
+  FlappyPlayOptions o = given;
+  const std::string game_from = champion_game(o);
   const FlappyConfig game = check_flappy_play(o);
   GenomeFile g;
   try {
@@ -58,6 +86,7 @@ nlohmann::json run_flappy_play(const FlappyPlayOptions& o) {
                       {"fitness", out.fitness[0]},
                       {"death", flappy_death_name(out.deaths[0])},
                       {"frame_cap_reached", out.deaths[0] == FlappyDeath::None}};
+  if (!game_from.empty()) j["game_from"] = game_from;
   if (rec) j["rendered_frames"] = rec->frames();
   if (!o.video.empty()) j["video"] = o.video;
   if (!o.frames.empty()) j["frames_dir"] = o.frames;

@@ -36,6 +36,13 @@ nlohmann::json config_json(const FlappyTrainOptions& o, const FlappyRun& run) {
   return j;
 }
 
+// `s` as one shell word: a path with spaces or quotes pastes back as it is.
+std::string shell_quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
 }  // namespace
 
 nlohmann::json run_flappy_train(const FlappyTrainOptions& given) {
@@ -77,8 +84,9 @@ nlohmann::json run_flappy_train(const FlappyTrainOptions& given) {
     for (const auto& r : ev.history()) best_pipes = std::max(best_pipes, metric(r, "best_pipes"));
     s["best_pipes_any_generation"] = best_pipes;
     s["max_frames"] = o.max_frames;
-    s["replay"] = "anv1 flappy play --genome " + (folder.dir / "champion.genome").string() + " --seed " +
-                  std::to_string(o.seed) + " --generation " + std::to_string(ev.champion_generation());
+    s["replay"] = "anv1 flappy play --genome " + shell_quoted((folder.dir / "champion.genome").string()) +
+                  " --seed " + std::to_string(o.seed) + " --generation " + std::to_string(ev.champion_generation()) +
+                  " --max-frames " + std::to_string(o.max_frames);
   };
   nlohmann::json summary = run_in_folder(ev, folder, resumed.has_value(), report);
   if (!o.quiet) std::printf("%s\n", summary.dump().c_str());

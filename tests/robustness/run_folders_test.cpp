@@ -216,3 +216,29 @@ TEST(RunFolders, SmallComparisonDoesNotAssessTheClaim) {
 }
 
 }  // namespace anv1::robustness
+
+namespace anv1::robustness {
+
+// Item 24: a run's champion.genome replays, by default, the game it scored in; summary.json's replay
+// command (quoted, so a folder with a space pastes back) plays the same game.
+TEST(RunFolders, PlayReplaysTheChampionsOwnGame) {
+  Scratch s;
+  const fs::path dir = s.path / "my run";
+  // Seed 2's champion comes from generation 5 and scores 32 on generation 0's pipes.
+  ASSERT_EQ(run_cli("flappy train --pop 10 --generations 6 --max-frames 1000 --seed 2 --threads 1 --quiet --out '" +
+                    dir.string() + "'").code, 0);
+  const nlohmann::json summary = json_of(dir / "summary.json");
+  ASSERT_GT(summary["champion_generation"].get<int>(), 0) << "pick a run whose champion is not generation 0's";
+  const CliResult r = run_cli("flappy play --genome '" + (dir / "champion.genome").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json played = nlohmann::json::parse(r.out);
+  EXPECT_EQ(played["fitness"].get<double>(), summary["champion_fitness"].get<double>()) << r.out;
+  EXPECT_EQ(played["generation"], summary["champion_generation"]);
+  const std::string replay = summary["replay"].get<std::string>();
+  ASSERT_EQ(replay.rfind("anv1 ", 0), 0u) << replay;
+  const CliResult again = run_cli(replay.substr(5));
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_EQ(nlohmann::json::parse(again.out)["fitness"], played["fitness"]);
+}
+
+}  // namespace anv1::robustness
