@@ -1,6 +1,10 @@
 #include "flappy_run.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <string>
+
+#include "cli.hpp"
 
 namespace anv1::cli {
 
@@ -12,6 +16,33 @@ FlappyConfig flappy_game_config(int max_frames) {
   c.validate();
   return c;
 }
+
+double flappy_run_memory(long long params, int pop) {
+  const double population = static_cast<double>(params) * pop * sizeof(float);
+  return kFlappyPopulationCopies * population + kFlappyBytesPerBird * pop;
+}
+
+namespace {
+
+std::string gigabytes(double bytes) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f GiB", bytes / static_cast<double>(1ULL << 30));
+  return b;
+}
+
+// Refuses a run whose population could not be held: the numbers, before anything is allocated.
+void check_run_memory(const MlpShape& shape, int pop) {
+  const long long params = shape.num_params();
+  const double need = flappy_run_memory(params, pop);
+  if (need <= kFlappyMaxRunBytes) return;
+  throw UsageError("a " + shape.describe() + " network (" + std::to_string(params) + " parameters) with --pop " +
+                   std::to_string(pop) + " needs about " + gigabytes(need) + " (the population is " +
+                   gigabytes(static_cast<double>(params) * pop * sizeof(float)) + ", held up to " +
+                   std::to_string(static_cast<int>(kFlappyPopulationCopies)) +
+                   " times), over the limit of " + gigabytes(kFlappyMaxRunBytes) + "; lower --pop or --hidden");
+}
+
+}  // namespace
 
 FlappyRun flappy_run(const FlappyTrainOptions& o, int threads) {
   FlappyRun r;
@@ -35,6 +66,7 @@ FlappyRun flappy_run(const FlappyTrainOptions& o, int threads) {
   r.evolution.threads = threads;
   r.evolution.max_generations = o.generations;
   r.evolution.validate();
+  check_run_memory(r.shape, o.pop);
   return r;
 }
 

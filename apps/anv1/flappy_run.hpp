@@ -34,9 +34,22 @@ struct FlappyRun {
   std::unique_ptr<Strategy> make_strategy() const;
 };
 
+/// Most memory one Flappy run may need, bytes (8 GiB): a run estimated above it is refused up front
+/// (flappy_run_memory) rather than ending in std::bad_alloc.
+inline constexpr double kFlappyMaxRunBytes = 8.0 * (1ULL << 30);
+/// Evaluation memory per bird (its Box2D body, fixture and outcome), bytes: a generous measure.
+inline constexpr double kFlappyBytesPerBird = 1024.0;
+/// Copies of the population a run holds at its peak: the population, the next one while breeding, and
+/// the checkpoint's serialised state, writer and container.
+inline constexpr double kFlappyPopulationCopies = 5.0;
+
+/// Estimated peak memory of a run with `params` parameters per genome and `pop` individuals, bytes.
+double flappy_run_memory(long long params, int pop);
+
 /// The settings of a run of `o` on `threads` evaluation threads (o.hidden 0 = the paper's). Throws the
 /// library's ConfigError (Anv1Config.population, MlpShape.sizes[1], EvolutionConfig.max_generations, ...)
-/// for a bad value, before any population is drawn.
+/// for a bad value, before any population is drawn; UsageError (with the numbers) when the run's estimated
+/// memory exceeds kFlappyMaxRunBytes.
 FlappyRun flappy_run(const FlappyTrainOptions& o, int threads);
 
 }  // namespace anv1::cli

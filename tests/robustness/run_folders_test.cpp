@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <sys/wait.h>
 
+#include <chrono>
 #include <nlohmann/json.hpp>
 
 #include "cli_case.hpp"
@@ -239,6 +240,24 @@ TEST(RunFolders, PlayReplaysTheChampionsOwnGame) {
   const CliResult again = run_cli(replay.substr(5));
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_EQ(nlohmann::json::parse(again.out)["fitness"], played["fitness"]);
+}
+
+}  // namespace anv1::robustness
+
+namespace anv1::robustness {
+
+// Item 18: a population too large to hold is refused up front with the numbers, not a bare bad_alloc,
+// and nothing is created.
+TEST(RunFolders, TrainRefusesAPopulationTooLargeForMemory) {
+  Scratch s;
+  const fs::path dir = s.path / "big";
+  const auto t0 = std::chrono::steady_clock::now();
+  const CliResult r = run_cli("flappy train --hidden 4096 --pop 100000 --out '" + dir.string() + "'");
+  expect_one_line_error(r, 2, "a 3-4096-1");
+  EXPECT_NE(r.err.find("20481 parameters) with --pop 100000 needs about 38.2 GiB"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("over the limit of 8.0 GiB"), std::string::npos) << r.err;
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(10)) << "allocated before refusing?";
+  EXPECT_FALSE(fs::exists(dir));
 }
 
 }  // namespace anv1::robustness
