@@ -1,6 +1,8 @@
 // LocNet's dataset: determinism across threads, class balance, the border rule, adversarial pairs,
 // labels that match the rendered pixels, and the files written.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -94,6 +96,30 @@ TEST(Dataset, InvalidSettingsWriteNothing) {
   c.mjcf_xml = "<mujoco><worldbody>";
   EXPECT_THROW(anv1::render_dataset(c), anv1::MujocoError);
   EXPECT_FALSE(fs::exists(c.out));
+}
+
+// A run killed before labels.csv, rerun with a smaller count: only the rerun's images remain (issue
+// item 10), with the killed writers' temporaries gone and the user's other files kept.
+TEST(Dataset, RerunOfAKilledDatasetLeavesNoStaleImages) {
+  DatasetConfig c = small("killed", 6);
+  anv1::render_dataset(c);
+  const fs::path out(c.out);
+  for (const char* f : {"labels.csv", "dataset.json", "contact_sheet.png"}) fs::remove(out / f);
+  const pid_t dead = ::fork();
+  if (dead == 0) ::_exit(0);
+  int status = 0;
+  ::waitpid(dead, &status, 0);
+  const std::string tmp = ".000004.png.tmp." + std::to_string(dead), alive = ".000001.png.tmp." + std::to_string(::getppid());
+  anv1::atomic_write_file(out / tmp, "partial");
+  anv1::atomic_write_file(out / alive, "being written");
+  anv1::atomic_write_file(out / "notes.txt", "mine");
+  c.count = 3;
+  anv1::render_dataset(c);
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(out)) names.insert(e.path().filename().string());
+  EXPECT_EQ(names, (std::set<std::string>{"000000.png", "000001.png", "000002.png", "labels.csv", "dataset.json",
+                                          "contact_sheet.png", "notes.txt", alive}));
+  EXPECT_EQ(lines(out / "labels.csv").size(), 4u);
 }
 
 TEST(Dataset, RefusesAFolderThatHoldsADataset) {

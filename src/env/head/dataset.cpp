@@ -1,7 +1,10 @@
 #include "anv1/env/head_dataset.hpp"
 
+#include <signal.h>
+
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -93,6 +96,38 @@ std::string sample_file(long index) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%06ld.png", index);
   return buf;
+}
+
+// The index of a sample image's name (sample_file), or -1 for any other name.
+long sample_index(const std::string& name) {
+  if (name.size() < 10 || name.compare(name.size() - 4, 4, ".png") != 0) return -1;
+  const std::string digits = name.substr(0, name.size() - 4);
+  if (digits.size() > 18 || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return -1;
+  return std::stol(digits);
+}
+
+// A folder without labels.csv holds, at most, an unfinished dataset (a killed run). Its rerun rewrites
+// images 0..count-1; the killed run's images past `count`, and the temporaries its writers left
+// (".<image>.tmp.<pid>[.<n>]" of a process that no longer exists), would stay mixed in: remove them.
+void remove_unfinished_dataset(const std::filesystem::path& out, long count) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (fs::directory_iterator it(out, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    std::error_code rm;
+    if (sample_index(name) >= count) {
+      fs::remove(it->path(), rm);
+      continue;
+    }
+    const std::size_t tmp = name.find(".png.tmp.");
+    if (name[0] != '.' || tmp == std::string::npos) continue;
+    const std::string pid_text = name.substr(tmp + 9, name.find('.', tmp + 9) - (tmp + 9));
+    if (pid_text.empty() || pid_text.size() > 9 ||
+        !std::all_of(pid_text.begin(), pid_text.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      continue;
+    if (::kill(static_cast<pid_t>(std::stol(pid_text)), 0) != 0 && errno == ESRCH) fs::remove(it->path(), rm);
+  }
 }
 
 }  // namespace
@@ -223,6 +258,7 @@ DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(l
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw std::runtime_error("cannot create '" + c.out + "': " + ec.message());
+  remove_unfinished_dataset(out, c.count);
 
   const auto t0 = std::chrono::steady_clock::now();
   DatasetSummary sum;
