@@ -176,8 +176,13 @@ void setup_compare(CLI::App& flappy) {
                   "Baseline crossover: aliased (the original code as written: child 2 = a copy of parent 2; the "
                   "baseline the paper ran) or intended (swap W0 both ways)");
   add_threads(*cmp, c->threads);
-  add_out(*cmp, c->out, true, "Output folder (must not hold a comparison yet)");
-  cmp->callback([c] { naming_flags(kCompareFlags, [&] { run_flappy_compare(*c); }); });
+  add_out(*cmp, c->out, false, "Output folder (must not hold a comparison yet)");
+  cmp->add_option("--resume", c->resume, "Continue the comparison in this folder: finished runs are kept, the "
+                                         "others continue from their checkpoints");
+  cmp->callback([c, cmp] {
+    c->given = given_flags(*cmp);
+    naming_flags(kCompareFlags, [&] { run_flappy_compare(*c); });
+  });
 }
 
 }  // namespace

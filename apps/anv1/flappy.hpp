@@ -87,9 +87,12 @@ struct FlappyCompareOptions {
   double anv1_resistance_floor = 0.0;              ///< ANv1: lowest mutation resistance (the paper's: none)
   LayerSwapMode baseline_crossover = LayerSwapMode::Aliased;  ///< baseline: Aliased is the original code as written
   std::string out;
+  std::string resume;  ///< continue the comparison in this folder: finished runs are kept, the others resume
   bool quiet = false;
+  std::set<std::string> given;  ///< flags given on the command line: with --resume, a setting given is checked
 };
-/// config.json's settings of a comparison (with "command", the two hidden sizes and "version" beside).
+/// config.json's settings of a comparison (with "command", the two hidden sizes and "version" beside);
+/// --resume reads them back. Each run checkpoints into <algo>_seed<N>.checkpoint.bin beside its CSV.
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FlappyCompareOptions, seeds, first_seed, generations, pop, max_frames,
                                    anv1_mutation_magnitude, anv1_init_scale, anv1_resistance_floor,
                                    baseline_crossover)

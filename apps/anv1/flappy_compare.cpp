@@ -60,15 +60,28 @@ std::vector<CompareRun> compare_runs(const FlappyCompareOptions& o) {
 
 void check_flappy_compare(const FlappyCompareOptions& o) { (void)compare_runs(o); }
 
-nlohmann::json run_flappy_compare(const FlappyCompareOptions& o) {
+nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
+  FlappyCompareOptions o = given;
+  const std::optional<RunFolder> resumed = resume_folder(o.out, o.resume);
+  if (resumed) {
+    // A setting given with --resume that the comparison was not started with is refused, not ignored.
+    refuse_conflicts(*resumed, given, given.given,
+                     {{"--seeds", "seeds"}, {"--first-seed", "first_seed"}, {"--generations", "generations"},
+                      {"--pop", "pop"}, {"--max-frames", "max_frames"},
+                      {"--anv1-mutation-magnitude", "anv1_mutation_magnitude"},
+                      {"--anv1-init-scale", "anv1_init_scale"}, {"--anv1-resistance-floor", "anv1_resistance_floor"},
+                      {"--baseline-crossover", "baseline_crossover"}});
+    o = resumed_options(*resumed, "flappy compare", o);
+    o.out = o.resume;
+  }
   const std::vector<CompareRun> runs = compare_runs(o);
-  if (o.out.empty()) throw UsageError("--out DIR is required");
+  if (o.out.empty()) throw UsageError("--out DIR is required (or --resume DIR)");
   ThreadPool pool(std::min<int>(resolve_threads(o.threads), static_cast<int>(runs.size())));
   nlohmann::json config = o;
   config["command"] = "flappy compare";
   config["anv1_hidden"] = paper_hidden(StrategyKind::Anv1);
   config["batchu_hidden"] = paper_hidden(StrategyKind::Batchu);
-  const RunFolder folder = RunFolder::create(o.out, config);
+  const RunFolder folder = resumed ? *resumed : RunFolder::create(o.out, config);
   const fs::path& dir = folder.dir;
 
   // One run per work item, each on one thread (runs are independent; results do not depend on it).
@@ -82,6 +95,11 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& o) {
     std::unique_ptr<Strategy> strategy = run.settings.make_strategy();
     FlappyTask task(run.settings.game, strategy->shape());
     Evolution ev(*strategy, task, run.settings.evolution);
+    // Each run checkpoints every generation, so that --resume continues an interrupted comparison
+    // where each run stopped (a finished run loads as finished).
+    const fs::path checkpoint = dir / (algo + "_seed" + seed + ".checkpoint.bin");
+    if (resumed && fs::exists(checkpoint)) ev.load_checkpoint(checkpoint);
+    ev.add_observer([&](const Evolution& e, const GenerationRecord&) { e.save_checkpoint(checkpoint); });
     ev.run();
     write_generations_csv(dir / (algo + "_seed" + seed + ".csv"), ev.history());
     histories[static_cast<std::size_t>(i)] = ev.history();

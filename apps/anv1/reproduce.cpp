@@ -8,6 +8,8 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <optional>
+#include <set>
 #include <sstream>
 
 #include "anv1/core/files.hpp"
@@ -26,6 +28,8 @@ namespace {
 
 struct ReproduceOptions {
   std::string out;
+  std::string resume;  ///< continue in this folder: finished experiments are kept, the others resume
+  std::set<std::string> given;  ///< flags given on the command line: with --resume, a setting given is checked
   std::uint64_t seed = 1;
   int threads = 0;
   int flappy_seeds = 10;
@@ -83,7 +87,9 @@ nlohmann::json run_center_suite(const ReproduceOptions& o, const std::filesystem
   for (StartSide side : EnumNames<StartSide>::values) {
     const std::string start = name_of(side);
     for (int k = 0; k < o.center_seeds; ++k) {
-      const CenterOptions c = center_options(o, side, k, dir);
+      CenterOptions c = center_options(o, side, k, dir);
+      // On --resume a started run continues (a finished one is kept); the others start.
+      if (!o.resume.empty() && std::filesystem::exists(std::filesystem::path(c.out) / "config.json")) c.resume = c.out;
       nlohmann::json s = run_center(c);
       const bool conv = s["converged"].get<bool>();
       const int g = s["generations"].get<int>();
@@ -165,8 +171,19 @@ nlohmann::json run_center_suite(const ReproduceOptions& o, const std::filesystem
           {"total", total},       {"distribution", distribution}};
 }
 
-void run_reproduce(const ReproduceOptions& o) {
+void run_reproduce(const ReproduceOptions& given) {
   namespace fs = std::filesystem;
+  ReproduceOptions o = given;
+  const std::optional<RunFolder> resumed = resume_folder(o.out, o.resume);
+  if (resumed) {
+    // A setting given with --resume that the run was not started with is refused, not ignored.
+    refuse_conflicts(*resumed, given, given.given,
+                     {{"--seed", "seed"}, {"--seeds", "flappy_seeds"}, {"--generations", "flappy_generations"},
+                      {"--center-seeds", "center_seeds"}, {"--perception", "perception"}});
+    o = resumed_options(*resumed, "reproduce", o);
+    o.out = o.resume;
+  }
+  if (o.out.empty()) throw UsageError("--out DIR is required (or --resume DIR)");
   // Every experiment's settings checked before the first is run or anything written.
   if (o.skip_flappy && o.skip_center)
     throw UsageError("--skip-flappy with --skip-center leaves no experiment to run; give at most one");
@@ -175,7 +192,7 @@ void run_reproduce(const ReproduceOptions& o) {
   check_center(center_options(o, StartSide::Left, 0, o.out));
   nlohmann::json config = o;
   config["command"] = "reproduce";
-  const RunFolder folder = RunFolder::create(o.out, config);
+  const RunFolder folder = resumed ? *resumed : RunFolder::create(o.out, config);
   const fs::path& dir = folder.dir;
   std::ostringstream md;
   md << "# anv1 reproduce: the experiments of Aly & Dugan\n\n"
@@ -183,7 +200,9 @@ void run_reproduce(const ReproduceOptions& o) {
      << "the folders beside this report hold the CSVs, checkpoints and champions.\n\n";
   nlohmann::json summary = {{"version", version()}, {"seed", o.seed}};
   if (!o.skip_flappy) {
-    nlohmann::json fs_ = run_flappy_compare(flappy_options(o, dir));
+    FlappyCompareOptions f = flappy_options(o, dir);
+    if (resumed && fs::exists(fs::path(f.out) / "config.json")) f.resume = f.out;  // started: continue it
+    nlohmann::json fs_ = run_flappy_compare(f);
     summary["flappy"] = fs_;
     md << "## Flappy Bird: ANv1 against the Batchu 2017 baseline\n\n"
        << "ANv1 3-50-1, baseline 3-7-1, population 50, " << o.flappy_generations << " generations, "
@@ -208,7 +227,9 @@ void setup_reproduce(CLI::App& root) {
   auto o = std::make_shared<ReproduceOptions>();
   CLI::App* c = root.add_subcommand("reproduce", "Run the paper's experiments (Flappy comparison, 9 centering runs) "
                                                  "and write a report");
-  add_out(*c, o->out, true, "Folder for the report and every run");
+  add_out(*c, o->out, false, "Folder for the report and every run");
+  c->add_option("--resume", o->resume, "Continue in this folder: finished experiments are kept, the others "
+                                       "continue from their checkpoints");
   add_seed(*c, o->seed);
   add_threads(*c, o->threads);
   constexpr int kBadInt = std::numeric_limits<int>::min();
@@ -231,7 +252,10 @@ void setup_reproduce(CLI::App& root) {
   add_enum_option(*c, "--perception", o->perception, "Centering perception: locnet (the paper) or oracle");
   c->add_flag("--skip-flappy", o->skip_flappy, "Only the centering experiments");
   c->add_flag("--skip-center", o->skip_center, "Only the Flappy comparison");
-  c->callback([o] { naming_flags(kReproduceFlags, [&] { run_reproduce(*o); }); });
+  c->callback([o, c] {
+    o->given = given_flags(*c);
+    naming_flags(kReproduceFlags, [&] { run_reproduce(*o); });
+  });
 }
 
 }  // namespace anv1::cli

@@ -261,3 +261,50 @@ TEST(RunFolders, TrainRefusesAPopulationTooLargeForMemory) {
 }
 
 }  // namespace anv1::robustness
+
+namespace anv1::robustness {
+
+// Item 8: an interrupted comparison (its runs stopped at generation 2 of 3) continues with --resume and
+// gives the uninterrupted comparison's numbers; a run never started starts.
+TEST(RunFolders, CompareResumesAnInterruptedComparison) {
+  Scratch s;
+  const fs::path a = s.path / "a", b = s.path / "b";
+  const std::string common = "flappy compare --seeds 2 --pop 6 --max-frames 200 --threads 2 ";
+  ASSERT_EQ(run_cli(common + "--generations 3 --out '" + a.string() + "'").code, 0);
+  ASSERT_EQ(run_cli(common + "--generations 2 --out '" + b.string() + "'").code, 0);
+  raise_recorded_limit(b, "generations", 3);
+  for (const char* f : {"summary.json", "compare.png", "batchu_seed2.csv", "batchu_seed2.checkpoint.bin"})
+    fs::remove(b / f);
+  expect_one_line_error(run_cli("flappy compare --resume '" + b.string() + "' --pop 8"), 2,
+                        "--pop 8 conflicts with the run");
+  const std::string started = read_file(b / "anv1_seed1.csv");
+  const CliResult r = run_cli("flappy compare --threads 2 --resume '" + b.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  // Continued from its checkpoint, not rerun: its first two rows keep their measured seconds.
+  EXPECT_EQ(read_file(b / "anv1_seed1.csv").substr(0, started.size()), started);
+  for (const char* f : {"anv1_seed1.csv", "anv1_seed2.csv", "batchu_seed1.csv", "batchu_seed2.csv"})
+    EXPECT_EQ(csv_without_seconds(a / f), csv_without_seconds(b / f)) << f;
+  EXPECT_EQ(json_of(a / "summary.json")["ratio"], json_of(b / "summary.json")["ratio"]);
+}
+
+// Item 8: `reproduce --resume DIR` keeps what finished and completes the rest.
+TEST(RunFolders, ReproduceResumesAnInterruptedRun) {
+  Scratch s;
+  const fs::path a = s.path / "a", b = s.path / "b";
+  const std::string common = "reproduce --skip-center --seeds 1 --generations 2 --threads 2 ";
+  ASSERT_EQ(run_cli(common + "--out '" + a.string() + "'").code, 0);
+  ASSERT_EQ(run_cli(common + "--out '" + b.string() + "'").code, 0);
+  for (const char* f : {"summary.json", "report.md", "flappy/summary.json", "flappy/compare.png",
+                        "flappy/batchu_seed1.csv", "flappy/batchu_seed1.checkpoint.bin"})
+    fs::remove(b / f);
+  expect_one_line_error(run_cli(common + "--out '" + b.string() + "'"), 2, "use --resume");
+  expect_one_line_error(run_cli("reproduce --skip-center --seeds 3 --resume '" + b.string() + "'"), 2,
+                        "--seeds 3 conflicts with the run");
+  const CliResult r = run_cli("reproduce --skip-center --threads 2 --resume '" + b.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(b / "report.md"));
+  EXPECT_EQ(csv_without_seconds(a / "flappy/batchu_seed1.csv"), csv_without_seconds(b / "flappy/batchu_seed1.csv"));
+  EXPECT_EQ(json_of(a / "summary.json")["flappy"]["ratio"], json_of(b / "summary.json")["flappy"]["ratio"]);
+}
+
+}  // namespace anv1::robustness
