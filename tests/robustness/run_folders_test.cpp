@@ -143,6 +143,8 @@ TEST(RunFolders, BadValuesCreateNoFolder) {
   expect_one_line_error(run_cli("reproduce --seeds 2000 --out '" + dir.string() + "'"), 2, "--seeds must be in");
   expect_one_line_error(run_cli("center --threads 5000 --out '" + dir.string() + "'"), 2,
                         "--threads must be in 1..1024, got 5000");
+  expect_one_line_error(run_cli("reproduce --threads 5000 --out '" + dir.string() + "'"), 2,
+                        "--threads must be in 1..1024, got 5000");
   EXPECT_FALSE(fs::exists(dir));
 }
 
