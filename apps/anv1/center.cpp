@@ -276,7 +276,8 @@ void setup_center(CLI::App& root) {
                 center_help("--episodes", "Perceive-act steps per individual", [](auto& x) { x.episodes = kBadInt; }))
       ->capture_default_str();
   c->add_option("--max-generations", o->max_generations,
-                center_help("--max-generations", "Give up after this many generations",
+                center_help("--max-generations",
+                            "Give up after this many generations (with --resume: the new limit)",
                             [](auto& x) { x.max_generations = kBadInt; }))
       ->capture_default_str();
   c->add_option("--converge-count", o->converge_count,
