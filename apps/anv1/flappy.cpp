@@ -11,6 +11,7 @@
 #include "enums.hpp"
 #include "flappy.hpp"
 #include "flappy_run.hpp"
+#include "run_folder.hpp"
 
 namespace anv1::cli {
 
@@ -85,7 +86,7 @@ void setup_train(CLI::App& flappy) {
                     train_help("--hidden", "Hidden neurons (default or 0: the paper's, 50 for anv1, 7 for batchu)",
                                [](auto& o) { o.hidden = kBadInt; }));
   train->add_option("--generations", t->generations,
-                    train_help("--generations", "Generations to run (may be raised on --resume)",
+                    train_help("--generations", "Generations to run (with --resume: the new limit; without, the run's own)",
                                [](auto& o) { o.generations = kBadInt; }))
       ->capture_default_str();
   add_seed(*train, t->seed);
@@ -112,17 +113,21 @@ void setup_train(CLI::App& flappy) {
   add_out(*train, t->out, false, "Run folder (must not hold a run yet)");
   train->add_option("--resume", t->resume, "Continue the run in this folder from its checkpoint");
   train->add_flag("--quiet", t->quiet, "Do not print the summary");
-  train->callback([t] { naming_flags(kTrainFlags, [&] { run_flappy_train(*t); }); });
+  train->callback([t, train] {
+    t->given = given_flags(*train);
+    naming_flags(kTrainFlags, [&] { run_flappy_train(*t); });
+  });
 }
 
 void setup_play(CLI::App& flappy) {
   auto p = std::make_shared<FlappyPlayOptions>();
   CLI::App* play = flappy.add_subcommand(
-      "play", "Replay a genome on the pipes of generation G of a run with seed S; prints its score as JSON");
+      "play", "Replay a genome on the pipes of generation G of a run with seed S (a run's champion.genome: by default "
+      "the game the champion scored in); prints its score as JSON");
   play->add_option("--genome", p->genome, "Genome file (e.g. DIR/champion.genome)")->required();
   add_seed(*play, p->seed);
   play->add_option("--generation", p->generation,
-                   play_help("--generation", "Which generation's pipes (with --seed)", [](auto& o) { o.generation = kBadInt; }))
+                   play_help("--generation", "Which generation's pipes (with --seed; default for a run's champion: its generation)", [](auto& o) { o.generation = kBadInt; }))
       ->capture_default_str();
   play->add_option("--max-frames", p->max_frames, play_help("--max-frames", "Frame cap", [](auto& o) { o.max_frames = kBadInt; }))
       ->capture_default_str();
@@ -130,7 +135,10 @@ void setup_play(CLI::App& flappy) {
   play->add_option("--frames", p->frames, "Write PNG frames into this folder (not with --video)");
   play->add_option("--scale", p->scale, play_help("--scale", "Enlarge the 288x512 screen", [](auto& o) { o.scale = kBadInt; }))
       ->capture_default_str();
-  play->callback([p] { naming_flags(kPlayFlags, [&] { run_flappy_play(*p); }); });
+  play->callback([p, play] {
+    p->given = given_flags(*play);
+    naming_flags(kPlayFlags, [&] { run_flappy_play(*p); });
+  });
 }
 
 void setup_compare(CLI::App& flappy) {
@@ -168,8 +176,13 @@ void setup_compare(CLI::App& flappy) {
                   "Baseline crossover: aliased (the original code as written: child 2 = a copy of parent 2; the "
                   "baseline the paper ran) or intended (swap W0 both ways)");
   add_threads(*cmp, c->threads);
-  add_out(*cmp, c->out, true, "Output folder (must not hold a comparison yet)");
-  cmp->callback([c] { naming_flags(kCompareFlags, [&] { run_flappy_compare(*c); }); });
+  add_out(*cmp, c->out, false, "Output folder (must not hold a comparison yet)");
+  cmp->add_option("--resume", c->resume, "Continue the comparison in this folder: finished runs are kept, the "
+                                         "others continue from their checkpoints");
+  cmp->callback([c, cmp] {
+    c->given = given_flags(*cmp);
+    naming_flags(kCompareFlags, [&] { run_flappy_compare(*c); });
+  });
 }
 
 }  // namespace

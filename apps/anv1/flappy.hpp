@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 
 #include "anv1/env/flappy_game.hpp"
@@ -38,9 +39,11 @@ struct FlappyTrainOptions {
   std::string out;
   std::string resume;
   bool quiet = false;  ///< do not print the summary
+  std::set<std::string> given;  ///< flags given on the command line: with --resume, a setting given is checked
 };
 /// config.json's settings of a training run (with "command", "network", "game" and "version" beside);
-/// --resume reads them back, all but generations, which the command line may raise.
+/// --resume reads them back: a run continues as configured, unless --generations is given, which raises
+/// the limit (and config.json then records it). Another setting given with --resume must match.
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FlappyTrainOptions, algo, pop, hidden, generations, seed, max_frames,
                                    mutation_magnitude, init_scale, resistance_floor, crossover)
 /// Runs (or resumes) a training run; returns summary.json's content. Bad input: ConfigError (a value out of
@@ -51,7 +54,9 @@ nlohmann::json run_flappy_train(const FlappyTrainOptions& o);
 inline constexpr int kFlappyMaxSeeds = 1000;
 inline constexpr int kFlappyMaxScale = 8;
 
-/// `anv1 flappy play`: one genome on the pipes of generation `generation` of a run with seed `seed`.
+/// `anv1 flappy play`: one genome on the pipes of generation `generation` of a run with seed `seed`. For a
+/// run's champion.genome (a training run folder's), --seed, --generation and --max-frames not given are
+/// the run's: the champion replays the very game it scored its fitness on.
 struct FlappyPlayOptions {
   std::string genome;
   std::uint64_t seed = 1;
@@ -61,6 +66,7 @@ struct FlappyPlayOptions {
   std::string frames;  ///< folder for PNG frames (must not hold frames)
   int scale = 1;
   bool quiet = false;
+  std::set<std::string> given;  ///< flags given on the command line; the others may come from the run
 };
 /// Checks the values of `o` (ConfigError naming FlappyConfig.max_frames, --generation or --scale;
 /// UsageError for --video with --frames) without reading or writing a file; returns the game to play.
@@ -81,12 +87,21 @@ struct FlappyCompareOptions {
   double anv1_resistance_floor = 0.0;              ///< ANv1: lowest mutation resistance (the paper's: none)
   LayerSwapMode baseline_crossover = LayerSwapMode::Aliased;  ///< baseline: Aliased is the original code as written
   std::string out;
+  std::string resume;  ///< continue the comparison in this folder: finished runs are kept, the others resume
   bool quiet = false;
+  std::set<std::string> given;  ///< flags given on the command line: with --resume, a setting given is checked
 };
-/// config.json's settings of a comparison (with "command", the two hidden sizes and "version" beside).
+/// config.json's settings of a comparison (with "command", the two hidden sizes and "version" beside);
+/// --resume reads them back. Each run checkpoints into <algo>_seed<N>.checkpoint.bin beside its CSV.
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FlappyCompareOptions, seeds, first_seed, generations, pop, max_frames,
                                    anv1_mutation_magnitude, anv1_init_scale, anv1_resistance_floor,
                                    baseline_crossover)
+/// The smallest comparison whose summary judges the paper's claim (ratio >= 1.7): the paper's population
+/// and generations over at least 10 seeds. Below it summary.json's claim_met is null ("not assessed").
+inline constexpr int kClaimMinSeeds = 10;
+inline constexpr int kClaimMinPop = 50;
+inline constexpr int kClaimMinGenerations = 75;
+
 /// Checks every setting of a comparison (ConfigError naming the library field, or --seeds) without
 /// running or writing anything; run_flappy_compare does the same first.
 void check_flappy_compare(const FlappyCompareOptions& o);

@@ -60,15 +60,28 @@ std::vector<CompareRun> compare_runs(const FlappyCompareOptions& o) {
 
 void check_flappy_compare(const FlappyCompareOptions& o) { (void)compare_runs(o); }
 
-nlohmann::json run_flappy_compare(const FlappyCompareOptions& o) {
+nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
+  FlappyCompareOptions o = given;
+  const std::optional<RunFolder> resumed = resume_folder(o.out, o.resume);
+  if (resumed) {
+    // A setting given with --resume that the comparison was not started with is refused, not ignored.
+    refuse_conflicts(*resumed, given, given.given,
+                     {{"--seeds", "seeds"}, {"--first-seed", "first_seed"}, {"--generations", "generations"},
+                      {"--pop", "pop"}, {"--max-frames", "max_frames"},
+                      {"--anv1-mutation-magnitude", "anv1_mutation_magnitude"},
+                      {"--anv1-init-scale", "anv1_init_scale"}, {"--anv1-resistance-floor", "anv1_resistance_floor"},
+                      {"--baseline-crossover", "baseline_crossover"}});
+    o = resumed_options(*resumed, "flappy compare", o);
+    o.out = o.resume;
+  }
   const std::vector<CompareRun> runs = compare_runs(o);
-  if (o.out.empty()) throw UsageError("--out DIR is required");
+  if (o.out.empty()) throw UsageError("--out DIR is required (or --resume DIR)");
   ThreadPool pool(std::min<int>(resolve_threads(o.threads), static_cast<int>(runs.size())));
   nlohmann::json config = o;
   config["command"] = "flappy compare";
   config["anv1_hidden"] = paper_hidden(StrategyKind::Anv1);
   config["batchu_hidden"] = paper_hidden(StrategyKind::Batchu);
-  const RunFolder folder = RunFolder::create(o.out, config);
+  const RunFolder folder = resumed ? *resumed : RunFolder::create(o.out, config);
   const fs::path& dir = folder.dir;
 
   // One run per work item, each on one thread (runs are independent; results do not depend on it).
@@ -82,6 +95,11 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& o) {
     std::unique_ptr<Strategy> strategy = run.settings.make_strategy();
     FlappyTask task(run.settings.game, strategy->shape());
     Evolution ev(*strategy, task, run.settings.evolution);
+    // Each run checkpoints every generation, so that --resume continues an interrupted comparison
+    // where each run stopped (a finished run loads as finished).
+    const fs::path checkpoint = dir / (algo + "_seed" + seed + ".checkpoint.bin");
+    if (resumed && fs::exists(checkpoint)) ev.load_checkpoint(checkpoint);
+    ev.add_observer([&](const Evolution& e, const GenerationRecord&) { e.save_checkpoint(checkpoint); });
     ev.run();
     write_generations_csv(dir / (algo + "_seed" + seed + ".csv"), ev.history());
     histories[static_cast<std::size_t>(i)] = ev.history();
@@ -146,11 +164,24 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& o) {
   const std::pair<double, double> boot = bootstrap_median_interval(ratios, 0.05, 0.95, 10000, 0xb007);
   const double seeds_anv1_ahead =
       static_cast<double>(std::count_if(ratios.begin(), ratios.end(), [](double r) { return r > 1.0; })) / ratios.size();
+  // The paper's claim is about its own experiment's size; a smaller comparison (a smoke test, one seed,
+  // a population of 2) neither meets nor misses it.
+  const bool assessed = o.seeds >= kClaimMinSeeds && o.pop >= kClaimMinPop && o.generations >= kClaimMinGenerations;
+  const nlohmann::json claim_met = assessed ? nlohmann::json(ratio >= 1.7) : nlohmann::json(nullptr);
+  const std::string assessment =
+      assessed ? "assessed: at least " + std::to_string(kClaimMinSeeds) + " seeds, population " +
+                     std::to_string(kClaimMinPop) + ", " + std::to_string(kClaimMinGenerations) + " generations"
+               : "not assessed: " + std::to_string(o.seeds) + " seed(s), population " + std::to_string(o.pop) + ", " +
+                     std::to_string(o.generations) + " generations; the claim needs at least " +
+                     std::to_string(kClaimMinSeeds) + " seeds, population " + std::to_string(kClaimMinPop) + " and " +
+                     std::to_string(kClaimMinGenerations) + " generations (the paper's experiment)";
   nlohmann::json summary = {
       {"ratio", ratio},
       {"ratio_definition", "median over seeds of (ANv1 / baseline) normalized score (mean fitness) at the final generation"},
       {"paper_claim", "ratio >= 1.7 (the paper reports 1.7x to 7.1x)"},
-      {"claim_met", ratio >= 1.7},
+      {"claim_met", claim_met},
+      {"claim_assessed", assessed},
+      {"claim_assessment", assessment},
       {"ratio_min", *std::min_element(ratios.begin(), ratios.end())},
       {"ratio_max", *std::max_element(ratios.begin(), ratios.end())},
       {"ratio_over_all_generations", quantile(ratios_all_generations, 0.5)},
@@ -175,7 +206,7 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& o) {
   write_json(dir / "summary.json", summary);
   if (!o.quiet)
     std::printf("%s\n", nlohmann::json{{"ratio", ratio},
-                                       {"claim_met", ratio >= 1.7},
+                                       {"claim_met", claim_met},
                                        {"anv1_final_median", quantile(finals[0], 0.5)},
                                        {"batchu_final_median", quantile(finals[1], 0.5)},
                                        {"out", dir.string()}}
