@@ -13,6 +13,28 @@ TEST(MlpShape, CountsParametersOfEveryLayer) {
   EXPECT_EQ(s.bias_offset(1), 35);
 }
 
+TEST(MlpShape, OffsetsAreSixtyFourBitBeyondIntRange) {
+  // Not validated (sizes set directly): 3-65536-65536-1 has 4,295,229,441 parameters, more than an int.
+  MlpShape s;
+  s.sizes = {3, 65536, 65536, 1};
+  EXPECT_EQ(s.weight_offset(1), Eigen::Index{65536} * 4);
+  EXPECT_EQ(s.bias_offset(1), Eigen::Index{65536} * 4 + Eigen::Index{65536} * 65536);
+  EXPECT_EQ(s.num_params(), Eigen::Index{65536} * 4 + Eigen::Index{65536} * 65537 + 65537);
+  EXPECT_THROW(s.validate(), std::invalid_argument);  // and over the documented cap
+}
+
+TEST(MlpShape, AnOffsetPastSixtyFourBitsThrowsInsteadOfWrapping) {
+  MlpShape s;
+  s.sizes.assign(40, 1 << 30);  // 39 layers of 2^60 weights each: the sum leaves 64 bits
+  try {
+    (void)s.num_params();
+    FAIL();
+  } catch (const std::overflow_error& e) {
+    EXPECT_NE(std::string(e.what()).find("overflows 64 bits"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)s.weight_offset(41), std::out_of_range);
+}
+
 TEST(MlpShape, RejectsTooFewLayersAndNonPositiveSizes) {
   EXPECT_THROW(MlpShape({3}), std::invalid_argument);
   try {

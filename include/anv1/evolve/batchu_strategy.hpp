@@ -86,8 +86,7 @@ class BatchuStrategy : public Strategy {
   // In the original as written both children hold the same W_layer array, so the row mutations of
   // either land on both: copy the swapped matrix across after each child's mutation.
   void share_swapped_matrix(const Genome& from, Genome& to) const {
-    const int off = shape_.weight_offset(cfg_.swap_layer);
-    const int len = shape_.sizes[cfg_.swap_layer] * shape_.sizes[cfg_.swap_layer + 1];
+    const Eigen::Index off = shape_.weight_offset(cfg_.swap_layer), len = shape_.weight_count(cfg_.swap_layer);
     to.segment(off, len) = from.segment(off, len);
   }
 

@@ -54,8 +54,21 @@ void apply_activation(Activation a, Eigen::MatrixBase<Derived>& x) {
   }
 }
 
-/// The most parameters an MLP may have: 2^28 (1 GiB of float32 per genome), well inside int offsets.
+/// The most parameters an MLP may have: 2^28 (1 GiB of float32 per genome, 1 GiB per individual of a
+/// population). Offsets and sizes are 64-bit (Eigen::Index) and overflow-checked besides, so the cap
+/// bounds memory, not arithmetic.
 inline constexpr std::int64_t kMaxMlpParams = std::int64_t{1} << 28;
+
+namespace detail {
+/// a * b + c in Eigen::Index; throws std::overflow_error instead of wrapping.
+inline Eigen::Index checked_mul_add(Eigen::Index a, Eigen::Index b, Eigen::Index c) {
+  Eigen::Index ab = 0, sum = 0;
+  if (__builtin_mul_overflow(a, b, &ab) || __builtin_add_overflow(ab, c, &sum))
+    throw std::overflow_error("MlpShape: parameter offset overflows 64 bits (" + std::to_string(a) + " * " +
+                              std::to_string(b) + " + " + std::to_string(c) + ")");
+  return sum;
+}
+}  // namespace detail
 
 /// Layer sizes and activations of a fixed-topology MLP, e.g. {3, 50, 1}.
 struct MlpShape {
@@ -69,7 +82,7 @@ struct MlpShape {
     validate();
   }
   /// Throws ConfigError unless there are >= 2 layers of 1..65536 units each and at most
-  /// kMaxMlpParams parameters in all (counted in 64 bits, so the int offsets below cannot overflow).
+  /// kMaxMlpParams parameters in all (counted in 64 bits).
   void validate() const {
     require(sizes.size() >= 2, "MlpShape.sizes", "at least 2 layers (input, output)",
             std::to_string(sizes.size()) + " layers");
@@ -84,16 +97,25 @@ struct MlpShape {
   int inputs() const { return sizes.front(); }
   int outputs() const { return sizes.back(); }
   int num_layers() const { return static_cast<int>(sizes.size()) - 1; }  ///< weight layers
-  /// Offset of W_l in the genome.
-  int weight_offset(int l) const {
-    int off = 0;
-    for (int k = 0; k < l; ++k) off += sizes[k + 1] * (sizes[k] + 1);
+  /// Offset of W_l in the genome, l in 0..num_layers() (num_layers() gives num_params()). 64-bit and
+  /// overflow-checked, so even a shape that skipped validate() cannot wrap into a short buffer.
+  Eigen::Index weight_offset(int l) const {
+    if (l < 0 || l > num_layers())
+      throw std::out_of_range("MlpShape: layer " + std::to_string(l) + " not in 0.." + std::to_string(num_layers()));
+    Eigen::Index off = 0;
+    for (int k = 0; k < l; ++k) off = detail::checked_mul_add(sizes[k + 1], Eigen::Index{sizes[k]} + 1, off);
     return off;
   }
+  /// Number of weights in W_l, sizes[l+1] * sizes[l].
+  Eigen::Index weight_count(int l) const {
+    if (l < 0 || l >= num_layers())
+      throw std::out_of_range("MlpShape: layer " + std::to_string(l) + " not in 0.." + std::to_string(num_layers() - 1));
+    return detail::checked_mul_add(sizes[l + 1], sizes[l], 0);
+  }
   /// Offset of b_l in the genome.
-  int bias_offset(int l) const { return weight_offset(l) + sizes[l + 1] * sizes[l]; }
+  Eigen::Index bias_offset(int l) const { return detail::checked_mul_add(1, weight_offset(l), weight_count(l)); }
   /// Total number of parameters (weights and biases).
-  int num_params() const { return weight_offset(num_layers()); }
+  Eigen::Index num_params() const { return weight_offset(num_layers()); }
   /// "3-50-1 sigmoid/sigmoid".
   std::string describe() const {
     std::string s;
@@ -118,7 +140,7 @@ class Mlp {
   explicit Mlp(MlpShape shape) : shape_(std::move(shape)) {
     shape_.validate();
     int widest = 0;
-    for (int n : shape_.sizes) widest = std::max(widest, n);
+    for (int n : shape_.sizes) widest = std::max(widest, n);  // validate() bounds each size to 1..65536
     a_.resize(widest);
     b_.resize(widest);
   }

@@ -54,8 +54,7 @@ inline std::pair<Genome, Genome> layer_swap_crossover(const MlpShape& shape, con
   if (layer < 0 || layer >= shape.num_layers())
     throw std::invalid_argument("layer_swap_crossover: layer must be in 0.." + std::to_string(shape.num_layers() - 1) +
                                 ", got " + std::to_string(layer));
-  const int off = shape.weight_offset(layer);
-  const int n = shape.sizes[layer] * shape.sizes[layer + 1];
+  const Eigen::Index off = shape.weight_offset(layer), n = shape.weight_count(layer);
   Genome c1 = a, c2 = b;
   c1.segment(off, n) = b.segment(off, n);
   if (mode == LayerSwapMode::Intended) c2.segment(off, n) = a.segment(off, n);
@@ -103,7 +102,7 @@ inline int mutate_rows(const MlpShape& shape, Genome& g, double probability, dou
     for (int j = 0; j < n_in; ++j) {
       if (!rng.bernoulli(probability)) continue;
       auto d = static_cast<float>(rng.uniform(-magnitude, magnitude));
-      g.segment(shape.weight_offset(l) + j * n_out, n_out).array() += d;
+      g.segment(shape.weight_offset(l) + Eigen::Index{j} * n_out, n_out).array() += d;
       ++sites;
     }
     for (int k = 0; k < n_out; ++k) {
@@ -136,10 +135,10 @@ inline Genome random_genome(const MlpShape& shape, const InitConfig& init, Rng& 
   for (int l = 0; l < shape.num_layers(); ++l) {
     const int n_in = shape.sizes[l], n_out = shape.sizes[l + 1];
     const double limit = init.kind == InitKind::GlorotUniform ? std::sqrt(6.0 / (n_in + n_out)) : init.scale;
-    for (int i = 0; i < n_in * n_out; ++i)
-      g[shape.weight_offset(l) + i] = static_cast<float>(rng.uniform(-limit, limit));
+    const Eigen::Index w0 = shape.weight_offset(l), nw = shape.weight_count(l), b0 = shape.bias_offset(l);
+    for (Eigen::Index i = 0; i < nw; ++i) g[w0 + i] = static_cast<float>(rng.uniform(-limit, limit));
     if (init.kind == InitKind::Uniform)
-      for (int k = 0; k < n_out; ++k) g[shape.bias_offset(l) + k] = static_cast<float>(rng.uniform(-limit, limit));
+      for (int k = 0; k < n_out; ++k) g[b0 + k] = static_cast<float>(rng.uniform(-limit, limit));
   }
   return g;
 }
