@@ -50,7 +50,11 @@ void save_learning_curve(const std::vector<GenerationRecord>& history, const std
 
 nlohmann::json run_in_folder(Evolution& ev, const RunFolder& folder, bool resume, const RunReport& report) {
   if (resume) {
-    ev.load_checkpoint(folder.checkpoint());
+    try {
+      ev.load_checkpoint(folder.checkpoint());  // validated whole before the CSV below is rewritten
+    } catch (const FormatError& e) {
+      throw UsageError(e.what());  // a corrupted or inconsistent checkpoint is bad input, like a bad genome
+    }
     // The CSV may hold a row the checkpoint does not (killed between the two writes): rewrite it.
     write_generations_csv(folder.dir / "generations.csv", ev.history());
   }

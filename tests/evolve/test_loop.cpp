@@ -185,6 +185,70 @@ TEST(Evolution, CorruptedTruncatedOrForeignCheckpointsAreRejectedAndChangeNothin
   EXPECT_THROW(ev4.load_checkpoint(dir / "good"), FormatError);
 }
 
+TEST(Evolution, ACheckpointWithAValidChecksumButBrokenInvariantsIsRefusedAndChangesNothing) {
+  anv1::test::TempDir scratch;
+  const fs::path& dir = scratch.path;
+  Anv1Strategy s({}, MlpShape({3, 4, 1}), 5);
+  ToyTask task;
+  EvolutionConfig cfg;
+  cfg.seed = 5;
+  Evolution ev(s, task, cfg);
+  for (int g = 0; g < 3; ++g) ev.step();
+  const CheckpointState good = ev.checkpoint_state();
+
+  Anv1Strategy s2({}, MlpShape({3, 4, 1}), 5);
+  Evolution fresh(s2, task, cfg);
+  const std::string strategy_before = s2.state();
+  auto expect_rejected = [&](const std::string& needle, const std::function<void(CheckpointState&)>& edit) {
+    CheckpointState st = good;
+    edit(st);
+    write_container_file(dir / "bad", kCheckpointKind, encode_checkpoint_payload(st));
+    try {
+      fresh.load_checkpoint(dir / "bad");
+      ADD_FAILURE() << "accepted: " << needle;
+    } catch (const FormatError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(s2.state() == strategy_before) << "the strategy changed: " << needle;
+    EXPECT_TRUE(fresh.history().empty()) << needle;
+    EXPECT_FALSE(fresh.done()) << needle;
+  };
+  expect_rejected("has a champion but no history", [](CheckpointState& st) {
+    st.history.clear();  // the crash: an empty history marked converged
+    st.converged = true;
+    st.stop_reason = "7 of 15 at the maximum";
+  });
+  expect_rejected("stopped ('target fitness reached') before any generation", [](CheckpointState& st) {
+    st.history.clear();
+    st.has_champion = false;
+    st.champion = Genome();
+    st.stop_reason = "target fitness reached";
+  });
+  expect_rejected("history record 1 is generation 2", [](CheckpointState& st) { st.history[1].generation = 2; });
+  const int n = s.population_size();
+  expect_rejected("history record 2 has Winner " + std::to_string(n) + ", not in 0.." + std::to_string(n - 1),
+                  [n](CheckpointState& st) { st.history[2].winner = n; });
+  expect_rejected("history record 0 has a non-finite fitness",
+                  [](CheckpointState& st) { st.history[0].mean = std::nan(""); });
+  expect_rejected("mutation resistance outside [0, 1]", [](CheckpointState& st) { st.history[0].resistance = 2; });
+  expect_rejected("history record 1 has metrics [], generation 0 has [calls]",
+                  [](CheckpointState& st) { st.history[1].metrics.clear(); });
+  expect_rejected("history record 2 has metrics [other]",
+                  [](CheckpointState& st) { st.history[2].metrics[0].first = "other"; });
+  expect_rejected("champion is from generation 3, not in 0..2",
+                  [](CheckpointState& st) { st.champion_generation = 3; });
+  expect_rejected("is not the history's best", [](CheckpointState& st) { st.champion_fitness += 1; });
+  expect_rejected("marked converged without a stop reason", [](CheckpointState& st) { st.converged = true; });
+  expect_rejected("strategy state: state is at generation 0, the history has 3 generations",
+                  [&](CheckpointState& st) { st.strategy_state = strategy_before; });
+
+  // The untouched state still loads, so each refusal above is the one edit's.
+  write_container_file(dir / "good", kCheckpointKind, encode_checkpoint_payload(good));
+  fresh.load_checkpoint(dir / "good");
+  EXPECT_EQ(fresh.history().size(), 3u);
+  EXPECT_TRUE(s2.state() == s.state());
+}
+
 TEST(Evolution, TaskReturningNonFiniteFitnessIsAnError) {
   struct NanTask : Task {
     Evaluation evaluate(const Population& p, const EvalContext&) override {

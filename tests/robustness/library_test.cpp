@@ -3,6 +3,7 @@
 // anything is used or rewritten.
 #include "anv1/core/container.hpp"
 #include "anv1/evolve/genome_io.hpp"
+#include "anv1/evolve/loop.hpp"
 #include "cli_case.hpp"
 
 namespace anv1::robustness {
@@ -25,6 +26,48 @@ TEST(LibraryFiles, PlayRefusesAGenomeWhoseShapeOverflowsIntOffsets) {
   expect_one_line_error(r, 2, "huge.genome");
   EXPECT_NE(r.err.find("at most 268435456 parameters"), std::string::npos) << r.err;
   EXPECT_EQ(tree_hash(s.path), before);
+}
+
+TEST(LibraryFiles, ResumeRefusesAConvergedCheckpointWithAnEmptyHistoryAndChangesNothing) {
+  // Valid checksum, no generations, yet marked converged: --resume crashed on history().back() after
+  // it had rewritten generations.csv to a bare header.
+  Scratch s;
+  const fs::path run = s.path / "run";
+  ASSERT_EQ(run_cli("flappy train --out '" + run.string() + "' --generations 2 --pop 4 --threads 1").code, 0);
+  const fs::path ckpt = run / "checkpoint.bin";
+  BinaryReader r(read_container_file(ckpt, kCheckpointKind), "checkpoint");
+  CheckpointState st = decode_checkpoint_payload(r, load_genome(run / "champion.genome").shape.num_params());
+  st.history.clear();
+  st.has_champion = false;
+  st.champion = Genome();
+  st.converged = true;
+  st.stop_reason = "target fitness reached";
+  write_container_file(ckpt, kCheckpointKind, encode_checkpoint_payload(st));
+  const std::string before = tree_hash(run);
+  const std::string csv = read_file(run / "generations.csv");
+
+  const CliResult res = run_cli("flappy train --resume '" + run.string() + "' --generations 3");
+  expect_one_line_error(res, 2, "checkpoint.bin");
+  EXPECT_NE(res.err.find("has stopped ('target fitness reached') before any generation"), std::string::npos)
+      << res.err;
+  EXPECT_EQ(read_file(run / "generations.csv"), csv);
+  EXPECT_EQ(tree_hash(run), before);
+}
+
+TEST(LibraryFiles, ResumeRefusesACheckpointWhoseHistoryIsOutOfOrder) {
+  Scratch s;
+  const fs::path run = s.path / "run";
+  ASSERT_EQ(run_cli("flappy train --out '" + run.string() + "' --generations 2 --pop 4 --threads 1").code, 0);
+  const fs::path ckpt = run / "checkpoint.bin";
+  BinaryReader r(read_container_file(ckpt, kCheckpointKind), "checkpoint");
+  CheckpointState st = decode_checkpoint_payload(r, load_genome(run / "champion.genome").shape.num_params());
+  st.history[1].generation = 0;
+  write_container_file(ckpt, kCheckpointKind, encode_checkpoint_payload(st));
+  const std::string before = tree_hash(run);
+
+  const CliResult res = run_cli("flappy train --resume '" + run.string() + "' --generations 3");
+  expect_one_line_error(res, 2, "history record 1 is generation 0");
+  EXPECT_EQ(tree_hash(run), before);
 }
 
 }  // namespace anv1::robustness

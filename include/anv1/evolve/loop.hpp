@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <iomanip>
@@ -49,6 +50,20 @@ inline double metric(const GenerationRecord& r, const std::string& name) {
   return 0.0;
 }
 
+/// Why `r`'s metrics are not the same names in the same order as `first`'s, or "" when they are.
+/// Every record of one run carries one set of columns (generations.csv, checkpoints).
+inline std::string metrics_mismatch(const GenerationRecord& first, const GenerationRecord& r) {
+  auto names = [](const GenerationRecord& g) {
+    std::string n;
+    for (const auto& m : g.metrics) n += (n.empty() ? "" : ",") + m.first;
+    return "[" + n + "]";
+  };
+  bool same = first.metrics.size() == r.metrics.size();
+  for (std::size_t i = 0; same && i < r.metrics.size(); ++i) same = first.metrics[i].first == r.metrics[i].first;
+  return same ? "" : "has metrics " + names(r) + ", generation " + std::to_string(first.generation) + " has " +
+                         names(first);
+}
+
 /// Loop settings.
 struct EvolutionConfig {
   std::uint64_t seed = 1;       ///< the run's seed, handed to the task (EvalContext::seed)
@@ -70,6 +85,120 @@ inline std::function<bool(const Evaluation&)> stop_when_count_at_least(double va
   return [value, count](const Evaluation& e) {
     return std::count_if(e.fitness.begin(), e.fitness.end(), [value](double f) { return f >= value; }) >= count;
   };
+}
+
+/// What a checkpoint holds besides the strategy's own state (kept as its container bytes).
+struct CheckpointState {
+  std::uint64_t seed = 0;
+  std::vector<GenerationRecord> history;
+  bool has_champion = false;
+  Genome champion;
+  double champion_fitness = -std::numeric_limits<double>::infinity();
+  int champion_generation = -1;
+  std::string stop_reason;  ///< "" while the run goes on
+  bool converged = false;
+  std::string strategy_state;  ///< Strategy::state()
+};
+
+/// A checkpoint's payload (docs/file_formats.md).
+inline std::string encode_checkpoint_payload(const CheckpointState& st) {
+  BinaryWriter w;
+  w.u64(st.seed);
+  w.u64(st.history.size());
+  for (const auto& r : st.history) {
+    w.u32(static_cast<std::uint32_t>(r.generation));
+    w.f64(r.best);
+    w.f64(r.mean);
+    w.f64(r.min);
+    w.u32(static_cast<std::uint32_t>(r.winner));
+    w.f64(r.resistance);
+    w.f64(r.seconds);
+    w.u64(r.metrics.size());
+    for (const auto& m : r.metrics) {
+      w.str(m.first);
+      w.f64(m.second);
+    }
+  }
+  w.u8(st.has_champion);
+  write_genome(w, st.champion);
+  w.f64(st.champion_fitness);
+  w.u32(static_cast<std::uint32_t>(st.champion_generation));
+  w.str(st.stop_reason);
+  w.u8(st.converged);
+  w.str(st.strategy_state);
+  return w.bytes();
+}
+
+/// Reads a checkpoint's payload, a champion of `champion_params` parameters; fails through `r` on its
+/// layout only (checkpoint_problem checks what the values mean).
+inline CheckpointState decode_checkpoint_payload(BinaryReader& r, Eigen::Index champion_params) {
+  auto bounded = [&r](std::uint64_t n, const char* what) {
+    if (n > r.remaining()) r.fail(std::string("implausible ") + what + " count " + std::to_string(n));
+    return static_cast<std::size_t>(n);
+  };
+  CheckpointState st;
+  st.seed = r.u64();
+  st.history.resize(bounded(r.u64(), "history"));
+  for (auto& rec : st.history) {
+    rec.generation = static_cast<int>(r.u32());
+    rec.best = r.f64();
+    rec.mean = r.f64();
+    rec.min = r.f64();
+    rec.winner = static_cast<int>(r.u32());
+    rec.resistance = r.f64();
+    rec.seconds = r.f64();
+    rec.metrics.resize(bounded(r.u64(), "metrics"));
+    for (auto& m : rec.metrics) {
+      m.first = r.str();
+      m.second = r.f64();
+    }
+  }
+  st.has_champion = r.u8() != 0;
+  st.champion = read_genome(r, st.has_champion ? champion_params : 0, "champion");
+  st.champion_fitness = r.f64();
+  st.champion_generation = static_cast<int>(r.u32());
+  st.stop_reason = r.str();
+  st.converged = r.u8() != 0;
+  st.strategy_state = r.str();
+  r.expect_end();
+  return st;
+}
+
+/// Why `st` cannot be the state of a run of `population` individuals, or "" when it can: everything
+/// Evolution::step guarantees (generations 0..n-1 in order, a Winner inside the population, finite
+/// columns, one set of metric names, the champion the best of the history, a stop state the history
+/// allows). Evolution::load_checkpoint refuses a checkpoint with a problem before adopting any of it.
+inline std::string checkpoint_problem(const CheckpointState& st, int population) {
+  const auto& h = st.history;
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    const GenerationRecord& r = h[i];
+    const std::string at = "history record " + std::to_string(i) + " ";
+    if (r.generation != static_cast<int>(i)) return at + "is generation " + std::to_string(r.generation);
+    if (r.winner < 0 || r.winner >= population)
+      return at + "has Winner " + std::to_string(static_cast<std::uint32_t>(r.winner)) + ", not in 0.." +
+             std::to_string(population - 1);
+    if (!std::isfinite(r.best) || !std::isfinite(r.mean) || !std::isfinite(r.min) || r.min > r.best)
+      return at + "has a non-finite fitness or a min above its best";
+    if (!(r.resistance >= 0.0 && r.resistance <= 1.0)) return at + "has a mutation resistance outside [0, 1]";
+    if (!(r.seconds >= 0.0) || !std::isfinite(r.seconds)) return at + "has a negative or non-finite time";
+    if (std::string p = metrics_mismatch(h.front(), r); !p.empty()) return at + p;
+  }
+  if (st.has_champion != !h.empty())
+    return h.empty() ? "has a champion but no history" : "has a history but no champion";
+  if (st.has_champion) {
+    const int g = st.champion_generation;
+    if (g < 0 || g >= static_cast<int>(h.size()))
+      return "champion is from generation " + std::to_string(static_cast<std::uint32_t>(g)) + ", not in 0.." +
+             std::to_string(h.size() - 1);
+    // step() keeps the first generation whose best beats every earlier one.
+    bool best_first = h[static_cast<std::size_t>(g)].best == st.champion_fitness;
+    for (std::size_t i = 0; i < h.size() && best_first; ++i)
+      best_first = static_cast<int>(i) < g ? h[i].best < st.champion_fitness : h[i].best <= st.champion_fitness;
+    if (!best_first) return "champion fitness " + std::to_string(st.champion_fitness) + " is not the history's best";
+  }
+  if (st.converged && st.stop_reason.empty()) return "is marked converged without a stop reason";
+  if (!st.stop_reason.empty() && h.empty()) return "has stopped ('" + st.stop_reason + "') before any generation";
+  return "";
 }
 
 /// Runs a Strategy on a Task. Not copyable; holds references to both, which must outlive it.
@@ -138,83 +267,43 @@ class Evolution {
   const Strategy& strategy() const { return strategy_; }
   const EvolutionConfig& config() const { return cfg_; }
 
+  /// The loop's state as a checkpoint would hold it.
+  CheckpointState checkpoint_state() const {
+    return {cfg_.seed,        history_,    has_champion_, champion_, champion_fitness_, champion_generation_,
+            stop_reason_,     converged_,  strategy_.state()};
+  }
+
   /// Writes loop and strategy state atomically as a checkpoint container (kCheckpointKind).
   void save_checkpoint(const std::filesystem::path& path) const {
-    BinaryWriter w;
-    w.u64(cfg_.seed);
-    w.u64(history_.size());
-    for (const auto& r : history_) {
-      w.u32(static_cast<std::uint32_t>(r.generation));
-      w.f64(r.best);
-      w.f64(r.mean);
-      w.f64(r.min);
-      w.u32(static_cast<std::uint32_t>(r.winner));
-      w.f64(r.resistance);
-      w.f64(r.seconds);
-      w.u64(r.metrics.size());
-      for (const auto& m : r.metrics) {
-        w.str(m.first);
-        w.f64(m.second);
-      }
-    }
-    w.u8(has_champion_);
-    write_genome(w, champion_);
-    w.f64(champion_fitness_);
-    w.u32(static_cast<std::uint32_t>(champion_generation_));
-    w.str(stop_reason_);
-    w.u8(converged_);
-    w.str(strategy_.state());
-    write_container_file(path, kCheckpointKind, w.bytes());
+    write_container_file(path, kCheckpointKind, encode_checkpoint_payload(checkpoint_state()));
   }
 
   /// Restores a checkpoint written by save_checkpoint for the same seed, strategy kind and shape.
-  /// Throws FormatError (and changes nothing) on a missing, truncated, corrupted or mismatched file.
+  /// Throws FormatError (and changes nothing) on a missing, truncated, corrupted or mismatched file, and
+  /// on one whose checksum is valid but whose state breaks an invariant (checkpoint_problem), all
+  /// checked before anything is adopted.
   void load_checkpoint(const std::filesystem::path& path) {
     const std::string what = std::string(kCheckpointKind.name) + " '" + path.string() + "'";
     BinaryReader r(read_container_file(path, kCheckpointKind), what);
-    if (std::uint64_t seed = r.u64(); seed != cfg_.seed)
-      r.fail("was written with seed " + std::to_string(seed) + ", this run has seed " + std::to_string(cfg_.seed));
-    std::vector<GenerationRecord> hist(static_cast<std::size_t>(bounded(r.u64(), r, "history")));
-    for (auto& rec : hist) {
-      rec.generation = static_cast<int>(r.u32());
-      rec.best = r.f64();
-      rec.mean = r.f64();
-      rec.min = r.f64();
-      rec.winner = static_cast<int>(r.u32());
-      rec.resistance = r.f64();
-      rec.seconds = r.f64();
-      rec.metrics.resize(static_cast<std::size_t>(bounded(r.u64(), r, "metrics")));
-      for (auto& m : rec.metrics) {
-        m.first = r.str();
-        m.second = r.f64();
-      }
-    }
-    const bool has_champ = r.u8() != 0;
-    Genome champ = read_genome(r, has_champ ? strategy_.shape().num_params() : 0, "champion");
-    const double champ_fit = r.f64();
-    const auto champ_gen = static_cast<int>(r.u32());
-    std::string reason = r.str();
-    const bool conv = r.u8() != 0;
-    const std::string state = r.str();
-    r.expect_end();
-    // The strategy validates its own part and changes nothing when it throws.
-    strategy_.restore(state, what + ": strategy state");
-    history_ = std::move(hist);
-    has_champion_ = has_champ;
-    champion_ = std::move(champ);
-    champion_fitness_ = champ_fit;
-    champion_generation_ = champ_gen;
-    stop_reason_ = reason;
-    converged_ = conv;
+    CheckpointState st = decode_checkpoint_payload(r, strategy_.shape().num_params());
+    if (st.seed != cfg_.seed)
+      r.fail("was written with seed " + std::to_string(st.seed) + ", this run has seed " + std::to_string(cfg_.seed));
+    if (std::string problem = checkpoint_problem(st, strategy_.population_size()); !problem.empty()) r.fail(problem);
+    // The strategy validates its own part, its generation against the history, and changes nothing
+    // when it throws; it is the last thing that can fail.
+    strategy_.restore(st.strategy_state, what + ": strategy state", st.history.size());
+    history_ = std::move(st.history);
+    has_champion_ = st.has_champion;
+    champion_ = std::move(st.champion);
+    champion_fitness_ = st.champion_fitness;
+    champion_generation_ = st.champion_generation;
+    stop_reason_ = std::move(st.stop_reason);
+    converged_ = st.converged;
     // A run that stopped at its old generation limit may continue under a larger one.
     if (!converged_ && static_cast<int>(history_.size()) < cfg_.max_generations) stop_reason_.clear();
   }
 
  private:
-  static std::uint64_t bounded(std::uint64_t n, BinaryReader& r, const char* what) {
-    if (n > r.remaining()) r.fail(std::string("implausible ") + what + " count " + std::to_string(n));
-    return n;
-  }
   void stop(std::string why, bool success) {
     stop_reason_ = std::move(why);
     converged_ = success;

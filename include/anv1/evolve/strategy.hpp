@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -78,10 +79,12 @@ class Strategy {
     save_extra(w);
     return encode_container(kStrategyStateKind, w.bytes());
   }
-  /// Restores a state() of a strategy of the same kind, shape and population size. Throws FormatError
-  /// starting with `what` otherwise; on any error the strategy is left unchanged.
-  void restore(const std::string& state_bytes, const std::string& what = "strategy state") {
-    restore_payload(decode_container(kStrategyStateKind, state_bytes, what), what);
+  /// Restores a state() of a strategy of the same kind, shape and population size (and, when given,
+  /// generation). Throws FormatError starting with `what` otherwise; on any error the strategy is left
+  /// unchanged.
+  void restore(const std::string& state_bytes, const std::string& what = "strategy state",
+               std::optional<std::uint64_t> expected_generation = std::nullopt) {
+    restore_payload(decode_container(kStrategyStateKind, state_bytes, what), what, expected_generation);
   }
   /// Writes state() to `path` atomically.
   void save(const std::filesystem::path& path) const { atomic_write_file(path, state()); }
@@ -108,7 +111,8 @@ class Strategy {
 
  private:
   // Reads a state payload; every field is validated before anything of this strategy changes.
-  void restore_payload(const std::string& payload, const std::string& what) {
+  void restore_payload(const std::string& payload, const std::string& what,
+                       std::optional<std::uint64_t> expected_generation = std::nullopt) {
     BinaryReader r(payload, what);
     std::string kind = r.str();
     if (kind != name()) r.fail("state is for strategy '" + kind + "', not '" + name() + "'");
@@ -117,6 +121,9 @@ class Strategy {
     const std::uint64_t gen = r.u64();
     if (gen > static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
       r.fail("implausible generation " + std::to_string(gen));
+    if (expected_generation && gen != *expected_generation)
+      r.fail("state is at generation " + std::to_string(gen) + ", the history has " +
+             std::to_string(*expected_generation) + " generations");
     std::uint64_t st[4];
     for (auto& x : st) x = r.u64();
     const std::uint64_t cols = r.u64();
