@@ -283,3 +283,53 @@ TEST(Evolution, GenerationsCsvHasTheDocumentedColumns) {
   EXPECT_EQ(rows, 3);
 }
 
+
+TEST(Evolution, GenerationsCsvRefusesRecordsWhoseMetricsDifferFromTheFirst) {
+  anv1::test::TempDir scratch;
+  const fs::path csv = scratch.path / "g.csv";
+  atomic_write_file(csv, "kept\n");
+  GenerationRecord a, b;
+  a.metrics = {{"at_max", 1}, {"perception_accuracy", 0.5}};
+  b.generation = 1;
+  b.metrics = {{"at_max", 2}};  // a metric left out: its values would shift under the wrong header
+  auto expect_refused = [&](const std::vector<GenerationRecord>& h, const std::string& needle) {
+    try {
+      write_generations_csv(csv, h);
+      ADD_FAILURE() << "written: " << needle;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(read_file(csv), "kept\n");
+  };
+  expect_refused({a, b}, "generation 1 has metrics [at_max], generation 0 has [at_max,perception_accuracy]");
+  b.metrics = {{"perception_accuracy", 0.5}, {"at_max", 2}};  // same names, another order
+  expect_refused({a, b}, "generation 1 has metrics [perception_accuracy,at_max]");
+  b.metrics = a.metrics;
+  write_generations_csv(csv, {a, b});
+  EXPECT_EQ(read_file(csv).substr(0, 52), "generation,best,normalized_score,min,at_max,percepti");
+}
+
+TEST(Evolution, ATaskWhoseMetricsChangeBetweenGenerationsStopsTheRunBeforeItsRecord) {
+  struct FickleTask : Task {
+    int calls = 0;
+    Evaluation evaluate(const Population& p, const EvalContext&) override {
+      Evaluation e;
+      e.fitness.assign(static_cast<std::size_t>(p.cols()), 1.0);
+      e.metrics.emplace_back("at_max", 0);
+      if (calls++ == 0) e.metrics.emplace_back("perception_accuracy", 1);  // only in generation 0
+      return e;
+    }
+  } task;
+  Anv1Strategy s({}, MlpShape({3, 4, 1}), 5);
+  Evolution ev(s, task, {});
+  ev.step();
+  try {
+    ev.step();
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("generation 1 has metrics [at_max], generation 0 has"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(ev.history().size(), 1u);
+  EXPECT_EQ(s.generation(), 1);
+}

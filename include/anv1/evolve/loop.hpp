@@ -228,11 +228,15 @@ class Evolution {
     rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (std::string problem = fitness_problem(ev.fitness, pop.cols()); !problem.empty())
       throw std::runtime_error("the task's evaluation: " + problem);
+    rec.metrics = ev.metrics;
+    // One set of columns per run: a metric that comes and goes would shift generations.csv's columns.
+    if (!history_.empty())
+      if (std::string problem = metrics_mismatch(history_.front(), rec); !problem.empty())
+        throw std::runtime_error("the task's evaluation of generation " + std::to_string(rec.generation) + " " + problem);
     rec.winner = winner_index(ev.fitness);
     rec.best = ev.fitness[static_cast<std::size_t>(rec.winner)];
     rec.min = *std::min_element(ev.fitness.begin(), ev.fitness.end());
     rec.mean = std::accumulate(ev.fitness.begin(), ev.fitness.end(), 0.0) / static_cast<double>(ev.fitness.size());
-    rec.metrics = ev.metrics;
     if (!has_champion_ || rec.best > champion_fitness_) {
       has_champion_ = true;
       champion_ = pop.col(rec.winner);
@@ -324,8 +328,13 @@ class Evolution {
 };
 
 /// Writes the history as CSV, atomically: generation,best,normalized_score,min,<metrics...>,
-/// mutation_resistance,seconds. normalized_score is the mean fitness (the paper's sum / N).
+/// mutation_resistance,seconds. normalized_score is the mean fitness (the paper's sum / N). Throws
+/// std::invalid_argument (and writes nothing) unless every record has the first record's metric names
+/// in its order, since the header is taken from the first.
 inline void write_generations_csv(const std::filesystem::path& path, const std::vector<GenerationRecord>& history) {
+  for (const auto& r : history)
+    if (std::string problem = metrics_mismatch(history.front(), r); !problem.empty())
+      throw std::invalid_argument("write_generations_csv: generation " + std::to_string(r.generation) + " " + problem);
   std::ostringstream out;
   out << std::setprecision(10);
   out << "generation,best,normalized_score,min";
