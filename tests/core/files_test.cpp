@@ -2,8 +2,13 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "anv1/core/files.hpp"
 #include "support/temp_dir.hpp"
@@ -68,4 +73,74 @@ TEST(AtomicWrite, IntoAMissingFolderThrowsAndLeavesNothing) {
   anv1::test::TempDir t;
   EXPECT_THROW(atomic_write_file(t.path / "no" / "x", "y"), std::system_error);
   EXPECT_FALSE(std::filesystem::exists(t.path / "no"));
+}
+
+namespace {
+int open_descriptors() {
+  int n = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator("/proc/self/fd")) ++n;
+  return n;
+}
+std::vector<std::string> names_in(const std::filesystem::path& dir) {
+  std::vector<std::string> v;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) v.push_back(e.path().filename().string());
+  std::sort(v.begin(), v.end());
+  return v;
+}
+}  // namespace
+
+TEST(AtomicWrite, AFailedFsyncClosesTheDescriptorAndRemovesTheTemporary) {
+  anv1::test::TempDir t;
+  atomic_write_file(t.path / "f", "old");
+  const int before = open_descriptors();
+  detail::fsync_for_write = [](int) {
+    errno = EIO;
+    return -1;
+  };
+  for (int i = 0; i < 20; ++i) {
+    try {
+      atomic_write_file(t.path / "f", "new");
+      ADD_FAILURE() << "a failed fsync was not reported";
+    } catch (const std::system_error& e) {
+      EXPECT_EQ(e.code().value(), EIO);
+      EXPECT_NE(std::string(e.what()).find("cannot flush"), std::string::npos) << e.what();
+    }
+  }
+  detail::fsync_for_write = ::fsync;
+  EXPECT_EQ(open_descriptors(), before) << "descriptors leaked by the failed writes";
+  EXPECT_EQ(names_in(t.path), std::vector<std::string>{"f"});  // no temporary left behind
+  EXPECT_EQ(read_file(t.path / "f"), "old");
+}
+
+TEST(AtomicWrite, TemporaryNamesAreUniquePerCallAndCarryThePidAfterTmp) {
+  const auto a = detail::temp_path_for("/x/run/summary.json").filename().string();
+  const auto b = detail::temp_path_for("/x/run/summary.json").filename().string();
+  const std::string prefix = ".summary.json.tmp." + std::to_string(::getpid()) + ".";
+  ASSERT_EQ(a.rfind(prefix, 0), 0u) << a;
+  ASSERT_EQ(b.rfind(prefix, 0), 0u) << b;
+  EXPECT_NE(a, b);
+  EXPECT_EQ(a.find_first_not_of("0123456789", prefix.size()), std::string::npos) << a;  // the counter
+}
+
+TEST(AtomicWrite, TwoThreadsWritingOneFileNeverCollideOnTheTemporary) {
+  // With one temporary name per process the threads truncated and renamed each other's file.
+  anv1::test::TempDir t;
+  const std::string a(64 * 1024, 'a'), b(64 * 1024, 'b');
+  std::atomic<int> errors{0};
+  auto writer = [&](const std::string& content) {
+    for (int i = 0; i < 200; ++i) {
+      try {
+        atomic_write_file(t.path / "f", content);
+      } catch (const std::exception&) {
+        ++errors;
+      }
+    }
+  };
+  std::thread t1(writer, std::cref(a)), t2(writer, std::cref(b));
+  t1.join();
+  t2.join();
+  EXPECT_EQ(errors.load(), 0);
+  const std::string got = read_file(t.path / "f");
+  EXPECT_TRUE(got == a || got == b) << "a mixed or truncated file of " << got.size() << " bytes";
+  EXPECT_EQ(names_in(t.path), std::vector<std::string>{"f"});
 }

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -33,40 +34,54 @@ class FileError : public std::runtime_error {
 
 namespace detail {
 inline std::string errno_text(int err) { return std::generic_category().message(err); }
+
+/// fsync as atomic_write_file calls it; a test swaps in a failing one to prove no descriptor leaks.
+inline int (*fsync_for_write)(int) = ::fsync;
+
+/// Calls made so far, process-wide: with the pid it makes every temporary name unique, across
+/// processes, threads and calls.
+inline std::atomic<std::uint64_t> temp_counter{0};
+
+/// `.<filename>.tmp.<pid>.<counter>` beside `path`. The pid is the field right after ".tmp." (a cleanup
+/// of stale temporaries reads it there).
+inline std::filesystem::path temp_path_for(const std::filesystem::path& path) {
+  const std::filesystem::path dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
+  return dir / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
+                std::to_string(temp_counter.fetch_add(1, std::memory_order_relaxed)));
+}
 }  // namespace detail
 
-/// Replaces `path` with `bytes` atomically: writes a temporary file beside it, fsyncs it, renames it
-/// over the target and fsyncs the folder. A crash at any moment leaves either the old or the new file.
+/// Replaces `path` with `bytes` atomically: writes a temporary file beside it (a name unique to this
+/// call), fsyncs it, renames it over the target and fsyncs the folder. A crash at any moment leaves
+/// either the old or the new file; a failure closes the descriptor and removes the temporary.
 inline void atomic_write_file(const std::filesystem::path& path, const std::string& bytes) {
   namespace fs = std::filesystem;
-  fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
-  fs::path tmp = dir / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()));
+  const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  const fs::path tmp = detail::temp_path_for(path);
   int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw std::system_error(errno, std::generic_category(), "cannot write '" + tmp.string() + "'");
+  // Every failure from here on: close the descriptor (once) and remove the temporary.
+  auto fail = [&](int err, const std::string& what) {
+    if (fd >= 0) ::close(fd);
+    ::unlink(tmp.c_str());
+    throw std::system_error(err, std::generic_category(), what);
+  };
   const char* p = bytes.data();
   std::size_t left = bytes.size();
   while (left > 0) {
     ssize_t n = ::write(fd, p, left);
     if (n < 0) {
       if (errno == EINTR) continue;
-      int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw std::system_error(err, std::generic_category(), "cannot write '" + tmp.string() + "'");
+      fail(errno, "cannot write '" + tmp.string() + "'");
     }
     p += n;
     left -= static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    int err = errno;
-    ::unlink(tmp.c_str());
-    throw std::system_error(err, std::generic_category(), "cannot flush '" + tmp.string() + "'");
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    int err = errno;
-    ::unlink(tmp.c_str());
-    throw std::system_error(err, std::generic_category(), "cannot rename onto '" + path.string() + "'");
-  }
+  if (detail::fsync_for_write(fd) != 0) fail(errno, "cannot flush '" + tmp.string() + "'");
+  const int closed = ::close(fd);
+  fd = -1;  // closed, even when close reports an error
+  if (closed != 0) fail(errno, "cannot flush '" + tmp.string() + "'");
+  if (::rename(tmp.c_str(), path.c_str()) != 0) fail(errno, "cannot rename onto '" + path.string() + "'");
   int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dfd >= 0) {
     ::fsync(dfd);
