@@ -50,12 +50,12 @@ Anv1Config strategy_config(const CenterOptions& o) {
   return c;
 }
 
-EvolutionConfig evolution_config(const CenterOptions& o, const CenterConfig& tc, int threads) {
+EvolutionConfig evolution_config(const CenterOptions& o, const CenterConfig& /*tc: the rule reads its at_max*/, int threads) {
   EvolutionConfig ec;
   ec.seed = o.seed;
   ec.threads = threads;
   ec.max_generations = o.max_generations;
-  ec.stop_when = stop_when_count_at_least(tc.max_fitness(), o.converge_count);
+  ec.stop_when = stop_when_at_max(o.converge_count);  // counts correct steps, not rounded sums
   ec.stop_when_description = std::to_string(o.converge_count) + " of " + std::to_string(o.pop) + " at the maximum";
   ec.validate();
   return ec;

@@ -35,14 +35,14 @@ double reward_center(Cell cell, HeadCommand action) {
   auto col = cell_column(cell);
   if (!col) return 0.0;
   static constexpr HeadCommand kCorrect[3] = {HeadCommand::MoveLeft, HeadCommand::NoMovement, HeadCommand::MoveRight};
-  return action == kCorrect[*col] ? 100.0 : 0.0;
+  return action == kCorrect[*col] ? kFullStepReward : 0.0;
 }
 
 double reward_left_third(Cell cell, HeadCommand action) {
   auto col = cell_column(cell);
   if (!col) return 0.0;
   HeadCommand correct = *col == 0 ? HeadCommand::NoMovement : HeadCommand::MoveRight;
-  return action == correct ? 100.0 : 0.0;
+  return action == correct ? kFullStepReward : 0.0;
 }
 
 Reward parse_reward(const std::string& s) {
@@ -91,9 +91,8 @@ CenterTask::CenterTask(CenterConfig config, WorkerFactory make_worker, int max_w
   config_.validate();
   if (!make_worker_) throw std::invalid_argument("CenterTask: a worker factory is required");
   if (max_workers_ < 1) throw std::invalid_argument("CenterTask: max_workers must be >= 1");
-  RewardFn base = reward_function(config_.reward);
-  const double scale = config_.step_reward / 100.0;
-  reward_ = [base, scale](Cell c, HeadCommand a) { return scale * base(c, a); };
+  reward_ = reward_function(config_.reward);
+  scale_ = config_.step_reward / kFullStepReward;
 }
 
 CenterTask::~CenterTask() = default;
@@ -138,7 +137,9 @@ EpisodeTrace CenterTask::run(CenterWorker& w, const Genome& genome, StartSide st
     if (config_.judge == Judge::Truth && !truth)
       throw std::runtime_error("judging by ground truth needs a simulator; this robot has none");
     if (config_.judge != Judge::Perceived && truth) judged = truth->cell;
-    t.fitness += reward_(judged, action);
+    const double paid = reward_(judged, action);
+    t.fitness += scale_ * paid;
+    t.correct += paid == kFullStepReward;
     t.perceived.push_back(perceived);
     t.truth.push_back(truth ? truth->cell : Cell::None);
     t.actions.push_back(action);
@@ -170,7 +171,7 @@ Evaluation CenterTask::evaluate(const Population& population, const EvalContext&
   int at_max = 0, seen = 0, right = 0;
   for (const auto& t : traces) {
     e.fitness.push_back(t.fitness);
-    at_max += t.fitness >= config_.max_fitness();
+    at_max += t.at_max();
     if (!t.has_truth) continue;  // a robot: nothing to score perception against
     for (std::size_t s = 0; s < t.perceived.size(); ++s) {
       ++seen;
@@ -180,6 +181,14 @@ Evaluation CenterTask::evaluate(const Population& population, const EvalContext&
   e.metrics.emplace_back("at_max", at_max);
   if (seen) e.metrics.emplace_back("perception_accuracy", static_cast<double>(right) / seen);
   return e;
+}
+
+std::function<bool(const Evaluation&)> stop_when_at_max(int count) {
+  return [count](const Evaluation& e) {
+    for (const auto& m : e.metrics)
+      if (m.first == "at_max") return m.second >= count;
+    throw std::logic_error("stop_when_at_max: the evaluation has no at_max metric (not a CenterTask's)");
+  };
 }
 
 bool CenterTask::prepare(int count) {

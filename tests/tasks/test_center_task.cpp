@@ -141,6 +141,39 @@ TEST(CenterTask, StopRuleNeedsKIndividualsAtTheMaximum) {
   EXPECT_TRUE(rule(e));
 }
 
+TEST(CenterTask, EveryStepRewardReachesTheMaximumByCountingCorrectActions) {
+  // 5 x 13.7 sums to 68.49999999999999 < 68.5: compared as a sum, 53 of the values 0.1..199.9 could
+  // never converge. The perfect controller must be at the maximum, and stop the run, for all of them.
+  int below = 0;
+  for (int tenths = 1; tenths <= 1999; ++tenths) {
+    CenterConfig c;
+    c.step_reward = tenths / 10.0;
+    CenterTask t = fake_task(c);
+    Population pop(c.shape().num_params(), 2);
+    pop.col(0) = perfect_controller(c.shape());
+    pop.col(1) = Genome::Zero(c.shape().num_params());
+    ThreadPool pool(1);
+    const Evaluation e = t.evaluate(pop, {1, 0, &pool});
+    below += e.fitness[0] < c.max_fitness();
+    ASSERT_EQ(metric(GenerationRecord{0, 0, 0, 0, 0, 0, 0, e.metrics}, "at_max"), 1) << c.step_reward;
+    ASSERT_TRUE(stop_when_at_max(1)(e)) << c.step_reward;
+    ASSERT_FALSE(stop_when_at_max(2)(e)) << c.step_reward;
+  }
+  EXPECT_GT(below, 0) << "no step reward rounds below its maximum: the case this guards is gone";
+  CenterConfig c;
+  c.step_reward = 13.7;
+  EpisodeTrace tr = fake_task(c).run_episode(perfect_controller(c.shape()), StartSide::Left, 5, 1);
+  EXPECT_LT(tr.fitness, c.max_fitness());
+  EXPECT_EQ(tr.correct, 5);
+  EXPECT_TRUE(tr.at_max());
+}
+
+TEST(CenterTask, TheAtMaxStopRuleRefusesAnEvaluationWithoutTheMetric) {
+  Evaluation e;
+  e.fitness = {500, 500};
+  EXPECT_THROW(stop_when_at_max(1)(e), std::logic_error);
+}
+
 TEST(CenterTask, ValidatesItsConfigAndGenomeLength) {
   CenterConfig c;
   c.episodes = 0;
@@ -190,7 +223,7 @@ SimRun run_sim(Perception p, StartSide start, std::uint64_t seed, int threads) {
   ec.seed = seed;
   ec.threads = threads;
   ec.max_generations = 30;
-  ec.stop_when = stop_when_count_at_least(c.max_fitness(), 7);
+  ec.stop_when = stop_when_at_max(7);
   Evolution ev(s, task, ec);
   ev.run();
   SimRun r;

@@ -50,6 +50,9 @@ const char* judge_name(Judge j);
 /// Reward of taking `action` when the object is in `cell`.
 using RewardFn = std::function<double(Cell cell, HeadCommand action)>;
 
+/// What a reward function pays for a correct action (before CenterConfig::step_reward scales it).
+inline constexpr double kFullStepReward = 100.0;
+
 /// The paper's reward: +100 for the action that moves the object toward the centre column.
 double reward_center(Cell cell, HeadCommand action);
 /// Another behaviour from another reward (the paper's point): keep the object in the left third.
@@ -90,7 +93,8 @@ struct CenterConfig {
   void validate() const;
   /// The control net's shape: 10 -> hidden -> 3, linear outputs (argmax).
   MlpShape shape() const;
-  /// Highest fitness an individual can score (episodes x 100).
+  /// Highest fitness an individual can score (episodes x step_reward). A sum of scaled rewards may
+  /// round below it (5 x 13.7 < 68.5): count EpisodeTrace::correct to know who reached it.
   double max_fitness() const { return episodes * step_reward; }
 };
 
@@ -103,7 +107,14 @@ struct EpisodeTrace {
   Cell final_truth = Cell::None;  ///< ground truth after the last step (None where unknown)
   double final_yaw = 0;
   double fitness = 0;
+  int correct = 0;                ///< steps whose action earned the full reward (kFullStepReward)
+  /// Whether every step was correct: the maximum, counted rather than compared as a float sum.
+  bool at_max() const { return correct == static_cast<int>(actions.size()) && !actions.empty(); }
 };
+
+/// The centering stop rule: at least `count` individuals at the maximum, read from the task's
+/// "at_max" metric (correct actions counted), never from a comparison of fitness sums.
+std::function<bool(const Evaluation&)> stop_when_at_max(int count);
 
 /// The task. Workers are made on first use by `make_worker`, at most one per pool thread and at most
 /// `max_workers` (1 for a physical robot: individuals then run one after another on it).
@@ -114,7 +125,8 @@ class CenterTask : public Task {
   ~CenterTask() override;
 
   /// Fitness of every individual; reset seeds derive from (run seed, generation, individual).
-  /// Metrics: "at_max" (individuals at the maximum), "perception_accuracy" where ground truth exists.
+  /// Metrics: "at_max" (individuals with every step correct), "perception_accuracy" where ground truth
+  /// exists.
   Evaluation evaluate(const Population& population, const EvalContext& ctx) override;
 
   /// Makes the first `count` workers now (connects to a robot, loads models), so that a bad robot URL
@@ -131,7 +143,8 @@ class CenterTask : public Task {
   CenterWorker& worker(int index);
 
   CenterConfig config_;
-  RewardFn reward_;
+  RewardFn reward_;  // unscaled: kFullStepReward for a correct action
+  double scale_ = 1;  // step_reward / kFullStepReward
   WorkerFactory make_worker_;
   int max_workers_;
   std::vector<std::unique_ptr<CenterWorker>> workers_;
