@@ -306,4 +306,16 @@ TEST(Dataset, ContactSheetHasOneTilePerImage) {
   EXPECT_THROW(anv1::contact_sheet(ims, {"a", "b", "c", "d", "e"}, 3, 9), anv1::ConfigError);
 }
 
+TEST(Dataset, ContactSheetRefusesAnImageWhoseBufferIsShorterThanItsSize) {
+  // The tile's buffer is wrapped in a cv::Mat: a short one was read past its end.
+  std::vector<anv1::Image> ims(3, anv1::Image(16, 16, 3));
+  ims[1].data.resize(16 * 16 * 3 - 1);
+  try {
+    anv1::contact_sheet(ims, {"a", "b", "c"}, 3, 2);
+    FAIL();
+  } catch (const anv1::ImageError& e) {
+    EXPECT_EQ(std::string(e.what()), "contact_sheet: image 1: holds 767 bytes, 16x16x3 needs 768");
+  }
+}
+
 }  // namespace

@@ -2,6 +2,8 @@
 // past the parameter cap, a checkpoint whose state is inconsistent) are refused by name, before
 // anything is used or rewritten.
 #include "anv1/core/container.hpp"
+#include "anv1/env/flappy_render.hpp"
+#include "anv1/imageio.hpp"
 #include "anv1/evolve/genome_io.hpp"
 #include "anv1/evolve/loop.hpp"
 #include "cli_case.hpp"
@@ -68,6 +70,32 @@ TEST(LibraryFiles, ResumeRefusesACheckpointWhoseHistoryIsOutOfOrder) {
   const CliResult res = run_cli("flappy train --resume '" + run.string() + "' --generations 3");
   expect_one_line_error(res, 2, "history record 1 is generation 0");
   EXPECT_EQ(tree_hash(run), before);
+}
+
+TEST(LibraryFiles, WritePngAndFlappyRecorderRefuseAFrameWhoseBufferIsShort) {
+  // Both wrap Image::data in a cv::Mat of width x height x channels: a short buffer was read past.
+  Scratch s;
+  Image im(8, 8, 3);
+  im.data.resize(8 * 8 * 3 - 5);
+  try {
+    write_png(im, s.path / "x.png");
+    ADD_FAILURE() << "write_png wrote a short image";
+  } catch (const ImageError& e) {
+    EXPECT_NE(std::string(e.what()).find("holds 187 bytes, 8x8x3 needs 192"), std::string::npos) << e.what();
+  }
+  for (auto kind : {FlappyRecorder::Kind::Frames, FlappyRecorder::Kind::Video}) {
+    const fs::path out = kind == FlappyRecorder::Kind::Frames ? s.path / "frames" : s.path / "v.avi";
+    if (kind == FlappyRecorder::Kind::Frames) fs::create_directories(out);
+    FlappyRecorder rec(out, kind);
+    try {
+      rec.write(im);
+      ADD_FAILURE() << "FlappyRecorder took a short frame";
+    } catch (const ImageError& e) {
+      EXPECT_EQ(std::string(e.what()), "FlappyRecorder: frame: holds 187 bytes, 8x8x3 needs 192");
+    }
+    EXPECT_EQ(rec.frames(), 0);
+  }
+  EXPECT_FALSE(fs::exists(s.path / "x.png"));
 }
 
 }  // namespace anv1::robustness

@@ -103,6 +103,7 @@ FlappyRecorder::~FlappyRecorder() {
 }
 
 void FlappyRecorder::write(const Image& frame) {
+  frame.validate("FlappyRecorder: frame");  // its buffer is wrapped in a cv::Mat below
   if (frame.channels != 3 || frame.empty()) throw std::invalid_argument("FlappyRecorder: frames must be RGB");
   Impl& s = *impl_;
   if (s.frames == 0) {

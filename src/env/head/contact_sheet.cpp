@@ -23,6 +23,7 @@ Image contact_sheet(const std::vector<Image>& images, const std::vector<std::str
   cv::Mat sheet(rows * (th + label_h + pad) + pad, cols * (tw + pad) + pad, CV_8UC3, cv::Scalar(255, 255, 255));
   for (int i = 0; i < n; ++i) {
     const Image& im = images[static_cast<std::size_t>(i)];
+    im.validate("contact_sheet: image " + std::to_string(i));  // its buffer is wrapped below
     if (im.width * scale != tw || im.height * scale != th || im.channels != 3)
       throw std::invalid_argument("contact_sheet: images must share one size and be RGB");
     const Image enlarged = enlarge(im, scale);
