@@ -170,6 +170,26 @@ TEST(HeadWorld, ResetPutsTheObjectInTheStartColumnOfTheMiddleRow) {
   }
 }
 
+TEST(HeadWorld, ResetFailsWhenNoDrawPlacesTheObjectInsteadOfKeepingABadOne) {
+  // A 1 m box at 0.55..0.85 m never fits in the image: reset used to keep the 50th bad draw.
+  HeadWorldConfig c = small_config();
+  anv1::ObjectSpec big;
+  big.half_size = {0.5, 0.5, 0.5};
+  c.object = big;
+  HeadWorld w(c);
+  const anv1::ObjectSpec before = w.object();
+  try {
+    w.reset(anv1::StartSide::Left, 1);
+    FAIL() << "reset kept a placement out of view";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "HeadWorld::reset: no placement for the left start after 50 draws (50 out of view, 0 colliding): "
+              "the object, start_depth_min/max or the scene leave no room");
+  }
+  EXPECT_EQ(w.object().position, before.position);  // the world keeps its last good object
+  EXPECT_EQ(w.object().half_size, before.half_size);
+}
+
 TEST(HeadWorld, CenteringFromLeftTakesOneMoveLeft) {
   // The paper's protocol on the default scene: object left -> Move Left brings it to the centre.
   HeadWorld w;

@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <memory>
+#include <stdexcept>
+#include <string>
 
 #include "anv1/core/rng.hpp"
 #include "anv1/core/validate.hpp"
@@ -132,10 +134,23 @@ void HeadWorld::reset(StartSide start, std::uint64_t seed) {
   Rng rng(derive_seed(seed, {0x5e7, static_cast<std::uint64_t>(s)}));
   ObjectSpec o = I.cfg.object ? *I.cfg.object : random_object(derive_seed(seed, {0x100c}));
   // Middle row; the column of the start side, at a cell's centre plus jitter. A draw whose object
-  // would stick out of the image or touch the scene is re-drawn (same seed, same sequence).
+  // would stick out of the image or touch the scene is re-drawn (same seed, same sequence); when
+  // none of kMaxDraws fits, reset fails rather than keep the last bad placement.
   o.visible = true;
   const CameraPose pose = I.pose();
-  for (int attempt = 0; attempt < 50; ++attempt) {
+  const ObjectSpec before = I.object;
+  constexpr int kMaxDraws = 50;
+  int out_of_view = 0, colliding = 0;
+  for (int attempt = 0;; ++attempt) {
+    if (attempt == kMaxDraws) {
+      I.object = before;
+      I.sync_object();
+      I.forward();
+      throw std::runtime_error(
+          std::string("HeadWorld::reset: no placement for the ") + start_side_name(start) + " start after " +
+          std::to_string(kMaxDraws) + " draws (" + std::to_string(out_of_view) + " out of view, " +
+          std::to_string(colliding) + " colliding): the object, start_depth_min/max or the scene leave no room");
+    }
     const double u = (static_cast<double>(s) + 0.5) / 3.0 + rng.uniform(-1.0, 1.0) * I.cfg.start_jitter;
     const double v = 0.5 + rng.uniform(-1.0, 1.0) * I.cfg.start_jitter;
     const double depth = rng.uniform(I.cfg.start_depth_min, I.cfg.start_depth_max);
@@ -147,7 +162,10 @@ void HeadWorld::reset(StartSide start, std::uint64_t seed) {
       o.yaw = rng.uniform(-kPi, kPi);
     }
     I.object = o;
-    if (project_object().fully_in_view && !object_collides()) break;
+    const bool in_view = project_object().fully_in_view;
+    const bool collides = in_view && object_collides();
+    if (in_view && !collides) break;
+    (in_view ? colliding : out_of_view) += 1;
   }
   I.sync_object();
   I.forward();
