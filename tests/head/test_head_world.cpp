@@ -329,6 +329,31 @@ TEST(HeadWorld, LookSetsBackdropTableAndLight) {
   EXPECT_DOUBLE_EQ(w.look().light_intensity, 1.2);  // a rejected look changes nothing
 }
 
+TEST(HeadWorld, LookRestylesOnlyTheKeyLightAndLeavesTheMjcfsOtherLights) {
+  // A user's MJCF with a second light, dark by its author (no ambient, diffuse or specular): the look
+  // restyled every non-head light, so the dark light lit the scene like the key. It must add nothing,
+  // before (fill first) or after the key in the model, and the key must still follow the look.
+  const std::string key = R"(<light name="key" directional="true" pos="0 0 3" dir="0 0 -1"/>)";
+  const std::string fill =
+      R"(<light name="fill" directional="true" pos="1 1 2" dir="0 -0.3 -1" ambient="0 0 0" diffuse="0 0 0" )"
+      R"(specular="0 0 0"/>)";
+  auto render_with = [&](const std::string& lights, double intensity) {
+    HeadWorldConfig c = small_config();
+    const std::size_t at = c.mjcf_xml.find(key);
+    c.mjcf_xml.replace(at, key.size(), lights);
+    HeadWorld w(c);
+    w.place_object(red_box(1.0, 0.0, 0.5));
+    anv1::SceneLook look;
+    look.light_intensity = intensity;
+    w.set_look(look);
+    return w.render();
+  };
+  const Image alone = render_with(key, 0.7);
+  EXPECT_EQ(render_with(key + fill, 0.7).data, alone.data);
+  EXPECT_EQ(render_with(fill + key, 0.7).data, alone.data);
+  EXPECT_NE(render_with(fill + key, 1.2).data, alone.data);  // the key itself is still restyled
+}
+
 TEST(HeadWorld, EveryShapeAndTextureRenders) {
   HeadWorld w(small_config());
   for (int s = 0; s < anv1::kNumObjectShapes; ++s)

@@ -80,8 +80,7 @@ std::shared_ptr<const HeadModel> HeadModel::load(const std::string& mjcf_xml, co
     if (n && std::strncmp(n, "backdrop", 8) == 0) I.backdrop_geoms.push_back(g);
   }
   if (I.backdrop_geoms.empty()) throw MujocoError("the MJCF (" + what + ") has no 'backdrop*' geom");
-  // The light that SceneLook restyles; its id is not kept, as the renderer restyles every model light.
-  need(mjOBJ_LIGHT, "key");
+  I.key_light = need(mjOBJ_LIGHT, "key");
   I.texture_material[1] = need(mjOBJ_MATERIAL, "mat_checker");
   I.texture_material[2] = need(mjOBJ_MATERIAL, "mat_gradient");
   I.texture_material[3] = need(mjOBJ_MATERIAL, "mat_noise");

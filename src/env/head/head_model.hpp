@@ -20,6 +20,7 @@ struct HeadModel::Impl {
   int camera = -1;
   int object_geom = -1, object_mocap = -1, object_body = -1;
   int table_geom = -1;
+  int key_light = -1;  ///< the light SceneLook restyles; the MJCF's other lights keep their own look
   std::vector<int> backdrop_geoms;
   /// Material per ObjectTexture; -1 for None.
   std::array<int, kNumObjectTextures> texture_material{-1, -1, -1, -1};

@@ -9,6 +9,29 @@
 
 namespace anv1::head_detail {
 
+namespace {
+// The scene's copy of model light `key`, or -1 when it is off. mjvLight names no model light:
+// mjv_updateScene lists the headlight (when active) first, then the model's active lights in model
+// order, with each one's global position and direction, which confirm the match.
+int key_scene_light(const mjModel* m, const mjData* d, const mjvScene& scn, int key) {
+  if (key < 0 || !m->light_active[key]) return -1;
+  int k = m->vis.headlight.active ? 1 : 0;
+  for (int i = 0; i < key; ++i) k += m->light_active[i] ? 1 : 0;
+  auto same = [&](int s) {
+    const mjvLight& L = scn.lights[s];
+    for (int c = 0; c < 3; ++c)
+      if (L.pos[c] != static_cast<float>(d->light_xpos[3 * key + c]) ||
+          L.dir[c] != static_cast<float>(d->light_xdir[3 * key + c]))
+        return false;
+    return !L.headlight;
+  };
+  if (k < scn.nlight && same(k)) return k;
+  for (int s = 0; s < scn.nlight; ++s)  // another MuJoCo's order: the light with the key's pose
+    if (same(s)) return s;
+  return -1;
+}
+}  // namespace
+
 SceneRenderer::Scene::~Scene() {
   if (made) mjv_freeScene(&scn);
 }
@@ -61,7 +84,7 @@ void SceneRenderer::render(mjData* d, const ObjectSpec& object, const SceneLook&
     out = Image(w, h, 3);
   OsmesaContext::Current current(gl_);
   mjv_updateScene(model_.m, d, &vopt_, nullptr, &cam_, mjCAT_ALL, &scene_.scn);
-  style(object, look);
+  style(d, object, look);
   const mjrRect viewport{0, 0, w, h};
   mjr_setBuffer(mjFB_OFFSCREEN, &resources_.con);
   mjr_render(viewport, &scene_.scn, &resources_.con);
@@ -75,7 +98,7 @@ void SceneRenderer::render(mjData* d, const ObjectSpec& object, const SceneLook&
 }
 
 // Applies the object and the look to the abstract scene that mjv_updateScene built from the model.
-void SceneRenderer::style(const ObjectSpec& object, const SceneLook& look) {
+void SceneRenderer::style(const mjData* d, const ObjectSpec& object, const SceneLook& look) {
   const mjModel* mm = model_.m;
   mjvScene& scn = scene_.scn;
   for (int i = 0; i < scn.ngeom;) {
@@ -129,10 +152,9 @@ void SceneRenderer::style(const ObjectSpec& object, const SceneLook& look) {
     }
     ++i;
   }
-  // The key light: every model light in the scene (the headlight, when on, is left alone).
-  for (int i = 0; i < scn.nlight; ++i) {
-    mjvLight& L = scn.lights[i];
-    if (L.headlight) continue;
+  // The key light only: the MJCF's other lights (and the headlight) keep the look their author gave.
+  if (const int key = key_scene_light(model_.m, d, scn, model_.key_light); key >= 0) {
+    mjvLight& L = scn.lights[key];
     const double ce = std::cos(look.light_elevation), se = std::sin(look.light_elevation);
     L.dir[0] = static_cast<float>(ce * std::cos(look.light_azimuth));
     L.dir[1] = static_cast<float>(ce * std::sin(look.light_azimuth));

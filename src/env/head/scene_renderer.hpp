@@ -47,7 +47,7 @@ class SceneRenderer {
     bool made = false;
   };
 
-  void style(const ObjectSpec& object, const SceneLook& look);
+  void style(const mjData* d, const ObjectSpec& object, const SceneLook& look);
 
   const HeadModel::Impl& model_;
   RenderSettings settings_;
