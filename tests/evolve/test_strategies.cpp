@@ -130,23 +130,35 @@ TEST(BatchuStrategy, ReplacesTheWholePopulationWithCrossedChildren) {
 }
 
 TEST(BatchuStrategy, PairsComeFromTwoIndependentDraws) {
+  // Two parents of equal fitness: two independent roulette draws give each of the four (a, b) pairs
+  // a quarter of the time. One draw reused (b = a), or b tied to a, leaves some pairs empty, which
+  // merely finding every child among the four crossovers could not see.
   BatchuConfig cfg;
-  cfg.population = 4;
+  cfg.population = 400;
   cfg.mutation_probability = 0.0;
   MlpShape shape({3, 7, 1});
   BatchuStrategy s(cfg, shape, 8);
   const Population before = s.ask();
-  s.tell({1.0, 1.0, 0.0, 0.0});  // parents among {0, 1}
+  std::vector<double> fitness(400, 0.0);
+  fitness[0] = fitness[1] = 1.0;  // parents among {0, 1}
+  s.tell(fitness);
   const Population& next = s.ask();
-  for (int slot = 0; slot < 4; slot += 2) {
-    bool found = false;
+  int pairs[2][2] = {{0, 0}, {0, 0}};
+  for (int slot = 0; slot < 400; slot += 2) {
+    int matches = 0;
     for (int a = 0; a < 2; ++a)
       for (int b = 0; b < 2; ++b) {
         auto kids = layer_swap_crossover(shape, before.col(a), before.col(b));
-        found |= next.col(slot) == kids.first && next.col(slot + 1) == kids.second;
+        if (next.col(slot) == kids.first && next.col(slot + 1) == kids.second) {
+          ++pairs[a][b];
+          ++matches;
+        }
       }
-    EXPECT_TRUE(found) << "slot " << slot;
+    EXPECT_EQ(matches, 1) << "slot " << slot << " is not one crossover of the two parents";
   }
+  // 200 pairs, 50 expected in each cell (sd 6.1): 25 is four sd below, never reached by chance.
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b) EXPECT_GE(pairs[a][b], 25) << "parents (" << a << ", " << b << ")";
 }
 
 TEST(BatchuStrategy, AliasedChildrenShareTheSwappedMatrixThroughMutation) {

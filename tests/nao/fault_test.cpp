@@ -94,8 +94,14 @@ SessionOptions quick() {
   return o;
 }
 
+// The exception type already tells an error from a wait that timed out. The clock bounds what is left
+// to show: `quick()`'s timeouts were used, not the defaults (a session that ignored them, or hung,
+// would take at least the default call timeout), and a timeout took at least its own length. Both
+// hold on a loaded machine, unlike a tight bound.
+const std::chrono::milliseconds kDefaultCallTimeout = SessionOptions{}.call_timeout;
+
 template <typename E>
-std::string expect_throws_quickly(const std::string& url, std::chrono::milliseconds bound = 3000ms) {
+std::string expect_throws_quickly(const std::string& url, std::chrono::milliseconds at_least = 0ms) {
   auto t0 = std::chrono::steady_clock::now();
   std::string what;
   try {
@@ -106,7 +112,9 @@ std::string expect_throws_quickly(const std::string& url, std::chrono::milliseco
   } catch (const std::exception& e) {
     ADD_FAILURE() << "wrong exception type: " << e.what();
   }
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, bound);
+  const auto took = std::chrono::steady_clock::now() - t0;
+  EXPECT_LT(took, kDefaultCallTimeout);
+  EXPECT_GE(took, at_least);
   return what;
 }
 
@@ -143,7 +151,8 @@ TEST(Faults, GiganticSizeFieldIsAProtocolErrorWithoutAllocating) {
 
 TEST(Faults, AReplyThatNeverComesIsATimeout) {
   RawServer srv([](int, const MessageHeader&) {});
-  std::string what = expect_throws_quickly<TimeoutError>(srv.url(), 2000ms);
+  // At least the call timeout, less a margin for the wait's millisecond rounding.
+  std::string what = expect_throws_quickly<TimeoutError>(srv.url(), quick().call_timeout - 20ms);
   EXPECT_NE(what.find("no reply"), std::string::npos) << what;
 }
 
@@ -184,7 +193,7 @@ TEST(Faults, ACancelFlagAbortsAWaitWithInterruptedError) {
   });
   auto t0 = std::chrono::steady_clock::now();
   EXPECT_THROW(Session(srv.url(), o), InterruptedError);
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, 3000ms);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, o.call_timeout);  // the cancel ended it, not the timeout
   raiser.join();
 }
 

@@ -121,12 +121,15 @@ TEST_F(SimFixture, TimeScaleMakesTheHeadMoveFaster) {
   Session s(server->url());
   Motion motion(s);
   motion.set_stiffnesses({"HeadYaw"}, {1.0});
+  // At time scale 1 the move cannot end before its real-time duration: ending before it is what
+  // shows the scale, however loaded the machine (it would have to run 50 times slower to fail).
+  const auto real_time = std::chrono::duration<double>(1.0 / (0.05 * anv1::nao_spec::kHeadYawMaxVelocity));
+  const auto t0 = std::chrono::steady_clock::now();  // before the command, so no move could beat it
   motion.set_angles({"HeadYaw"}, {1.0}, 0.05);  // 0.41 rad/s: 2.4 s at real time, ~50 ms here
-  const auto t0 = std::chrono::steady_clock::now();
-  while (std::abs(motion.get_angle("HeadYaw", true) - 1.0) > 1e-4 && std::chrono::steady_clock::now() - t0 < 2s)
+  while (std::abs(motion.get_angle("HeadYaw", true) - 1.0) > 1e-4 && std::chrono::steady_clock::now() - t0 < real_time)
     std::this_thread::sleep_for(5ms);
   EXPECT_NEAR(motion.get_angle("HeadYaw", true), 1.0, 1e-4);
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, 1s);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, real_time);
 }
 
 TEST_F(SimFixture, LimitsComeFromTheBackend) {
