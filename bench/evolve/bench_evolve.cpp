@@ -57,5 +57,5 @@ int main() {
       "  \"anv1_ask_tell_us\": %.2f,\n  \"batchu_ask_tell_us\": %.2f,\n"
       "  \"reference\": \"policy forward passes of one 1000-frame generation (50 birds x 1000 frames)\",\n"
       "  \"reference_us\": %.1f,\n  \"anv1_fraction_of_reference\": %.5f\n}\n",
-      shape.num_params(), anv1_us, batchu_us, ref_us, anv1_us / ref_us);
+      static_cast<int>(shape.num_params()), anv1_us, batchu_us, ref_us, anv1_us / ref_us);
 }
