@@ -2,7 +2,10 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <limits>
 #include <sstream>
 #include <thread>
 
@@ -43,7 +46,81 @@ std::string with_requirement(const std::string& help, const std::string& require
 }
 
 void add_seed(CLI::App& app, std::uint64_t& seed) {
-  app.add_option("--seed", seed, "Random seed; the same seed gives the same run")->capture_default_str();
+  add_u64_option(app, "--seed", seed, "Random seed; the same seed gives the same run");
+}
+
+CLI::Option* add_u64_option(CLI::App& app, const std::string& flag, std::uint64_t& value, const std::string& help) {
+  // CLI11 reads "-5" as 2^64-5 and clamps 2^64 and above to 2^64-1: two runs the user told apart would
+  // be the same run. So the text is checked before CLI11 converts it.
+  CLI::Validator whole(
+      [flag](std::string& input) {
+        if (!input.empty() && input.find_first_not_of("0123456789") == std::string::npos) {
+          errno = 0;
+          (void)std::strtoull(input.c_str(), nullptr, 10);
+          if (errno != ERANGE) return std::string();
+        }
+        throw ConfigError(flag, "a whole number in 0.." + std::to_string(std::numeric_limits<std::uint64_t>::max()),
+                          "'" + input + "'");
+      },
+      "");
+  return app.add_option(flag, value, help)->type_name("UINT")->transform(whole)->capture_default_str();
+}
+
+namespace {
+
+std::string command_path(const CLI::App* app) {
+  std::string s = app->get_name();
+  for (const CLI::App* p = app->get_parent(); p != nullptr; p = p->get_parent()) s = p->get_name() + " " + s;
+  return s;
+}
+
+std::string command_names(const CLI::App& app) {
+  std::string s;
+  for (const CLI::App* sub : app.get_subcommands({})) s += (s.empty() ? "" : ", ") + sub->get_name();
+  return s;
+}
+
+// "; must be <R>" at the end of an option's help (with_requirement), or "".
+std::string stated_requirement(const std::string& help) {
+  const std::size_t at = help.rfind("; must be ");
+  return at == std::string::npos ? "" : help.substr(at + 10);
+}
+
+}  // namespace
+
+std::string parse_error_message(const CLI::App& root, const CLI::ParseError& e, const std::vector<std::string>& args) {
+  // The command the words name, as far as they name one; only command groups (anv1, flappy, locnet, nao)
+  // have subcommands, and they take no option with a value, so every other word names a command.
+  const CLI::App* at = &root;
+  for (const std::string& a : args) {
+    if (at->get_subcommands({}).empty()) break;
+    if (a.empty() || a[0] == '-') continue;
+    const CLI::App* next = nullptr;
+    for (const CLI::App* sub : at->get_subcommands({}))
+      if (sub->get_name() == a) next = sub;
+    if (next == nullptr)
+      return "unknown command '" + a + "' for '" + command_path(at) + "'; commands: " + command_names(*at);
+    at = next;
+  }
+  const std::string what = e.what();
+  if (dynamic_cast<const CLI::RequiredError*>(&e) != nullptr && !at->get_subcommands({}).empty())
+    return "'" + command_path(at) + "' needs a command: " + command_names(*at) + " (see '" + command_path(at) +
+           " --help')";
+  const std::string conv = "Could not convert: ";
+  const std::size_t eq = what.find(" = ");
+  if (dynamic_cast<const CLI::ConversionError*>(&e) != nullptr && what.rfind(conv, 0) == 0 && eq != std::string::npos) {
+    const std::string flag = what.substr(conv.size(), eq - conv.size()), value = what.substr(eq + 3);
+    const CLI::Option* opt = at->get_option_no_throw(flag);
+    const std::string type = opt != nullptr ? opt->get_type_name() : "";
+    std::string requirement = type == "FLOAT" ? "a number" : type == "UINT" ? "a whole number" : "an integer";
+    // The range the help states, so that the user reads the same words as for a number out of range.
+    std::string range = opt != nullptr ? stated_requirement(opt->get_description()) : "";
+    if (range.rfind("finite and ", 0) == 0) range = range.substr(11);
+    if (!range.empty()) requirement += " " + range;
+    else if (value.find_first_not_of("-0123456789") == std::string::npos) requirement += " of a size it can hold";
+    return flag + " must be " + requirement + ", got '" + value + "'";
+  }
+  return what + " (see '" + command_path(at) + " --help')";
 }
 
 void add_threads(CLI::App& app, int& threads) {

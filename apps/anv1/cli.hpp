@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace anv1::cli {
 
@@ -46,6 +47,15 @@ std::string with_requirement(const std::string& help, const std::string& require
 
 /// Adds --seed S.
 void add_seed(CLI::App& app, std::uint64_t& seed);
+/// Adds option `flag` bound to the unsigned 64-bit `value`. Only decimal digits in 0..2^64-1 are taken:
+/// "-5" (which CLI11 would wrap to 2^64-5) and values >= 2^64 (which it would clamp to 2^64-1) are a
+/// ConfigError, "--seed must be a whole number in 0..18446744073709551615, got '-5'" (exit 2).
+CLI::Option* add_u64_option(CLI::App& app, const std::string& flag, std::uint64_t& value, const std::string& help);
+
+/// The one line that main prints for a CLI11 parse error: an unknown command named as such ("unknown
+/// command 'foo' for 'anv1'; commands: flappy, ..."), a missing command with the choices, a value of the
+/// wrong type as "<flag> must be an integer, got 'abc'"; CLI11's own words otherwise.
+std::string parse_error_message(const CLI::App& root, const CLI::ParseError& e, const std::vector<std::string>& args);
 /// Adds --threads T (0 = all cores).
 void add_threads(CLI::App& app, int& threads);
 /// Adds --out DIR (required when `required`).

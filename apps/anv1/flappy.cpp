@@ -143,7 +143,7 @@ void setup_compare(CLI::App& flappy) {
   cmp->add_option("--seeds", c->seeds,
                   compare_help("--seeds", "Seeds (runs per algorithm)", [](auto& o) { o.seeds = kBadInt; }))
       ->capture_default_str();
-  cmp->add_option("--first-seed", c->first_seed, "Seeds are first-seed, first-seed + 1, ...")->capture_default_str();
+  add_u64_option(*cmp, "--first-seed", c->first_seed, "Seeds are first-seed, first-seed + 1, ...");
   cmp->add_option("--generations", c->generations,
                   compare_help("--generations", "Generations per run", [](auto& o) { o.generations = kBadInt; }))
       ->capture_default_str();

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include "cli.hpp"
 #include "commands.hpp"
@@ -43,7 +44,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "anv1: error: %s (see 'anv1 --help')\n", one_line(e.what()).c_str());
+    const std::vector<std::string> args(argv + 1, argv + argc);
+    std::fprintf(stderr, "anv1: error: %s\n", one_line(parse_error_message(app, e, args)).c_str());
     return 2;
   } catch (const UsageError& e) {
     std::fprintf(stderr, "anv1: error: %s\n", one_line(e.what()).c_str());

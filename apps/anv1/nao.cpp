@@ -65,6 +65,13 @@ struct NaoSimOptions {
   std::string auth_user, auth_token;
 };
 
+// Library field -> flag, for probe.
+const FlagNames kNaoProbeFlags = {
+    {"CameraSettings.camera", "--camera"},
+    {"CameraSettings.resolution", "--resolution"},
+    {"CameraSettings.color_space", "--color-space"},
+};
+
 // Probes a robot: prints one JSON object on stdout.
 nlohmann::json run_nao_probe(const NaoProbeOptions& o) {
   // Validate everything before touching the network or the disk.
@@ -183,7 +190,7 @@ void setup_nao(CLI::App& root) {
   probe->add_option("--color-space", p->color_space, "NAOqi colour space: 11 RGB, 13 BGR, 9 YUV422, 0 Y")
       ->capture_default_str();
   probe->add_option("--camera", p->camera, "0 top, 1 bottom")->capture_default_str();
-  probe->callback([p] { run_nao_probe(*p); });
+  probe->callback([p] { naming_flags(kNaoProbeFlags, [&] { run_nao_probe(*p); }); });
 
   auto s = std::make_shared<NaoSimOptions>();
   CLI::App* sim = nao->add_subcommand(

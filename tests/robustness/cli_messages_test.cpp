@@ -1,0 +1,62 @@
+// Items 19, 21, 22, 23: what the CLI says when a word or a value is wrong, in one line that names the
+// user's own flag or word, and the help that states the same ranges the checks enforce.
+#include <string>
+
+#include "cli_case.hpp"
+
+namespace anv1::robustness {
+namespace {
+
+TEST(CliMessages, NegativeSeedIsRefusedNotWrapped) {
+  Scratch s;
+  const CliResult r = run_cli("flappy train --seed -5 --generations 1 --pop 2 --out '" + (s.path / "run").string() + "'");
+  expect_one_line_error(r, 2, "--seed must be a whole number in 0..18446744073709551615, got '-5'");
+  EXPECT_FALSE(fs::exists(s.path / "run"));
+}
+
+TEST(CliMessages, SeedAtOrAbove2To64IsRefusedNotClamped) {
+  expect_one_line_error(run_cli("dataset --out x --seed 18446744073709551616"), 2,
+                        "--seed must be a whole number in 0..18446744073709551615, got '18446744073709551616'");
+  expect_one_line_error(run_cli("nao sim --seed 99999999999999999999999"), 2, "--seed must be a whole number");
+  expect_one_line_error(run_cli("flappy compare --first-seed -1 --out x"), 2, "--first-seed must be a whole number");
+}
+
+TEST(CliMessages, LargestSeedIsTaken) {
+  Scratch s;
+  const CliResult r = run_cli("flappy train --seed 18446744073709551615 --generations 1 --pop 2 --max-frames 10 --quiet --out '" +
+                              (s.path / "run").string() + "'");
+  EXPECT_EQ(r.code, 0) << r.err;
+}
+
+TEST(CliMessages, UnknownCommandIsNamed) {
+  expect_one_line_error(run_cli("foo"), 2, "unknown command 'foo' for 'anv1'; commands: flappy, dataset, locnet");
+  expect_one_line_error(run_cli("flappy foo"), 2, "unknown command 'foo' for 'anv1 flappy'; commands: train, play, compare");
+}
+
+TEST(CliMessages, MissingCommandListsTheChoices) {
+  expect_one_line_error(run_cli(""), 2, "'anv1' needs a command: flappy, dataset");
+  expect_one_line_error(run_cli("nao"), 2, "'anv1 nao' needs a command: probe, sim");
+}
+
+TEST(CliMessages, NonNumberSaysWhatTheFlagTakes) {
+  expect_one_line_error(run_cli("flappy train --generations abc --out x"), 2,
+                        "--generations must be an integer >= 1, got 'abc'");
+  expect_one_line_error(run_cli("flappy train --pop 99999999999 --out x"), 2,
+                        "--pop must be an integer in 2..1000000, got '99999999999'");
+  expect_one_line_error(run_cli("flappy train --init-scale x --out x"), 2, "--init-scale must be a number > 0, got 'x'");
+}
+
+TEST(CliMessages, NegativeThreadsIsTheUsersValue) {
+  expect_one_line_error(run_cli("dataset --out x --threads -1"), 2, "--threads must be >= 0, got -1");
+}
+
+TEST(CliMessages, ProbeCameraIsNamedByItsFlag) {
+  const CliResult r = run_cli("nao probe tcp://127.0.0.1:1 --camera 5");
+  expect_one_line_error(r, 2, "--camera must be 0 (top) or 1 (bottom), got 5");
+  EXPECT_EQ(r.err.find("CameraSettings"), std::string::npos) << r.err;
+  expect_one_line_error(run_cli("nao probe tcp://127.0.0.1:1 --resolution 99"), 2, "--resolution must be");
+  expect_one_line_error(run_cli("nao probe tcp://127.0.0.1:1 --color-space 99"), 2, "--color-space must be");
+}
+
+}  // namespace
+}  // namespace anv1::robustness
