@@ -150,6 +150,56 @@ void prepare_new_run_dir(const std::filesystem::path& dir) {
   if (ec) throw std::runtime_error("cannot create '" + dir.string() + "': " + ec.message());
 }
 
+namespace {
+
+[[noreturn]] void refuse_existing(const std::filesystem::path& path, const std::string& flag) {
+  throw UsageError(flag + " '" + path.string() + "' already exists; anv1 never overwrites (remove it or choose another " +
+                   flag + ")");
+}
+
+// `dir` (where a new entry goes) must be an existing, writable folder.
+void require_writable_folder(const std::filesystem::path& dir, const std::string& flag, const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw UsageError(flag + " '" + path.string() + "': folder '" + dir.string() + "' does not exist");
+  // access() also reports a read-only file system, for root too.
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw UsageError(flag + " '" + path.string() + "': folder '" + dir.string() + "' is not writable");
+}
+
+std::filesystem::path folder_of(const std::filesystem::path& path) {
+  return path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
+}
+
+}  // namespace
+
+void check_new_file(const std::filesystem::path& path, const std::string& flag, const std::string& extension) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  // symlink_status: a dangling link is there too, and writing would follow it.
+  if (fs::exists(fs::symlink_status(path, ec))) refuse_existing(path, flag);
+  if (!extension.empty() && path.extension() != extension)
+    throw UsageError(flag + " must name a " + extension + " file, got '" + path.string() + "'");
+  require_writable_folder(folder_of(path), flag, path);
+}
+
+void check_new_folder(const std::filesystem::path& dir, const std::string& flag) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(dir, ec);
+  if (!fs::exists(st)) {
+    // Created later with its missing parents: the nearest existing one must take a new entry.
+    fs::path up = dir.parent_path();
+    while (!up.empty() && !fs::exists(up, ec) && up != up.parent_path()) up = up.parent_path();
+    require_writable_folder(up.empty() ? fs::path(".") : up, flag, dir);
+    return;
+  }
+  if (!fs::is_directory(st)) throw UsageError(flag + " '" + dir.string() + "' is a file, not a folder");
+  if (!fs::is_empty(dir, ec)) refuse_existing(dir, flag);
+  require_writable_folder(dir, flag, dir);
+}
+
 void write_json(const std::filesystem::path& path, const nlohmann::json& j) {
   anv1::atomic_write_file(path, j.dump(2) + "\n");
 }

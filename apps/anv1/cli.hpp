@@ -69,6 +69,16 @@ int resolve_threads(int threads);
 /// (a config.json) so that nothing of an earlier run is overwritten.
 void prepare_new_run_dir(const std::filesystem::path& dir);
 
+/// The one rule for every file a command writes at a path the user gives (or a default one beside the
+/// user's data): anv1 never replaces what is there. Refuses (UsageError, exit 2) a `path` that already
+/// exists (a file, a folder, anything), that does not end in `extension` (when not empty), or whose folder
+/// is missing or not writable: "--png 'x.png' already exists; anv1 never overwrites (remove it or choose
+/// another --png)". Commands call it before any work, so that a refusal costs nothing.
+void check_new_file(const std::filesystem::path& path, const std::string& flag, const std::string& extension = "");
+/// The same rule for an output folder that a command fills with many files: `dir` must not exist yet
+/// (it is created by the command) or be an empty folder, in a writable place.
+void check_new_folder(const std::filesystem::path& dir, const std::string& flag);
+
 /// Writes `j` (pretty, 2 spaces) to `path` atomically.
 void write_json(const std::filesystem::path& path, const nlohmann::json& j);
 /// Reads a JSON file; throws std::runtime_error naming the file on a missing or malformed file.

@@ -71,6 +71,8 @@ std::string dataset_help(const std::string& flag, const std::string& help,
 
 void run_dataset(const DatasetOptions& o) {
   const DatasetConfig c = dataset_config(o);
+  // The images, labels.csv, the contact sheet and dataset.json: none may replace a file of the user's.
+  check_new_folder(c.out, "--out");
   Progress bar("dataset", c.count);
   const DatasetSummary s = render_dataset(c, [&](long done) { bar.update(done); });
   bar.finish();
@@ -106,7 +108,7 @@ void setup_dataset(CLI::App& root) {
       "class name, projected centre u v, ...), a contact sheet and dataset.json. Classes 0..8 = 3x3 cell of "
       "the object's projected centre (row-major from top-left), 9 = none. Poses whose centre lies within "
       "--margin of a cell border are re-drawn, never labelled. Prints a JSON summary with the class balance.");
-  add_out(*app, opts->out, true, "Output folder (must not already hold labels.csv)");
+  add_out(*app, opts->out, true, "Output folder: new or empty (nothing in it is overwritten)");
   constexpr long kBadLong = std::numeric_limits<long>::min();
   constexpr int kBadInt = std::numeric_limits<int>::min();
   const double bad = std::numeric_limits<double>::quiet_NaN();

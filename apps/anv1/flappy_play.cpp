@@ -35,10 +35,8 @@ nlohmann::json run_flappy_play(const FlappyPlayOptions& o) {
   if (g.shape.inputs() != 3 || g.shape.outputs() != 1)
     throw UsageError("genome '" + o.genome + "' is a " + g.shape.describe() +
                      " net; a Flappy policy has 3 inputs and 1 output");
-  if (!o.video.empty() && fs::exists(o.video))
-    throw UsageError("'" + o.video + "' already exists; choose another --video");
-  if (!o.frames.empty() && fs::exists(fs::path(o.frames) / "frame_000000.png"))
-    throw UsageError("'" + o.frames + "' already holds frames; choose another --frames");
+  if (!o.video.empty()) check_new_file(o.video, "--video", ".avi");  // the one container the recorder writes
+  if (!o.frames.empty()) check_new_folder(o.frames, "--frames");
 
   std::unique_ptr<FlappyRecorder> rec;
   if (!o.video.empty()) rec = std::make_unique<FlappyRecorder>(o.video, FlappyRecorder::Kind::Video);

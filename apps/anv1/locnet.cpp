@@ -158,8 +158,8 @@ void run_locnet_eval(const EvalOptions& o) {
   for (const auto& it : items)
     if (!fs::is_regular_file(it.file)) throw UsageError("'" + it.file.string() + "' (listed in labels.csv) not found");
   fs::path png = o.png.empty() ? fs::path(o.dir) / "locnet_confusion.png" : fs::path(o.png);
-  fs::path png_dir = png.parent_path().empty() ? fs::path(".") : png.parent_path();
-  if (!fs::is_directory(png_dir)) throw UsageError("folder '" + png_dir.string() + "' for --png does not exist");
+  // Before the evaluation, so that a path it cannot write costs nothing and the accuracy is never lost.
+  check_new_file(png, "--png", ".png");
 
   locnet::LocNet net = open_model(cfg);
   Progress bar("locnet eval", static_cast<long>(items.size()));
@@ -216,7 +216,7 @@ void setup_locnet(CLI::App& root) {
       "Evaluate on a labelled folder (PNGs + labels.csv, as `anv1 dataset` writes): accuracy, per-class "
       "accuracy and the confusion matrix (rows true, columns predicted) as text and as a PNG.");
   ev->add_option("dir", e->dir, "Folder with labels.csv")->required()->check(CLI::ExistingDirectory);
-  ev->add_option("--png", e->png, "Confusion matrix image to write (default: DIR/locnet_confusion.png)");
+  ev->add_option("--png", e->png, "Confusion matrix image to write, a new .png file (default: DIR/locnet_confusion.png)");
   add_common(*ev, e->common);
   ev->callback([e]() { naming_flags(kLocnetFlags, [&] { run_locnet_eval(*e); }); });
 }

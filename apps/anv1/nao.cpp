@@ -84,12 +84,7 @@ nlohmann::json run_nao_probe(const NaoProbeOptions& o) {
   cam.resolution = static_cast<nao::Resolution>(o.resolution);
   cam.color_space = static_cast<nao::ColorSpace>(o.color_space);
   cam.validate();
-  if (!o.out.empty()) {
-    std::filesystem::path p(o.out);
-    if (p.extension() != ".png") throw UsageError("--out must name a .png file, got '" + o.out + "'");
-    std::filesystem::path dir = p.parent_path().empty() ? "." : p.parent_path();
-    if (!std::filesystem::is_directory(dir)) throw UsageError("--out: folder '" + dir.string() + "' does not exist");
-  }
+  if (!o.out.empty()) check_new_file(o.out, "--out", ".png");
   nao::ScopedInterrupt ctrl_c;
   nao::SessionOptions so;
   so.connect_timeout = so.call_timeout = std::chrono::milliseconds(o.timeout_ms);
@@ -179,7 +174,7 @@ void setup_nao(CLI::App& root) {
   CLI::App* probe = nao->add_subcommand(
       "probe", "Authenticate, list services, print HeadYaw and its limits (JSON on stdout), optionally save a frame");
   probe->add_option("url", p->url, "tcp://host:port of the robot, e.g. tcp://nao.local:9559")->required();
-  probe->add_option("--out", p->out, "Save one top-camera frame to this PNG file");
+  probe->add_option("--out", p->out, "Save one camera frame to this new PNG file");
   probe->add_option("--user", p->user, "auth_user (NAOqi 2.9 / Pepper)");
   probe->add_option("--token", p->token, "auth_token (NAOqi 2.9 / Pepper)");
   probe->add_option("--timeout", p->timeout_ms,
