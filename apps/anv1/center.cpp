@@ -118,6 +118,7 @@ Workers make_workers(const CenterOptions& o, int threads) {
     nc.validate();
     const std::string url = o.robot;
     const bool ask_person = isatty(STDIN_FILENO) == 1;
+    if (!ask_person) std::fprintf(stderr, "anv1: stdin is not a terminal: not asking to place the object before each start\n");
     w.factory = [url, nc, classifier, ask_person]() {
       CenterWorker cw;
       nao::PlaceObject place;

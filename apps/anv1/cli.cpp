@@ -216,19 +216,40 @@ nlohmann::json read_json(const std::filesystem::path& path) {
 
 std::string version() { return ANV1_VERSION_STRING; }
 
+// Off a terminal, at most one line per this many seconds (and the last one).
+constexpr std::chrono::seconds kLogEvery{5};
+
 Progress::Progress(std::string label, long total)
-    : label_(std::move(label)), total_(total), enabled_(isatty(STDERR_FILENO) == 1),
+    : label_(std::move(label)), total_(total), terminal_(isatty(STDERR_FILENO) == 1),
       start_(std::chrono::steady_clock::now()) {}
 
 Progress::~Progress() { finish(); }
 
+void Progress::log_line(double secs) {
+  std::fprintf(stderr, "%s %ld/%ld  %.0fs%s%s\n", label_.c_str(), last_done_, total_, secs, last_status_.empty() ? "" : "  ",
+               last_status_.c_str());
+  std::fflush(stderr);
+  last_logged_ = true;
+}
+
 void Progress::update(long done, const std::string& status) {
-  if (!enabled_ || finished_) return;
+  if (finished_) return;
   auto now = std::chrono::steady_clock::now();
+  double secs = std::chrono::duration<double>(now - start_).count();
+  if (!terminal_) {
+    last_done_ = done;
+    last_status_ = status;
+    last_logged_ = false;
+    if (done >= total_ || last_draw_ == std::chrono::steady_clock::time_point{} || now - last_draw_ >= kLogEvery) {
+      // The first line at once, so that a log shows the run started.
+      last_draw_ = now;
+      log_line(secs);
+    }
+    return;
+  }
   // Redraw at most 10 times a second so that the display costs nothing measurable.
   if (done < total_ && now - last_draw_ < std::chrono::milliseconds(100)) return;
   last_draw_ = now;
-  double secs = std::chrono::duration<double>(now - start_).count();
   constexpr int kWidth = 30;
   int filled = total_ > 0 ? static_cast<int>(kWidth * done / total_) : 0;
   std::string bar(static_cast<std::size_t>(filled), '#');
@@ -240,8 +261,13 @@ void Progress::update(long done, const std::string& status) {
 }
 
 void Progress::finish() {
-  if (!enabled_ || finished_) return;
+  if (finished_) return;
   finished_ = true;
+  if (!terminal_) {
+    // A run that stopped early (converged) logs where it stopped.
+    if (!last_logged_) log_line(std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+    return;
+  }
   std::fprintf(stderr, "\r\033[K");
   std::fflush(stderr);
 }

@@ -87,7 +87,9 @@ nlohmann::json read_json(const std::filesystem::path& path);
 /// Version string of this build.
 std::string version();
 
-/// A one-line progress display on stderr, drawn only when stderr is a terminal.
+/// Progress on stderr. On a terminal: one line redrawn in place (a bar, elapsed and left). Elsewhere (CI,
+/// nohup, a log file): a plain line "label done/total  Ns  status" every few seconds and at the end,
+/// so that a long run shows that it is alive without flooding the log.
 class Progress {
  public:
   Progress(std::string label, long total);
@@ -102,8 +104,12 @@ class Progress {
  private:
   std::string label_;
   long total_;
-  bool enabled_;
+  bool terminal_;
   bool finished_ = false;
+  long last_done_ = -1;         ///< the last update's values, for the final log line
+  std::string last_status_;
+  bool last_logged_ = true;     ///< whether the last update was printed (off a terminal)
+  void log_line(double secs);
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_draw_{};
 };

@@ -58,5 +58,29 @@ TEST(CliMessages, ProbeCameraIsNamedByItsFlag) {
   expect_one_line_error(run_cli("nao probe tcp://127.0.0.1:1 --color-space 99"), 2, "--color-space must be");
 }
 
+TEST(CliMessages, ProgressOffATerminalIsPlainLinesWithTheLastOne) {
+  Scratch s;
+  const CliResult r = run_cli("flappy train --generations 3 --pop 4 --max-frames 50 --quiet --out '" +
+                              (s.path / "run").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  // stderr is a file here: no carriage returns or escape codes, one line at the start and one at the end.
+  EXPECT_EQ(r.err.find('\r'), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\033'), std::string::npos) << r.err;
+  EXPECT_EQ(line_count(r.err), 2) << r.err;
+  EXPECT_NE(r.err.find(" 1/3  "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" 3/3  "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("best "), std::string::npos) << r.err;
+}
+
+TEST(CliMessages, CenterOnARobotWithoutATerminalSaysItWillNotPrompt) {
+  Scratch s;
+  // stdin is /dev/null: no one can press Enter, so the command says once that it does not ask.
+  const CliResult r = run_cli("center --robot tcp://127.0.0.1:1 --out '" + (s.path / "run").string() + "'");
+  EXPECT_EQ(r.code, 1) << r.err;  // nothing listens on port 1
+  EXPECT_EQ(line_count(r.err), 2) << r.err;
+  EXPECT_EQ(r.err.rfind("anv1: stdin is not a terminal: not asking to place the object before each start\n", 0), 0u)
+      << r.err;
+}
+
 }  // namespace
 }  // namespace anv1::robustness
