@@ -5,7 +5,13 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstdio>
 #include <cstring>
+#include <mutex>
+#include <string>
 #include <vector>
 
 #include "anv1/core/files.hpp"
@@ -28,18 +34,65 @@ Image from_mat(const cv::Mat& m) {
   return out;
 }
 
+// The decoders under cv::imdecode (libpng, libjpeg, ...) print their complaints on stderr themselves
+// ("libpng error: PNG input buffer is incomplete"), besides OpenCV's answer. Runs `decode` with fd 2
+// sent to a temporary file and returns what was printed, as one line, so that a failure becomes one
+// ImageError that carries the reason and a success prints nothing. Serialised: fd 2 is the process's.
+// (Other threads' stderr during a decode lands there too; anv1 prints nothing from other threads.)
+template <class F>
+std::string quiet_stderr(F&& decode) {
+  static std::mutex m;
+  std::lock_guard<std::mutex> lock(m);
+  std::fflush(stderr);
+  std::FILE* sink = std::tmpfile();
+  const int saved = sink != nullptr ? ::dup(STDERR_FILENO) : -1;
+  if (saved < 0 || ::dup2(::fileno(sink), STDERR_FILENO) < 0) {
+    // No temporary file: decode with stderr as it is rather than not at all.
+    if (saved >= 0) ::close(saved);
+    if (sink != nullptr) std::fclose(sink);
+    decode();
+    return "";
+  }
+  auto restore = [&] {
+    std::fflush(stderr);
+    ::dup2(saved, STDERR_FILENO);
+    ::close(saved);
+  };
+  try {
+    decode();
+  } catch (...) {
+    restore();
+    std::fclose(sink);
+    throw;
+  }
+  restore();
+  std::string text;
+  std::rewind(sink);
+  char buf[512];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, sink)) > 0 && text.size() < 4096;) text.append(buf, n);
+  std::fclose(sink);
+  for (char& c : text)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
 }  // namespace
 
 Image decode_image(const std::string& bytes, const std::string& what) {
   if (bytes.empty()) throw ImageError(what + " is empty");
   cv::Mat m;
+  std::string said;
   try {
-    m = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data())),
-                     cv::IMREAD_UNCHANGED);
+    said = quiet_stderr([&] {
+      m = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data())),
+                       cv::IMREAD_UNCHANGED);
+    });
   } catch (const cv::Exception& e) {
     throw ImageError(what + " cannot be decoded: " + e.msg);
   }
-  if (m.empty()) throw ImageError(what + " cannot be decoded (not an image, or damaged)");
+  if (m.empty())
+    throw ImageError(what + " cannot be decoded (not an image, or damaged)" + (said.empty() ? "" : ": " + said));
   if (m.depth() == CV_16U) {
     cv::Mat m8;
     m.convertTo(m8, CV_8U, 1.0 / 257.0);

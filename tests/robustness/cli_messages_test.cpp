@@ -1,7 +1,11 @@
 // Items 19, 21, 22, 23: what the CLI says when a word or a value is wrong, in one line that names the
 // user's own flag or word, and the help that states the same ranges the checks enforce.
+#include <fstream>
+#include <stdexcept>
 #include <string>
 
+#include "anv1/env/flappy_render.hpp"
+#include "anv1/imageio.hpp"
 #include "cli_case.hpp"
 
 namespace anv1::robustness {
@@ -80,6 +84,58 @@ TEST(CliMessages, CenterOnARobotWithoutATerminalSaysItWillNotPrompt) {
   EXPECT_EQ(line_count(r.err), 2) << r.err;
   EXPECT_EQ(r.err.rfind("anv1: stdin is not a terminal: not asking to place the object before each start\n", 0), 0u)
       << r.err;
+}
+
+// A PNG cut short: the first 100 bytes of a valid one (the signature, IHDR, part of IDAT).
+std::string truncated_png() {
+  Image img(32, 32, 3);
+  for (std::size_t i = 0; i < img.data.size(); ++i) img.data[i] = static_cast<std::uint8_t>(i * 7);
+  return encode_png(img).substr(0, 100);
+}
+
+TEST(CliMessages, TruncatedPngIsOneLineWithTheDecodersReason) {
+  Scratch s;
+  std::ofstream(s.path / "cut.png", std::ios::binary) << truncated_png();
+  const CliResult r = run_cli("locnet classify '" + (s.path / "cut.png").string() + "'");
+  expect_one_line_error(r, 2, "image '" + (s.path / "cut.png").string() + "' cannot be decoded");
+  EXPECT_EQ(r.err.rfind("anv1: error: ", 0), 0u) << "decoder text before the error: " << r.err;
+}
+
+TEST(CliMessages, DecoderPrintsNothingOnStderr) {
+  // The library: libpng's own "libpng error: ..." is caught and carried in the ImageError.
+  ::testing::internal::CaptureStderr();
+  std::string message;
+  try {
+    (void)decode_image(truncated_png(), "cut");
+  } catch (const ImageError& e) {
+    message = e.what();
+  }
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(message.rfind("cut cannot be decoded", 0), 0u) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+}
+
+TEST(CliMessages, RecorderTakesAviOnlyAndSaysSoBeforeAnyCodec) {
+  Scratch s;
+  for (const char* name : {"game.mp4", "game"}) {
+    ::testing::internal::CaptureStderr();
+    try {
+      FlappyRecorder rec(s.path / name, FlappyRecorder::Kind::Video);
+      ADD_FAILURE() << name << " was taken";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("must be a .avi file"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(::testing::internal::GetCapturedStderr(), "") << name;
+  }
+  // OpenCV's own MJPG writer: a video and no codec library's text.
+  ::testing::internal::CaptureStderr();
+  {
+    FlappyRecorder rec(s.path / "game.avi", FlappyRecorder::Kind::Video);
+    rec.write(Image(64, 48, 3));
+    rec.write(Image(64, 48, 3));
+  }
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  EXPECT_GT(fs::file_size(s.path / "game.avi"), 100u);
 }
 
 }  // namespace

@@ -26,8 +26,9 @@ Image render_flappy(const FlappyGame& game, const FlappyOverlay& overlay = {}, i
 class FlappyRecorder {
  public:
   enum class Kind { Video, Frames };
-  /// Opens the video (the folder above must exist) or creates the frames folder; throws
-  /// std::runtime_error naming the path when it cannot. `fps` in 1..240.
+  /// Opens the video (a .avi name, else std::invalid_argument; written by OpenCV's own MJPG writer, so no
+  /// codec library prints anything) or creates the frames folder; throws std::runtime_error naming the
+  /// path when its folder is missing or not writable. `fps` in 1..240.
   FlappyRecorder(const std::filesystem::path& path, Kind kind, double fps = 30.0);
   ~FlappyRecorder();
   FlappyRecorder(const FlappyRecorder&) = delete;

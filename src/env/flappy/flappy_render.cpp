@@ -4,6 +4,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -89,9 +91,15 @@ FlappyRecorder::FlappyRecorder(const std::filesystem::path& path, Kind kind, dou
     if (ec || !std::filesystem::is_directory(path))
       throw std::runtime_error("cannot create frames folder '" + path.string() + "'");
   } else {
-    const auto dir = path.parent_path();
-    if (!dir.empty() && !std::filesystem::is_directory(dir))
+    // OpenCV picks a backend by the name's extension (GStreamer, FFmpeg), which print their own text and
+    // may write another codec than asked; the recorder writes MJPG in .avi with OpenCV's own writer only.
+    if (path.extension() != ".avi")
+      throw std::invalid_argument("FlappyRecorder: video '" + path.string() + "' must be a .avi file (MJPG)");
+    const auto dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
+    if (!std::filesystem::is_directory(dir))
       throw std::runtime_error("cannot write video '" + path.string() + "': folder '" + dir.string() + "' does not exist");
+    if (::access(dir.c_str(), W_OK | X_OK) != 0)
+      throw std::runtime_error("cannot write video '" + path.string() + "': folder '" + dir.string() + "' is not writable");
   }
 }
 
@@ -109,7 +117,8 @@ void FlappyRecorder::write(const Image& frame) {
     s.width = frame.width;
     s.height = frame.height;
     if (s.kind == Kind::Video) {
-      s.video.open(s.path.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), s.fps, cv::Size(s.width, s.height), true);
+      s.video.open(s.path.string(), cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), s.fps,
+                   cv::Size(s.width, s.height), true);
       if (!s.video.isOpened()) throw std::runtime_error("cannot open video '" + s.path.string() + "' for writing (MJPG .avi)");
     }
   } else if (frame.width != s.width || frame.height != s.height) {
