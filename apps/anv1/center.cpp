@@ -73,6 +73,7 @@ HeadWorldConfig head_world_config(const CenterOptions& o) {
 // The values only the command takes, in the library's words.
 void check_cli_values(const CenterOptions& o) {
   require(is_sim(o) || o.robot.rfind("tcp://", 0) == 0, "--robot", "sim or tcp://host:port", "'" + o.robot + "'");
+  if (!is_sim(o)) check_robot_url("--robot", o.robot);
   require_in("--converge-count", o.converge_count, 1, std::max(o.pop, 1));
   // Degrees here, radians in the robots' configs (which allow up to 1 rad): the one check of the flag.
   require(o.increment_deg > 0.0 && o.increment_deg <= kCenterMaxIncrementDeg, "--increment",

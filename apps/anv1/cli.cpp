@@ -11,6 +11,7 @@
 
 #include "anv1/core/files.hpp"
 #include "anv1/core/validate.hpp"
+#include "anv1/nao/transport.hpp"
 #include "anv1/version.hpp"
 
 namespace anv1::cli {
@@ -140,8 +141,20 @@ int resolve_threads(int threads) {
   return hw == 0 ? 1 : static_cast<int>(hw);
 }
 
+void check_robot_url(const std::string& flag, const std::string& url) {
+  try {
+    (void)nao::parse_url(url);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(flag + ": " + e.what());
+  }
+}
+
 void prepare_new_run_dir(const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
+  std::error_code st;
+  // The user's --out names a file: bad usage (2), as in every command, not a failure at run time.
+  if (fs::exists(dir, st) && !fs::is_directory(dir, st))
+    throw UsageError("--out '" + dir.string() + "' is a file, not a folder");
   if (fs::exists(dir / "config.json"))
     throw UsageError("'" + dir.string() + "' already holds a run; use --resume " + dir.string() +
                      " or another --out");

@@ -65,6 +65,11 @@ void add_out(CLI::App& app, std::string& out, bool required, const std::string& 
 /// ConfigError naming --threads; the upper bound is the library's (EvolutionConfig, ThreadPool, ...).
 int resolve_threads(int threads);
 
+/// Checks a robot's address given by `flag` (tcp://host:port): a UsageError "<flag>: expected a URL of
+/// the form tcp://host:port, got 'x'" otherwise, so that the user's bad address exits 2 while the
+/// library's std::invalid_argument (an internal invariant) exits 1.
+void check_robot_url(const std::string& flag, const std::string& url);
+
 /// Makes `dir` ready for a new run: creates it, or refuses (UsageError) when it already holds a run
 /// (a config.json) so that nothing of an earlier run is overwritten.
 void prepare_new_run_dir(const std::filesystem::path& dir);

@@ -163,7 +163,12 @@ void run_locnet_eval(const EvalOptions& o) {
 
   locnet::LocNet net = open_model(cfg);
   Progress bar("locnet eval", static_cast<long>(items.size()));
-  locnet::ClassificationReport e = locnet::evaluate(net, items, o.common.batch, [&bar](long done) { bar.update(done); });
+  locnet::ClassificationReport e;
+  try {
+    e = locnet::evaluate(net, items, o.common.batch, [&bar](long done) { bar.update(done); });
+  } catch (const ImageError& err) {
+    throw UsageError(err.what());  // an image the user's labels.csv lists: bad input, as in classify
+  }
   bar.finish();
   plot::save(confusion_chart(e), png.string());
 

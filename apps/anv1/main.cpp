@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "anv1/core/validate.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 
@@ -50,8 +51,9 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::fprintf(stderr, "anv1: error: %s\n", one_line(e.what()).c_str());
     return 2;
-  } catch (const std::invalid_argument& e) {
-    // A value out of range (anv1::ConfigError, under the user's flag: see naming_flags) is bad usage too.
+  } catch (const anv1::ConfigError& e) {
+    // A value out of range (under the user's flag: see naming_flags) is bad usage too. Any other
+    // std::invalid_argument is a broken invariant inside anv1: a failure at run time (1).
     std::fprintf(stderr, "anv1: error: %s\n", one_line(e.what()).c_str());
     return 2;
   } catch (const std::exception& e) {

@@ -75,7 +75,7 @@ const FlagNames kNaoProbeFlags = {
 // Probes a robot: prints one JSON object on stdout.
 nlohmann::json run_nao_probe(const NaoProbeOptions& o) {
   // Validate everything before touching the network or the disk.
-  (void)nao::parse_url(o.url);
+  check_robot_url("URL", o.url);
   // SessionOptions checks the same range, but in its own words (no ConfigError to name the flag by).
   require_in("--timeout", o.timeout_ms, 1, kMaxTimeoutMs);
   nao::CameraSettings cam;

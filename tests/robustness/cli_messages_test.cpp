@@ -86,6 +86,36 @@ TEST(CliMessages, CenterOnARobotWithoutATerminalSaysItWillNotPrompt) {
       << r.err;
 }
 
+TEST(CliMessages, OutNamingAFileIsBadUsageInTrainAsInDataset) {
+  Scratch s;
+  std::ofstream(s.path / "file") << "mine";
+  const std::string before = tree_hash(s.path);
+  expect_one_line_error(run_cli("flappy train --generations 1 --out '" + (s.path / "file").string() + "'"), 2,
+                        "--out '" + (s.path / "file").string() + "' is a file, not a folder");
+  expect_one_line_error(run_cli("dataset --count 2 --out '" + (s.path / "file").string() + "'"), 2,
+                        "--out '" + (s.path / "file").string() + "' is a file, not a folder");
+  EXPECT_EQ(tree_hash(s.path), before);
+}
+
+TEST(CliMessages, UndecodableImageIsBadInputInEvalAsInClassify) {
+  Scratch s;
+  std::ofstream(s.path / "a.png") << "not a png";
+  std::ofstream(s.path / "labels.csv") << "file,class_id\na.png,3\n";
+  expect_one_line_error(run_cli("locnet classify '" + (s.path / "a.png").string() + "'"), 2, "cannot be decoded");
+  expect_one_line_error(run_cli("locnet eval '" + s.path.string() + "' --png '" + (s.path / "cm.png").string() + "'"), 2,
+                        "cannot be decoded");
+  EXPECT_FALSE(fs::exists(s.path / "cm.png"));
+}
+
+TEST(CliMessages, BadRobotAddressIsBadUsage) {
+  expect_one_line_error(run_cli("nao probe http://127.0.0.1:1"), 2,
+                        "URL: expected a URL of the form tcp://host:port, got 'http://127.0.0.1:1'");
+  Scratch s;
+  expect_one_line_error(run_cli("center --robot tcp://nocolon --out '" + (s.path / "run").string() + "'"), 2,
+                        "--robot: expected a URL of the form tcp://host:port, got 'tcp://nocolon'");
+  EXPECT_FALSE(fs::exists(s.path / "run"));
+}
+
 // A PNG cut short: the first 100 bytes of a valid one (the signature, IHDR, part of IDAT).
 std::string truncated_png() {
   Image img(32, 32, 3);
