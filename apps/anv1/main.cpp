@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "anv1/core/validate.hpp"
+#include "anv1/imageio.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 
@@ -22,6 +23,8 @@ std::string one_line(std::string s) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Errors are one line each: OpenCV's own log would add its lines before them.
+  anv1::silence_opencv_log();
   CLI::App app{"anv1: Accelerated Neuroevolution for robot learning (Aly & Dugan), as a library and CLI"};
   app.name("anv1");
   app.set_version_flag("--version", "anv1 " + anv1::cli::version());

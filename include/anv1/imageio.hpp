@@ -33,6 +33,12 @@ Image resize_area(const Image& image, int width, int height);
 /// Enlarges by a whole factor, each pixel becoming a factor x factor block (for pictures people look at).
 Image enlarge(const Image& image, int factor);
 
+/// Turns OpenCV's own log off for the whole process (its "[ERROR:0@0.007] global net_impl.cpp ..." and
+/// "[ WARN:0] ..." lines on stderr, e.g. from DNN or videoio). Every failure still reaches the caller as
+/// an exception that carries OpenCV's message, so a program that prints its errors in one line (the
+/// anv1 CLI) calls this once at start.
+void silence_opencv_log();
+
 /// The same pixels with 3 channels: gray is repeated, alpha dropped.
 Image to_rgb(const Image& image);
 

@@ -2,6 +2,7 @@
 #include "anv1/imageio.hpp"
 
 #include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -167,6 +168,8 @@ Image enlarge(const Image& image, int factor) {
   cv::resize(view(image), out, cv::Size(image.width * factor, image.height * factor), 0, 0, cv::INTER_NEAREST);
   return from_mat(out);
 }
+
+void silence_opencv_log() { cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT); }
 
 Image to_rgb(const Image& image) {
   image.validate("to_rgb");

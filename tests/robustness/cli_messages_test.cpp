@@ -116,6 +116,13 @@ TEST(CliMessages, BadRobotAddressIsBadUsage) {
   EXPECT_FALSE(fs::exists(s.path / "run"));
 }
 
+TEST(CliMessages, ModelThatCannotRunIsOneLineWithoutOpenCvsLog) {
+  const CliResult r = run_cli(std::string("locnet classify '") + ANV1_SOURCE_DIR + "/tests/data/locnet/ref_0.png' --model '" +
+                              ANV1_SOURCE_DIR + "/tests/data/locnet/bad/gray_input.json'");
+  expect_one_line_error(r, 1, "does not take a 1x3x64x64 input");
+  EXPECT_EQ(r.err.find("[ERROR"), std::string::npos) << r.err;
+}
+
 // A PNG cut short: the first 100 bytes of a valid one (the signature, IHDR, part of IDAT).
 std::string truncated_png() {
   Image img(32, 32, 3);
