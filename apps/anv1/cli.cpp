@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "anv1/core/files.hpp"
+#include "anv1/core/thread_pool.hpp"
 #include "anv1/core/validate.hpp"
 #include "anv1/nao/transport.hpp"
 #include "anv1/version.hpp"
@@ -124,8 +125,12 @@ std::string parse_error_message(const CLI::App& root, const CLI::ParseError& e, 
   return what + " (see '" + command_path(at) + " --help')";
 }
 
-void add_threads(CLI::App& app, int& threads) {
-  app.add_option("--threads", threads, "Worker threads (0 = all cores); results do not depend on it")
+void add_threads(CLI::App& app, int& threads, const std::string& requirement) {
+  const std::string cap = !requirement.empty() ? requirement : requirement_of({{"ThreadPool.threads", "--threads"}}, "--threads", [] {
+    ThreadPool refused(std::numeric_limits<int>::max());
+  });
+  app.add_option("--threads", threads,
+                 with_requirement("Worker threads (0 = all cores); results do not depend on it", cap.empty() ? "" : "0 or " + cap))
       ->capture_default_str();
 }
 

@@ -56,8 +56,10 @@ CLI::Option* add_u64_option(CLI::App& app, const std::string& flag, std::uint64_
 /// command 'foo' for 'anv1'; commands: flappy, ..."), a missing command with the choices, a value of the
 /// wrong type as "<flag> must be an integer, got 'abc'"; CLI11's own words otherwise.
 std::string parse_error_message(const CLI::App& root, const CLI::ParseError& e, const std::vector<std::string>& args);
-/// Adds --threads T (0 = all cores).
-void add_threads(CLI::App& app, int& threads);
+/// Adds --threads T (0 = all cores). Its help states the cap the command's library check enforces on T
+/// ("0 or in 1..1024"): `requirement` (what requirement_of finds for --threads), by default the
+/// ThreadPool's, which the evolution commands run on.
+void add_threads(CLI::App& app, int& threads, const std::string& requirement = "");
 /// Adds --out DIR (required when `required`).
 void add_out(CLI::App& app, std::string& out, bool required, const std::string& what = "output folder");
 

@@ -118,7 +118,13 @@ void setup_dataset(CLI::App& root) {
                   dataset_help("--size", "Image side in pixels (square)", [](auto& o) { o.size = kBadInt; }))
       ->capture_default_str();
   add_seed(*app, opts->seed);
-  add_threads(*app, opts->threads);
+  add_threads(*app, opts->threads,
+              requirement_of(kDatasetFlags, "--threads", [] {
+                DatasetOptions o;
+                o.out = "probe";
+                o.threads = std::numeric_limits<int>::max();
+                (void)dataset_config(o);
+              }));
   app->add_option("--margin", opts->margin,
                   dataset_help("--margin",
                                "Border rule: re-draw a pose whose projected centre is within this fraction of the "

@@ -72,18 +72,24 @@ const FlagNames kNaoProbeFlags = {
     {"CameraSettings.color_space", "--color-space"},
 };
 
-// Probes a robot: prints one JSON object on stdout.
-nlohmann::json run_nao_probe(const NaoProbeOptions& o) {
-  // Validate everything before touching the network or the disk.
-  check_robot_url("URL", o.url);
-  // SessionOptions checks the same range, but in its own words (no ConfigError to name the flag by).
-  require_in("--timeout", o.timeout_ms, 1, kMaxTimeoutMs);
+// The camera settings probe asks for, validated.
+nao::CameraSettings probe_camera(const NaoProbeOptions& o) {
   nao::CameraSettings cam;
   cam.name = "anv1_probe";
   cam.camera = o.camera;
   cam.resolution = static_cast<nao::Resolution>(o.resolution);
   cam.color_space = static_cast<nao::ColorSpace>(o.color_space);
   cam.validate();
+  return cam;
+}
+
+// Probes a robot: prints one JSON object on stdout.
+nlohmann::json run_nao_probe(const NaoProbeOptions& o) {
+  // Validate everything before touching the network or the disk.
+  check_robot_url("URL", o.url);
+  // SessionOptions checks the same range, but in its own words (no ConfigError to name the flag by).
+  require_in("--timeout", o.timeout_ms, 1, kMaxTimeoutMs);
+  const nao::CameraSettings cam = probe_camera(o);
   if (!o.out.empty()) check_new_file(o.out, "--out", ".png");
   nao::ScopedInterrupt ctrl_c;
   nao::SessionOptions so;
@@ -180,11 +186,23 @@ void setup_nao(CLI::App& root) {
   probe->add_option("--timeout", p->timeout_ms,
                     "Connect and call timeout, ms; must be in 1.." + std::to_string(kMaxTimeoutMs))
       ->capture_default_str();
-  probe->add_option("--resolution", p->resolution, "NAOqi resolution: 8 40x30, 7 80x60, 0 160x120, 1 320x240, 2 640x480")
+  // --help states what CameraSettings requires of each value.
+  auto probe_help = [](const std::string& flag, const std::string& help, const std::function<void(NaoProbeOptions&)>& spoil) {
+    return with_requirement(help, requirement_of(kNaoProbeFlags, flag, [&] {
+                              NaoProbeOptions bad;
+                              spoil(bad);
+                              (void)probe_camera(bad);
+                            }));
+  };
+  constexpr int kBad = std::numeric_limits<int>::min();
+  probe->add_option("--resolution", p->resolution,
+                    probe_help("--resolution", "NAOqi resolution of the saved frame", [](auto& b) { b.resolution = kBad; }))
       ->capture_default_str();
-  probe->add_option("--color-space", p->color_space, "NAOqi colour space: 11 RGB, 13 BGR, 9 YUV422, 0 Y")
+  probe->add_option("--color-space", p->color_space,
+                    probe_help("--color-space", "NAOqi colour space of the saved frame", [](auto& b) { b.color_space = kBad; }))
       ->capture_default_str();
-  probe->add_option("--camera", p->camera, "0 top, 1 bottom")->capture_default_str();
+  probe->add_option("--camera", p->camera, probe_help("--camera", "Camera of the saved frame", [](auto& b) { b.camera = kBad; }))
+      ->capture_default_str();
   probe->callback([p] { naming_flags(kNaoProbeFlags, [&] { run_nao_probe(*p); }); });
 
   auto s = std::make_shared<NaoSimOptions>();

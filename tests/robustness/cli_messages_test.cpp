@@ -3,6 +3,8 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "anv1/env/flappy_render.hpp"
 #include "anv1/imageio.hpp"
@@ -121,6 +123,32 @@ TEST(CliMessages, ModelThatCannotRunIsOneLineWithoutOpenCvsLog) {
                               ANV1_SOURCE_DIR + "/tests/data/locnet/bad/gray_input.json'");
   expect_one_line_error(r, 1, "does not take a 1x3x64x64 input");
   EXPECT_EQ(r.err.find("[ERROR"), std::string::npos) << r.err;
+}
+
+// The requirement in "<flag> must be R, got V" (the error's one line).
+std::string requirement_in(const std::string& err) {
+  const std::size_t must = err.find(" must be "), got = err.rfind(", got ");
+  return must == std::string::npos || got == std::string::npos ? "" : err.substr(must + 9, got - must - 9);
+}
+
+TEST(CliMessages, ThreadsHelpStatesTheCapTheCheckEnforces) {
+  for (const auto& [command, too_many] : std::vector<std::pair<std::string, std::string>>{
+           {"dataset --out x", "300"}, {"flappy train --out x", "2000"}, {"center --out x", "2000"}}) {
+    const CliResult r = run_cli(command + " --threads " + too_many);
+    expect_one_line_error(r, 2, "--threads must be in 1..");
+    const std::string help = run_cli(command.substr(0, command.find(" --out")) + " --help").out;
+    EXPECT_NE(help.find("must be 0 or " + requirement_in(r.err)), std::string::npos) << command << "\n" << help;
+  }
+}
+
+TEST(CliMessages, ProbeHelpStatesTheCameraRangesTheCheckEnforces) {
+  const std::string help = run_cli("nao probe --help").out;
+  for (const char* flag : {"--camera", "--resolution", "--color-space"}) {
+    const CliResult r = run_cli(std::string("nao probe tcp://127.0.0.1:1 ") + flag + " 99");
+    expect_one_line_error(r, 2, std::string(flag) + " must be ");
+    ASSERT_FALSE(requirement_in(r.err).empty()) << r.err;
+    EXPECT_NE(help.find("must be " + requirement_in(r.err)), std::string::npos) << flag << "\n" << help;
+  }
 }
 
 // A PNG cut short: the first 100 bytes of a valid one (the signature, IHDR, part of IDAT).
