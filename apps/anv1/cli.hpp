@@ -1,13 +1,15 @@
 #pragma once
 /// \file Conventions shared by every `anv1` subcommand: common options, usage errors (exit 2),
-/// library settings errors named by the user's flag, run folders, JSON output and a terminal-only
-/// progress display.
+/// library settings errors named by the user's flag, the one rule for output paths (never overwrite),
+/// run folders, JSON output and progress on stderr.
 ///
 /// Each value is checked once. A value the library takes is checked by the library config it lands in
 /// (anv1::ConfigError, "<Config.field> must be <requirement>, got <value>"); the command runs under
 /// naming_flags with its table from field to flag, so that the user reads "--pop must be in
 /// 2..1000000, got 1". A value only the CLI uses is checked by the command, in the same words
 /// (require_in("--seeds", ...) from anv1/core/validate.hpp). Both exit 2, before anything is written.
+/// Exit codes: 2 = bad usage or bad input named by the user (UsageError, ConfigError, a parse error),
+/// 1 = failure at run time (any other exception, a library's std::invalid_argument included).
 
 #include <CLI/CLI.hpp>
 
@@ -73,7 +75,7 @@ int resolve_threads(int threads);
 void check_robot_url(const std::string& flag, const std::string& url);
 
 /// Makes `dir` ready for a new run: creates it, or refuses (UsageError) when it already holds a run
-/// (a config.json) so that nothing of an earlier run is overwritten.
+/// (a config.json) so that nothing of an earlier run is overwritten, or when it names a file.
 void prepare_new_run_dir(const std::filesystem::path& dir);
 
 /// The one rule for every file a command writes at a path the user gives (or a default one beside the

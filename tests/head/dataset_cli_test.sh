@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `anv1 dataset` end to end: bad usage exits 2 and writes nothing; a run writes count PNGs,
 # labels.csv (count rows + header), a contact sheet and a JSON summary on stdout; a second run into
-# the same folder is refused with exit 2; --threads does not change the output.
+# the same folder, or into any folder that holds a file, is refused with exit 2; --threads does not
+# change the output.
 # Usage: dataset_cli_test.sh ANV1_BINARY WORK_DIR
 set -u
 anv1=$1
@@ -44,6 +45,15 @@ grep -q '"class_counts"' "$work/a.json" || fail "no class balance on stdout"
 
 "$anv1" dataset --out "$work/a" --count 24 --size 32 2>"$work/err2"; rc=$?
 [ $rc -eq 2 ] || fail "second run into a dataset folder gave exit $rc, want 2"
+
+# A folder with anything in it (here a user's PNG and no labels.csv) is refused too: nothing is replaced.
+mkdir -p "$work/c"
+echo "my picture" >"$work/c/000000.png"
+"$anv1" dataset --out "$work/c" --count 24 --size 32 2>"$work/err3"; rc=$?
+[ $rc -eq 2 ] || fail "a folder holding a user's file gave exit $rc, want 2"
+grep -q "already exists; anv1 never overwrites" "$work/err3" || fail "non-empty folder: $(cat "$work/err3")"
+[ "$(cat "$work/c/000000.png")" = "my picture" ] || fail "the user's PNG was overwritten"
+[ "$(ls "$work/c" | wc -l)" -eq 1 ] || fail "files were added to the user's folder"
 
 "$anv1" dataset --out "$work/b" --count 24 --size 32 --seed 3 --threads 2 >/dev/null || fail "run b failed"
 cmp -s "$work/a/labels.csv" "$work/b/labels.csv" || fail "labels differ between 1 and 2 threads"
