@@ -96,7 +96,13 @@ std::string parse_error_message(const CLI::App& root, const CLI::ParseError& e, 
   const CLI::App* at = &root;
   for (const std::string& a : args) {
     if (at->get_subcommands({}).empty()) break;
-    if (a.empty() || a[0] == '-') continue;
+    if (a.empty()) continue;
+    if (a[0] == '-') {
+      const std::string name = a.substr(0, a.find('='));
+      if (at->get_option_no_throw(name) == nullptr)
+        return "unknown option '" + name + "' for '" + command_path(at) + "' (see '" + command_path(at) + " --help')";
+      continue;
+    }
     const CLI::App* next = nullptr;
     for (const CLI::App* sub : at->get_subcommands({}))
       if (sub->get_name() == a) next = sub;

@@ -37,6 +37,9 @@ TEST(CliMessages, LargestSeedIsTaken) {
 TEST(CliMessages, UnknownCommandIsNamed) {
   expect_one_line_error(run_cli("foo"), 2, "unknown command 'foo' for 'anv1'; commands: flappy, dataset, locnet");
   expect_one_line_error(run_cli("flappy foo"), 2, "unknown command 'foo' for 'anv1 flappy'; commands: train, play, compare");
+  // An option before the command is not taken for a missing command.
+  expect_one_line_error(run_cli("--foo"), 2, "unknown option '--foo' for 'anv1'");
+  expect_one_line_error(run_cli("flappy --pop 3 train"), 2, "unknown option '--pop' for 'anv1 flappy'");
 }
 
 TEST(CliMessages, MissingCommandListsTheChoices) {
