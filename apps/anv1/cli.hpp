@@ -1,13 +1,15 @@
 #pragma once
 /// \file Conventions shared by every `anv1` subcommand: common options, usage errors (exit 2),
-/// library settings errors named by the user's flag, run folders, JSON output and a terminal-only
-/// progress display.
+/// library settings errors named by the user's flag, the one rule for output paths (never overwrite),
+/// run folders, JSON output and progress on stderr.
 ///
 /// Each value is checked once. A value the library takes is checked by the library config it lands in
 /// (anv1::ConfigError, "<Config.field> must be <requirement>, got <value>"); the command runs under
 /// naming_flags with its table from field to flag, so that the user reads "--pop must be in
 /// 2..1000000, got 1". A value only the CLI uses is checked by the command, in the same words
 /// (require_in("--seeds", ...) from anv1/core/validate.hpp). Both exit 2, before anything is written.
+/// Exit codes: 2 = bad usage or bad input named by the user (UsageError, ConfigError, a parse error),
+/// 1 = failure at run time (any other exception, a library's std::invalid_argument included).
 
 #include <CLI/CLI.hpp>
 
@@ -19,6 +21,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace anv1::cli {
 
@@ -46,8 +49,19 @@ std::string with_requirement(const std::string& help, const std::string& require
 
 /// Adds --seed S.
 void add_seed(CLI::App& app, std::uint64_t& seed);
-/// Adds --threads T (0 = all cores).
-void add_threads(CLI::App& app, int& threads);
+/// Adds option `flag` bound to the unsigned 64-bit `value`. Only decimal digits in 0..2^64-1 are taken:
+/// "-5" (which CLI11 would wrap to 2^64-5) and values >= 2^64 (which it would clamp to 2^64-1) are a
+/// ConfigError, "--seed must be a whole number in 0..18446744073709551615, got '-5'" (exit 2).
+CLI::Option* add_u64_option(CLI::App& app, const std::string& flag, std::uint64_t& value, const std::string& help);
+
+/// The one line that main prints for a CLI11 parse error: an unknown command named as such ("unknown
+/// command 'foo' for 'anv1'; commands: flappy, ..."), a missing command with the choices, a value of the
+/// wrong type as "<flag> must be an integer, got 'abc'"; CLI11's own words otherwise.
+std::string parse_error_message(const CLI::App& root, const CLI::ParseError& e, const std::vector<std::string>& args);
+/// Adds --threads T (0 = all cores). Its help states the cap the command's library check enforces on T
+/// ("0 or in 1..1024"): `requirement` (what requirement_of finds for --threads), by default the
+/// ThreadPool's, which the evolution commands run on.
+void add_threads(CLI::App& app, int& threads, const std::string& requirement = "");
 /// Adds --out DIR (required when `required`).
 void add_out(CLI::App& app, std::string& out, bool required, const std::string& what = "output folder");
 
@@ -55,9 +69,24 @@ void add_out(CLI::App& app, std::string& out, bool required, const std::string& 
 /// ConfigError naming --threads; the upper bound is the library's (EvolutionConfig, ThreadPool, ...).
 int resolve_threads(int threads);
 
+/// Checks a robot's address given by `flag` (tcp://host:port): a UsageError "<flag>: expected a URL of
+/// the form tcp://host:port, got 'x'" otherwise, so that the user's bad address exits 2 while the
+/// library's std::invalid_argument (an internal invariant) exits 1.
+void check_robot_url(const std::string& flag, const std::string& url);
+
 /// Makes `dir` ready for a new run: creates it, or refuses (UsageError) when it already holds a run
-/// (a config.json) so that nothing of an earlier run is overwritten.
+/// (a config.json) so that nothing of an earlier run is overwritten, or when it names a file.
 void prepare_new_run_dir(const std::filesystem::path& dir);
+
+/// The one rule for every file a command writes at a path the user gives (or a default one beside the
+/// user's data): anv1 never replaces what is there. Refuses (UsageError, exit 2) a `path` that already
+/// exists (a file, a folder, anything), that does not end in `extension` (when not empty), or whose folder
+/// is missing or not writable: "--png 'x.png' already exists; anv1 never overwrites (remove it or choose
+/// another --png)". Commands call it before any work, so that a refusal costs nothing.
+void check_new_file(const std::filesystem::path& path, const std::string& flag, const std::string& extension = "");
+/// The same rule for an output folder that a command fills with many files: `dir` must not exist yet
+/// (it is created by the command) or be an empty folder, in a writable place.
+void check_new_folder(const std::filesystem::path& dir, const std::string& flag);
 
 /// Writes `j` (pretty, 2 spaces) to `path` atomically.
 void write_json(const std::filesystem::path& path, const nlohmann::json& j);
@@ -67,7 +96,9 @@ nlohmann::json read_json(const std::filesystem::path& path);
 /// Version string of this build.
 std::string version();
 
-/// A one-line progress display on stderr, drawn only when stderr is a terminal.
+/// Progress on stderr. On a terminal: one line redrawn in place (a bar, elapsed and left). Elsewhere (CI,
+/// nohup, a log file): a plain line "label done/total  Ns  status" every few seconds and at the end,
+/// so that a long run shows that it is alive without flooding the log.
 class Progress {
  public:
   Progress(std::string label, long total);
@@ -82,8 +113,12 @@ class Progress {
  private:
   std::string label_;
   long total_;
-  bool enabled_;
+  bool terminal_;
   bool finished_ = false;
+  long last_done_ = -1;         ///< the last update's values, for the final log line
+  std::string last_status_;
+  bool last_logged_ = true;     ///< whether the last update was printed (off a terminal)
+  void log_line(double secs);
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_draw_{};
 };

@@ -3,7 +3,10 @@
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <vector>
 
+#include "anv1/core/validate.hpp"
+#include "anv1/imageio.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 
@@ -20,6 +23,8 @@ std::string one_line(std::string s) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Errors are one line each: OpenCV's own log would add its lines before them.
+  anv1::silence_opencv_log();
   CLI::App app{"anv1: Accelerated Neuroevolution for robot learning (Aly & Dugan), as a library and CLI"};
   app.name("anv1");
   app.set_version_flag("--version", "anv1 " + anv1::cli::version());
@@ -43,13 +48,15 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "anv1: error: %s (see 'anv1 --help')\n", one_line(e.what()).c_str());
+    const std::vector<std::string> args(argv + 1, argv + argc);
+    std::fprintf(stderr, "anv1: error: %s\n", one_line(parse_error_message(app, e, args)).c_str());
     return 2;
   } catch (const UsageError& e) {
     std::fprintf(stderr, "anv1: error: %s\n", one_line(e.what()).c_str());
     return 2;
-  } catch (const std::invalid_argument& e) {
-    // A value out of range (anv1::ConfigError, under the user's flag: see naming_flags) is bad usage too.
+  } catch (const anv1::ConfigError& e) {
+    // A value out of range (under the user's flag: see naming_flags) is bad usage too. Any other
+    // std::invalid_argument is a broken invariant inside anv1: a failure at run time (1).
     std::fprintf(stderr, "anv1: error: %s\n", one_line(e.what()).c_str());
     return 2;
   } catch (const std::exception& e) {

@@ -66,24 +66,32 @@ struct NaoSimOptions {
   std::string auth_user, auth_token;
 };
 
-// Probes a robot: prints one JSON object on stdout.
-nlohmann::json run_nao_probe(const NaoProbeOptions& o) {
-  // Validate everything before touching the network or the disk.
-  (void)nao::parse_url(o.url);
-  // SessionOptions checks the same range, but in its own words (no ConfigError to name the flag by).
-  require_in("--timeout", o.timeout_ms, 1, kMaxTimeoutMs);
+// Library field -> flag, for probe.
+const FlagNames kNaoProbeFlags = {
+    {"CameraSettings.camera", "--camera"},
+    {"CameraSettings.resolution", "--resolution"},
+    {"CameraSettings.color_space", "--color-space"},
+};
+
+// The camera settings probe asks for, validated.
+nao::CameraSettings probe_camera(const NaoProbeOptions& o) {
   nao::CameraSettings cam;
   cam.name = "anv1_probe";
   cam.camera = o.camera;
   cam.resolution = static_cast<nao::Resolution>(o.resolution);
   cam.color_space = static_cast<nao::ColorSpace>(o.color_space);
   cam.validate();
-  if (!o.out.empty()) {
-    std::filesystem::path p(o.out);
-    if (p.extension() != ".png") throw UsageError("--out must name a .png file, got '" + o.out + "'");
-    std::filesystem::path dir = p.parent_path().empty() ? "." : p.parent_path();
-    if (!std::filesystem::is_directory(dir)) throw UsageError("--out: folder '" + dir.string() + "' does not exist");
-  }
+  return cam;
+}
+
+// Probes a robot: prints one JSON object on stdout.
+nlohmann::json run_nao_probe(const NaoProbeOptions& o) {
+  // Validate everything before touching the network or the disk.
+  check_robot_url("URL", o.url);
+  // SessionOptions checks the same range, but in its own words (no ConfigError to name the flag by).
+  require_in("--timeout", o.timeout_ms, 1, kMaxTimeoutMs);
+  const nao::CameraSettings cam = probe_camera(o);
+  if (!o.out.empty()) check_new_file(o.out, "--out", ".png");
   nao::ScopedInterrupt ctrl_c;
   nao::SessionOptions so;
   so.connect_timeout = so.call_timeout = std::chrono::milliseconds(o.timeout_ms);
@@ -182,18 +190,30 @@ void setup_nao(CLI::App& root) {
   CLI::App* probe = nao->add_subcommand(
       "probe", "Authenticate, list services, print HeadYaw and its limits (JSON on stdout), optionally save a frame");
   probe->add_option("url", p->url, "tcp://host:port of the robot, e.g. tcp://nao.local:9559")->required();
-  probe->add_option("--out", p->out, "Save one top-camera frame to this PNG file");
+  probe->add_option("--out", p->out, "Save one camera frame to this new PNG file");
   probe->add_option("--user", p->user, "auth_user (NAOqi 2.9 / Pepper)");
   probe->add_option("--token", p->token, "auth_token (NAOqi 2.9 / Pepper)");
   probe->add_option("--timeout", p->timeout_ms,
                     "Connect and call timeout, ms; must be in 1.." + std::to_string(kMaxTimeoutMs))
       ->capture_default_str();
-  probe->add_option("--resolution", p->resolution, "NAOqi resolution: 8 40x30, 7 80x60, 0 160x120, 1 320x240, 2 640x480")
+  // --help states what CameraSettings requires of each value.
+  auto probe_help = [](const std::string& flag, const std::string& help, const std::function<void(NaoProbeOptions&)>& spoil) {
+    return with_requirement(help, requirement_of(kNaoProbeFlags, flag, [&] {
+                              NaoProbeOptions bad;
+                              spoil(bad);
+                              (void)probe_camera(bad);
+                            }));
+  };
+  constexpr int kBad = std::numeric_limits<int>::min();
+  probe->add_option("--resolution", p->resolution,
+                    probe_help("--resolution", "NAOqi resolution of the saved frame", [](auto& b) { b.resolution = kBad; }))
       ->capture_default_str();
-  probe->add_option("--color-space", p->color_space, "NAOqi colour space: 11 RGB, 13 BGR, 9 YUV422, 0 Y")
+  probe->add_option("--color-space", p->color_space,
+                    probe_help("--color-space", "NAOqi colour space of the saved frame", [](auto& b) { b.color_space = kBad; }))
       ->capture_default_str();
-  probe->add_option("--camera", p->camera, "0 top, 1 bottom")->capture_default_str();
-  probe->callback([p] { run_nao_probe(*p); });
+  probe->add_option("--camera", p->camera, probe_help("--camera", "Camera of the saved frame", [](auto& b) { b.camera = kBad; }))
+      ->capture_default_str();
+  probe->callback([p] { naming_flags(kNaoProbeFlags, [&] { run_nao_probe(*p); }); });
 
   auto s = std::make_shared<NaoSimOptions>();
   CLI::App* sim = nao->add_subcommand(
