@@ -70,7 +70,7 @@ int remove_stale_temporaries(const fs::path& dir) {
 RunFolder RunFolder::create(const fs::path& dir, nlohmann::json config) {
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
-    throw UsageError("'" + dir.string() + "' exists and is not a folder; choose another --out");
+    throw UsageError("--out '" + dir.string() + "' is a file, not a folder");
   if (fs::is_directory(dir, ec) && !fs::exists(dir / "config.json")) {
     remove_stale_temporaries(dir);
     for (const auto& e : fs::directory_iterator(dir))

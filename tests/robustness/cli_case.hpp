@@ -68,11 +68,29 @@ inline int line_count(const std::string& s) {
   return n;
 }
 
-/// The run failed with `code` and exactly one line on stderr that contains `words`.
+/// The lines of stderr that report what went wrong: every "anv1: ..." line except the notices a run
+/// prints on its way (warnings, and that it will not prompt without a terminal). Progress lines, which
+/// a run prints on stderr when it is not a terminal, do not start with "anv1:".
+inline std::vector<std::string> diagnostic_lines(const std::string& err) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start < err.size()) {
+    std::size_t end = err.find('\n', start);
+    if (end == std::string::npos) end = err.size();
+    const std::string line = err.substr(start, end - start);
+    const bool notice = line.rfind("anv1: warning:", 0) == 0 || line.rfind("anv1: stdin is not a terminal", 0) == 0;
+    if (line.rfind("anv1:", 0) == 0 && !notice) out.push_back(line);
+    start = end + 1;
+  }
+  return out;
+}
+
+/// The run failed with `code` and reported it in exactly one line on stderr that contains `words`.
 inline void expect_one_line_error(const CliResult& r, int code, const std::string& words) {
   EXPECT_EQ(r.code, code) << "stderr: " << r.err;
-  EXPECT_EQ(line_count(r.err), 1) << "stderr: " << r.err;
-  EXPECT_NE(r.err.find(words), std::string::npos) << "stderr: " << r.err << "\nwanted: " << words;
+  const std::vector<std::string> lines = diagnostic_lines(r.err);
+  ASSERT_EQ(lines.size(), 1u) << "stderr: " << r.err;
+  EXPECT_NE(lines[0].find(words), std::string::npos) << "stderr: " << r.err << "\nwanted: " << words;
 }
 
 /// A hash of every path, type, size and content below `root` (empty string for a missing root).
