@@ -19,28 +19,13 @@
 #include "anv1/env/flappy_game.hpp"
 #include "anv1/evolve/mlp.hpp"
 #include "anv1/evolve/population.hpp"
+#include "playing_genome.hpp"
 
 using namespace anv1;
 using Clock = std::chrono::steady_clock;
 
 namespace {
 
-// A 3-H-1 sigmoid genome that flaps when the bird's top is more than `margin_px` below the gap centre,
-// so games last as a trained population's do; the other hidden units carry small random weights.
-Genome playing_genome(const MlpShape& s, float margin_px, Rng& rng) {
-  Genome g = Genome::Zero(s.num_params());
-  const int h = s.sizes[1];
-  for (int i = 0; i < g.size(); ++i) g[i] = static_cast<float>(rng.uniform(-0.05, 0.05));
-  const float k = 512.0f;
-  g[s.weight_offset(0) + 0 * h + 0] = k;
-  g[s.weight_offset(0) + 1 * h + 0] = 0;
-  g[s.weight_offset(0) + 2 * h + 0] = -k;
-  g[s.bias_offset(0) + 0] = -margin_px;
-  for (int j = 0; j < h; ++j) g[s.weight_offset(1) + j] = 0.0f;
-  g[s.weight_offset(1) + 0] = -40.0f;
-  g[s.bias_offset(1)] = 20.0f;
-  return g;
-}
 
 struct Measure {
   double seconds = 0;
@@ -54,7 +39,7 @@ Measure play(int pop, int frames) {
   Rng rng(7);
   std::vector<Genome> genomes;
   genomes.reserve(static_cast<std::size_t>(pop));
-  for (int i = 0; i < pop; ++i) genomes.push_back(playing_genome(shape, static_cast<float>(-10 + (i % 41)), rng));
+  for (int i = 0; i < pop; ++i) genomes.push_back(bench::playing_genome(shape, static_cast<float>(-10 + (i % 41)), rng));
   FlappyConfig cfg;
   cfg.max_frames = frames;
   Mlp net(shape);

@@ -23,27 +23,13 @@
 #include "anv1/core/rng.hpp"
 #include "anv1/core/thread_pool.hpp"
 #include "anv1/tasks/flappy_task.hpp"
+#include "playing_genome.hpp"
 
 using namespace anv1;
 using Clock = std::chrono::steady_clock;
 
 namespace {
 
-// A 3-H-1 sigmoid genome that flaps when the bird's top is more than `margin_px` below the gap centre.
-Genome playing_genome(const MlpShape& s, float margin_px, Rng& rng) {
-  Genome g = Genome::Zero(s.num_params());
-  const int h = s.sizes[1];
-  for (int i = 0; i < g.size(); ++i) g[i] = static_cast<float>(rng.uniform(-0.05, 0.05));
-  const float k = 512.0f;  // 1 px of height difference = 1 unit of pre-activation
-  g[s.weight_offset(0) + 0 * h + 0] = k;   // W0(0, y)
-  g[s.weight_offset(0) + 1 * h + 0] = 0;   // W0(0, distance)
-  g[s.weight_offset(0) + 2 * h + 0] = -k;  // W0(0, gap)
-  g[s.bias_offset(0) + 0] = -margin_px;
-  for (int j = 0; j < h; ++j) g[s.weight_offset(1) + j] = 0.0f;
-  g[s.weight_offset(1) + 0] = -40.0f;  // output <= 0.5 (flap) iff hidden 0 >= 0.5
-  g[s.bias_offset(1)] = 20.0f;
-  return g;
-}
 
 struct Recording {
   std::vector<std::vector<float>> dy;  // per frame, per bird: the move Box2D made (px), NaN once dead
@@ -132,7 +118,7 @@ int main(int argc, char** argv) {
   MlpShape shape({3, 50, 1});
   Rng rng(2024);
   Population population(shape.num_params(), pop);
-  for (int i = 0; i < pop; ++i) population.col(i) = playing_genome(shape, 10.0f + 12.0f * i / (pop - 1), rng);
+  for (int i = 0; i < pop; ++i) population.col(i) = bench::playing_genome(shape, 10.0f + 12.0f * i / (pop - 1), rng);
   FlappyTask task(cfg, shape);
 
   // Policy + world on 1 and 2 threads: whole generations through FlappyTask, several seeds.
