@@ -9,6 +9,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <mutex>
@@ -37,20 +38,24 @@ Image from_mat(const cv::Mat& m) {
 
 // The decoders under cv::imdecode (libpng, libjpeg, ...) print their complaints on stderr themselves
 // ("libpng error: PNG input buffer is incomplete"), besides OpenCV's answer. Runs `decode` with fd 2
-// sent to a temporary file and returns what was printed, as one line, so that a failure becomes one
+// sent to a scratch file and returns what was printed, as one line, so that a failure becomes one
 // ImageError that carries the reason and a success prints nothing. Serialised: fd 2 is the process's.
 // (Other threads' stderr during a decode lands there too; anv1 prints nothing from other threads.)
+// The scratch file is made once per process and emptied before each decode: creating one per call
+// cost about a tenth of a 64x64 PNG's decode.
 template <class F>
 std::string quiet_stderr(F&& decode) {
   static std::mutex m;
   std::lock_guard<std::mutex> lock(m);
+  static std::FILE* const sink = std::tmpfile();  // kept for the life of the process
+  const int sink_fd = sink != nullptr ? ::fileno(sink) : -1;
   std::fflush(stderr);
-  std::FILE* sink = std::tmpfile();
-  const int saved = sink != nullptr ? ::dup(STDERR_FILENO) : -1;
-  if (saved < 0 || ::dup2(::fileno(sink), STDERR_FILENO) < 0) {
-    // No temporary file: decode with stderr as it is rather than not at all.
+  const int saved = sink_fd >= 0 && ::ftruncate(sink_fd, 0) == 0 && ::lseek(sink_fd, 0, SEEK_SET) == 0
+                        ? ::dup(STDERR_FILENO)
+                        : -1;
+  if (saved < 0 || ::dup2(sink_fd, STDERR_FILENO) < 0) {
+    // No scratch file: decode with stderr as it is rather than not at all.
     if (saved >= 0) ::close(saved);
-    if (sink != nullptr) std::fclose(sink);
     decode();
     return "";
   }
@@ -63,15 +68,17 @@ std::string quiet_stderr(F&& decode) {
     decode();
   } catch (...) {
     restore();
-    std::fclose(sink);
     throw;
   }
   restore();
+  // fd 2 shared the scratch file's offset: what was printed lies at [0, offset).
   std::string text;
-  std::rewind(sink);
-  char buf[512];
-  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, sink)) > 0 && text.size() < 4096;) text.append(buf, n);
-  std::fclose(sink);
+  const off_t printed = ::lseek(sink_fd, 0, SEEK_CUR);
+  if (printed > 0) {
+    text.resize(static_cast<std::size_t>(std::min<off_t>(printed, 4096)));
+    const ssize_t n = ::pread(sink_fd, &text[0], text.size(), 0);
+    text.resize(n > 0 ? static_cast<std::size_t>(n) : 0);
+  }
   for (char& c : text)
     if (c == '\n' || c == '\r') c = ' ';
   while (!text.empty() && text.back() == ' ') text.pop_back();
