@@ -32,11 +32,6 @@ std::string requirement_of(const FlagNames& flags, const std::string& flag, cons
     naming_flags(flags, refuse);
   } catch (const ConfigError& e) {
     if (e.field() == flag) return e.requirement();
-  } catch (const std::invalid_argument& e) {
-    // A config not yet on ConfigError words its message the same way: "<field> must be R, got V".
-    const std::string what = e.what();
-    const std::size_t must = what.find(" must be "), got = what.rfind(", got ");
-    if (must != std::string::npos && got != std::string::npos && got > must) return what.substr(must + 9, got - must - 9);
   } catch (...) {
     // Not a range check: the help says nothing about it.
   }
