@@ -30,15 +30,25 @@ TEST(LibraryFiles, PlayRefusesAGenomeWhoseShapeOverflowsIntOffsets) {
   EXPECT_EQ(tree_hash(s.path), before);
 }
 
+namespace {
+
+// Trains a 2-generation run into `run` and reads back its checkpoint's state, for a case to break.
+void train_two_generations(const fs::path& run, CheckpointState& st) {
+  ASSERT_EQ(run_cli("flappy train --out '" + run.string() + "' --generations 2 --pop 4 --threads 1").code, 0);
+  BinaryReader r(read_container_file(run / "checkpoint.bin", kCheckpointKind), "checkpoint");
+  st = decode_checkpoint_payload(r, load_genome(run / "champion.genome").shape.num_params());
+}
+
+}  // namespace
+
 TEST(LibraryFiles, ResumeRefusesAConvergedCheckpointWithAnEmptyHistoryAndChangesNothing) {
   // Valid checksum, no generations, yet marked converged: --resume crashed on history().back() after
   // it had rewritten generations.csv to a bare header.
   Scratch s;
   const fs::path run = s.path / "run";
-  ASSERT_EQ(run_cli("flappy train --out '" + run.string() + "' --generations 2 --pop 4 --threads 1").code, 0);
   const fs::path ckpt = run / "checkpoint.bin";
-  BinaryReader r(read_container_file(ckpt, kCheckpointKind), "checkpoint");
-  CheckpointState st = decode_checkpoint_payload(r, load_genome(run / "champion.genome").shape.num_params());
+  CheckpointState st;
+  ASSERT_NO_FATAL_FAILURE(train_two_generations(run, st));
   st.history.clear();
   st.has_champion = false;
   st.champion = Genome();
@@ -59,10 +69,9 @@ TEST(LibraryFiles, ResumeRefusesAConvergedCheckpointWithAnEmptyHistoryAndChanges
 TEST(LibraryFiles, ResumeRefusesACheckpointWhoseHistoryIsOutOfOrder) {
   Scratch s;
   const fs::path run = s.path / "run";
-  ASSERT_EQ(run_cli("flappy train --out '" + run.string() + "' --generations 2 --pop 4 --threads 1").code, 0);
   const fs::path ckpt = run / "checkpoint.bin";
-  BinaryReader r(read_container_file(ckpt, kCheckpointKind), "checkpoint");
-  CheckpointState st = decode_checkpoint_payload(r, load_genome(run / "champion.genome").shape.num_params());
+  CheckpointState st;
+  ASSERT_NO_FATAL_FAILURE(train_two_generations(run, st));
   st.history[1].generation = 0;
   write_container_file(ckpt, kCheckpointKind, encode_checkpoint_payload(st));
   const std::string before = tree_hash(run);
