@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "anv1/core/binary.hpp"
 #include "anv1/core/validate.hpp"
 #include "anv1/imageio.hpp"
 #include "cli.hpp"
@@ -57,6 +58,11 @@ int main(int argc, char** argv) {
   } catch (const anv1::ConfigError& e) {
     // A value out of range (under the user's flag: see naming_flags) is bad usage too. Any other
     // std::invalid_argument is a broken invariant inside anv1: a failure at run time (1).
+    std::fprintf(stderr, "anv1: error: %s\n", one_line(e.what()).c_str());
+    return 2;
+  } catch (const anv1::FormatError& e) {
+    // A genome, checkpoint or state file that is missing, corrupted, foreign or inconsistent is bad
+    // input, wherever a command reads it (a run folder, a comparison's per-seed runs, --genome).
     std::fprintf(stderr, "anv1: error: %s\n", one_line(e.what()).c_str());
     return 2;
   } catch (const std::exception& e) {

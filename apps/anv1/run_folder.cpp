@@ -146,14 +146,8 @@ void save_learning_curve(const std::vector<GenerationRecord>& history, const std
 nlohmann::json run_in_folder(Evolution& ev, const RunFolder& folder, bool resume, const RunReport& report) {
   if (resume) {
     // No checkpoint: killed in generation 0, which starts over. A checkpoint is validated whole before
-    // anything below is rewritten; a corrupted or inconsistent one is bad input, like a bad genome.
-    if (folder.has_checkpoint()) {
-      try {
-        ev.load_checkpoint(folder.checkpoint());
-      } catch (const FormatError& e) {
-        throw UsageError(e.what());
-      }
-    }
+    // anything below is rewritten (a FormatError otherwise: bad input, exit 2, like a bad genome).
+    if (folder.has_checkpoint()) ev.load_checkpoint(folder.checkpoint());
     const int done = static_cast<int>(ev.history().size());
     if (done > ev.config().max_generations)
       throw UsageError(report.generations_flag + " " + std::to_string(ev.config().max_generations) +

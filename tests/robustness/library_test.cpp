@@ -108,3 +108,25 @@ TEST(LibraryFiles, WritePngAndFlappyRecorderRefuseAFrameWhoseBufferIsShort) {
 }
 
 }  // namespace anv1::robustness
+
+namespace anv1::robustness {
+
+TEST(LibraryFiles, CompareResumeRefusesACorruptedPerSeedCheckpointAsBadInput) {
+  // A comparison's per-seed checkpoints are read inside its runs, not through the run folder: a
+  // corrupted one is bad input there too (exit 2), as it is for `flappy train --resume`.
+  Scratch s;
+  const fs::path run = s.path / "cmp";
+  ASSERT_EQ(run_cli("flappy compare --seeds 1 --generations 2 --pop 4 --max-frames 100 --threads 1 --out '" +
+                    run.string() + "'").code,
+            0);
+  const fs::path ckpt = run / "anv1_seed1.checkpoint.bin";
+  std::string bytes = read_file(ckpt);
+  bytes[bytes.size() / 2] ^= 0x40;
+  atomic_write_file(ckpt, bytes);
+  const CliResult r = run_cli("flappy compare --threads 1 --resume '" + run.string() + "'");
+  expect_one_line_error(r, 2, "anv1_seed1.checkpoint.bin");
+  EXPECT_NE(r.err.find("checksum mismatch"), std::string::npos) << r.err;
+  EXPECT_EQ(read_file(ckpt), bytes);
+}
+
+}  // namespace anv1::robustness
