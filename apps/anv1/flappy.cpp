@@ -112,6 +112,10 @@ void setup_train(CLI::App& flappy) {
                   "parent 2) or intended (swap W0 both ways)");
   add_out(*train, t->out, false, "Run folder (must not hold a run yet)");
   train->add_option("--resume", t->resume, "Continue the run in this folder from its checkpoint");
+  train->add_option("--init-state", t->init_state,
+                    "Start from a saved strategy (a strategy-state file, e.g. from anv1.Anv1Strategy.save in Python, "
+                    "or a run's checkpoint.bin): the run goes on from its generation up to --generations, on the "
+                    "pipes of --seed; --algo, --pop and --hidden must match it");
   train->add_flag("--quiet", t->quiet, "Do not print the summary");
   train->callback([t, train] {
     t->given = given_flags(*train);

@@ -8,20 +8,11 @@
 
 #include "anv1/env/flappy_game.hpp"
 #include "anv1/evolve/operators.hpp"
+#include "anv1/tasks/flappy_presets.hpp"
 #include "enums.hpp"
 
 namespace anv1::cli {
 
-/// ANv1's settings that the paper does not fix, chosen for Flappy Bird (measured on seeds 101-110 and
-/// 201-210, disjoint from compare's default seeds 1-10): initial weights and biases ~ U(-30, 30), so
-/// that a height difference of ~16 px (0.03 in the baseline's normalised inputs) moves a hidden unit's
-/// pre-activation by about 1, the scale at which a sigmoid switches; a mutated weight gets U(-3, 3),
-/// a tenth of that range. With the evolve core's generic U(-1, 1) / 0.5 the populations converge on
-/// "hover" policies that die at the first pipe, and 0.5 mutations ruin good Winners (see the report).
-/// Re-checked on seeds 501-540 (75 generations): runs still trapped at the first pipe in the final
-/// generation: U(-1, 1) / 0.5: 26 of 40, U(-3, 3) / 0.3: 18, U(-30, 30) / 3: 15 (the baseline: ~80 of 100).
-inline constexpr double kFlappyAnv1InitScale = 30.0;
-inline constexpr double kFlappyAnv1MutationMagnitude = 3.0;
 
 /// `anv1 flappy train`: one evolution run into a run folder.
 struct FlappyTrainOptions {
@@ -38,6 +29,9 @@ struct FlappyTrainOptions {
   LayerSwapMode crossover = LayerSwapMode::Aliased;  ///< batchu: Aliased is the original code as written
   std::string out;
   std::string resume;
+  /// A strategy state (Strategy::save, anv1.Anv1Strategy.save in Python) or a run's checkpoint.bin to
+  /// start from: the run continues its generations; copied into the run folder as init_state.bin.
+  std::string init_state;
   bool quiet = false;  ///< do not print the summary
   std::set<std::string> given;  ///< flags given on the command line: with --resume, a setting given is checked
 };

@@ -8,7 +8,7 @@
 
 namespace anv1::cli {
 
-int paper_hidden(StrategyKind algo) { return algo == StrategyKind::Anv1 ? 50 : 7; }
+int paper_hidden(StrategyKind algo) { return algo == StrategyKind::Anv1 ? kFlappyAnv1Hidden : kFlappyBatchuHidden; }
 
 FlappyConfig flappy_game_config(int max_frames) {
   FlappyConfig c;
@@ -49,18 +49,9 @@ FlappyRun flappy_run(const FlappyTrainOptions& o, int threads) {
   r.algo = o.algo;
   r.seed = o.seed;
   r.game = flappy_game_config(o.max_frames);
-  r.shape = MlpShape({3, o.hidden == 0 ? paper_hidden(o.algo) : o.hidden, 1}, Activation::Sigmoid, Activation::Sigmoid);
-
-  r.anv1.population = o.pop;
-  r.anv1.royal_family = std::min(4, std::max(o.pop, 1) - 1);  // max: no overflow for a bad --pop, refused below
-  r.anv1.mutation_magnitude = o.mutation_magnitude;
-  r.anv1.init = InitConfig{InitKind::Uniform, o.init_scale};
-  r.anv1.resistance.floor = o.resistance_floor;
-  r.anv1.validate();
-
-  r.batchu.population = o.pop;
-  r.batchu.swap_mode = o.crossover;
-  r.batchu.validate();
+  r.shape = flappy_policy_shape(o.hidden == 0 ? paper_hidden(o.algo) : o.hidden);
+  r.anv1 = flappy_anv1_config(o.pop, o.mutation_magnitude, o.init_scale, o.resistance_floor);
+  r.batchu = flappy_batchu_config(o.pop, o.crossover);
 
   r.evolution.seed = o.seed;
   r.evolution.threads = threads;

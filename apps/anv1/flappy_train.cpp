@@ -64,6 +64,8 @@ nlohmann::json run_flappy_train(const FlappyTrainOptions& given) {
     }
     o.out = o.resume;
   }
+  if (!given.init_state.empty() && resumed)
+    throw UsageError("--init-state starts a new run; --resume continues the run in '" + o.resume + "' as it began");
   if (o.out.empty()) throw UsageError("--out DIR is required (or --resume DIR)");
   if (o.hidden == 0) o.hidden = paper_hidden(o.algo);
   // Every value checked by the config it lands in, and the game and task built, before a file is written.
@@ -71,7 +73,28 @@ nlohmann::json run_flappy_train(const FlappyTrainOptions& given) {
   std::unique_ptr<Strategy> strategy = run.make_strategy();
   FlappyTask task(run.game, strategy->shape());
 
-  const RunFolder folder = resumed ? *folder_to_resume : RunFolder::create(o.out, config_json(o, run));
+  // A run from a saved state: the state is checked against this run's strategy before the folder is made.
+  std::string init_state;
+  if (!o.init_state.empty()) {
+    init_state = read_strategy_state(o.init_state, strategy->shape().num_params());
+    strategy->restore(init_state, "--init-state '" + o.init_state + "'");
+    if (strategy->generation() >= o.generations)
+      throw UsageError("--init-state '" + o.init_state + "' is at generation " +
+                       std::to_string(strategy->generation()) + "; --generations " + std::to_string(o.generations) +
+                       " leaves nothing to run");
+  }
+  nlohmann::json config = config_json(o, run);
+  if (!o.init_state.empty()) {
+    config["init_state"] = o.init_state;
+    config["init_generation"] = strategy->generation();
+  }
+  const RunFolder folder = resumed ? *folder_to_resume : RunFolder::create(o.out, config);
+  const std::filesystem::path kept_state = folder.dir / "init_state.bin";
+  if (!init_state.empty()) atomic_write_file(kept_state, init_state);
+  // A resumed run killed in its first generation starts over from where it began: its saved state.
+  if (resumed && !folder.has_checkpoint() && std::filesystem::exists(kept_state))
+    strategy->restore(read_strategy_state(kept_state, strategy->shape().num_params()),
+                      "'" + kept_state.string() + "'");
   Evolution ev(*strategy, task, run.evolution);
   RunReport report;
   report.title = "flappy " + name_of(o.algo) + " " + strategy->shape().describe() + " seed " + std::to_string(o.seed);

@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 bool is_run_output(const std::string& name) {
   static const std::set<std::string> kOutputs = {
       "config.json",     "generations.csv",   "checkpoint.bin",        "champion.genome",
-      "summary.json",    "learning_curve.png", "compare.png",          "report.md",
+      "summary.json",    "learning_curve.png", "compare.png",          "report.md",   "init_state.bin",
       "center_generations.png", "center_histogram.png"};
   if (kOutputs.count(name)) return true;
   // flappy compare's per-run files: <algo>_seed<N>.csv and .checkpoint.bin.
@@ -148,7 +148,7 @@ nlohmann::json run_in_folder(Evolution& ev, const RunFolder& folder, bool resume
     // No checkpoint: killed in generation 0, which starts over. A checkpoint is validated whole before
     // anything below is rewritten (a FormatError otherwise: bad input, exit 2, like a bad genome).
     if (folder.has_checkpoint()) ev.load_checkpoint(folder.checkpoint());
-    const int done = static_cast<int>(ev.history().size());
+    const int done = ev.strategy().generation();  // a run started from a saved state counts its generations
     if (done > ev.config().max_generations)
       throw UsageError(report.generations_flag + " " + std::to_string(ev.config().max_generations) +
                        " is below the " + std::to_string(done) + " generations the run in '" + folder.dir.string() +
@@ -164,7 +164,7 @@ nlohmann::json run_in_folder(Evolution& ev, const RunFolder& folder, bool resume
     e.save_checkpoint(folder.checkpoint());
     char status[96];
     std::snprintf(status, sizeof status, "best %.6g  mean %.6g  resistance %.2f", r.best, r.mean, r.resistance);
-    progress.update(static_cast<long>(e.history().size()), status);
+    progress.update(static_cast<long>(e.strategy().generation()), status);
   });
   ev.run();
   progress.finish();

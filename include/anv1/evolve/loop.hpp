@@ -68,7 +68,9 @@ inline std::string metrics_mismatch(const GenerationRecord& first, const Generat
 struct EvolutionConfig {
   std::uint64_t seed = 1;       ///< the run's seed, handed to the task (EvalContext::seed)
   int threads = 1;              ///< evaluation threads; results do not depend on it
-  int max_generations = 75;     ///< stop after this many evaluated generations
+  /// Stop once the strategy has been told this many generations: for a run from generation 0, after
+  /// this many evaluated generations; a run started from a saved strategy state counts that state's too.
+  int max_generations = 75;
   std::optional<double> target_fitness;  ///< stop once the Winner reaches it
   /// Extra stop rule on a generation's evaluation, e.g. "7 of 15 at the maximum".
   std::function<bool(const Evaluation&)> stop_when;
@@ -165,15 +167,18 @@ inline CheckpointState decode_checkpoint_payload(BinaryReader& r, Eigen::Index c
 }
 
 /// Why `st` cannot be the state of a run of `population` individuals, or "" when it can: everything
-/// Evolution::step guarantees (generations 0..n-1 in order, a Winner inside the population, finite
+/// Evolution::step guarantees (consecutive generations from the first, 0 unless the run started from a
+/// saved strategy state, a Winner inside the population, finite
 /// columns, one set of metric names, the champion the best of the history, a stop state the history
 /// allows). Evolution::load_checkpoint refuses a checkpoint with a problem before adopting any of it.
 inline std::string checkpoint_problem(const CheckpointState& st, int population) {
   const auto& h = st.history;
+  const long long first = h.empty() ? 0 : h.front().generation;
   for (std::size_t i = 0; i < h.size(); ++i) {
     const GenerationRecord& r = h[i];
     const std::string at = "history record " + std::to_string(i) + " ";
-    if (r.generation != static_cast<int>(i)) return at + "is generation " + std::to_string(r.generation);
+    if (r.generation < 0 || r.generation != first + static_cast<long long>(i))
+      return at + "is generation " + std::to_string(r.generation) + ", not " + std::to_string(first + static_cast<long long>(i));
     if (r.winner < 0 || r.winner >= population)
       return at + "has Winner " + std::to_string(static_cast<std::uint32_t>(r.winner)) + ", not in 0.." +
              std::to_string(population - 1);
@@ -186,19 +191,37 @@ inline std::string checkpoint_problem(const CheckpointState& st, int population)
   if (st.has_champion != !h.empty())
     return h.empty() ? "has a champion but no history" : "has a history but no champion";
   if (st.has_champion) {
-    const int g = st.champion_generation;
-    if (g < 0 || g >= static_cast<int>(h.size()))
-      return "champion is from generation " + std::to_string(static_cast<std::uint32_t>(g)) + ", not in 0.." +
-             std::to_string(h.size() - 1);
+    const long long g = static_cast<long long>(st.champion_generation) - first;  // index into the history
+    if (g < 0 || g >= static_cast<long long>(h.size()))
+      return "champion is from generation " + std::to_string(static_cast<std::uint32_t>(st.champion_generation)) +
+             ", not in " + std::to_string(first) + ".." + std::to_string(first + static_cast<long long>(h.size()) - 1);
     // step() keeps the first generation whose best beats every earlier one.
     bool best_first = h[static_cast<std::size_t>(g)].best == st.champion_fitness;
     for (std::size_t i = 0; i < h.size() && best_first; ++i)
-      best_first = static_cast<int>(i) < g ? h[i].best < st.champion_fitness : h[i].best <= st.champion_fitness;
+      best_first = static_cast<long long>(i) < g ? h[i].best < st.champion_fitness : h[i].best <= st.champion_fitness;
     if (!best_first) return "champion fitness " + std::to_string(st.champion_fitness) + " is not the history's best";
   }
   if (st.converged && st.stop_reason.empty()) return "is marked converged without a stop reason";
   if (!st.stop_reason.empty() && h.empty()) return "has stopped ('" + st.stop_reason + "') before any generation";
   return "";
+}
+
+/// The strategy state a file holds: a strategy-state container (Strategy::save) as it is, or the state a
+/// checkpoint (kCheckpointKind, of a run whose genomes have `params` parameters) embeds. Throws
+/// FormatError for a file of neither kind, or a damaged one; the state itself is checked by
+/// Strategy::restore.
+inline std::string read_strategy_state(const std::filesystem::path& path, Eigen::Index params) {
+  const std::string bytes = read_file(path);
+  if (has_container_magic(kCheckpointKind, bytes)) {
+    const std::string what = std::string(kCheckpointKind.name) + " '" + path.string() + "'";
+    BinaryReader r(decode_container(kCheckpointKind, bytes, what), what);
+    return decode_checkpoint_payload(r, params).strategy_state;
+  }
+  if (!has_container_magic(kStrategyStateKind, bytes))
+    throw FormatError("'" + path.string() + "': neither an anv1 " + kStrategyStateKind.name + " nor a " +
+                      kCheckpointKind.name);
+  decode_container(kStrategyStateKind, bytes, std::string(kStrategyStateKind.name) + " '" + path.string() + "'");
+  return bytes;
 }
 
 /// Runs a Strategy on a Task. Not copyable; holds references to both, which must outlive it.
@@ -247,7 +270,7 @@ class Evolution {
     history_.push_back(rec);
     if (cfg_.stop_when && cfg_.stop_when(ev)) stop(cfg_.stop_when_description, true);
     else if (cfg_.target_fitness && rec.best >= *cfg_.target_fitness) stop("target fitness reached", true);
-    else if (static_cast<int>(history_.size()) >= cfg_.max_generations) stop("generation limit", false);
+    else if (strategy_.generation() >= cfg_.max_generations) stop("generation limit", false);
     for (auto& o : observers_) o(*this, history_.back());
     return history_.back();
   }
@@ -295,7 +318,8 @@ class Evolution {
     if (std::string problem = checkpoint_problem(st, strategy_.population_size()); !problem.empty()) r.fail(problem);
     // The strategy validates its own part, its generation against the history, and changes nothing
     // when it throws; it is the last thing that can fail.
-    strategy_.restore(st.strategy_state, what + ": strategy state", st.history.size());
+    const std::uint64_t first = st.history.empty() ? 0 : static_cast<std::uint64_t>(st.history.front().generation);
+    strategy_.restore(st.strategy_state, what + ": strategy state", first + st.history.size());
     history_ = std::move(st.history);
     has_champion_ = st.has_champion;
     champion_ = std::move(st.champion);
@@ -304,7 +328,7 @@ class Evolution {
     stop_reason_ = std::move(st.stop_reason);
     converged_ = st.converged;
     // A run that stopped at its old generation limit may continue under a larger one.
-    if (!converged_ && static_cast<int>(history_.size()) < cfg_.max_generations) stop_reason_.clear();
+    if (!converged_ && strategy_.generation() < cfg_.max_generations) stop_reason_.clear();
   }
 
  private:

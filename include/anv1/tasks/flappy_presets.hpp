@@ -1,0 +1,58 @@
+#pragma once
+/// \file The Flappy experiment's settings, one definition for every front end: `anv1 flappy train` and
+/// `compare` build their runs from these, and the Python package offers them by name (anv1.flappy).
+
+#include <algorithm>
+
+#include "anv1/evolve/anv1_strategy.hpp"
+#include "anv1/evolve/batchu_strategy.hpp"
+#include "anv1/evolve/mlp.hpp"
+
+namespace anv1 {
+
+/// Hidden neurons the paper uses: 50 for ANv1, 7 for the baseline.
+inline constexpr int kFlappyAnv1Hidden = 50;
+inline constexpr int kFlappyBatchuHidden = 7;
+/// ANv1's Royal Family on Flappy (the paper's 4; fewer for a population below 5).
+inline constexpr int kFlappyRoyalFamily = 4;
+
+/// ANv1's settings that the paper does not fix, chosen for Flappy Bird (measured on seeds 101-110 and
+/// 201-210, disjoint from compare's default seeds 1-10): initial weights and biases ~ U(-30, 30), so
+/// that a height difference of ~16 px (0.03 in the baseline's normalised inputs) moves a hidden unit's
+/// pre-activation by about 1, the scale at which a sigmoid switches; a mutated weight gets U(-3, 3),
+/// a tenth of that range. With the evolve core's generic U(-1, 1) / 0.5 the populations converge on
+/// "hover" policies that die at the first pipe, and 0.5 mutations ruin good Winners (see the report).
+/// Re-checked on seeds 501-540 (75 generations): runs still trapped at the first pipe in the final
+/// generation: U(-1, 1) / 0.5: 26 of 40, U(-3, 3) / 0.3: 18, U(-30, 30) / 3: 15 (the baseline: ~80 of 100).
+inline constexpr double kFlappyAnv1InitScale = 30.0;
+inline constexpr double kFlappyAnv1MutationMagnitude = 3.0;
+
+/// The Flappy policy: the baseline's 3 inputs, `hidden` sigmoid units, one sigmoid output (flap at <= 0.5).
+inline MlpShape flappy_policy_shape(int hidden) {
+  return MlpShape({3, hidden, 1}, Activation::Sigmoid, Activation::Sigmoid);
+}
+
+/// ANv1 as `anv1 flappy train --algo anv1` runs it. Validated (ConfigError naming Anv1Config.<field>).
+inline Anv1Config flappy_anv1_config(int population, double mutation_magnitude = kFlappyAnv1MutationMagnitude,
+                                     double init_scale = kFlappyAnv1InitScale, double resistance_floor = 0.0) {
+  Anv1Config c;
+  c.population = population;
+  c.royal_family = std::min(kFlappyRoyalFamily, std::max(population, 1) - 1);  // max: no overflow for a bad population
+  c.mutation_magnitude = mutation_magnitude;
+  c.init = InitConfig{InitKind::Uniform, init_scale};
+  c.resistance.floor = resistance_floor;
+  c.validate();
+  return c;
+}
+
+/// The baseline as the paper ran it (`anv1 flappy train --algo batchu`): the original code as written,
+/// whose crossover aliases its second child (LayerSwapMode::Aliased). Validated.
+inline BatchuConfig flappy_batchu_config(int population, LayerSwapMode crossover = LayerSwapMode::Aliased) {
+  BatchuConfig c;
+  c.population = population;
+  c.swap_mode = crossover;
+  c.validate();
+  return c;
+}
+
+}  // namespace anv1
