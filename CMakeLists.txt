@@ -13,6 +13,7 @@ option(ANV1_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(ANV1_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(ANV1_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(ANV1_WERROR "Treat warnings as errors" OFF)
+option(ANV1_PYTHON "Build the Python package's extension modules (pip install . turns it on)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -62,6 +63,9 @@ add_subdirectory(src/nao_sim)
 add_subdirectory(src/tasks)
 add_subdirectory(apps/anv1)
 add_subdirectory(fuzz)  # libFuzzer targets; adds nothing unless the compiler is clang
+if(ANV1_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(ANV1_BUILD_TESTS)
   enable_testing()
