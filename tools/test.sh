@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The README's test command: sets up a fresh Debian 12 machine, builds, runs every test, then builds
-# again with AddressSanitizer + UndefinedBehaviorSanitizer and runs the tests there too.
+# The README's test command: sets up a fresh Debian 12 machine, builds the C++ and the Python package
+# once, runs every C++ and Python test, then builds again with AddressSanitizer +
+# UndefinedBehaviorSanitizer and runs the C++ tests there too.
 #   tools/test.sh            everything
 #   ANV1_SKIP_ASAN=1 ...     skip the sanitizer pass (quicker local runs)
 #   ANV1_SKIP_FUZZ=1 ...     skip the 30 s libFuzzer run of the NAOqi decoders
@@ -12,11 +13,17 @@ jobs=$(nproc 2>/dev/null || echo 2)
 bash tools/setup-debian.sh
 bash tools/setup-python.sh
 
-echo "== build (Release)"
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DANV1_WERROR=ON >/dev/null
-cmake --build build -j "$jobs"
+echo "== build (Release) and install the Python package into .venv"
+# One build folder for everything: scikit-build-core configures and builds build/ (the libraries, the
+# CLI, the tests, the benchmarks and the extension modules) and installs the package from it.
+CMAKE_BUILD_PARALLEL_LEVEL="$jobs" .venv/bin/python -m pip install --no-build-isolation --disable-pip-version-check \
+  --config-settings=build-dir=build --config-settings=cmake.define.ANV1_WERROR=ON \
+  --config-settings=cmake.define.ANV1_BUILD_TESTS=ON --config-settings=cmake.define.ANV1_BUILD_BENCH=ON .
 echo "== tests (Release)"
 ctest --test-dir build --output-on-failure -j "$jobs" --timeout 600
+echo "== Python tests"
+# The extension modules are not loaded under the sanitizers: the Python tests run in this pass only.
+ANV1_CLI="$root/build/apps/anv1/anv1" ANV1_REQUIRE_CLI=1 .venv/bin/python -m pytest -q tests/python
 
 if [ "${ANV1_SKIP_FUZZ:-0}" != 1 ] && command -v clang++ >/dev/null; then
   echo "== fuzz the NAOqi decoders (libFuzzer, 30 s)"

@@ -76,7 +76,11 @@ nlohmann::json run_flappy_train(const FlappyTrainOptions& given) {
   // A run from a saved state: the state is checked against this run's strategy before the folder is made.
   std::string init_state;
   if (!o.init_state.empty()) {
-    init_state = read_strategy_state(o.init_state, strategy->shape().num_params());
+    try {
+      init_state = read_strategy_state(o.init_state);
+    } catch (const FileError& e) {
+      throw UsageError("--init-state " + std::string(e.what()));  // the user's file: bad input
+    }
     strategy->restore(init_state, "--init-state '" + o.init_state + "'");
     if (strategy->generation() >= o.generations)
       throw UsageError("--init-state '" + o.init_state + "' is at generation " +
@@ -93,7 +97,7 @@ nlohmann::json run_flappy_train(const FlappyTrainOptions& given) {
   if (!init_state.empty()) atomic_write_file(kept_state, init_state);
   // A resumed run killed in its first generation starts over from where it began: its saved state.
   if (resumed && !folder.has_checkpoint() && std::filesystem::exists(kept_state))
-    strategy->restore(read_strategy_state(kept_state, strategy->shape().num_params()),
+    strategy->restore(read_strategy_state(kept_state),
                       "'" + kept_state.string() + "'");
   Evolution ev(*strategy, task, run.evolution);
   RunReport report;

@@ -185,6 +185,85 @@ TEST(Evolution, CorruptedTruncatedOrForeignCheckpointsAreRejectedAndChangeNothin
   EXPECT_THROW(ev4.load_checkpoint(dir / "good"), FormatError);
 }
 
+// A run started from a strategy saved at generation 4 (Python's save, the CLI's --init-state) goes on
+// as the uninterrupted run: records numbered from 4, the limit counted on the strategy's generations,
+// and its own checkpoints resume.
+TEST(Evolution, ARunFromASavedStrategyContinuesTheUninterruptedRun) {
+  anv1::test::TempDir scratch;
+  EvolutionConfig cfg;
+  cfg.seed = 9;
+  cfg.max_generations = 10;
+  Anv1Strategy s1({}, MlpShape({3, 8, 1}), 9);
+  ToyTask t1;
+  Evolution full(s1, t1, cfg);
+  full.run();
+
+  Anv1Strategy s2({}, MlpShape({3, 8, 1}), 9);
+  ToyTask t2;
+  for (int g = 0; g < 4; ++g) {
+    EvalContext ctx{cfg.seed, g, nullptr};
+    ThreadPool pool(1);
+    ctx.pool = &pool;
+    s2.tell(t2.evaluate(s2.ask(), ctx).fitness);
+  }
+  s2.save(scratch.path / "state");
+
+  Anv1Strategy s3({}, MlpShape({3, 8, 1}), 9);
+  s3.restore(read_strategy_state(scratch.path / "state"));
+  ToyTask t3;
+  Evolution rest(s3, t3, cfg);
+  for (int g = 0; g < 2; ++g) rest.step();
+  rest.save_checkpoint(scratch.path / "ckpt");
+  Anv1Strategy s4({}, MlpShape({3, 8, 1}), 9);
+  ToyTask t4;
+  Evolution resumed(s4, t4, cfg);
+  resumed.load_checkpoint(scratch.path / "ckpt");  // a history that begins at generation 4
+  resumed.run();
+  ASSERT_EQ(resumed.history().size(), 6u);
+  EXPECT_EQ(resumed.history().front().generation, 4);
+  EXPECT_EQ(resumed.stop_reason(), "generation limit");
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_EQ(resumed.history()[i].best, full.history()[i + 4].best) << i;
+    EXPECT_EQ(resumed.history()[i].mean, full.history()[i + 4].mean) << i;
+  }
+  EXPECT_EQ(s4.ask(), s1.ask());
+  // The state embedded in a checkpoint reads back as the strategy's own.
+  EXPECT_TRUE(read_strategy_state(scratch.path / "ckpt") == s3.state());
+}
+
+// A history may begin after generation 0, but its records stay consecutive and its champion inside it.
+TEST(Evolution, AHistoryFromALaterGenerationIsCheckedFromItsFirstRecord) {
+  CheckpointState st;
+  for (int g = 4; g < 7; ++g) {
+    GenerationRecord r;
+    r.generation = g;
+    r.best = g;
+    st.history.push_back(r);
+  }
+  st.has_champion = true;
+  st.champion_generation = 6;
+  st.champion_fitness = 6;
+  EXPECT_EQ(checkpoint_problem(st, 10), "");
+  st.history[2].generation = 8;
+  EXPECT_EQ(checkpoint_problem(st, 10), "history record 2 is generation 8, not 6");
+  st.history[2].generation = 6;
+  st.champion_generation = 3;
+  EXPECT_EQ(checkpoint_problem(st, 10), "champion is from generation 3, not in 4..6");
+}
+
+// read_strategy_state takes a strategy-state file or a checkpoint, and nothing else.
+TEST(Evolution, ReadStrategyStateRefusesOtherFiles) {
+  anv1::test::TempDir scratch;
+  atomic_write_file(scratch.path / "junk", std::string(40, 'x'));
+  EXPECT_THROW(read_strategy_state(scratch.path / "missing"), FileError);
+  try {
+    read_strategy_state(scratch.path / "junk");
+    ADD_FAILURE() << "accepted junk";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("neither an anv1 strategy state nor a checkpoint"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Evolution, ACheckpointWithAValidChecksumButBrokenInvariantsIsRefusedAndChangesNothing) {
   anv1::test::TempDir scratch;
   const fs::path& dir = scratch.path;
@@ -239,7 +318,7 @@ TEST(Evolution, ACheckpointWithAValidChecksumButBrokenInvariantsIsRefusedAndChan
                   [](CheckpointState& st) { st.champion_generation = 3; });
   expect_rejected("is not the history's best", [](CheckpointState& st) { st.champion_fitness += 1; });
   expect_rejected("marked converged without a stop reason", [](CheckpointState& st) { st.converged = true; });
-  expect_rejected("strategy state: state is at generation 0, the history has 3 generations",
+  expect_rejected("strategy state: state is at generation 0, the history continues at generation 3",
                   [&](CheckpointState& st) { st.strategy_state = strategy_before; });
 
   // The untouched state still loads, so each refusal above is the one edit's.

@@ -93,6 +93,20 @@ inline void expect_one_line_error(const CliResult& r, int code, const std::strin
   EXPECT_NE(lines[0].find(words), std::string::npos) << "stderr: " << r.err << "\nwanted: " << words;
 }
 
+/// A generations.csv without its last (wall-clock seconds) column, which no rerun reproduces.
+inline std::string csv_without_seconds(const fs::path& p) {
+  std::string in = read_file(p), out;
+  std::size_t start = 0;
+  while (start < in.size()) {
+    std::size_t end = in.find('\n', start);
+    if (end == std::string::npos) end = in.size();
+    const std::string line = in.substr(start, end - start);
+    out += line.substr(0, line.rfind(',')) + "\n";
+    start = end + 1;
+  }
+  return out;
+}
+
 /// A hash of every path, type, size and content below `root` (empty string for a missing root).
 inline std::string tree_hash(const fs::path& root) {
   if (!fs::exists(root)) return "";

@@ -23,20 +23,6 @@ nlohmann::json json_of(const fs::path& p) { return nlohmann::json::parse(read_fi
 // Data rows of a generations.csv.
 int csv_rows(const fs::path& p) { return line_count(read_file(p)) - 1; }
 
-// The CSV without its last (wall-clock seconds) column, which no rerun reproduces.
-std::string csv_without_seconds(const fs::path& p) {
-  std::string in = read_file(p), out;
-  std::size_t start = 0;
-  while (start < in.size()) {
-    std::size_t end = in.find('\n', start);
-    if (end == std::string::npos) end = in.size();
-    const std::string line = in.substr(start, end - start);
-    out += line.substr(0, line.rfind(',')) + "\n";
-    start = end + 1;
-  }
-  return out;
-}
-
 // Pretends the run in `dir` was started with a limit of `generations` and killed where it stopped.
 void raise_recorded_limit(const fs::path& dir, const std::string& key, int generations) {
   nlohmann::json c = json_of(dir / "config.json");

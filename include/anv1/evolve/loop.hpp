@@ -207,15 +207,14 @@ inline std::string checkpoint_problem(const CheckpointState& st, int population)
 }
 
 /// The strategy state a file holds: a strategy-state container (Strategy::save) as it is, or the state a
-/// checkpoint (kCheckpointKind, of a run whose genomes have `params` parameters) embeds. Throws
-/// FormatError for a file of neither kind, or a damaged one; the state itself is checked by
-/// Strategy::restore.
-inline std::string read_strategy_state(const std::filesystem::path& path, Eigen::Index params) {
+/// checkpoint (kCheckpointKind) embeds. Throws FileError for a file that cannot be read, FormatError for
+/// one of neither kind or a damaged one; Strategy::restore checks the state against its strategy.
+inline std::string read_strategy_state(const std::filesystem::path& path) {
   const std::string bytes = read_file(path);
   if (has_container_magic(kCheckpointKind, bytes)) {
     const std::string what = std::string(kCheckpointKind.name) + " '" + path.string() + "'";
     BinaryReader r(decode_container(kCheckpointKind, bytes, what), what);
-    return decode_checkpoint_payload(r, params).strategy_state;
+    return decode_checkpoint_payload(r, kAnyLength).strategy_state;  // the strategy checks its own shape
   }
   if (!has_container_magic(kStrategyStateKind, bytes))
     throw FormatError("'" + path.string() + "': neither an anv1 " + kStrategyStateKind.name + " nor a " +

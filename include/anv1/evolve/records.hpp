@@ -51,9 +51,14 @@ inline void write_genome(BinaryWriter& w, const Genome& g) {
   w.f32s(g.data(), static_cast<std::size_t>(g.size()));
 }
 
-/// Reads a genome record of exactly `params` parameters; fails through `r` otherwise.
+/// read_genome's `params` for a record whose length is not known yet (the reader checks it later).
+inline constexpr Eigen::Index kAnyLength = -1;
+
+/// Reads a genome record of exactly `params` parameters (any number for kAnyLength); fails through `r`
+/// otherwise.
 inline Genome read_genome(BinaryReader& r, Eigen::Index params, const std::string& which = "genome") {
   std::vector<float> p = r.f32s();
+  if (params == kAnyLength) return Eigen::Map<Genome>(p.data(), static_cast<Eigen::Index>(p.size()));
   if (static_cast<Eigen::Index>(p.size()) != params)
     r.fail(which + " has " + std::to_string(p.size()) + " parameters, its shape needs " + std::to_string(params));
   return Eigen::Map<Genome>(p.data(), params);

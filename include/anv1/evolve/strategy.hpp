@@ -122,8 +122,8 @@ class Strategy {
     if (gen > static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
       r.fail("implausible generation " + std::to_string(gen));
     if (expected_generation && gen != *expected_generation)
-      r.fail("state is at generation " + std::to_string(gen) + ", the history has " +
-             std::to_string(*expected_generation) + " generations");
+      r.fail("state is at generation " + std::to_string(gen) + ", the history continues at generation " +
+             std::to_string(*expected_generation));
     std::uint64_t st[4];
     for (auto& x : st) x = r.u64();
     const std::uint64_t cols = r.u64();
