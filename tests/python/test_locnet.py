@@ -1,0 +1,92 @@
+"""anv1.LocNet on numpy images."""
+import os
+
+import gymnasium
+import numpy as np
+import pytest
+
+import anv1
+
+
+@pytest.fixture(scope="module")
+def net():
+    return anv1.LocNet()
+
+
+@pytest.fixture(scope="module")
+def frames():
+    """Frames the env renders with their ground-truth cells: every start, the head turned both ways so
+    that the object crosses the columns."""
+    env = gymnasium.make("anv1/HeadCentering-v0")
+    images, cells = [], []
+    for seed in range(6):
+        for start in ("left", "center", "right"):
+            obs, info = env.reset(seed=seed, options={"start": start})
+            for action in (0, 2, 2):
+                images.append(obs)
+                cells.append(info["cell_index"])
+                obs, _, _, _, info = env.step(action)
+    env.close()
+    return np.array(images), np.array(cells)
+
+
+def test_default_model_is_the_one_shipped_in_the_package(net):
+    assert anv1.LocNet is anv1._locnet.LocNet
+    shipped = os.path.join(os.path.dirname(anv1.__file__), "models", "locnet.json")
+    assert os.path.samefile(net.card_path, shipped)
+    assert net.input_size == (64, 64)
+
+
+def test_classify_matches_the_ground_truth_on_most_frames(net, frames):
+    images, cells = frames
+    assert len(set(cells.tolist())) >= 3  # several cells, not one repeated
+    predicted = np.array([net.classify(im).cell_index for im in images])
+    accuracy = float(np.mean(predicted == cells))
+    # The card records ~0.995 on a fresh test set; these 54 frames allow a few misses near borders.
+    assert accuracy >= 0.9, (accuracy, predicted, cells)
+
+
+def test_prediction_is_a_distribution_and_its_argmax(net, frames):
+    p = net.classify(frames[0][0])
+    assert p.probs.shape == (10,) and p.probs.dtype == np.float32
+    assert float(p.probs.sum()) == pytest.approx(1.0, abs=1e-5)
+    assert np.all(p.probs >= 0)
+    assert p.cell_index == int(np.argmax(p.probs)) and p.cell == anv1._locnet.CELL_NAMES[p.cell_index]
+    assert p.confidence == p.probs[p.cell_index]
+
+
+def test_batch_equals_one_by_one(net, frames):
+    images = frames[0][:7]
+    probs, cells = net.classify_batch(images)
+    assert probs.shape == (7, 10) and probs.dtype == np.float32 and cells.dtype == np.int64
+    for i, im in enumerate(images):
+        np.testing.assert_allclose(probs[i], net.classify(im).probs, atol=1e-5)
+        assert cells[i] == net.classify(im).cell_index
+    empty_probs, empty_cells = net.classify_batch(np.zeros((0, 64, 64, 3), np.uint8))
+    assert empty_probs.shape == (0, 10) and empty_cells.shape == (0,)
+
+
+def test_strided_and_other_sized_images(net, frames):
+    im = frames[0][0]
+    mirrored = im[:, ::-1]  # a negative-stride view
+    np.testing.assert_allclose(net.classify(mirrored).probs, net.classify(np.ascontiguousarray(mirrored)).probs)
+    big = np.repeat(np.repeat(im, 2, axis=0), 2, axis=1)  # an exact 2x upscale area-averages back
+    np.testing.assert_allclose(net.classify(big).probs, net.classify(im).probs, atol=1e-5)
+
+
+def test_wrong_images_raise_errors_naming_the_argument(net):
+    with pytest.raises(TypeError, match="image.*uint8"):
+        net.classify(np.zeros((64, 64, 3), np.float32))
+    with pytest.raises(TypeError, match="image"):
+        net.classify([[0, 0, 0]])
+    for shape in ((64, 64), (64, 64, 4), (1, 64, 64, 3), (0, 64, 3)):
+        with pytest.raises(ValueError, match="image must be"):
+            net.classify(np.zeros(shape, np.uint8))
+    with pytest.raises(ValueError, match="images must be"):
+        net.classify_batch(np.zeros((64, 64, 3), np.uint8))
+    with pytest.raises(TypeError, match="images"):
+        net.classify_batch(np.zeros((2, 64, 64, 3), np.int16))
+    with pytest.raises(FileNotFoundError, match="card"):
+        anv1.LocNet("/nonexistent/locnet.json")
+    with pytest.raises(ValueError, match="threads"):
+        anv1.LocNet(threads=-1)
