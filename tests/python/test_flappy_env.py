@@ -1,4 +1,7 @@
 """anv1/FlappyBird-v0 and the FlappyGame it steps."""
+import threading
+import warnings
+
 import gymnasium
 import numpy as np
 import pytest
@@ -28,7 +31,9 @@ def run_episode(env, policy, **reset_kwargs):
 
 def test_gymnasium_check_env_passes():
     env = gymnasium.make("anv1/FlappyBird-v0", render_mode="rgb_array")
-    check_env(env.unwrapped, skip_render_check=False)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the checker's warnings count as failures too
+        check_env(env.unwrapped, skip_render_check=False)
 
 
 def test_spaces():
@@ -200,3 +205,25 @@ def test_gymnasiums_sync_vector_env_autoresets():
         ended |= terminated
     assert ended.all() and obs.shape == (3, 3)
     envs.close()
+
+
+def test_games_on_two_threads_give_the_sequential_numbers():
+    """step() runs without the GIL: two threads fly two games at once, each as it flies alone."""
+    def fly(seed, out):
+        game = FlappyGame(num_birds=64, pipe_seed=seed)
+        rng = np.random.default_rng(seed)
+        while not game.done:
+            obs = game.observe()
+            game.step((obs[:, 0] > obs[:, 2] + rng.normal(0.02, 0.03, 64)).astype(np.uint8))
+        out[seed] = game.fitness()
+
+    alone, together = {}, {}
+    for seed in (1, 2):
+        fly(seed, alone)
+    threads = [threading.Thread(target=fly, args=(seed, together)) for seed in (1, 2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for seed in (1, 2):
+        np.testing.assert_array_equal(alone[seed], together[seed])

@@ -1,5 +1,8 @@
 """anv1/HeadCentering-v0 on the simulated NAO head. A HeadWorld costs ~70 ms to build: envs are shared."""
 import math
+import subprocess
+import sys
+import warnings
 
 import gymnasium
 import numpy as np
@@ -28,7 +31,9 @@ def env():
 @pytest.mark.parametrize("observation", ["image", "locnet"])
 def test_gymnasium_check_env_passes(observation):
     env = gymnasium.make("anv1/HeadCentering-v0", observation=observation, render_mode="rgb_array")
-    check_env(env.unwrapped, skip_render_check=False)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the checker's warnings count as failures too
+        check_env(env.unwrapped, skip_render_check=False)
     env.close()
 
 
@@ -146,3 +151,18 @@ def test_head_world_binding_checks_its_arguments():
     assert [reward_center(9, a) for a in range(3)] == [0.0, 0.0, 0.0]
     with pytest.raises(ValueError, match="cell"):
         reward_center(10, 0)
+
+
+def test_head_world_renders_when_libglx_is_already_loaded():
+    """MuJoCo 2.2's GL loader binds GLX whenever libGLX is in the process (anv1._flappy's OpenCV brings it
+    in), unless OSMesa is global; anv1._head makes it so. In a fresh process: GLX first, then the head."""
+    script = (
+        "import ctypes, gymnasium, anv1\n"
+        "ctypes.CDLL('libGLX.so.0')\n"
+        "f = gymnasium.make('anv1/FlappyBird-v0'); f.reset(seed=0)\n"
+        "h = gymnasium.make('anv1/HeadCentering-v0'); obs, _ = h.reset(seed=0)\n"
+        "print(int(obs.std() > 0))\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == "1"  # a real frame, not a blank buffer

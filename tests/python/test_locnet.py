@@ -1,5 +1,6 @@
 """anv1.LocNet on numpy images."""
 import os
+import threading
 
 import gymnasium
 import numpy as np
@@ -90,3 +91,21 @@ def test_wrong_images_raise_errors_naming_the_argument(net):
         anv1.LocNet("/nonexistent/locnet.json")
     with pytest.raises(ValueError, match="threads"):
         anv1.LocNet(threads=-1)
+
+
+def test_one_instance_shared_by_threads_gives_the_single_thread_results(net, frames):
+    """classify() runs without the GIL and a LocNet is not thread-safe: the instance serialises callers."""
+    images = frames[0][:12]
+    expected = [net.classify(im).probs for im in images]
+    results = {}
+
+    def work(k):
+        results[k] = [net.classify(im).probs for im in images]
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(3)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for k in range(3):
+        np.testing.assert_array_equal(np.array(results[k]), np.array(expected))
