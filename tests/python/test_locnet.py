@@ -19,16 +19,17 @@ def frames():
     """Frames the env renders with their ground-truth cells: every start, the head turned both ways so
     that the object crosses the columns."""
     env = gymnasium.make("anv1/HeadCentering-v0")
-    images, cells = [], []
+    images, cells, us = [], [], []
     for seed in range(6):
         for start in ("left", "center", "right"):
             obs, info = env.reset(seed=seed, options={"start": start})
             for action in (0, 2, 2):
                 images.append(obs)
                 cells.append(info["cell_index"])
+                us.append(info["u"])
                 obs, _, _, _, info = env.step(action)
     env.close()
-    return np.array(images), np.array(cells)
+    return np.array(images), np.array(cells), np.array(us)
 
 
 def test_default_model_is_the_one_shipped_in_the_package(net):
@@ -39,12 +40,16 @@ def test_default_model_is_the_one_shipped_in_the_package(net):
 
 
 def test_classify_matches_the_ground_truth_on_most_frames(net, frames):
-    images, cells = frames
+    images, cells, us = frames
     assert len(set(cells.tolist())) >= 3  # several cells, not one repeated
     predicted = np.array([net.classify(im).cell_index for im in images])
-    accuracy = float(np.mean(predicted == cells))
-    # The card records ~0.995 on a fresh test set; these 54 frames allow a few misses near borders.
-    assert accuracy >= 0.9, (accuracy, predicted, cells)
+    right = predicted == cells
+    # Measured: 50 of these 54 frames. The misses are objects whose centre has just left the image
+    # (u ~ 1.04-1.1, truth 'none') while part of them is still in view, which LocNet calls 'right'.
+    # Asserted: >= 90% overall, and >= 97% where the centre is well inside the image.
+    assert right.mean() >= 0.9, (right.mean(), predicted, cells)
+    inside = (us > 0.05) & (us < 0.95)
+    assert inside.sum() >= 30 and right[inside].mean() >= 0.97, (right[inside].mean(), predicted, cells)
 
 
 def test_prediction_is_a_distribution_and_its_argmax(net, frames):
