@@ -1,8 +1,15 @@
 """anv1.head (Debian's MuJoCo 2.2.2) and PyPI's mujoco 3.x in one process, imported in either order.
 
-Each run simulates a PyPI model and runs an anv1 HeadCentering episode; the numbers must be those of
-each library alone (own processes), so neither library's symbols reach the other.
+Each run simulates and renders (MUJOCO_GL=osmesa) a PyPI model and runs an anv1 HeadCentering episode;
+the numbers and frames must be those of each library alone (own processes), so neither library's
+symbols reach the other.
+
+What it shows: the two do not collide. Python dlopens extension modules RTLD_LOCAL, so anv1._head's
+libmujoco.so.2.2.2 and PyPI's libmujoco.so.3.x (another soname, in the mujoco package's folder) are
+two images, each resolved from its own module's lookup scope; both are mapped at once. The one symbol
+scope anv1._head widens is OSMesa's (see head_module.cpp), which PyPI's OSMesa backend also uses.
 """
+import os
 import json
 import subprocess
 import sys
@@ -15,6 +22,7 @@ PYPI_PART = r"""
 def pypi():
     import mujoco
     model = mujoco.MjModel.from_xml_string('''<mujoco><worldbody>
+      <light pos="0 0 3"/>
       <geom type="plane" size="1 1 .1"/>
       <body pos="0 0 1"><freejoint/><geom type="sphere" size=".1"/></body>
       <body pos=".05 0 1.4"><freejoint/><geom type="box" size=".1 .05 .05"/></body>
@@ -22,7 +30,13 @@ def pypi():
     data = mujoco.MjData(model)
     for _ in range(500):
         mujoco.mj_step(model, data)
-    return {"mj_version": mujoco.mj_version(), "qpos": [float(x) for x in data.qpos]}
+    renderer = mujoco.Renderer(model, 48, 64)
+    renderer.update_scene(data)
+    frame = renderer.render()
+    renderer.close()
+    import hashlib
+    return {"mj_version": mujoco.mj_version(), "qpos": [float(x) for x in data.qpos],
+            "frame": hashlib.sha256(frame.tobytes()).hexdigest(), "frame_mean": float(frame.mean())}
 """
 
 ANV1_PART = r"""
@@ -53,7 +67,9 @@ print(json.dumps(out))
 
 
 def run(order):
-    proc = subprocess.run([sys.executable, "-c", PYPI_PART + ANV1_PART + MAIN, order], capture_output=True, text=True)
+    env = dict(os.environ, MUJOCO_GL="osmesa", PYOPENGL_PLATFORM="osmesa")  # headless: no display here
+    proc = subprocess.run([sys.executable, "-c", PYPI_PART + ANV1_PART + MAIN, order], capture_output=True, text=True,
+                          env=env)
     assert proc.returncode == 0, proc.stderr
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
@@ -67,6 +83,7 @@ def alone():
 def test_both_mujocos_in_one_process_give_their_own_numbers(alone, order):
     both = run(order)
     assert len(both["libs"]) == 2, both["libs"]  # two distinct libmujoco images are mapped
-    assert both["pypi"]["mj_version"] >= 3000 and both["pypi"] == alone["pypi"]
+    assert both["pypi"]["mj_version"] >= 3000000 and both["pypi"] == alone["pypi"]
+    assert both["pypi"]["frame_mean"] > 0  # PyPI's renderer drew something
     assert both["ours"] == alone["ours"]
     assert both["ours"]["return"] == 500.0
