@@ -28,6 +28,10 @@ function(anv1_python_module name)
   cmake_parse_arguments(M "" "" "SOURCES;LIBS" ${ARGN})
   nanobind_add_module(${name} NB_DOMAIN anv1 ${M_SOURCES})
   target_link_libraries(${name} PRIVATE ${M_LIBS})
+  # The anv1 static libraries are not built with hidden visibility: without this every module would
+  # export its copy of them, and a module loaded RTLD_GLOBAL would interpose them on the others.
+  # Each module exports its PyInit only.
+  target_link_options(${name} PRIVATE LINKER:--exclude-libs,ALL)
   target_compile_definitions(${name} PRIVATE ANV1_VERSION_STRING="${PROJECT_VERSION}")
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${ANV1_PYTHON_BUILD_DIR})

@@ -87,3 +87,23 @@ def test_both_mujocos_in_one_process_give_their_own_numbers(alone, order):
     assert both["pypi"]["frame_mean"] > 0  # PyPI's renderer drew something
     assert both["ours"] == alone["ours"]
     assert both["ours"]["return"] == 500.0
+
+
+def test_extension_modules_export_no_library_symbols():
+    """Each module keeps its copy of the anv1 libraries to itself (--exclude-libs): no anv1:: or mj
+    symbol is defined in a module's dynamic table, so none can interpose on another module's."""
+    import shutil
+
+    import anv1
+
+    nm = shutil.which("nm")
+    if nm is None:
+        pytest.skip("binutils' nm is not installed")
+    folder = os.path.dirname(anv1.__file__)
+    modules = [f for f in os.listdir(folder) if f.startswith("_") and f.endswith(".so")]
+    assert len(modules) >= 4
+    for module in modules:
+        out = subprocess.run([nm, "-DC", "--defined-only", os.path.join(folder, module)], capture_output=True,
+                             text=True, check=True).stdout
+        leaked = [line for line in out.splitlines() if " anv1::" in line or " mj" in line]
+        assert not leaked, (module, leaked[:5])
