@@ -97,7 +97,9 @@ def test_start_is_drawn_from_the_seed():
     env = gymnasium.make("anv1/HeadCentering-v0")
     starts = {env.reset(seed=s)[1]["start"] for s in range(12)}
     assert starts == set(STARTS)
-    assert env.reset(seed=4)[1]["start"] == env.reset(seed=4)[1]["start"]
+    obs, info = env.reset(seed=4)
+    again, _ = env.reset(seed=4, options={"start": info["start"]})
+    np.testing.assert_array_equal(obs, again)  # giving the drawn start changes nothing else
     env.close()
 
 

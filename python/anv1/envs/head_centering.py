@@ -75,11 +75,13 @@ class HeadCenteringEnv(gym.Env[np.ndarray, np.int64]):
         if unknown:
             raise ValueError(f"options: unknown keys {sorted(unknown)}; HeadCentering takes 'start'")
         start = options.get("start")
-        if start is None:
-            start = self._head.START_SIDES[int(self.np_random.integers(0, 3))]
-        elif start not in self._head.START_SIDES:
+        if start is not None and start not in self._head.START_SIDES:
             raise ValueError(f"options['start'] must be 'left', 'center' or 'right', got {start!r}")
+        # Both draws happen whether or not a start is given, so a seed gives the same scene from every
+        # start, and reset(seed=s) equals reset(seed=s, options={"start": <the side it drew>}).
+        drawn = self._head.START_SIDES[int(self.np_random.integers(0, 3))]
         scene_seed = int(self.np_random.integers(0, 2**64, dtype=np.uint64))
+        start = drawn if start is None else start
         assert self._world is not None
         self._world.reset(start, scene_seed)
         self._start = start
