@@ -227,3 +227,14 @@ def test_games_on_two_threads_give_the_sequential_numbers():
         t.join()
     for seed in (1, 2):
         np.testing.assert_array_equal(alone[seed], together[seed])
+
+
+def test_stub_types_the_game():
+    import ast
+    import os
+
+    stub = open(os.path.join(os.path.dirname(anv1.__file__), "_flappy.pyi")).read()
+    ast.parse(stub)
+    assert "def observe(self) -> Annotated[NDArray[numpy.float32], dict(shape=(None, 3)" in stub
+    assert "def pipe_seed(run_seed: int, generation: int) -> int:" in stub
+    assert "Plays one frame" in stub

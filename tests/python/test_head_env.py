@@ -168,3 +168,13 @@ def test_head_world_renders_when_libglx_is_already_loaded():
     proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip() == "1"  # a real frame, not a blank buffer
+
+
+def test_stub_types_the_head_world():
+    import ast
+    import os
+
+    stub = open(os.path.join(os.path.dirname(anv1.__file__), "_head.pyi")).read()
+    ast.parse(stub)
+    assert "def __init__(self, *, width: int = 64, height: int = 64" in stub
+    assert "def render(self) -> Annotated[NDArray[numpy.uint8], dict(shape=(None, None, 3)" in stub

@@ -114,3 +114,13 @@ def test_one_instance_shared_by_threads_gives_the_single_thread_results(net, fra
         t.join()
     for k in range(3):
         np.testing.assert_array_equal(np.array(results[k]), np.array(expected))
+
+
+def test_stub_types_the_numpy_arguments():
+    import ast
+
+    stub = open(os.path.join(os.path.dirname(anv1.__file__), "_locnet.pyi")).read()
+    ast.parse(stub)
+    assert "def classify(self, image: numpy.typing.NDArray[numpy.uint8]) -> Prediction:" in stub
+    assert "def probs(self) -> Annotated[NDArray[numpy.float32]" in stub
+    assert "Loads the model card" in stub  # docstrings travel into the stub
