@@ -28,6 +28,10 @@ function(anv1_python_module name)
   cmake_parse_arguments(M "" "" "SOURCES;LIBS" ${ARGN})
   nanobind_add_module(${name} NB_DOMAIN anv1 ${M_SOURCES})
   target_link_libraries(${name} PRIVATE ${M_LIBS})
+  # The anv1 static libraries are not built with hidden visibility: without this every module would
+  # export its copy of them, and a module loaded RTLD_GLOBAL would interpose them on the others.
+  # Each module exports its PyInit only.
+  target_link_options(${name} PRIVATE LINKER:--exclude-libs,ALL)
   target_compile_definitions(${name} PRIVATE ANV1_VERSION_STRING="${PROJECT_VERSION}")
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${ANV1_PYTHON_BUILD_DIR})
@@ -41,7 +45,8 @@ anv1_python_module(_evolve SOURCES src/evolve_module.cpp LIBS anv1::evolve)
 anv1_python_module(_flappy SOURCES src/flappy_module.cpp src/flappy_game_binding.cpp LIBS anv1::tasks anv1::flappy)
 add_dependencies(_flappy_stub _evolve)
 anv1_python_module(_locnet SOURCES src/locnet_module.cpp LIBS anv1::locnet)
-anv1_python_module(_head SOURCES src/head_module.cpp LIBS anv1::head anv1::tasks)
+# _head promotes the OSMesa it loads to the global scope (head_module.cpp says why): it links it and libdl.
+anv1_python_module(_head SOURCES src/head_module.cpp LIBS anv1::head anv1::tasks PkgConfig::OSMESA ${CMAKE_DL_LIBS})
 
 # LocNet's shipped model and the head scene travel inside the package (anv1/models).
 install(FILES ${PROJECT_SOURCE_DIR}/models/locnet.json ${PROJECT_SOURCE_DIR}/models/locnet.onnx
