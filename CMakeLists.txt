@@ -60,6 +60,18 @@ add_subdirectory(src/locnet)
 add_subdirectory(src/nao)
 add_subdirectory(src/nao_sim)
 add_subdirectory(src/tasks)
+# anv1::mpi, optional: evaluation over MPI ranks (issue 14). Off, with a message, where MPI is not found.
+option(ANV1_MPI "Build anv1::mpi and the CLI's --mpi when MPI is found" ON)
+if(ANV1_MPI)
+  find_package(MPI COMPONENTS CXX)                                        # mpi
+  if(NOT MPI_CXX_FOUND)
+    message(STATUS "anv1: MPI (C++) not found: building without anv1::mpi; --mpi will be refused")
+    set(ANV1_MPI OFF)
+  endif()
+endif()
+if(ANV1_MPI)
+  add_subdirectory(src/mpi)
+endif()
 add_subdirectory(apps/anv1)
 add_subdirectory(fuzz)  # libFuzzer targets; adds nothing unless the compiler is clang
 

@@ -27,6 +27,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "models.hpp"
+#include "mpi_run.hpp"
 #include "run_folder.hpp"
 
 namespace anv1::cli {
@@ -190,7 +191,17 @@ void check_center(const CenterOptions& o) {
   if (is_sim(o)) (void)head_world_config(o);
 }
 
+std::unique_ptr<CenterTask> make_center_task(const CenterOptions& o, int threads) {
+  check_center(o);
+  const int t = std::min(threads, std::max(o.pop, 1));
+  Workers workers = make_workers(o, t, nullptr);
+  return std::make_unique<CenterTask>(task_config(o), workers.factory, workers.max_workers);
+}
+
 nlohmann::json run_center(const CenterOptions& given) {
+  if (given.mpi && !is_sim(given))
+    throw UsageError("--mpi with --robot " + given.robot + ": one robot cannot be shared by ranks; run it without --mpi");
+  if (given.mpi && !mpi_lead(given.threads)) return nullptr;  // a worker rank: served rank 0, done
   CenterOptions o = given;
   const std::optional<RunFolder> resumed = resume_folder(o.out, o.resume);
   std::optional<RunFolder> folder_to_resume = resumed;
@@ -210,6 +221,8 @@ nlohmann::json run_center(const CenterOptions& given) {
     o.out = o.resume;
   }
   if (o.out.empty()) throw UsageError("--out DIR is required");
+  if (o.mpi && !is_sim(o))  // a resumed robot run
+    throw UsageError("--mpi with --robot " + o.robot + ": one robot cannot be shared by ranks; run it without --mpi");
   const CenterConfig tc = task_config(o);
   const Anv1Config ac = strategy_config(o);
   check_cli_values(o);  // after --pop, whose range --converge-count's depends on
@@ -241,7 +254,10 @@ nlohmann::json run_center(const CenterOptions& given) {
   config["command"] = "center";
   const RunFolder folder = resumed ? *folder_to_resume : RunFolder::create(o.out, config);
   Anv1Strategy strategy(ac, tc.shape(), o.seed);
-  Evolution ev(strategy, task, ec);
+  nlohmann::json spec = o;
+  CommandTask evaluator(o.mpi, task, "center", spec);
+  if (o.mpi) mpi_note_run_folder(folder.dir.string());
+  Evolution ev(strategy, evaluator.task(), ec);
 
   RunReport report;
   report.generations_flag = "--max-generations";
@@ -256,6 +272,7 @@ nlohmann::json run_center(const CenterOptions& given) {
     s["max_fitness"] = tc.max_fitness();
     s["workers"] = threads;
     s["at_max_final"] = metric(ev.history().back(), "at_max");
+    if (o.mpi) s["mpi"] = evaluator.summary();
     if (!workers.model_card.empty()) s["model"] = workers.model_card;
     // Closing check: the champion from every start, judged by the simulator's ground truth.
     if (has_truth) {
@@ -359,6 +376,7 @@ void setup_center(CLI::App& root) {
   c->add_option("--resume", o->resume, "Continue the run in this folder from its checkpoint");
   c->add_option("--user", o->user, "auth_user for --robot tcp://... (NAOqi 2.9 / Pepper, `anv1 nao sim --auth-user`)");
   c->add_option("--token", o->token, "auth_token for --robot tcp://... (not stored in config.json)");
+  add_mpi_flag(*c, o->mpi);
   c->callback([o, c] {
     o->given = given_flags(*c);
     try {

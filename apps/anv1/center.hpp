@@ -3,10 +3,12 @@
 /// `anv1 reproduce` call.
 
 #include <cstdint>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 
+#include "anv1/tasks/center_task.hpp"
 #include "enums.hpp"
 
 namespace anv1::cli {
@@ -32,6 +34,7 @@ struct CenterOptions {
   std::string out;
   std::string resume;
   bool quiet = false;              ///< no line on stdout (reproduce collects the summaries)
+  bool mpi = false;                ///< --mpi: spread each generation over the MPI job's ranks (not in config.json)
   /// The robot's auth_user and auth_token (NAOqi 2.9, `anv1 nao sim --auth-user`). Not in config.json:
   /// credentials are not stored; --resume takes them from its own command line.
   std::string user, token;
@@ -51,6 +54,10 @@ inline constexpr double kCenterMaxIncrementDeg = 45.0;
 /// Checks every value of `o` that needs no robot and no model (ConfigError naming the library field,
 /// or --robot, --converge-count, --increment), without writing anything; run_center does the same first.
 void check_center(const CenterOptions& o);
+
+/// The centering task of `o` (validated) on `threads` simulated heads: what an MPI worker rank evaluates
+/// rank 0's individuals with.
+std::unique_ptr<CenterTask> make_center_task(const CenterOptions& o, int threads);
 
 /// Validates, runs (or resumes) and writes the run folder; returns summary.json's content.
 /// Throws ConfigError / UsageError for bad options before anything is written.

@@ -11,6 +11,7 @@
 #include "enums.hpp"
 #include "flappy.hpp"
 #include "flappy_run.hpp"
+#include "mpi_run.hpp"
 #include "run_folder.hpp"
 
 namespace anv1::cli {
@@ -113,6 +114,7 @@ void setup_train(CLI::App& flappy) {
   add_out(*train, t->out, false, "Run folder (must not hold a run yet)");
   train->add_option("--resume", t->resume, "Continue the run in this folder from its checkpoint");
   train->add_flag("--quiet", t->quiet, "Do not print the summary");
+  add_mpi_flag(*train, t->mpi);
   train->callback([t, train] {
     t->given = given_flags(*train);
     naming_flags(kTrainFlags, [&] { run_flappy_train(*t); });
@@ -179,6 +181,7 @@ void setup_compare(CLI::App& flappy) {
   add_out(*cmp, c->out, false, "Output folder (must not hold a comparison yet)");
   cmp->add_option("--resume", c->resume, "Continue the comparison in this folder: finished runs are kept, the "
                                          "others continue from their checkpoints");
+  add_mpi_flag(*cmp, c->mpi);
   cmp->callback([c, cmp] {
     c->given = given_flags(*cmp);
     naming_flags(kCompareFlags, [&] { run_flappy_compare(*c); });

@@ -39,6 +39,7 @@ struct FlappyTrainOptions {
   std::string out;
   std::string resume;
   bool quiet = false;  ///< do not print the summary
+  bool mpi = false;    ///< --mpi: spread each generation over the MPI job's ranks (not in config.json)
   std::set<std::string> given;  ///< flags given on the command line: with --resume, a setting given is checked
 };
 /// config.json's settings of a training run (with "command", "network", "game" and "version" beside);
@@ -89,6 +90,7 @@ struct FlappyCompareOptions {
   std::string out;
   std::string resume;  ///< continue the comparison in this folder: finished runs are kept, the others resume
   bool quiet = false;
+  bool mpi = false;    ///< --mpi: the runs one after another, each generation spread over the ranks
   std::set<std::string> given;  ///< flags given on the command line: with --resume, a setting given is checked
 };
 /// config.json's settings of a comparison (with "command", the two hidden sizes and "version" beside);

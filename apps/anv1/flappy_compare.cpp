@@ -16,6 +16,7 @@
 #include "cli.hpp"
 #include "flappy.hpp"
 #include "flappy_run.hpp"
+#include "mpi_run.hpp"
 #include "run_folder.hpp"
 #include "statistics.hpp"
 
@@ -61,6 +62,7 @@ std::vector<CompareRun> compare_runs(const FlappyCompareOptions& o) {
 void check_flappy_compare(const FlappyCompareOptions& o) { (void)compare_runs(o); }
 
 nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
+  if (given.mpi && !mpi_lead(given.threads)) return nullptr;  // a worker rank: served rank 0, done
   FlappyCompareOptions o = given;
   const std::optional<RunFolder> resumed = resume_folder(o.out, o.resume);
   if (resumed) {
@@ -76,13 +78,18 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
   }
   const std::vector<CompareRun> runs = compare_runs(o);
   if (o.out.empty()) throw UsageError("--out DIR is required (or --resume DIR)");
-  ThreadPool pool(std::min<int>(resolve_threads(o.threads), static_cast<int>(runs.size())));
+  // Without MPI the runs share the threads, one run per thread. With --mpi they run one after another
+  // (one thread talks MPI), each generation spread over the ranks and each rank's --threads.
+  const int threads = resolve_threads(o.threads);
+  ThreadPool pool(o.mpi ? 1 : std::min<int>(threads, static_cast<int>(runs.size())));
   nlohmann::json config = o;
   config["command"] = "flappy compare";
   config["anv1_hidden"] = paper_hidden(StrategyKind::Anv1);
   config["batchu_hidden"] = paper_hidden(StrategyKind::Batchu);
   const RunFolder folder = resumed ? *resumed : RunFolder::create(o.out, config);
   const fs::path& dir = folder.dir;
+  if (o.mpi) mpi_note_run_folder(dir.string());
+  std::vector<long long> evaluations_per_rank;
 
   // One run per work item, each on one thread (runs are independent; results do not depend on it).
   std::vector<std::vector<GenerationRecord>> histories(runs.size());
@@ -94,7 +101,11 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
     const std::string algo = name_of(run.options.algo), seed = std::to_string(run.options.seed);
     std::unique_ptr<Strategy> strategy = run.settings.make_strategy();
     FlappyTask task(run.settings.game, strategy->shape());
-    Evolution ev(*strategy, task, run.settings.evolution);
+    nlohmann::json spec = run.options;
+    CommandTask evaluator(o.mpi, task, "flappy", spec);
+    EvolutionConfig ec = run.settings.evolution;
+    if (o.mpi) ec.threads = threads;  // results do not depend on it
+    Evolution ev(*strategy, evaluator.task(), ec);
     // Each run checkpoints every generation, so that --resume continues an interrupted comparison
     // where each run stopped (a finished run loads as finished).
     const fs::path checkpoint = dir / (algo + "_seed" + seed + ".checkpoint.bin");
@@ -104,6 +115,11 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
     write_generations_csv(dir / (algo + "_seed" + seed + ".csv"), ev.history());
     histories[static_cast<std::size_t>(i)] = ev.history();
     std::lock_guard<std::mutex> lk(progress_mutex);
+    if (o.mpi) {
+      const auto counts = evaluator.summary()["evaluations_per_rank"].get<std::vector<long long>>();
+      evaluations_per_rank.resize(counts.size(), 0);
+      for (std::size_t r = 0; r < counts.size(); ++r) evaluations_per_rank[r] += counts[r];
+    }
     progress.update(++finished, algo + " seed " + seed + " done");
   });
   progress.finish();
@@ -201,8 +217,10 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
       {"max_frames", o.max_frames},
       {"baseline_crossover", o.baseline_crossover},
       {"evaluation_cpu_seconds", seconds},
-      {"threads", pool.size()},
+      {"threads", o.mpi ? threads : pool.size()},
       {"version", version()}};
+  if (o.mpi)
+    summary["mpi"] = {{"ranks", evaluations_per_rank.size()}, {"evaluations_per_rank", evaluations_per_rank}};
   write_json(dir / "summary.json", summary);
   if (!o.quiet)
     std::printf("%s\n", nlohmann::json{{"ratio", ratio},

@@ -8,6 +8,7 @@
 #include "cli.hpp"
 #include "flappy.hpp"
 #include "flappy_run.hpp"
+#include "mpi_run.hpp"
 #include "run_folder.hpp"
 
 namespace anv1::cli {
@@ -46,6 +47,7 @@ std::string shell_quoted(const std::string& s) {
 }  // namespace
 
 nlohmann::json run_flappy_train(const FlappyTrainOptions& given) {
+  if (given.mpi && !mpi_lead(given.threads)) return nullptr;  // a worker rank: served rank 0, done
   FlappyTrainOptions o = given;
   const std::optional<RunFolder> resumed = resume_folder(o.out, o.resume);
   std::optional<RunFolder> folder_to_resume = resumed;
@@ -72,7 +74,10 @@ nlohmann::json run_flappy_train(const FlappyTrainOptions& given) {
   FlappyTask task(run.game, strategy->shape());
 
   const RunFolder folder = resumed ? *folder_to_resume : RunFolder::create(o.out, config_json(o, run));
-  Evolution ev(*strategy, task, run.evolution);
+  nlohmann::json spec = o;
+  CommandTask evaluator(o.mpi, task, "flappy", spec);
+  if (o.mpi) mpi_note_run_folder(folder.dir.string());
+  Evolution ev(*strategy, evaluator.task(), run.evolution);
   RunReport report;
   report.title = "flappy " + name_of(o.algo) + " " + strategy->shape().describe() + " seed " + std::to_string(o.seed);
   report.fitness_label = "fitness (+1/frame, +25/pipe)";
@@ -87,6 +92,7 @@ nlohmann::json run_flappy_train(const FlappyTrainOptions& given) {
     s["replay"] = "anv1 flappy play --genome " + shell_quoted((folder.dir / "champion.genome").string()) +
                   " --seed " + std::to_string(o.seed) + " --generation " + std::to_string(ev.champion_generation()) +
                   " --max-frames " + std::to_string(o.max_frames);
+    if (o.mpi) s["mpi"] = evaluator.summary();
   };
   nlohmann::json summary = run_in_folder(ev, folder, resumed.has_value(), report);
   if (!o.quiet) std::printf("%s\n", summary.dump().c_str());

@@ -10,6 +10,7 @@
 #include "anv1/imageio.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
+#include "mpi_run.hpp"
 
 namespace {
 
@@ -40,34 +41,35 @@ int main(int argc, char** argv) {
   setup_nao(app);
   setup_reproduce(app);
 
+  // Under `mpirun ... --mpi` only rank 0 speaks; every rank exits with the same code (mpi_finish).
+  const bool silent = silent_rank(argc, argv);
+  auto fail = [silent](int code, const std::string& message) {
+    if (!silent) std::fprintf(stderr, "anv1: error: %s\n", one_line(message).c_str());
+    return mpi_finish(code);
+  };
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    return silent ? 0 : app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return silent ? 0 : app.exit(e);
   } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
+    return silent ? 0 : app.exit(e);
   } catch (const CLI::ParseError& e) {
     const std::vector<std::string> args(argv + 1, argv + argc);
-    std::fprintf(stderr, "anv1: error: %s\n", one_line(parse_error_message(app, e, args)).c_str());
-    return 2;
+    return fail(2, parse_error_message(app, e, args));
   } catch (const UsageError& e) {
-    std::fprintf(stderr, "anv1: error: %s\n", one_line(e.what()).c_str());
-    return 2;
+    return fail(2, e.what());
   } catch (const anv1::ConfigError& e) {
     // A value out of range (under the user's flag: see naming_flags) is bad usage too. Any other
     // std::invalid_argument is a broken invariant inside anv1: a failure at run time (1).
-    std::fprintf(stderr, "anv1: error: %s\n", one_line(e.what()).c_str());
-    return 2;
+    return fail(2, e.what());
   } catch (const anv1::FormatError& e) {
     // A genome, checkpoint or state file that is missing, corrupted, foreign or inconsistent is bad
     // input, wherever a command reads it (a run folder, a comparison's per-seed runs, --genome).
-    std::fprintf(stderr, "anv1: error: %s\n", one_line(e.what()).c_str());
-    return 2;
+    return fail(2, e.what());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "anv1: error: %s\n", one_line(e.what()).c_str());
-    return 1;
+    return fail(1, e.what());
   }
-  return 0;
+  return mpi_finish(0);
 }

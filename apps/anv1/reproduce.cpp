@@ -20,6 +20,7 @@
 #include "commands.hpp"
 #include "enums.hpp"
 #include "flappy.hpp"
+#include "mpi_run.hpp"
 #include "run_folder.hpp"
 
 namespace anv1::cli {
@@ -38,6 +39,7 @@ struct ReproduceOptions {
   bool skip_flappy = false;
   bool skip_center = false;
   Perception perception = Perception::LocNet;
+  bool mpi = false;  ///< --mpi: every experiment's generations spread over the ranks (not in config.json)
 };
 /// config.json's settings (with "command" and "version" beside).
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ReproduceOptions, seed, flappy_seeds, flappy_generations, center_seeds, perception)
@@ -58,6 +60,7 @@ FlappyCompareOptions flappy_options(const ReproduceOptions& o, const std::filesy
   f.threads = o.threads;
   f.out = (dir / "flappy").string();
   f.quiet = true;
+  f.mpi = o.mpi;
   return f;
 }
 CenterOptions center_options(const ReproduceOptions& o, StartSide start, int k, const std::filesystem::path& dir) {
@@ -68,6 +71,7 @@ CenterOptions center_options(const ReproduceOptions& o, StartSide start, int k, 
   c.perception = o.perception;
   c.out = (dir / (name_of(start) + "_seed" + std::to_string(c.seed))).string();
   c.quiet = true;
+  c.mpi = o.mpi;
   return c;
 }
 
@@ -173,6 +177,7 @@ nlohmann::json run_center_suite(const ReproduceOptions& o, const std::filesystem
 
 void run_reproduce(const ReproduceOptions& given) {
   namespace fs = std::filesystem;
+  if (given.mpi && !mpi_lead(given.threads)) return;  // a worker rank: served rank 0, done
   ReproduceOptions o = given;
   const std::optional<RunFolder> resumed = resume_folder(o.out, o.resume);
   if (resumed) {
@@ -194,6 +199,7 @@ void run_reproduce(const ReproduceOptions& given) {
   config["command"] = "reproduce";
   const RunFolder folder = resumed ? *resumed : RunFolder::create(o.out, config);
   const fs::path& dir = folder.dir;
+  if (o.mpi) mpi_note_run_folder(dir.string());
   std::ostringstream md;
   md << "# anv1 reproduce: the experiments of Aly & Dugan\n\n"
      << "anv1 " << version() << "; seed " << o.seed << ". Every number below was measured by this run; "
@@ -252,6 +258,7 @@ void setup_reproduce(CLI::App& root) {
   add_enum_option(*c, "--perception", o->perception, "Centering perception: locnet (the paper) or oracle");
   c->add_flag("--skip-flappy", o->skip_flappy, "Only the centering experiments");
   c->add_flag("--skip-center", o->skip_center, "Only the Flappy comparison");
+  add_mpi_flag(*c, o->mpi);
   c->callback([o, c] {
     o->given = given_flags(*c);
     naming_flags(kReproduceFlags, [&] { run_reproduce(*o); });

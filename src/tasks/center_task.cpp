@@ -152,34 +152,52 @@ EpisodeTrace CenterTask::run(CenterWorker& w, const Genome& genome, StartSide st
   return t;
 }
 
-Evaluation CenterTask::evaluate(const Population& population, const EvalContext& ctx) {
-  const int n = static_cast<int>(population.cols());
-  std::vector<EpisodeTrace> traces(static_cast<std::size_t>(n));
-  auto one = [&](int i, int worker_index) {
+void CenterTask::evaluate_subset(const Population& genomes, const std::vector<int>& individuals,
+                                 const EvalContext& ctx, double* records) {
+  const int n = static_cast<int>(genomes.cols());
+  if (static_cast<int>(individuals.size()) != n)
+    throw std::invalid_argument("CenterTask: " + std::to_string(individuals.size()) + " indices for " +
+                                std::to_string(n) + " genomes");
+  auto one = [&](int k, int worker_index) {
+    const int i = individuals[static_cast<std::size_t>(k)];
     const std::uint64_t seed =
         derive_seed(ctx.seed, {static_cast<std::uint64_t>(ctx.generation), static_cast<std::uint64_t>(i)});
-    traces[static_cast<std::size_t>(i)] =
-        run(worker(worker_index), population.col(i), config_.start, config_.episodes, seed);
+    const EpisodeTrace t = run(worker(worker_index), genomes.col(k), config_.start, config_.episodes, seed);
+    int seen = 0, right = 0;
+    if (t.has_truth)  // a robot has nothing to score perception against
+      for (std::size_t s = 0; s < t.perceived.size(); ++s) {
+        ++seen;
+        right += t.perceived[s] == t.truth[s];
+      }
+    double* r = records + static_cast<std::size_t>(k) * 4;
+    r[0] = t.fitness;
+    r[1] = t.at_max() ? 1 : 0;
+    r[2] = seen;
+    r[3] = right;
   };
   // Each pool thread needs a worker of its own; with fewer workers (one physical robot) run in turn.
   if (ctx.pool && ctx.pool->size() > 1 && max_workers_ >= ctx.pool->size()) {
     ctx.pool->parallel_for_worker(n, one);
   } else {
-    for (int i = 0; i < n; ++i) one(i, 0);
+    for (int k = 0; k < n; ++k) one(k, 0);
   }
+}
+
+Evaluation CenterTask::combine(const std::vector<double>& records, int n) const {
+  if (n < 0 || records.size() != static_cast<std::size_t>(n) * 4)
+    throw std::invalid_argument("CenterTask::combine: " + std::to_string(records.size()) + " values for " +
+                                std::to_string(n) + " records of 4");
   Evaluation e;
-  int at_max = 0, seen = 0, right = 0;
-  for (const auto& t : traces) {
-    e.fitness.push_back(t.fitness);
-    at_max += t.at_max();
-    if (!t.has_truth) continue;  // a robot: nothing to score perception against
-    for (std::size_t s = 0; s < t.perceived.size(); ++s) {
-      ++seen;
-      right += t.perceived[s] == t.truth[s];
-    }
+  long long at_max = 0, seen = 0, right = 0;  // counts: exact whatever the order
+  for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
+    const double* r = &records[i * 4];
+    e.fitness.push_back(r[0]);
+    at_max += static_cast<long long>(r[1]);
+    seen += static_cast<long long>(r[2]);
+    right += static_cast<long long>(r[3]);
   }
-  e.metrics.emplace_back("at_max", at_max);
-  if (seen) e.metrics.emplace_back("perception_accuracy", static_cast<double>(right) / seen);
+  e.metrics.emplace_back("at_max", static_cast<double>(at_max));
+  if (seen) e.metrics.emplace_back("perception_accuracy", static_cast<double>(right) / static_cast<double>(seen));
   return e;
 }
 

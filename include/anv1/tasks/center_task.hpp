@@ -24,7 +24,7 @@
 #include "anv1/core/cell.hpp"
 #include "anv1/core/head_robot.hpp"
 #include "anv1/evolve/mlp.hpp"
-#include "anv1/evolve/task.hpp"
+#include "anv1/evolve/partitioned_task.hpp"
 
 namespace anv1 {
 
@@ -118,16 +118,20 @@ std::function<bool(const Evaluation&)> stop_when_at_max(int count);
 
 /// The task. Workers are made on first use by `make_worker`, at most one per pool thread and at most
 /// `max_workers` (1 for a physical robot: individuals then run one after another on it).
-class CenterTask : public Task {
+class CenterTask : public PartitionedTask {
  public:
   using WorkerFactory = std::function<CenterWorker()>;
   CenterTask(CenterConfig config, WorkerFactory make_worker, int max_workers);
   ~CenterTask() override;
 
-  /// Fitness of every individual; reset seeds derive from (run seed, generation, individual).
-  /// Metrics: "at_max" (individuals with every step correct), "perception_accuracy" where ground truth
-  /// exists.
-  Evaluation evaluate(const Population& population, const EvalContext& ctx) override;
+  /// evaluate() (PartitionedTask): fitness of every individual; reset seeds derive from (run seed,
+  /// generation, individual). Metrics: "at_max" (individuals with every step correct),
+  /// "perception_accuracy" where ground truth exists. Records: {fitness, at max (0/1), steps with ground
+  /// truth, of them perceived right}.
+  int record_width() const override { return 4; }
+  void evaluate_subset(const Population& genomes, const std::vector<int>& individuals, const EvalContext& ctx,
+                       double* records) override;
+  Evaluation combine(const std::vector<double>& records, int n) const override;
 
   /// Makes the first `count` workers now (connects to a robot, loads models), so that a bad robot URL
   /// or model fails before a run writes anything. Returns whether worker 0's robot has ground truth.

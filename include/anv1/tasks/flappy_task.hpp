@@ -16,7 +16,7 @@
 #include "anv1/env/flappy_game.hpp"
 #include "anv1/evolve/mlp.hpp"
 #include "anv1/evolve/population.hpp"
-#include "anv1/evolve/task.hpp"
+#include "anv1/evolve/partitioned_task.hpp"
 
 namespace anv1 {
 
@@ -28,6 +28,9 @@ struct FlappyOutcome {
   std::vector<FlappyDeath> deaths; ///< per bird (None: alive at the frame cap)
   int frames_played = 0;           ///< frames the game lasted
   long long bird_frames = 0;       ///< sum over frames of the birds alive (simulation work done)
+  /// per bird, frames it was alive at the start of: sums to bird_frames, its maximum is frames_played,
+  /// so a population's totals follow from any split of it into games
+  std::vector<int> lifetimes;
 };
 
 /// Flies genomes[0..n) (each shape.num_params() floats) in one game with `pipe_seed`. `on_frame`, when
@@ -37,13 +40,18 @@ FlappyOutcome play_flappy(const FlappyConfig& cfg, const MlpShape& shape, const 
                           std::uint64_t pipe_seed, const std::function<void(const FlappyGame&)>& on_frame = {});
 
 /// The evolution loop's view of Flappy Bird.
-class FlappyTask : public Task {
+/// evaluate() (PartitionedTask): fitness per column; metrics best_pipes, mean_pipes, frames (the length
+/// of the generation's game) and bird_frames, combined from records {fitness, pipes, lifetime}.
+class FlappyTask : public PartitionedTask {
  public:
   /// Validates both; the policy must have 3 inputs and 1 output.
   FlappyTask(FlappyConfig game, MlpShape policy);
-  /// Fitness per column; metrics best_pipes, mean_pipes, frames (the game's length) and bird_frames.
-  /// Throws std::invalid_argument when the population's rows are not the policy's parameter count.
-  Evaluation evaluate(const Population& population, const EvalContext& ctx) override;
+  int record_width() const override { return 3; }
+  /// Throws std::invalid_argument when the genomes' rows are not the policy's parameter count or there
+  /// are none.
+  void evaluate_subset(const Population& genomes, const std::vector<int>& individuals, const EvalContext& ctx,
+                       double* records) override;
+  Evaluation combine(const std::vector<double>& records, int n) const override;
 
   /// Pipe seed of generation `generation` of a run with seed `run_seed`.
   static std::uint64_t pipe_seed(std::uint64_t run_seed, int generation);

@@ -1,0 +1,111 @@
+#pragma once
+/// \file Evaluation of a generation over MPI ranks (anv1::mpi): rank 0 runs Evolution and the strategy
+/// with an MpiTask; every other rank runs serve() until rank 0 stops it.
+///
+/// Per generation, rank 0 sends each rank chunks of the population (the genome columns, with their
+/// indices, generation and seed); a rank evaluates a chunk with its own local PartitionedTask (on its own
+/// thread pool) and returns one record per individual; rank 0 places the records by index and combines
+/// them with the task's own combine(). Since a PartitionedTask's records do not depend on the subset an
+/// individual is evaluated in, the Evaluation is the single-process one at any rank count, chunking and
+/// balance.
+///
+/// Faults: an exception on a worker rank is sent to rank 0, which throws it as a std::runtime_error
+/// ("rank 1: ..."); a rank that stops answering for `stall_timeout_s` makes rank 0 throw too. The caller
+/// then ends the job (Session::abort). A rank that dies is ended by the MPI runtime (mpirun kills the job).
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "anv1/evolve/partitioned_task.hpp"
+
+namespace anv1::mpi {
+
+/// How the chunks of a generation reach the ranks.
+enum class Balance {
+  Dynamic,  ///< small chunks handed out as ranks return results (rank 0 evaluates chunks too)
+  Static    ///< one contiguous block per rank, rank 0's included
+};
+/// "dynamic" | "static"; throws std::invalid_argument otherwise.
+Balance parse_balance(const std::string& s);
+const char* balance_name(Balance b);
+
+/// The MPI process: initialises MPI (thread level funneled: only the calling thread talks MPI, the
+/// evaluation threads compute), finalises it on destruction. One per process.
+class Session {
+ public:
+  Session(int* argc, char*** argv);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  /// Ends every rank of the job with `code` (MPI_Abort); never returns.
+  [[noreturn]] void abort(int code) const;
+
+ private:
+  int rank_ = 0;
+  int size_ = 1;
+};
+
+/// Settings of the distributed evaluation.
+struct MpiConfig {
+  Balance balance = Balance::Dynamic;
+  /// Individuals per chunk for Balance::Dynamic; 0 = about population / (4 x ranks), at least 1.
+  int chunk = 0;
+  /// Chunks each worker rank holds at once (one computing, the rest queued so it never waits on rank 0).
+  int depth = 2;
+  /// Seconds rank 0 waits for any answer from a rank that holds work before it gives up.
+  double stall_timeout_s = 600.0;
+
+  void validate() const;
+};
+
+/// What the ranks exchanged and did, summed over the task's generations.
+struct MpiStats {
+  std::vector<long long> evaluations_per_rank;  ///< individuals each rank evaluated
+  long long bytes_sent = 0;                     ///< by rank 0: genomes and headers
+  long long bytes_received = 0;                 ///< by rank 0: records
+  double evaluate_seconds = 0;                  ///< rank 0's wall time inside evaluate()
+  double local_seconds = 0;                     ///< of it, rank 0 evaluating its own chunks
+  int generations = 0;
+};
+
+/// Rank 0's Task: evaluates each generation over every rank of the session. `kind` and `spec` tell the
+/// worker ranks' factory (serve) how to build the same local task; `local` evaluates rank 0's chunks.
+/// Not thread-safe: one evaluate() at a time, from the thread that made the Session.
+class MpiTask : public Task {
+ public:
+  MpiTask(const Session& session, PartitionedTask& local, std::string kind, std::string spec, MpiConfig config = {});
+  /// Tells the workers to drop their copy of the task.
+  ~MpiTask() override;
+  MpiTask(const MpiTask&) = delete;
+  MpiTask& operator=(const MpiTask&) = delete;
+
+  Evaluation evaluate(const Population& population, const EvalContext& ctx) override;
+  const MpiStats& stats() const { return stats_; }
+  const MpiConfig& config() const { return config_; }
+
+ private:
+  const Session& session_;
+  PartitionedTask& local_;
+  MpiConfig config_;
+  std::uint32_t id_;
+  MpiStats stats_;
+};
+
+/// Builds a worker rank's local task from an MpiTask's kind and spec.
+using TaskFactory = std::function<std::unique_ptr<PartitionedTask>(const std::string& kind, const std::string& spec)>;
+
+/// A worker rank (rank != 0): evaluates what rank 0 sends, on a pool of `threads`, until rank 0 says stop
+/// (then returns). An exception while building or evaluating a task is reported to rank 0 (which ends the
+/// job) and rethrown. `fault`, for tests, is ANV1_MPI_TEST_FAULT's value: "throw:rank=R:generation=G" or
+/// "kill:rank=R:generation=G" makes rank R throw, or die of SIGKILL, on receiving generation G's work.
+void serve(const Session& session, const TaskFactory& factory, int threads, const std::string& fault = "");
+
+/// Rank 0: tells every worker rank to return from serve(). Call once, after the last MpiTask is done.
+void stop_workers(const Session& session);
+
+}  // namespace anv1::mpi

@@ -1,0 +1,380 @@
+// MpiTask (rank 0) and serve (the other ranks): chunks of genomes out, per-individual records back.
+#include "anv1/mpi/mpi_task.hpp"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <list>
+#include <map>
+#include <numeric>
+#include <stdexcept>
+#include <thread>
+
+#include "anv1/core/thread_pool.hpp"
+#include "anv1/core/validate.hpp"
+
+namespace anv1::mpi {
+
+namespace {
+
+// Tags: rank 0 -> workers, then workers -> rank 0.
+constexpr int kTagTask = 11, kTagRelease = 12, kTagWork = 13, kTagStop = 14;
+constexpr int kTagResult = 21, kTagError = 22;
+
+// Once a rank has failed, nothing waits on the others any more (the job is being ended).
+std::atomic<bool> g_failed{false};
+std::atomic<std::uint32_t> g_next_task_id{0};
+
+using Clock = std::chrono::steady_clock;
+
+// A flat byte buffer; values are copied in and out with memcpy (the ranks share one build and ABI).
+struct Buffer {
+  std::vector<char> bytes;
+  template <class T>
+  void put(const T* p, std::size_t n) {
+    const auto* c = reinterpret_cast<const char*>(p);
+    bytes.insert(bytes.end(), c, c + n * sizeof(T));
+  }
+  template <class T>
+  void put(T v) { put(&v, 1); }
+};
+
+struct Reader {
+  const std::vector<char>& bytes;
+  std::size_t at = 0;
+  template <class T>
+  void get(T* p, std::size_t n) {
+    if (at + n * sizeof(T) > bytes.size()) throw std::runtime_error("anv1::mpi: truncated message");
+    std::memcpy(p, bytes.data() + at, n * sizeof(T));
+    at += n * sizeof(T);
+  }
+  template <class T>
+  T get() {
+    T v;
+    get(&v, 1);
+    return v;
+  }
+};
+
+// A message in flight from this rank: the buffer lives until MPI is done with it.
+struct Outgoing {
+  Buffer buf;
+  MPI_Request request = MPI_REQUEST_NULL;
+};
+
+void send_now(int dest, int tag, const Buffer& b) {
+  MPI_Send(b.bytes.data(), static_cast<int>(b.bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD);
+}
+
+// Sends `b` without waiting; `out` keeps it alive. Returns its size.
+std::size_t send_later(std::list<Outgoing>& out, int dest, int tag, Buffer b) {
+  out.push_back({std::move(b), MPI_REQUEST_NULL});
+  Outgoing& o = out.back();
+  MPI_Isend(o.buf.bytes.data(), static_cast<int>(o.buf.bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD, &o.request);
+  return o.buf.bytes.size();
+}
+
+// Frees the sends MPI has finished with.
+void reap(std::list<Outgoing>& out) {
+  for (auto it = out.begin(); it != out.end();) {
+    int done = 0;
+    MPI_Test(&it->request, &done, MPI_STATUS_IGNORE);
+    it = done ? out.erase(it) : std::next(it);
+  }
+}
+
+// Receives the message `st` announced.
+std::vector<char> receive(const MPI_Status& st) {
+  int count = 0;
+  MPI_Get_count(&st, MPI_BYTE, &count);
+  std::vector<char> bytes(static_cast<std::size_t>(count));
+  MPI_Recv(bytes.data(), count, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return bytes;
+}
+
+// A waiting rank polls and sleeps rather than spinning in a blocking MPI call, so that it leaves its core to
+// the ranks and threads that compute (this host is oversubscribed by design in the tests).
+void pause(int& idle_rounds) {
+  const int us = std::min(1000, 20 << std::min(idle_rounds, 6));
+  ++idle_rounds;
+  std::this_thread::sleep_for(std::chrono::microseconds(us));
+}
+
+struct Fault {
+  bool kill = false, fire = false;
+  int rank = -1, generation = -1;
+};
+
+Fault parse_fault(const std::string& s) {
+  Fault f;
+  if (s.empty()) return f;
+  char what[16] = {0};
+  if (std::sscanf(s.c_str(), "%15[a-z]:rank=%d:generation=%d", what, &f.rank, &f.generation) != 3 ||
+      (std::strcmp(what, "kill") != 0 && std::strcmp(what, "throw") != 0))
+    throw std::invalid_argument("ANV1_MPI_TEST_FAULT must be throw|kill:rank=R:generation=G, got '" + s + "'");
+  f.kill = std::strcmp(what, "kill") == 0;
+  f.fire = true;
+  return f;
+}
+
+}  // namespace
+
+Balance parse_balance(const std::string& s) {
+  if (s == "dynamic") return Balance::Dynamic;
+  if (s == "static") return Balance::Static;
+  throw std::invalid_argument("balance must be dynamic or static, got '" + s + "'");
+}
+const char* balance_name(Balance b) { return b == Balance::Dynamic ? "dynamic" : "static"; }
+
+void MpiConfig::validate() const {
+  require_in("MpiConfig.chunk", chunk, 0, 1000000);
+  require_in("MpiConfig.depth", depth, 1, 64);
+  require_above("MpiConfig.stall_timeout_s", stall_timeout_s, 0.0);
+}
+
+Session::Session(int* argc, char*** argv) {
+  int provided = 0;
+  MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
+  if (provided < MPI_THREAD_FUNNELED) {
+    MPI_Finalize();
+    throw std::runtime_error("MPI does not provide MPI_THREAD_FUNNELED, which threads inside a rank need");
+  }
+  // Errors come back as codes we turn into exceptions, not as MPI's own abort.
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+}
+
+Session::~Session() {
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (!finalized) MPI_Finalize();
+}
+
+void Session::abort(int code) const {
+  g_failed = true;
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::_Exit(code);  // MPI_Abort does not return; this is for the compiler and odd implementations
+}
+
+MpiTask::MpiTask(const Session& session, PartitionedTask& local, std::string kind, std::string spec, MpiConfig config)
+    : session_(session), local_(local), config_(config), id_(g_next_task_id++) {
+  config_.validate();
+  stats_.evaluations_per_rank.assign(static_cast<std::size_t>(session_.size()), 0);
+  // Every worker builds its copy now: a spec it cannot build fails before the first generation.
+  Buffer b;
+  b.put(id_);
+  b.put(static_cast<std::uint64_t>(kind.size()));
+  b.put(kind.data(), kind.size());
+  b.put(spec.data(), spec.size());
+  for (int r = 1; r < session_.size(); ++r) send_now(r, kTagTask, b);
+  stats_.bytes_sent += static_cast<long long>(b.bytes.size()) * (session_.size() - 1);
+}
+
+MpiTask::~MpiTask() {
+  if (g_failed) return;
+  Buffer b;
+  b.put(id_);
+  for (int r = 1; r < session_.size(); ++r) send_now(r, kTagRelease, b);
+}
+
+Evaluation MpiTask::evaluate(const Population& population, const EvalContext& ctx) {
+  const auto t0 = Clock::now();
+  const int n = static_cast<int>(population.cols()), ranks = session_.size();
+  const int width = local_.record_width();
+  const auto rows = static_cast<std::size_t>(population.rows());
+  std::vector<double> records(static_cast<std::size_t>(n) * static_cast<std::size_t>(width));
+
+  // The chunks, as [begin, end) ranges of individuals.
+  std::vector<std::pair<int, int>> chunks;
+  if (config_.balance == Balance::Static) {
+    for (int r = 0; r < ranks; ++r) chunks.emplace_back(static_cast<int>(static_cast<long long>(n) * r / ranks),
+                                                        static_cast<int>(static_cast<long long>(n) * (r + 1) / ranks));
+  } else {
+    const int size = config_.chunk > 0 ? config_.chunk : std::max(1, n / (4 * ranks));
+    for (int b = 0; b < n; b += size) chunks.emplace_back(b, std::min(n, b + size));
+  }
+  const int num_chunks = static_cast<int>(chunks.size());
+
+  std::list<Outgoing> out;
+  std::vector<int> held(static_cast<std::size_t>(ranks), 0);  // chunks out at each worker
+  auto assign = [&](int rank, int c) {
+    const auto [b, e] = chunks[static_cast<std::size_t>(c)];
+    Buffer buf;
+    const std::uint64_t header[6] = {id_, static_cast<std::uint64_t>(c), static_cast<std::uint64_t>(ctx.generation),
+                                     ctx.seed, rows, static_cast<std::uint64_t>(e - b)};
+    buf.put(header, 6);
+    std::vector<std::int32_t> idx(static_cast<std::size_t>(e - b));
+    std::iota(idx.begin(), idx.end(), b);
+    buf.put(idx.data(), idx.size());
+    buf.put(population.col(b).data(), rows * static_cast<std::size_t>(e - b));  // columns are contiguous
+    stats_.bytes_sent += static_cast<long long>(send_later(out, rank, kTagWork, std::move(buf)));
+    ++held[static_cast<std::size_t>(rank)];
+  };
+  auto evaluate_here = [&](int c) {
+    const auto tl = Clock::now();
+    const auto [b, e] = chunks[static_cast<std::size_t>(c)];
+    if (e == b) return;
+    std::vector<int> idx(static_cast<std::size_t>(e - b));
+    std::iota(idx.begin(), idx.end(), b);
+    const Population part = population.middleCols(b, e - b);
+    local_.evaluate_subset(part, idx, ctx, &records[static_cast<std::size_t>(b) * static_cast<std::size_t>(width)]);
+    stats_.evaluations_per_rank[0] += e - b;
+    stats_.local_seconds += std::chrono::duration<double>(Clock::now() - tl).count();
+  };
+
+  int next = 0, done = 0;
+  if (config_.balance == Balance::Static) {
+    for (int r = 1; r < ranks; ++r)
+      if (chunks[static_cast<std::size_t>(r)].second > chunks[static_cast<std::size_t>(r)].first) assign(r, r);
+      else ++done;  // an empty block (fewer individuals than ranks)
+    next = num_chunks;
+    evaluate_here(0);
+    ++done;
+  } else {
+    for (int d = 0; d < config_.depth; ++d)
+      for (int r = 1; r < ranks && next < num_chunks; ++r) assign(r, next++);
+  }
+
+  auto last_news = Clock::now();
+  int idle_rounds = 0;
+  while (done < num_chunks) {
+    // Every result that has arrived, each answered with the next chunk.
+    bool news = false;
+    for (;;) {
+      int flag = 0;
+      MPI_Status st;
+      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+      if (!flag) break;
+      const std::vector<char> msg = receive(st);
+      stats_.bytes_received += static_cast<long long>(msg.size());
+      if (st.MPI_TAG == kTagError) {
+        g_failed = true;
+        throw std::runtime_error("rank " + std::to_string(st.MPI_SOURCE) + ": " + std::string(msg.begin(), msg.end()));
+      }
+      if (st.MPI_TAG != kTagResult)
+        throw std::logic_error("anv1::mpi: unexpected tag " + std::to_string(st.MPI_TAG) + " from rank " +
+                               std::to_string(st.MPI_SOURCE));
+      Reader rd{msg};
+      const auto c = static_cast<int>(rd.get<std::uint64_t>());
+      const auto [b, e] = chunks.at(static_cast<std::size_t>(c));
+      rd.get(&records[static_cast<std::size_t>(b) * static_cast<std::size_t>(width)],
+             static_cast<std::size_t>(e - b) * static_cast<std::size_t>(width));
+      stats_.evaluations_per_rank[static_cast<std::size_t>(st.MPI_SOURCE)] += e - b;
+      --held[static_cast<std::size_t>(st.MPI_SOURCE)];
+      ++done;
+      news = true;
+      if (next < num_chunks) assign(st.MPI_SOURCE, next++);
+    }
+    reap(out);
+    if (news) {
+      last_news = Clock::now();
+      idle_rounds = 0;
+      continue;
+    }
+    if (next < num_chunks) {  // nothing to hand out right now: rank 0 takes a chunk itself
+      evaluate_here(next++);
+      ++done;
+      last_news = Clock::now();
+      continue;
+    }
+    if (std::chrono::duration<double>(Clock::now() - last_news).count() > config_.stall_timeout_s) {
+      g_failed = true;
+      int slow = 1;
+      while (slow < ranks && held[static_cast<std::size_t>(slow)] == 0) ++slow;
+      throw std::runtime_error("rank " + std::to_string(slow) + " sent no result for " +
+                               std::to_string(config_.stall_timeout_s) + " s in generation " +
+                               std::to_string(ctx.generation) + "; the job is ended");
+    }
+    pause(idle_rounds);
+  }
+  for (auto& o : out) MPI_Wait(&o.request, MPI_STATUS_IGNORE);  // results in hand: the sends are long done
+  stats_.evaluate_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  ++stats_.generations;
+  return local_.combine(records, n);
+}
+
+void serve(const Session& session, const TaskFactory& factory, int threads, const std::string& fault_spec) {
+  const Fault fault = parse_fault(fault_spec);
+  ThreadPool pool(threads);
+  std::map<std::uint32_t, std::unique_ptr<PartitionedTask>> tasks;
+  std::list<Outgoing> out;
+  int idle_rounds = 0;
+  try {
+    for (;;) {
+      int flag = 0;
+      MPI_Status st;
+      MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+      if (!flag) {
+        reap(out);
+        pause(idle_rounds);
+        continue;
+      }
+      idle_rounds = 0;
+      const std::vector<char> msg = receive(st);
+      Reader rd{msg};
+      if (st.MPI_TAG == kTagStop) {
+        for (auto& o : out) MPI_Wait(&o.request, MPI_STATUS_IGNORE);
+        return;
+      }
+      if (st.MPI_TAG == kTagTask) {
+        const auto id = rd.get<std::uint32_t>();
+        std::string kind(rd.get<std::uint64_t>(), '\0');
+        rd.get(kind.data(), kind.size());
+        const std::string spec(msg.begin() + static_cast<std::ptrdiff_t>(rd.at), msg.end());
+        tasks[id] = factory(kind, spec);
+        if (!tasks[id]) throw std::runtime_error("no task of kind '" + kind + "' on this rank");
+      } else if (st.MPI_TAG == kTagRelease) {
+        tasks.erase(rd.get<std::uint32_t>());
+      } else if (st.MPI_TAG == kTagWork) {
+        std::uint64_t h[6];
+        rd.get(h, 6);
+        const auto it = tasks.find(static_cast<std::uint32_t>(h[0]));
+        if (it == tasks.end()) throw std::logic_error("anv1::mpi: work for unknown task " + std::to_string(h[0]));
+        const auto count = static_cast<std::size_t>(h[5]);
+        const int generation = static_cast<int>(h[2]);
+        std::vector<std::int32_t> idx32(count);
+        rd.get(idx32.data(), count);
+        Population genomes(static_cast<Eigen::Index>(h[4]), static_cast<Eigen::Index>(count));
+        rd.get(genomes.data(), static_cast<std::size_t>(genomes.size()));
+        if (fault.fire && fault.rank == session.rank() && fault.generation == generation) {
+          if (fault.kill) std::raise(SIGKILL);
+          throw std::runtime_error("fault injected by ANV1_MPI_TEST_FAULT in generation " + std::to_string(generation));
+        }
+        const std::vector<int> idx(idx32.begin(), idx32.end());
+        PartitionedTask& task = *it->second;
+        std::vector<double> records(count * static_cast<std::size_t>(task.record_width()));
+        EvalContext ctx{h[3], generation, &pool};
+        task.evaluate_subset(genomes, idx, ctx, records.data());
+        Buffer b;
+        b.put(h[1]);
+        b.put(records.data(), records.size());
+        send_later(out, 0, kTagResult, std::move(b));
+      } else {
+        throw std::logic_error("anv1::mpi: unexpected tag " + std::to_string(st.MPI_TAG));
+      }
+    }
+  } catch (const std::exception& e) {
+    // Rank 0 reports it (one line) and ends the job; should it not within a while, the caller does.
+    Buffer b;
+    const std::string what = e.what();
+    b.put(what.data(), what.size());
+    send_now(0, kTagError, b);
+    const auto t0 = Clock::now();
+    while (std::chrono::duration<double>(Clock::now() - t0).count() < 30.0)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    throw;
+  }
+}
+
+void stop_workers(const Session& session) {
+  if (g_failed) return;
+  const Buffer b;
+  for (int r = 1; r < session.size(); ++r) send_now(r, kTagStop, b);
+}
+
+}  // namespace anv1::mpi
