@@ -137,7 +137,7 @@ void mpi_note_run_folder(const std::string& dir) {
 
 int mpi_finish(int code) {
   if (!g_session) return code;
-  if (code != 0 && g_session->size() > 1) {
+  if (code != 0 && g_session->size() > 1 && (g_session->rank() != 0 || !mpi::quiescent())) {
     // Ranks may hold work or wait on each other: end them all (our line is already on stderr).
     g_aborting = 1;
     g_session->abort(code);

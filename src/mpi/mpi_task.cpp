@@ -28,6 +28,8 @@ constexpr int kTagResult = 21, kTagError = 22;
 // Once a rank has failed, nothing waits on the others any more (the job is being ended).
 std::atomic<bool> g_failed{false};
 std::atomic<std::uint32_t> g_next_task_id{0};
+// Rank 0 inside MpiTask::evaluate: workers may hold work and results may be on their way.
+std::atomic<bool> g_in_flight{false};
 
 using Clock = std::chrono::steady_clock;
 
@@ -184,6 +186,7 @@ MpiTask::~MpiTask() {
 
 Evaluation MpiTask::evaluate(const Population& population, const EvalContext& ctx) {
   const auto t0 = Clock::now();
+  g_in_flight = true;
   const int n = static_cast<int>(population.cols()), ranks = session_.size();
   const int width = local_.record_width();
   const auto rows = static_cast<std::size_t>(population.rows());
@@ -295,6 +298,7 @@ Evaluation MpiTask::evaluate(const Population& population, const EvalContext& ct
   for (auto& o : out) MPI_Wait(&o.request, MPI_STATUS_IGNORE);  // results in hand: the sends are long done
   stats_.evaluate_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
   ++stats_.generations;
+  g_in_flight = false;
   return local_.combine(records, n);
 }
 
@@ -370,6 +374,8 @@ void serve(const Session& session, const TaskFactory& factory, int threads, cons
     throw;
   }
 }
+
+bool quiescent() { return !g_failed && !g_in_flight; }
 
 void stop_workers(const Session& session) {
   if (g_failed) return;

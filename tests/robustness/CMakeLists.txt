@@ -8,4 +8,7 @@ if(TARGET anv1_cli AND ANV1_ROBUSTNESS_SOURCES)
     LABELS robustness)
   target_compile_definitions(anv1_robustness_tests PRIVATE ANV1_CLI="$<TARGET_FILE:anv1_cli>")
   add_dependencies(anv1_robustness_tests anv1_cli)
+  if(TARGET anv1::mpi)  # the --mpi cases: runs without mpirun, or the refusal of a build without MPI
+    target_compile_definitions(anv1_robustness_tests PRIVATE ANV1_CLI_HAS_MPI=1)
+  endif()
 endif()

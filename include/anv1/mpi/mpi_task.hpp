@@ -105,6 +105,10 @@ using TaskFactory = std::function<std::unique_ptr<PartitionedTask>(const std::st
 /// "kill:rank=R:generation=G" makes rank R throw, or die of SIGKILL, on receiving generation G's work.
 void serve(const Session& session, const TaskFactory& factory, int threads, const std::string& fault = "");
 
+/// Whether the ranks are in step: no evaluation under way and no rank failed, so that stop_workers ends
+/// the job normally even after rank 0 failed (e.g. a refused option); otherwise only Session::abort can.
+bool quiescent();
+
 /// Rank 0: tells every worker rank to return from serve(). Call once, after the last MpiTask is done.
 void stop_workers(const Session& session);
 
