@@ -98,11 +98,17 @@ std::vector<char> receive(const MPI_Status& st) {
   return bytes;
 }
 
-// A waiting rank polls and sleeps rather than spinning in a blocking MPI call, so that it leaves its core to
-// the ranks and threads that compute (this host is oversubscribed by design in the tests).
+// A waiting rank polls rather than blocking in MPI (Open MPI's blocking calls spin at full speed): first
+// it yields for about a millisecond, so that a message in a busy exchange is seen within microseconds,
+// then it sleeps longer and longer (up to 1 ms), leaving its core to the ranks and threads that compute
+// (this host is oversubscribed by design in the tests).
 void pause(int& idle_rounds) {
-  const int us = std::min(1000, 20 << std::min(idle_rounds, 6));
   ++idle_rounds;
+  if (idle_rounds < 2000) {
+    std::this_thread::yield();
+    return;
+  }
+  const int us = std::min(1000, 20 << std::min((idle_rounds - 2000) / 100, 6));
   std::this_thread::sleep_for(std::chrono::microseconds(us));
 }
 
@@ -217,6 +223,7 @@ Evaluation MpiTask::evaluate(const Population& population, const EvalContext& ct
     buf.put(population.col(b).data(), rows * static_cast<std::size_t>(e - b));  // columns are contiguous
     stats_.bytes_sent += static_cast<long long>(send_later(out, rank, kTagWork, std::move(buf)));
     ++held[static_cast<std::size_t>(rank)];
+    ++stats_.chunks_sent;
   };
   auto evaluate_here = [&](int c) {
     const auto tl = Clock::now();

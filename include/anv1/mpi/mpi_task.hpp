@@ -68,6 +68,7 @@ struct MpiStats {
   std::vector<long long> evaluations_per_rank;  ///< individuals each rank evaluated
   long long bytes_sent = 0;                     ///< by rank 0: genomes and headers
   long long bytes_received = 0;                 ///< by rank 0: records
+  long long chunks_sent = 0;                    ///< work messages rank 0 sent
   double evaluate_seconds = 0;                  ///< rank 0's wall time inside evaluate()
   double local_seconds = 0;                     ///< of it, rank 0 evaluating its own chunks
   int generations = 0;

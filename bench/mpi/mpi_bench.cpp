@@ -1,0 +1,223 @@
+// One Flappy generation (population 2000, 3-50-1 policies that play) evaluated five ways in one MPI job
+// of 2 ranks, rounds interleaved so that a slow moment of a shared host hits every way alike:
+//   1 rank x 1 thread (rank 1 idle), 1 rank x 2 threads, 2 ranks x 1 thread dynamic and static
+//   (anv1::MpiTask), and the same exchange with a task that computes nothing (communication alone,
+//   at two chunk sizes, from which a per-message and a per-byte cost are solved).
+// Also rank 0's serial part per generation (ANv1's ask + tell). Prints JSON: the fastest and median of
+// --rounds rounds per way, strong-scaling efficiency, bytes per generation, and a projection (a model
+// fed by these measurements, not a measurement) of the efficiency at 8, 64 and 512 ranks.
+//   mpirun -np 2 mpi_bench [--pop 2000] [--frames 500] [--rounds 5]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "anv1/core/rng.hpp"
+#include "anv1/core/thread_pool.hpp"
+#include "anv1/evolve/anv1_strategy.hpp"
+#include "anv1/mpi/mpi_task.hpp"
+#include "anv1/tasks/flappy_task.hpp"
+#include "playing_genome.hpp"
+
+using namespace anv1;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// Records of zeros, at once: what remains of a generation is the exchange itself.
+class NullTask : public PartitionedTask {
+ public:
+  int record_width() const override { return 3; }
+  void evaluate_subset(const Population& g, const std::vector<int>&, const EvalContext&, double* r) override {
+    std::fill(r, r + g.cols() * 3, 0.0);
+  }
+  Evaluation combine(const std::vector<double>&, int n) const override {
+    Evaluation e;
+    e.fitness.assign(static_cast<std::size_t>(n), 0.0);
+    return e;
+  }
+};
+
+FlappyConfig game(int frames) {
+  FlappyConfig c;
+  c.max_frames = frames;
+  return c;
+}
+const MlpShape kShape({3, 50, 1});
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+struct Way {
+  std::string name;
+  std::vector<double> seconds;
+  mpi::MpiStats stats;  // of its last round
+  nlohmann::json summary() const {
+    nlohmann::json j = {{"fastest_s", *std::min_element(seconds.begin(), seconds.end())},
+                        {"median_s", median(seconds)},
+                        {"rounds_s", seconds}};
+    if (!stats.evaluations_per_rank.empty()) {
+      j["evaluations_per_rank"] = stats.evaluations_per_rank;
+      j["bytes_sent_by_rank_0"] = stats.bytes_sent;
+      j["bytes_received_by_rank_0"] = stats.bytes_received;
+      j["work_messages"] = stats.chunks_sent;
+    }
+    return j;
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  mpi::Session session(&argc, &argv);
+  int pop = 2000, frames = 500, rounds = 5;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--pop" && i + 1 < argc) pop = std::atoi(argv[++i]);
+    else if (a == "--frames" && i + 1 < argc) frames = std::atoi(argv[++i]);
+    else if (a == "--rounds" && i + 1 < argc) rounds = std::atoi(argv[++i]);
+    else {
+      if (session.rank() == 0) std::fprintf(stderr, "usage: mpirun -np 2 mpi_bench [--pop N] [--frames F] [--rounds R]\n");
+      return 2;
+    }
+  }
+  if (session.size() != 2 || pop < 8 || frames < 1 || rounds < 1) {
+    if (session.rank() == 0) std::fprintf(stderr, "mpi_bench: run with mpirun -np 2; pop >= 8, frames, rounds >= 1\n");
+    return 2;
+  }
+  if (session.rank() != 0) {
+    mpi::serve(session, [frames](const std::string& kind, const std::string&) -> std::unique_ptr<PartitionedTask> {
+      if (kind == "null") return std::make_unique<NullTask>();
+      return std::make_unique<FlappyTask>(game(frames), kShape);
+    }, 1);
+    return 0;
+  }
+
+  // Policies that play, with margins that end their games at very different frames.
+  Rng rng(7);
+  Population population(kShape.num_params(), pop);
+  for (int i = 0; i < pop; ++i) population.col(i) = bench::playing_genome(kShape, static_cast<float>(-10 + (i * 7) % 41), rng);
+  FlappyTask local(game(frames), kShape);
+  NullTask null_local;
+  ThreadPool one(1), two(2);
+  const EvalContext ctx1{7, 0, &one}, ctx2{7, 0, &two};
+
+  mpi::MpiConfig dyn, stat, null_fine;
+  stat.balance = mpi::Balance::Static;
+  null_fine.chunk = 1;  // one message per individual: the per-message cost dominates
+  mpi::MpiTask mpi_dynamic(session, local, "flappy", "", dyn), mpi_static(session, local, "flappy", "", stat);
+  mpi::MpiTask mpi_null(session, null_local, "null", "", dyn), mpi_null_fine(session, null_local, "null", "", null_fine);
+
+  std::vector<Way> ways = {{"1_rank_x_1_thread", {}, {}}, {"1_rank_x_2_threads", {}, {}},
+                           {"2_ranks_x_1_thread_dynamic", {}, {}}, {"2_ranks_x_1_thread_static", {}, {}},
+                           {"communication_only_dynamic", {}, {}}, {"communication_only_fine_chunks", {}, {}}};
+  std::vector<double> reference;
+  bool identical = true;
+  auto check = [&](const Evaluation& e) {
+    if (reference.empty()) reference = e.fitness;
+    identical = identical && e.fitness == reference;
+  };
+  std::vector<double> serial;
+  Anv1Config ac;
+  ac.population = pop;
+  Anv1Strategy strategy(ac, kShape, 7);
+  for (int r = 0; r < rounds; ++r) {
+    auto t0 = Clock::now();
+    check(local.evaluate(population, ctx1));
+    ways[0].seconds.push_back(seconds_since(t0));
+    t0 = Clock::now();
+    check(local.evaluate(population, ctx2));
+    ways[1].seconds.push_back(seconds_since(t0));
+    int k = 2;
+    for (mpi::MpiTask* t : {&mpi_dynamic, &mpi_static, &mpi_null, &mpi_null_fine}) {
+      const mpi::MpiStats before = t->stats();
+      t0 = Clock::now();
+      const Evaluation e = t->evaluate(population, ctx1);
+      ways[static_cast<std::size_t>(k)].seconds.push_back(seconds_since(t0));
+      if (k < 4) check(e);
+      mpi::MpiStats d = t->stats();  // this round's share
+      for (std::size_t q = 0; q < d.evaluations_per_rank.size(); ++q)
+        d.evaluations_per_rank[q] -= before.evaluations_per_rank[q];
+      d.bytes_sent -= before.bytes_sent;
+      d.bytes_received -= before.bytes_received;
+      d.chunks_sent -= before.chunks_sent;
+      ways[static_cast<std::size_t>(k)].stats = d;
+      ++k;
+    }
+    // Rank 0's serial part: breeding the next generation from this one's fitness.
+    t0 = Clock::now();
+    strategy.ask();
+    strategy.tell(reference);
+    serial.push_back(seconds_since(t0));
+  }
+  mpi::stop_workers(session);
+
+  auto fastest = [&](int k) { return *std::min_element(ways[static_cast<std::size_t>(k)].seconds.begin(),
+                                                       ways[static_cast<std::size_t>(k)].seconds.end()); };
+  const double t1 = fastest(0), t1x2 = fastest(1), td = fastest(2), ts = fastest(3);
+  const double tserial = *std::min_element(serial.begin(), serial.end());
+  // Communication model t = per_message x messages + per_byte x bytes, solved from the two null runs.
+  const auto& sa = ways[4].stats;
+  const auto& sb = ways[5].stats;
+  const double ma = static_cast<double>(sa.chunks_sent), ba = static_cast<double>(sa.bytes_sent + sa.bytes_received);
+  const double mb = static_cast<double>(sb.chunks_sent), bb = static_cast<double>(sb.bytes_sent + sb.bytes_received);
+  const double ca = fastest(4), cb = fastest(5);
+  const double det = ma * bb - mb * ba;
+  double per_message = det != 0 ? (ca * bb - cb * ba) / det : 0, per_byte = det != 0 ? (ma * cb - mb * ca) / det : ca / ba;
+  if (per_message < 0 || per_byte < 0) {  // noise: fall back to bytes alone
+    per_message = 0;
+    per_byte = ca / ba;
+  }
+  const double total_bytes = static_cast<double>(kShape.num_params()) * 4.0 * pop + 3.0 * 8.0 * pop;
+  const double eval = t1;  // one rank's evaluation, the part that divides
+  nlohmann::json projection = nlohmann::json::array();
+  for (int n : {2, 8, 64, 512}) {
+    const double messages = std::min(pop, 4 * n);  // dynamic: about 4 chunks per rank
+    const double comm = per_message * messages + per_byte * total_bytes * (n - 1) / n;
+    const double tn = tserial + eval / n + comm;
+    projection.push_back({{"ranks", n},
+                          {"efficiency_with_serial_part", (tserial + eval) / (n * tn)},
+                          {"efficiency_evaluation_only", eval / (n * (eval / n + comm))},
+                          {"modelled_seconds_per_generation", tn}});
+  }
+  nlohmann::json by_way = nlohmann::json::object();
+  for (const Way& w : ways) by_way[w.name] = w.summary();
+  const nlohmann::json j = {
+      {"bench", "mpi"},
+      {"population", pop},
+      {"frames_cap", frames},
+      {"policy", kShape.describe()},
+      {"rounds", rounds},
+      {"host", "2 ranks on one host (shared-memory transport)"},
+      {"same_fitness_every_way", identical},
+      {"ways", by_way},
+      {"strong_scaling_efficiency_2_ranks_dynamic", t1 / (2 * td)},
+      {"strong_scaling_efficiency_2_ranks_static", t1 / (2 * ts)},
+      {"threads_efficiency_1_rank_x_2_threads", t1 / (2 * t1x2)},
+      {"ratio_2_ranks_dynamic_to_1_rank_x_2_threads", td / t1x2},
+      {"dynamic_over_static", td / ts},
+      {"per_generation",
+       {{"bytes_sent_by_rank_0", ways[2].stats.bytes_sent},
+        {"bytes_received_by_rank_0", ways[2].stats.bytes_received},
+        {"communication_us", fastest(4) * 1e6},
+        {"evaluation_us_1_rank", t1 * 1e6},
+        {"communication_fraction_of_2_rank_generation", fastest(4) / td},
+        {"serial_us_ask_tell", tserial * 1e6},
+        {"serial_fraction_of_1_rank_generation", tserial / (tserial + t1)}}},
+      {"communication_model", {{"per_message_us", per_message * 1e6}, {"per_byte_ns", per_byte * 1e9}}},
+      {"projection_note",
+       "a projection, not a measurement: T(N) = serial + evaluation_1_rank / N + per_message x min(pop, 4N) + "
+       "per_byte x bytes x (N-1)/N, from this run's numbers; it assumes perfect balance, this host's "
+       "shared-memory costs and rank 0 sending every chunk itself"},
+      {"projection", projection}};
+  std::printf("%s\n", j.dump(2).c_str());
+  return 0;
+}
