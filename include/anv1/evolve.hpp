@@ -6,6 +6,7 @@
 #include "anv1/evolve/loop.hpp"
 #include "anv1/evolve/mlp.hpp"
 #include "anv1/evolve/operators.hpp"
+#include "anv1/evolve/partitioned_task.hpp"
 #include "anv1/evolve/population.hpp"
 #include "anv1/evolve/records.hpp"
 #include "anv1/evolve/resistance.hpp"

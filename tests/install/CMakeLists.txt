@@ -19,3 +19,14 @@ add_test(NAME consume_evolve_only
           -DGENERATOR=${CMAKE_GENERATOR} -DHIDE_PACKAGES=OpenCV,box2d,mujoco,PkgConfig -P ${CMAKE_CURRENT_SOURCE_DIR}/consume.cmake)
 set_tests_properties(consume_evolve_only PROPERTIES FIXTURES_REQUIRED anv1_installed LABELS "install;slow"
   TIMEOUT 300)
+
+if(TARGET anv1::mpi)
+  add_test(NAME consume_mpi_only
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer_mpi
+            -DCBUILD=${PROJECT_BINARY_DIR}/test-consumer-mpi -DPREFIX=${ANV1_TEST_PREFIX}
+            -DGENERATOR=${CMAKE_GENERATOR} -DHIDE_PACKAGES=OpenCV,box2d,mujoco,PkgConfig
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/consume.cmake)
+  # nosanitize: it starts MPI (left to the Release pass, like tests/mpi).
+  set_tests_properties(consume_mpi_only PROPERTIES FIXTURES_REQUIRED anv1_installed LABELS "install;slow;mpi;nosanitize"
+    TIMEOUT 300)
+endif()
