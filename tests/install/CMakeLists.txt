@@ -1,6 +1,7 @@
 # The installed package as an outside project sees it: install once (a fixture), then build and run
-# two consumers against it: one that asks for everything, one that asks for the ANv1 core alone on a
-# machine where OpenCV, Box2D, MuJoCo and pkg-config cannot be found.
+# consumers against it: one that asks for everything, one that asks for the ANv1 core alone on a
+# machine where OpenCV, Box2D, MuJoCo and pkg-config cannot be found, and (where anv1 is built with MPI)
+# one that asks for anv1::mpi alone on such a machine.
 set(ANV1_TEST_PREFIX ${PROJECT_BINARY_DIR}/test-install)
 add_test(NAME install_package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${ANV1_TEST_PREFIX}
