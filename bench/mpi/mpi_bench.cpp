@@ -180,7 +180,8 @@ int main(int argc, char** argv) {
   const double eval = t1;  // one rank's evaluation, the part that divides
   nlohmann::json projection = nlohmann::json::array();
   for (int n : {2, 8, 64, 512}) {
-    const double messages = std::min(pop, 4 * n);  // dynamic: about 4 chunks per rank
+    // Every chunk but rank 0's goes out and comes back; count them all (an upper bound).
+    const double messages = static_cast<double>(mpi::plan_chunks(pop, n, dyn).size());
     const double comm = per_message * messages + per_byte * total_bytes * (n - 1) / n;
     const double tn = tserial + eval / n + comm;
     projection.push_back({{"ranks", n},
@@ -214,7 +215,7 @@ int main(int argc, char** argv) {
         {"serial_fraction_of_1_rank_generation", tserial / (tserial + t1)}}},
       {"communication_model", {{"per_message_us", per_message * 1e6}, {"per_byte_ns", per_byte * 1e9}}},
       {"projection_note",
-       "a projection, not a measurement: T(N) = serial + evaluation_1_rank / N + per_message x min(pop, 4N) + "
+       "a projection, not a measurement: T(N) = serial + evaluation_1_rank / N + per_message x chunks(N) + "
        "per_byte x bytes x (N-1)/N, from this run's numbers; it assumes perfect balance, this host's "
        "shared-memory costs and rank 0 sending every chunk itself"},
       {"projection", projection}};

@@ -33,6 +33,17 @@ std::atomic<bool> g_in_flight{false};
 
 using Clock = std::chrono::steady_clock;
 
+// An MPI call's error (MPI_ERRORS_RETURN is set) as an exception naming the call: the job then ends
+// through the caller's abort, with our line, rather than a code nobody reads.
+void ok(int rc, const char* call) {
+  if (rc == MPI_SUCCESS) return;
+  g_failed = true;
+  char text[MPI_MAX_ERROR_STRING] = {0};
+  int len = 0;
+  MPI_Error_string(rc, text, &len);
+  throw std::runtime_error(std::string("MPI: ") + call + " failed: " + std::string(text, static_cast<std::size_t>(len)));
+}
+
 // A flat byte buffer; values are copied in and out with memcpy (the ranks share one build and ABI).
 struct Buffer {
   std::vector<char> bytes;
@@ -69,14 +80,14 @@ struct Outgoing {
 };
 
 void send_now(int dest, int tag, const Buffer& b) {
-  MPI_Send(b.bytes.data(), static_cast<int>(b.bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD);
+  ok(MPI_Send(b.bytes.data(), static_cast<int>(b.bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD), "MPI_Send");
 }
 
 // Sends `b` without waiting; `out` keeps it alive. Returns its size.
 std::size_t send_later(std::list<Outgoing>& out, int dest, int tag, Buffer b) {
   out.push_back({std::move(b), MPI_REQUEST_NULL});
   Outgoing& o = out.back();
-  MPI_Isend(o.buf.bytes.data(), static_cast<int>(o.buf.bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD, &o.request);
+  ok(MPI_Isend(o.buf.bytes.data(), static_cast<int>(o.buf.bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD, &o.request), "MPI_Isend");
   return o.buf.bytes.size();
 }
 
@@ -84,7 +95,7 @@ std::size_t send_later(std::list<Outgoing>& out, int dest, int tag, Buffer b) {
 void reap(std::list<Outgoing>& out) {
   for (auto it = out.begin(); it != out.end();) {
     int done = 0;
-    MPI_Test(&it->request, &done, MPI_STATUS_IGNORE);
+    ok(MPI_Test(&it->request, &done, MPI_STATUS_IGNORE), "MPI_Test");
     it = done ? out.erase(it) : std::next(it);
   }
 }
@@ -92,9 +103,9 @@ void reap(std::list<Outgoing>& out) {
 // Receives the message `st` announced.
 std::vector<char> receive(const MPI_Status& st) {
   int count = 0;
-  MPI_Get_count(&st, MPI_BYTE, &count);
+  ok(MPI_Get_count(&st, MPI_BYTE, &count), "MPI_Get_count");
   std::vector<char> bytes(static_cast<std::size_t>(count));
-  MPI_Recv(bytes.data(), count, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  ok(MPI_Recv(bytes.data(), count, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
   return bytes;
 }
 
@@ -151,7 +162,7 @@ Session::Session(int* argc, char*** argv) {
     MPI_Finalize();
     throw std::runtime_error("MPI does not provide MPI_THREAD_FUNNELED, which threads inside a rank need");
   }
-  // Errors come back as codes we turn into exceptions, not as MPI's own abort.
+  // Errors come back as codes, which ok() turns into exceptions (then our line and the job's end).
   MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
@@ -167,6 +178,28 @@ void Session::abort(int code) const {
   g_failed = true;
   MPI_Abort(MPI_COMM_WORLD, code);
   std::_Exit(code);  // MPI_Abort does not return; this is for the compiler and odd implementations
+}
+
+std::vector<std::pair<int, int>> plan_chunks(int n, int ranks, const MpiConfig& config) {
+  if (n < 0 || ranks < 1) throw std::invalid_argument("plan_chunks: n must be >= 0 and ranks >= 1");
+  std::vector<std::pair<int, int>> chunks;
+  if (config.balance == Balance::Static) {
+    for (int r = 0; r < ranks; ++r)
+      chunks.emplace_back(static_cast<int>(static_cast<long long>(n) * r / ranks),
+                          static_cast<int>(static_cast<long long>(n) * (r + 1) / ranks));
+  } else if (config.chunk > 0) {
+    for (int b = 0; b < n; b += config.chunk) chunks.emplace_back(b, std::min(n, b + config.chunk));
+  } else {
+    // Guided: each chunk a share of what is left, so that the first are large (few messages) and the
+    // last small (a rank still busy with one at the end leaves the others idle only briefly).
+    const int smallest = std::max(1, n / (32 * ranks));
+    for (int b = 0; b < n;) {
+      const int size = std::max(smallest, (n - b + 2 * ranks - 1) / (2 * ranks));
+      chunks.emplace_back(b, std::min(n, b + size));
+      b += size;
+    }
+  }
+  return chunks;
 }
 
 MpiTask::MpiTask(const Session& session, PartitionedTask& local, std::string kind, std::string spec, MpiConfig config)
@@ -187,7 +220,11 @@ MpiTask::~MpiTask() {
   if (g_failed) return;
   Buffer b;
   b.put(id_);
-  for (int r = 1; r < session_.size(); ++r) send_now(r, kTagRelease, b);
+  try {
+    for (int r = 1; r < session_.size(); ++r) send_now(r, kTagRelease, b);
+  } catch (const std::exception&) {
+    // The job is failing (g_failed is set): whoever caught the first error ends it.
+  }
 }
 
 Evaluation MpiTask::evaluate(const Population& population, const EvalContext& ctx) {
@@ -198,15 +235,7 @@ Evaluation MpiTask::evaluate(const Population& population, const EvalContext& ct
   const auto rows = static_cast<std::size_t>(population.rows());
   std::vector<double> records(static_cast<std::size_t>(n) * static_cast<std::size_t>(width));
 
-  // The chunks, as [begin, end) ranges of individuals.
-  std::vector<std::pair<int, int>> chunks;
-  if (config_.balance == Balance::Static) {
-    for (int r = 0; r < ranks; ++r) chunks.emplace_back(static_cast<int>(static_cast<long long>(n) * r / ranks),
-                                                        static_cast<int>(static_cast<long long>(n) * (r + 1) / ranks));
-  } else {
-    const int size = config_.chunk > 0 ? config_.chunk : std::max(1, n / (4 * ranks));
-    for (int b = 0; b < n; b += size) chunks.emplace_back(b, std::min(n, b + size));
-  }
+  const std::vector<std::pair<int, int>> chunks = plan_chunks(n, ranks, config_);
   const int num_chunks = static_cast<int>(chunks.size());
 
   std::list<Outgoing> out;
@@ -258,7 +287,7 @@ Evaluation MpiTask::evaluate(const Population& population, const EvalContext& ct
     for (;;) {
       int flag = 0;
       MPI_Status st;
-      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+      ok(MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st), "MPI_Iprobe");
       if (!flag) break;
       const std::vector<char> msg = receive(st);
       stats_.bytes_received += static_cast<long long>(msg.size());
@@ -302,7 +331,7 @@ Evaluation MpiTask::evaluate(const Population& population, const EvalContext& ct
     }
     pause(idle_rounds);
   }
-  for (auto& o : out) MPI_Wait(&o.request, MPI_STATUS_IGNORE);  // results in hand: the sends are long done
+  for (auto& o : out) ok(MPI_Wait(&o.request, MPI_STATUS_IGNORE), "MPI_Wait");  // results in hand: sends are done
   stats_.evaluate_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
   ++stats_.generations;
   g_in_flight = false;
@@ -319,7 +348,7 @@ void serve(const Session& session, const TaskFactory& factory, int threads, cons
     for (;;) {
       int flag = 0;
       MPI_Status st;
-      MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+      ok(MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st), "MPI_Iprobe");
       if (!flag) {
         reap(out);
         pause(idle_rounds);
@@ -329,7 +358,7 @@ void serve(const Session& session, const TaskFactory& factory, int threads, cons
       const std::vector<char> msg = receive(st);
       Reader rd{msg};
       if (st.MPI_TAG == kTagStop) {
-        for (auto& o : out) MPI_Wait(&o.request, MPI_STATUS_IGNORE);
+        for (auto& o : out) ok(MPI_Wait(&o.request, MPI_STATUS_IGNORE), "MPI_Wait");
         return;
       }
       if (st.MPI_TAG == kTagTask) {

@@ -17,15 +17,18 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "anv1/core/validate.hpp"
 #include "anv1/evolve/partitioned_task.hpp"
 
 namespace anv1::mpi {
 
 /// How the chunks of a generation reach the ranks.
 enum class Balance {
-  Dynamic,  ///< small chunks handed out as ranks return results (rank 0 evaluates chunks too)
+  Dynamic,  ///< chunks handed out as ranks return results, rank 0 evaluating chunks too; guided sizes
+            ///< (each 1/(2 x ranks) of what is left, at least population / (32 x ranks)) unless chunk is set
   Static    ///< one contiguous block per rank, rank 0's included
 };
 /// "dynamic" | "static"; throws std::invalid_argument otherwise.
@@ -53,7 +56,7 @@ class Session {
 /// Settings of the distributed evaluation.
 struct MpiConfig {
   Balance balance = Balance::Dynamic;
-  /// Individuals per chunk for Balance::Dynamic; 0 = about population / (4 x ranks), at least 1.
+  /// Individuals per chunk for Balance::Dynamic; 0 = guided sizes (see Balance::Dynamic).
   int chunk = 0;
   /// Chunks each worker rank holds at once (one computing, the rest queued so it never waits on rank 0).
   int depth = 2;
@@ -62,6 +65,10 @@ struct MpiConfig {
 
   void validate() const;
 };
+
+/// The chunks of a generation of `n` individuals over `ranks` ranks, as [begin, end) ranges in order:
+/// Static: one block per rank (rank r gets chunk r; empty where n < ranks); Dynamic: guided or fixed sizes.
+std::vector<std::pair<int, int>> plan_chunks(int n, int ranks, const MpiConfig& config);
 
 /// What the ranks exchanged and did, summed over the task's generations.
 struct MpiStats {
