@@ -1,8 +1,8 @@
 // One Flappy generation (population 2000, 3-50-1 policies that play) evaluated five ways in one MPI job
 // of 2 ranks, rounds interleaved so that a slow moment of a shared host hits every way alike:
 //   1 rank x 1 thread (rank 1 idle), 1 rank x 2 threads, 2 ranks x 1 thread dynamic and static
-//   (anv1::MpiTask), and the same exchange with a task that computes nothing (communication alone,
-//   at two chunk sizes, from which a per-message and a per-byte cost are solved).
+//   (anv1::MpiTask), and the same exchange with a task that computes nothing (communication alone: the
+//   default chunks, and one individual per message, from which a per-message and a per-byte cost follow).
 // Also rank 0's serial part per generation (ANv1's ask + tell). Prints JSON: the fastest and median of
 // --rounds rounds per way, strong-scaling efficiency, bytes per generation, and a projection (a model
 // fed by these measurements, not a measurement) of the efficiency at 8, 64 and 512 ranks.
@@ -112,7 +112,8 @@ int main(int argc, char** argv) {
 
   mpi::MpiConfig dyn, stat, null_fine;
   stat.balance = mpi::Balance::Static;
-  null_fine.chunk = 1;  // one message per individual: the per-message cost dominates
+  null_fine.chunk = 1;  // one message per individual, all to rank 1: the per-message cost
+  null_fine.rank0_evaluates = false;
   mpi::MpiTask mpi_dynamic(session, local, "flappy", "", dyn), mpi_static(session, local, "flappy", "", stat);
   mpi::MpiTask mpi_null(session, null_local, "null", "", dyn), mpi_null_fine(session, null_local, "null", "", null_fine);
 
@@ -164,18 +165,14 @@ int main(int argc, char** argv) {
                                                        ways[static_cast<std::size_t>(k)].seconds.end()); };
   const double t1 = fastest(0), t1x2 = fastest(1), td = fastest(2), ts = fastest(3);
   const double tserial = *std::min_element(serial.begin(), serial.end());
-  // Communication model t = per_message x messages + per_byte x bytes, solved from the two null runs.
+  // Communication model t = per_message x messages + per_byte x bytes: the per-message cost from the
+  // run of one-individual messages (its bytes are the same genomes, so it is an upper bound), the
+  // per-byte cost from what remains of the coarse run.
   const auto& sa = ways[4].stats;
   const auto& sb = ways[5].stats;
-  const double ma = static_cast<double>(sa.chunks_sent), ba = static_cast<double>(sa.bytes_sent + sa.bytes_received);
-  const double mb = static_cast<double>(sb.chunks_sent), bb = static_cast<double>(sb.bytes_sent + sb.bytes_received);
-  const double ca = fastest(4), cb = fastest(5);
-  const double det = ma * bb - mb * ba;
-  double per_message = det != 0 ? (ca * bb - cb * ba) / det : 0, per_byte = det != 0 ? (ma * cb - mb * ca) / det : ca / ba;
-  if (per_message < 0 || per_byte < 0) {  // noise: fall back to bytes alone
-    per_message = 0;
-    per_byte = ca / ba;
-  }
+  const double per_message = fastest(5) / static_cast<double>(sb.chunks_sent);
+  const double per_byte = std::max(0.0, fastest(4) - per_message * static_cast<double>(sa.chunks_sent)) /
+                          static_cast<double>(sa.bytes_sent + sa.bytes_received);
   const double total_bytes = static_cast<double>(kShape.num_params()) * 4.0 * pop + 3.0 * 8.0 * pop;
   const double eval = t1;  // one rank's evaluation, the part that divides
   nlohmann::json projection = nlohmann::json::array();

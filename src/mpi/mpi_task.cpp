@@ -315,7 +315,7 @@ Evaluation MpiTask::evaluate(const Population& population, const EvalContext& ct
       idle_rounds = 0;
       continue;
     }
-    if (next < num_chunks) {  // nothing to hand out right now: rank 0 takes a chunk itself
+    if (next < num_chunks && (config_.rank0_evaluates || ranks == 1)) {  // nothing came: rank 0 takes one
       evaluate_here(next++);
       ++done;
       last_news = Clock::now();

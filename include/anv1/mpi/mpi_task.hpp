@@ -58,6 +58,9 @@ struct MpiConfig {
   Balance balance = Balance::Dynamic;
   /// Individuals per chunk for Balance::Dynamic; 0 = guided sizes (see Balance::Dynamic).
   int chunk = 0;
+  /// Balance::Dynamic: whether rank 0 evaluates chunks between its messages (else it only dispatches,
+  /// unless it is the only rank). Static always gives rank 0 its block.
+  bool rank0_evaluates = true;
   /// Chunks each worker rank holds at once (one computing, the rest queued so it never waits on rank 0).
   int depth = 2;
   /// Seconds rank 0 waits for any answer from a rank that holds work before it gives up.
