@@ -7,6 +7,8 @@
 // --rounds rounds per way, strong-scaling efficiency, bytes per generation, and a projection (a model
 // fed by these measurements, not a measurement) of the efficiency at 8, 64 and 512 ranks.
 //   mpirun -np 2 mpi_bench [--pop 2000] [--frames 500] [--rounds 5]
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -56,14 +58,34 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// The host's 1-minute load average: on a shared host, the context every number here needs.
+double load_average() {
+  double l = -1;
+  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf", &l) != 1) l = -1;
+    std::fclose(f);
+  }
+  return l;
+}
+
+// Rank 0's CPU seconds (all its threads): against wall time, how much of a core it got.
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 struct Way {
   std::string name;
   std::vector<double> seconds;
+  std::vector<double> cpu;  // rank 0's CPU seconds per round
   mpi::MpiStats stats;  // of its last round
   nlohmann::json summary() const {
-    nlohmann::json j = {{"fastest_s", *std::min_element(seconds.begin(), seconds.end())},
+    const auto k = static_cast<std::size_t>(std::min_element(seconds.begin(), seconds.end()) - seconds.begin());
+    nlohmann::json j = {{"fastest_s", seconds[k]},
                         {"median_s", median(seconds)},
-                        {"rounds_s", seconds}};
+                        {"rounds_s", seconds},
+                        {"rank_0_cpu_over_wall_fastest", cpu[k] / seconds[k]}};
     if (!stats.evaluations_per_rank.empty()) {
       j["evaluations_per_rank"] = stats.evaluations_per_rank;
       j["bytes_sent_by_rank_0"] = stats.bytes_sent;
@@ -117,9 +139,11 @@ int main(int argc, char** argv) {
   mpi::MpiTask mpi_dynamic(session, local, "flappy", "", dyn), mpi_static(session, local, "flappy", "", stat);
   mpi::MpiTask mpi_null(session, null_local, "null", "", dyn), mpi_null_fine(session, null_local, "null", "", null_fine);
 
-  std::vector<Way> ways = {{"1_rank_x_1_thread", {}, {}}, {"1_rank_x_2_threads", {}, {}},
-                           {"2_ranks_x_1_thread_dynamic", {}, {}}, {"2_ranks_x_1_thread_static", {}, {}},
-                           {"communication_only_dynamic", {}, {}}, {"communication_only_fine_chunks", {}, {}}};
+  std::vector<Way> ways;
+  for (const char* name : {"1_rank_x_1_thread", "1_rank_x_2_threads", "2_ranks_x_1_thread_dynamic",
+                           "2_ranks_x_1_thread_static", "communication_only_dynamic", "communication_only_fine_chunks"})
+    ways.push_back({name, {}, {}, {}});
+  const double load_before = load_average();
   std::vector<double> reference;
   bool identical = true;
   auto check = [&](const Evaluation& e) {
@@ -132,17 +156,23 @@ int main(int argc, char** argv) {
   Anv1Strategy strategy(ac, kShape, 7);
   for (int r = 0; r < rounds; ++r) {
     auto t0 = Clock::now();
+    double c0 = cpu_seconds();
     check(local.evaluate(population, ctx1));
     ways[0].seconds.push_back(seconds_since(t0));
+    ways[0].cpu.push_back(cpu_seconds() - c0);
     t0 = Clock::now();
+    c0 = cpu_seconds();
     check(local.evaluate(population, ctx2));
     ways[1].seconds.push_back(seconds_since(t0));
+    ways[1].cpu.push_back(cpu_seconds() - c0);
     int k = 2;
     for (mpi::MpiTask* t : {&mpi_dynamic, &mpi_static, &mpi_null, &mpi_null_fine}) {
       const mpi::MpiStats before = t->stats();
       t0 = Clock::now();
+      c0 = cpu_seconds();
       const Evaluation e = t->evaluate(population, ctx1);
       ways[static_cast<std::size_t>(k)].seconds.push_back(seconds_since(t0));
+      ways[static_cast<std::size_t>(k)].cpu.push_back(cpu_seconds() - c0);
       if (k < 4) check(e);
       mpi::MpiStats d = t->stats();  // this round's share
       for (std::size_t q = 0; q < d.evaluations_per_rank.size(); ++q)
@@ -195,6 +225,7 @@ int main(int argc, char** argv) {
       {"policy", kShape.describe()},
       {"rounds", rounds},
       {"host", "2 ranks on one host (shared-memory transport)"},
+      {"host_load_average_1min", {{"before", load_before}, {"after", load_average()}}},
       {"same_fitness_every_way", identical},
       {"ways", by_way},
       {"strong_scaling_efficiency_2_ranks_dynamic", t1 / (2 * td)},
