@@ -1,4 +1,4 @@
-// One Flappy generation (population 2000, 3-50-1 policies that play) evaluated five ways in one MPI job
+// One Flappy generation (population 2000 of 3-50-1 policies: generation 5 of an ANv1 run) evaluated five ways in one MPI job
 // of 2 ranks, rounds interleaved so that a slow moment of a shared host hits every way alike:
 //   1 rank x 1 thread (rank 1 idle), 1 rank x 2 threads, 2 ranks x 1 thread dynamic and static
 //   (anv1::MpiTask), and the same exchange with a task that computes nothing (communication alone: the
@@ -6,7 +6,7 @@
 // Also rank 0's serial part per generation (ANv1's ask + tell). Prints JSON: the fastest and median of
 // --rounds rounds per way, strong-scaling efficiency, bytes per generation, and a projection (a model
 // fed by these measurements, not a measurement) of the efficiency at 8, 64 and 512 ranks.
-//   mpirun -np 2 mpi_bench [--pop 2000] [--frames 500] [--rounds 5]
+//   mpirun -np 2 mpi_bench [--pop 2000] [--frames 500] [--rounds 5] [--evolve 5]
 #include <time.h>
 
 #include <algorithm>
@@ -18,12 +18,13 @@
 #include <string>
 #include <vector>
 
+#include <mpi.h>
+
 #include "anv1/core/rng.hpp"
 #include "anv1/core/thread_pool.hpp"
 #include "anv1/evolve/anv1_strategy.hpp"
 #include "anv1/mpi/mpi_task.hpp"
 #include "anv1/tasks/flappy_task.hpp"
-#include "playing_genome.hpp"
 
 using namespace anv1;
 using Clock = std::chrono::steady_clock;
@@ -42,6 +43,30 @@ class NullTask : public PartitionedTask {
     e.fitness.assign(static_cast<std::size_t>(n), 0.0);
     return e;
   }
+};
+
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// A task that adds the CPU time its evaluations take (one thread per rank here): the busy time of each
+// rank, which other processes on a shared host do not inflate the way they inflate wall time.
+class Timed : public PartitionedTask {
+ public:
+  explicit Timed(std::unique_ptr<PartitionedTask> inner) : inner_(std::move(inner)) {}
+  int record_width() const override { return inner_->record_width(); }
+  void evaluate_subset(const Population& g, const std::vector<int>& i, const EvalContext& c, double* r) override {
+    const double t0 = thread_cpu_seconds();
+    inner_->evaluate_subset(g, i, c, r);
+    cpu += thread_cpu_seconds() - t0;
+  }
+  Evaluation combine(const std::vector<double>& r, int n) const override { return inner_->combine(r, n); }
+  double cpu = 0;
+
+ private:
+  std::unique_ptr<PartitionedTask> inner_;
 };
 
 FlappyConfig game(int frames) {
@@ -100,44 +125,64 @@ struct Way {
 
 int main(int argc, char** argv) {
   mpi::Session session(&argc, &argv);
-  int pop = 2000, frames = 500, rounds = 5;
+  int pop = 2000, frames = 500, rounds = 5, evolve = 5;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--pop" && i + 1 < argc) pop = std::atoi(argv[++i]);
     else if (a == "--frames" && i + 1 < argc) frames = std::atoi(argv[++i]);
     else if (a == "--rounds" && i + 1 < argc) rounds = std::atoi(argv[++i]);
+    else if (a == "--evolve" && i + 1 < argc) evolve = std::atoi(argv[++i]);
     else {
       if (session.rank() == 0) std::fprintf(stderr, "usage: mpirun -np 2 mpi_bench [--pop N] [--frames F] [--rounds R]\n");
       return 2;
     }
   }
-  if (session.size() != 2 || pop < 8 || frames < 1 || rounds < 1) {
+  if (session.size() != 2 || pop < 8 || frames < 1 || rounds < 1 || evolve < 0) {
     if (session.rank() == 0) std::fprintf(stderr, "mpi_bench: run with mpirun -np 2; pop >= 8, frames, rounds >= 1\n");
     return 2;
   }
   if (session.rank() != 0) {
-    mpi::serve(session, [frames](const std::string& kind, const std::string&) -> std::unique_ptr<PartitionedTask> {
-      if (kind == "null") return std::make_unique<NullTask>();
-      return std::make_unique<FlappyTask>(game(frames), kShape);
+    std::vector<Timed*> made;  // in the order rank 0 made its MpiTasks
+    mpi::serve(session, [frames, &made](const std::string& kind, const std::string&) -> std::unique_ptr<PartitionedTask> {
+      auto t = std::make_unique<Timed>(kind == "null" ? std::unique_ptr<PartitionedTask>(std::make_unique<NullTask>())
+                                                      : std::make_unique<FlappyTask>(game(frames), kShape));
+      made.push_back(t.get());
+      return t;
     }, 1);
+    // serve() released the tasks when rank 0's MpiTasks were destroyed: rank 0 keeps them to the end.
+    std::vector<double> cpu;
+    for (Timed* t : made) cpu.push_back(t->cpu);
+    MPI_Send(cpu.data(), static_cast<int>(cpu.size()), MPI_DOUBLE, 0, 99, MPI_COMM_WORLD);
     return 0;
   }
 
-  // Policies that play, with margins that end their games at very different frames.
-  Rng rng(7);
-  Population population(kShape.num_params(), pop);
-  for (int i = 0; i < pop; ++i) population.col(i) = bench::playing_genome(kShape, static_cast<float>(-10 + (i * 7) % 41), rng);
-  FlappyTask local(game(frames), kShape);
-  NullTask null_local;
+  // The population an ANv1 run really evaluates: generation --evolve of a run (Flappy's settings, seed
+  // 7), whose games end at very different frames and whose order is ANv1's (Winner, Royal Family, then
+  // children of better parents first), so a static split gives one rank the long games.
+  FlappyTask flappy(game(frames), kShape);
+  Anv1Config ac;
+  ac.population = pop;
+  ac.init.scale = 30.0;  // the Flappy commands' settings (kFlappyAnv1InitScale, ...MutationMagnitude)
+  ac.mutation_magnitude = 3.0;
+  ac.resistance.floor = 0.0;
+  Anv1Strategy strategy(ac, kShape, 7);
   ThreadPool one(1), two(2);
-  const EvalContext ctx1{7, 0, &one}, ctx2{7, 0, &two};
+  for (int g = 0; g < evolve; ++g) strategy.tell(flappy.evaluate(strategy.ask(), EvalContext{7, g, &two}).fitness);
+  const Population population = strategy.ask();
+  const int generation = evolve;
+  // Rank 0's copies, timed like rank 1's: one per way, so that each way's busy time is its own.
+  Timed local1(std::make_unique<FlappyTask>(game(frames), kShape)), local_dyn(std::make_unique<FlappyTask>(game(frames), kShape)),
+      local_stat(std::make_unique<FlappyTask>(game(frames), kShape));
+  Timed null_local(std::make_unique<NullTask>()), null_local_fine(std::make_unique<NullTask>());
+  PartitionedTask& local = local1;
+  const EvalContext ctx1{7, generation, &one}, ctx2{7, generation, &two};
 
   mpi::MpiConfig dyn, stat, null_fine;
   stat.balance = mpi::Balance::Static;
   null_fine.chunk = 1;  // one message per individual, all to rank 1: the per-message cost
   null_fine.rank0_evaluates = false;
-  mpi::MpiTask mpi_dynamic(session, local, "flappy", "", dyn), mpi_static(session, local, "flappy", "", stat);
-  mpi::MpiTask mpi_null(session, null_local, "null", "", dyn), mpi_null_fine(session, null_local, "null", "", null_fine);
+  mpi::MpiTask mpi_dynamic(session, local_dyn, "flappy", "", dyn), mpi_static(session, local_stat, "flappy", "", stat);
+  mpi::MpiTask mpi_null(session, null_local, "null", "", dyn), mpi_null_fine(session, null_local_fine, "null", "", null_fine);
 
   std::vector<Way> ways;
   for (const char* name : {"1_rank_x_1_thread", "1_rank_x_2_threads", "2_ranks_x_1_thread_dynamic",
@@ -151,9 +196,6 @@ int main(int argc, char** argv) {
     identical = identical && e.fitness == reference;
   };
   std::vector<double> serial;
-  Anv1Config ac;
-  ac.population = pop;
-  Anv1Strategy strategy(ac, kShape, 7);
   for (int r = 0; r < rounds; ++r) {
     auto t0 = Clock::now();
     double c0 = cpu_seconds();
@@ -162,7 +204,7 @@ int main(int argc, char** argv) {
     ways[0].cpu.push_back(cpu_seconds() - c0);
     t0 = Clock::now();
     c0 = cpu_seconds();
-    check(local.evaluate(population, ctx2));
+    check(flappy.evaluate(population, ctx2));  // untimed: its CPU is spread over two threads
     ways[1].seconds.push_back(seconds_since(t0));
     ways[1].cpu.push_back(cpu_seconds() - c0);
     int k = 2;
@@ -183,13 +225,22 @@ int main(int argc, char** argv) {
       ways[static_cast<std::size_t>(k)].stats = d;
       ++k;
     }
-    // Rank 0's serial part: breeding the next generation from this one's fitness.
+    // Rank 0's serial part: breeding the next generation from this one's fitness (on a copy, so that
+    // every round measures the same population).
+    Anv1Strategy breeder(ac, kShape, 7);
+    breeder.restore(strategy.state(), "bench state", static_cast<std::size_t>(evolve));
     t0 = Clock::now();
-    strategy.ask();
-    strategy.tell(reference);
+    breeder.tell(reference);
+    breeder.ask();
     serial.push_back(seconds_since(t0));
   }
   mpi::stop_workers(session);
+  std::vector<double> rank1_cpu(4, 0.0);
+  MPI_Recv(rank1_cpu.data(), 4, MPI_DOUBLE, 1, 99, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  // Busy CPU seconds per round: 1 rank, then rank 0 and rank 1 of each 2-rank way.
+  const double busy1 = local1.cpu / rounds;
+  const double dyn0 = local_dyn.cpu / rounds, dyn1 = rank1_cpu[0] / rounds;
+  const double st0 = local_stat.cpu / rounds, st1 = rank1_cpu[1] / rounds;
 
   auto fastest = [&](int k) { return *std::min_element(ways[static_cast<std::size_t>(k)].seconds.begin(),
                                                        ways[static_cast<std::size_t>(k)].seconds.end()); };
@@ -221,6 +272,7 @@ int main(int argc, char** argv) {
   const nlohmann::json j = {
       {"bench", "mpi"},
       {"population", pop},
+      {"population_is", "generation " + std::to_string(evolve) + " of an ANv1 run (seed 7, Flappy's settings)"},
       {"frames_cap", frames},
       {"policy", kShape.describe()},
       {"rounds", rounds},
@@ -229,6 +281,15 @@ int main(int argc, char** argv) {
       {"same_fitness_every_way", identical},
       {"ways", by_way},
       {"strong_scaling_efficiency_2_ranks_dynamic", t1 / (2 * td)},
+      {"busy_cpu_s_per_round",
+       {{"1_rank", busy1}, {"dynamic", {dyn0, dyn1}}, {"static", {st0, st1}},
+        {"note", "CPU seconds inside evaluate_subset per rank (one thread each): the work, which other "
+                 "processes on a shared host do not inflate the way they inflate wall time"}}},
+      {"cpu_time_estimate_efficiency_2_ranks_dynamic", busy1 / (2 * (std::max(dyn0, dyn1) + fastest(4)))},
+      {"cpu_time_estimate_efficiency_2_ranks_static", busy1 / (2 * (std::max(st0, st1) + fastest(4)))},
+      {"cpu_time_estimate_note",
+       "the efficiency two free cores would give: 1-rank busy time / (2 x (the busier rank's busy time + the "
+       "measured communication)); an estimate from CPU times, not a wall-clock measurement"},
       {"strong_scaling_efficiency_2_ranks_static", t1 / (2 * ts)},
       {"threads_efficiency_1_rank_x_2_threads", t1 / (2 * t1x2)},
       {"ratio_2_ranks_dynamic_to_1_rank_x_2_threads", td / t1x2},
