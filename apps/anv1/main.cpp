@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
     if (!silent) std::fprintf(stderr, "anv1: error: %s\n", one_line(message).c_str());
     return mpi_finish(code);
   };
+  if (const std::string why = mpirun_without_mpi(argc, argv); !why.empty()) return fail(2, why);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -75,11 +75,22 @@ void add_mpi_flag(CLI::App& app, bool& mpi) {
                "rank 0 alone prints and writes)");
 }
 
+std::string mpirun_without_mpi(int argc, char** argv) {
+  const char* size = std::getenv("OMPI_COMM_WORLD_SIZE");  // Open MPI's launcher; not Slurm's, set for any step
+  if (!size || std::atoi(size) < 2) return "";
+  for (int i = 1; i < argc; ++i)
+    for (const char* f : {"--mpi", "--help", "-h", "--version"})
+      if (std::strcmp(argv[i], f) == 0) return "";
+  return "started by mpirun with " + std::string(size) +
+         " ranks but without --mpi: every rank would run the whole command; add --mpi (flappy train, flappy "
+         "compare, center, reproduce) or run it without mpirun";
+}
+
 bool silent_rank(int argc, char** argv) {
   bool mpi = false;
   for (int i = 1; i < argc; ++i) mpi = mpi || std::strcmp(argv[i], "--mpi") == 0;
   const std::optional<int> r = launcher_rank();
-  return mpi && r && *r != 0;
+  return (mpi || !mpirun_without_mpi(argc, argv).empty()) && r && *r != 0;
 }
 
 #ifdef ANV1_HAVE_MPI

@@ -21,6 +21,10 @@ void add_mpi_flag(CLI::App& app, bool& mpi);
 /// environment, so it holds before MPI starts, e.g. for a parse error every rank makes).
 bool silent_rank(int argc, char** argv);
 
+/// Why this process must not run `argv`'s command, or "": started by mpirun with several ranks but
+/// without --mpi, every rank would run the whole command into the same folder.
+std::string mpirun_without_mpi(int argc, char** argv);
+
 /// For a command given --mpi: a UsageError in a build without MPI; otherwise starts MPI (once). On
 /// rank 0 returns true: the command goes on. On the other ranks serves rank 0 until the job is done,
 /// then returns false: the command returns at once. `threads`: the rank's --threads (0 = all cores).

@@ -206,4 +206,14 @@ TEST(Mpi, ARefusedOptionEndsEveryRankWithOneLine) {
   EXPECT_FALSE(fs::exists(s.path / "run"));
 }
 
+TEST(Mpi, MpirunWithoutTheFlagIsRefusedBeforeAnyWrite) {
+  Scratch s;
+  const CliResult r = run_job(2, "flappy train --pop 6 --generations 2 --out '" + (s.path / "run").string() + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  const std::vector<std::string> lines = diagnostic_lines(r.err);
+  ASSERT_EQ(lines.size(), 1u) << r.err;  // rank 0's line only
+  EXPECT_NE(lines[0].find("started by mpirun with 2 ranks but without --mpi"), std::string::npos) << lines[0];
+  EXPECT_FALSE(fs::exists(s.path / "run"));
+}
+
 }  // namespace anv1::robustness
