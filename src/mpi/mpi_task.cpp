@@ -142,66 +142,6 @@ Fault parse_fault(const std::string& s) {
 
 }  // namespace
 
-Balance parse_balance(const std::string& s) {
-  if (s == "dynamic") return Balance::Dynamic;
-  if (s == "static") return Balance::Static;
-  throw std::invalid_argument("balance must be dynamic or static, got '" + s + "'");
-}
-const char* balance_name(Balance b) { return b == Balance::Dynamic ? "dynamic" : "static"; }
-
-void MpiConfig::validate() const {
-  require_in("MpiConfig.chunk", chunk, 0, 1000000);
-  require_in("MpiConfig.depth", depth, 1, 64);
-  require_above("MpiConfig.stall_timeout_s", stall_timeout_s, 0.0);
-}
-
-Session::Session(int* argc, char*** argv) {
-  int provided = 0;
-  MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
-  if (provided < MPI_THREAD_FUNNELED) {
-    MPI_Finalize();
-    throw std::runtime_error("MPI does not provide MPI_THREAD_FUNNELED, which threads inside a rank need");
-  }
-  // Errors come back as codes, which ok() turns into exceptions (then our line and the job's end).
-  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
-  MPI_Comm_size(MPI_COMM_WORLD, &size_);
-}
-
-Session::~Session() {
-  int finalized = 0;
-  MPI_Finalized(&finalized);
-  if (!finalized) MPI_Finalize();
-}
-
-void Session::abort(int code) const {
-  g_failed = true;
-  MPI_Abort(MPI_COMM_WORLD, code);
-  std::_Exit(code);  // MPI_Abort does not return; this is for the compiler and odd implementations
-}
-
-std::vector<std::pair<int, int>> plan_chunks(int n, int ranks, const MpiConfig& config) {
-  if (n < 0 || ranks < 1) throw std::invalid_argument("plan_chunks: n must be >= 0 and ranks >= 1");
-  std::vector<std::pair<int, int>> chunks;
-  if (config.balance == Balance::Static) {
-    for (int r = 0; r < ranks; ++r)
-      chunks.emplace_back(static_cast<int>(static_cast<long long>(n) * r / ranks),
-                          static_cast<int>(static_cast<long long>(n) * (r + 1) / ranks));
-  } else if (config.chunk > 0) {
-    for (int b = 0; b < n; b += config.chunk) chunks.emplace_back(b, std::min(n, b + config.chunk));
-  } else {
-    // Guided: each chunk a share of what is left, so that the first are large (few messages) and the
-    // last small (a rank still busy with one at the end leaves the others idle only briefly).
-    const int smallest = std::max(1, n / (32 * ranks));
-    for (int b = 0; b < n;) {
-      const int size = std::max(smallest, (n - b + 2 * ranks - 1) / (2 * ranks));
-      chunks.emplace_back(b, std::min(n, b + size));
-      b += size;
-    }
-  }
-  return chunks;
-}
-
 MpiTask::MpiTask(const Session& session, PartitionedTask& local, std::string kind, std::string spec, MpiConfig config)
     : session_(session), local_(local), config_(config), id_(g_next_task_id++) {
   config_.validate();

@@ -92,6 +92,46 @@ TEST(FlappyTask, ResultsAreIdenticalForAnyThreadCount) {
   }
 }
 
+// What anv1::mpi relies on: individuals evaluated in any subsets, in any order, give the records that
+// combine into the whole generation's Evaluation, and the metrics are the one game's own totals.
+TEST(FlappyTask, AnySplitOfAGenerationCombinesToItsEvaluation) {
+  FlappyConfig c;
+  c.max_frames = 2000;
+  MlpShape s({3, 7, 1});
+  FlappyTask t(c, s);
+  const int n = 40;
+  Population p = mixed_population(s, n, 5);
+  ThreadPool two(2);
+  const EvalContext ctx{23, 3, &two};
+  const Evaluation whole = t.evaluate(p, ctx);
+  std::vector<double> records(static_cast<std::size_t>(n) * 3);
+  // Three subsets: every third individual from 2, a reversed run, and the rest.
+  std::vector<std::vector<int>> parts(3);
+  for (int i = 2; i < n; i += 3) parts[0].push_back(i);
+  for (int i = n - 1; i >= 0; --i)
+    if (i % 3 != 2 && i >= n / 2) parts[1].push_back(i);
+  for (int i = 0; i < n / 2; ++i)
+    if (i % 3 != 2) parts[2].push_back(i);
+  for (const auto& part : parts) {
+    Population sub(p.rows(), static_cast<Eigen::Index>(part.size()));
+    for (std::size_t k = 0; k < part.size(); ++k) sub.col(static_cast<Eigen::Index>(k)) = p.col(part[k]);
+    std::vector<double> r(part.size() * 3);
+    t.evaluate_subset(sub, part, EvalContext{23, 3, nullptr}, r.data());
+    for (std::size_t k = 0; k < part.size(); ++k)
+      for (int f = 0; f < 3; ++f) records[static_cast<std::size_t>(part[k]) * 3 + f] = r[k * 3 + f];
+  }
+  const Evaluation split = t.combine(records, n);
+  EXPECT_EQ(split.fitness, whole.fitness);
+  EXPECT_EQ(split.metrics, whole.metrics);
+  // The metrics are the game's: its length and its bird-frames, with all birds in one game.
+  std::vector<const float*> g;
+  for (int i = 0; i < n; ++i) g.push_back(p.col(i).data());
+  const FlappyOutcome game = play_flappy(c, s, g, FlappyTask::pipe_seed(23, 3));
+  EXPECT_EQ(split.metrics[2], std::make_pair(std::string("frames"), static_cast<double>(game.frames_played)));
+  EXPECT_EQ(split.metrics[3], std::make_pair(std::string("bird_frames"), static_cast<double>(game.bird_frames)));
+  EXPECT_THROW(t.combine(records, n - 1), std::invalid_argument);
+}
+
 TEST(FlappyTask, EachGenerationFliesItsOwnSeededPipes) {
   EXPECT_EQ(FlappyTask::pipe_seed(5, 3), derive_seed(5, {3}));
   EXPECT_NE(FlappyTask::pipe_seed(5, 3), FlappyTask::pipe_seed(5, 4));

@@ -237,6 +237,33 @@ SimRun run_sim(Perception p, StartSide start, std::uint64_t seed, int threads) {
 }
 }  // namespace
 
+// What anv1::mpi relies on: reset seeds follow the individual's index in the generation, not its place
+// in a subset, so subsets evaluated apart (here in reverse) combine into the whole Evaluation.
+TEST(CenterTaskSim, AnySplitOfAGenerationCombinesToItsEvaluation) {
+  CenterConfig c;
+  c.perception = Perception::Oracle;
+  auto model = HeadModel::load("");
+  CenterTask task(c, [model] { return CenterWorker{std::make_unique<HeadWorld>(HeadWorldConfig{}, model), {}}; }, 1);
+  Anv1Config ac;
+  ac.population = 8;
+  Anv1Strategy s(ac, c.shape(), 4);
+  const Population& p = s.ask();
+  const Evaluation whole = task.evaluate(p, EvalContext{4, 2, nullptr});
+  std::vector<double> records(8 * 4);
+  for (const std::vector<int>& part : {std::vector<int>{7, 5, 3, 1}, std::vector<int>{6, 4, 2, 0}}) {
+    Population sub(p.rows(), 4);
+    for (int k = 0; k < 4; ++k) sub.col(k) = p.col(part[static_cast<std::size_t>(k)]);
+    std::vector<double> r(4 * 4);
+    task.evaluate_subset(sub, part, EvalContext{4, 2, nullptr}, r.data());
+    for (int k = 0; k < 4; ++k)
+      for (int f = 0; f < 4; ++f) records[static_cast<std::size_t>(part[static_cast<std::size_t>(k)] * 4 + f)] = r[static_cast<std::size_t>(k * 4 + f)];
+  }
+  const Evaluation split = task.combine(records, 8);
+  EXPECT_EQ(split.fitness, whole.fitness);
+  EXPECT_EQ(split.metrics, whole.metrics);
+  ASSERT_EQ(whole.metrics.size(), 2u);  // at_max and perception_accuracy (the simulator knows the truth)
+}
+
 TEST(CenterTaskSim, OracleRunConvergesInTheSimulator) {
   SimRun r = run_sim(Perception::Oracle, StartSide::Left, 3, 1);
   EXPECT_TRUE(r.converged);
