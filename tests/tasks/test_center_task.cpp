@@ -36,6 +36,13 @@ class FakeHead : public HeadRobot {
   }
 };
 
+// A FakeHead whose start bearing follows the reset seed (-24..24 deg): an individual's score depends on
+// the seed it is given, so a seed taken from the wrong individual shows.
+class SeededHead : public FakeHead {
+ public:
+  void reset(StartSide, std::uint64_t seed) override { bearing = static_cast<double>(seed % 7) * 8.0 - 24.0; }
+};
+
 // 10 -> 10 -> 3 net that maps a one-hot cell to the paper's correct action: hidden k copies input k
 // (through tanh), each output sums the hidden units of its column.
 Genome perfect_controller(const MlpShape& s) {
@@ -239,11 +246,10 @@ SimRun run_sim(Perception p, StartSide start, std::uint64_t seed, int threads) {
 
 // What anv1::mpi relies on: reset seeds follow the individual's index in the generation, not its place
 // in a subset, so subsets evaluated apart (here in reverse) combine into the whole Evaluation.
-TEST(CenterTaskSim, AnySplitOfAGenerationCombinesToItsEvaluation) {
+TEST(CenterTask, AnySplitOfAGenerationCombinesToItsEvaluation) {
   CenterConfig c;
   c.perception = Perception::Oracle;
-  auto model = HeadModel::load("");
-  CenterTask task(c, [model] { return CenterWorker{std::make_unique<HeadWorld>(HeadWorldConfig{}, model), {}}; }, 1);
+  CenterTask task(c, [] { return CenterWorker{std::make_unique<SeededHead>(), {}}; }, 1);
   Anv1Config ac;
   ac.population = 8;
   Anv1Strategy s(ac, c.shape(), 4);
