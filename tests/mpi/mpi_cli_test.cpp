@@ -44,21 +44,6 @@ CliResult run_job(int ranks, const std::string& args, const std::string& env = "
   return r;
 }
 
-std::string csv_without_seconds(const fs::path& p) {
-  std::string in = read_file(p), out;
-  std::size_t start = 0;
-  while (start < in.size()) {
-    std::size_t end = in.find('\n', start);
-    if (end == std::string::npos) end = in.size();
-    const std::string line = in.substr(start, end - start);
-    out += line.substr(0, line.rfind(',')) + "\n";
-    start = end + 1;
-  }
-  return out;
-}
-
-nlohmann::json json_of(const fs::path& p) { return nlohmann::json::parse(read_file(p)); }
-
 // The run in `dir` is the run in `ref`, and its summary counts `ranks` ranks that each evaluated some of
 // the `total` evaluations.
 void expect_same_run(const fs::path& dir, const fs::path& ref, int ranks, long long total) {

@@ -3,6 +3,7 @@
 // user had was changed (a hash of a folder before and after).
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -92,6 +93,9 @@ inline void expect_one_line_error(const CliResult& r, int code, const std::strin
   ASSERT_EQ(lines.size(), 1u) << "stderr: " << r.err;
   EXPECT_NE(lines[0].find(words), std::string::npos) << "stderr: " << r.err << "\nwanted: " << words;
 }
+
+/// A run's JSON file (config.json, summary.json), parsed.
+inline nlohmann::json json_of(const fs::path& p) { return nlohmann::json::parse(read_file(p)); }
 
 /// A generations.csv without its last (wall-clock seconds) column, which no rerun reproduces.
 inline std::string csv_without_seconds(const fs::path& p) {

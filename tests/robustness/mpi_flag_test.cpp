@@ -9,22 +9,6 @@ namespace anv1::robustness {
 
 namespace {
 
-nlohmann::json json_of(const fs::path& p) { return nlohmann::json::parse(read_file(p)); }
-
-// The CSV without its last (wall-clock seconds) column, which no rerun reproduces.
-std::string csv_without_seconds(const fs::path& p) {
-  std::string in = read_file(p), out;
-  std::size_t start = 0;
-  while (start < in.size()) {
-    std::size_t end = in.find('\n', start);
-    if (end == std::string::npos) end = in.size();
-    const std::string line = in.substr(start, end - start);
-    out += line.substr(0, line.rfind(',')) + "\n";
-    start = end + 1;
-  }
-  return out;
-}
-
 // Why a case that starts MPI does not run here, or "" when it does. Open MPI's own allocations would
 // be reported by LeakSanitizer: MPI runs are left to the Release pass (tools/test.sh, README).
 std::string why_no_mpi_run() {

@@ -18,8 +18,6 @@ std::string train(const fs::path& dir, const std::string& extra) {
   return "flappy train --pop 6 --max-frames 100 --threads 1 --quiet --out '" + dir.string() + "' " + extra;
 }
 
-nlohmann::json json_of(const fs::path& p) { return nlohmann::json::parse(read_file(p)); }
-
 // Data rows of a generations.csv.
 int csv_rows(const fs::path& p) { return line_count(read_file(p)) - 1; }
 
