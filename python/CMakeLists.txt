@@ -37,7 +37,8 @@ function(anv1_python_module name)
   install(FILES ${ANV1_PYTHON_BUILD_DIR}/${name}.pyi DESTINATION ${ANV1_PYTHON_DIR} COMPONENT python)
 endfunction()
 
-anv1_python_module(_evolve SOURCES src/evolve_module.cpp LIBS anv1::evolve)
+anv1_python_module(_evolve SOURCES src/evolve_module.cpp src/evolve_shape.cpp src/evolve_operators.cpp
+  src/evolve_strategies.cpp LIBS anv1::evolve)
 anv1_python_module(_flappy SOURCES src/flappy_module.cpp src/flappy_game_binding.cpp LIBS anv1::tasks anv1::flappy)
 add_dependencies(_flappy_stub _evolve)
 anv1_python_module(_locnet SOURCES src/locnet_module.cpp LIBS anv1::locnet)

@@ -111,7 +111,6 @@ double bare_loop(const FlappyConfig& c, const Recording& rec, int birds, long lo
 }  // namespace
 
 int main(int argc, char** argv) {
-  const double min_seconds = argc > 1 ? std::stod(argv[1]) : 2.0;
   FlappyConfig cfg;
   cfg.max_frames = 4000;
   const int pop = 50;
@@ -119,6 +118,18 @@ int main(int argc, char** argv) {
   Rng rng(2024);
   Population population(shape.num_params(), pop);
   for (int i = 0; i < pop; ++i) population.col(i) = bench::playing_genome(shape, 10.0f + 12.0f * i / (pop - 1), rng);
+  // `--write-population FILE`: the benchmark's population as raw float32, N x P row-major (column i of
+  // the Population is row i), so that bench/python measures anv1.flappy.evaluate on the very same birds.
+  if (argc > 2 && std::string(argv[1]) == "--write-population") {
+    std::FILE* f = std::fopen(argv[2], "wb");
+    const auto n = static_cast<std::size_t>(population.size());
+    if (!f || std::fwrite(population.data(), sizeof(float), n, f) != n || std::fclose(f) != 0) {
+      std::fprintf(stderr, "cannot write %s\n", argv[2]);
+      return 1;
+    }
+    return 0;
+  }
+  const double min_seconds = argc > 1 ? std::stod(argv[1]) : 2.0;
   FlappyTask task(cfg, shape);
 
   // Policy + world on 1 and 2 threads: whole generations through FlappyTask, several seeds.

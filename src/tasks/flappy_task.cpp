@@ -65,40 +65,61 @@ Evaluation FlappyTask::evaluate(const Population& population, const EvalContext&
     throw std::invalid_argument("FlappyTask: population has " + std::to_string(population.rows()) +
                                 " parameters per individual, the policy " + policy_.describe() + " needs " +
                                 std::to_string(policy_.num_params()));
-  const int n = static_cast<int>(population.cols());
+  const FlappyOutcome out = play_flappy_population(game_, policy_, population.data(),
+                                                   static_cast<int>(population.cols()),
+                                                   pipe_seed(ctx.seed, ctx.generation), ctx.pool);
+  return {out.fitness, flappy_metrics(out)};
+}
+
+FlappyOutcome play_flappy_population(const FlappyConfig& cfg, const MlpShape& shape, const float* genomes, int n,
+                                     std::uint64_t pipe_seed, ThreadPool* pool) {
+  check_policy(shape);
   if (n < 1) throw std::invalid_argument("FlappyTask: empty population");
-  const std::uint64_t seed = pipe_seed(ctx.seed, ctx.generation);
-  const int chunks = std::max(1, std::min(n, ctx.pool ? ctx.pool->size() : 1));
+  const Eigen::Index params = shape.num_params();
+  const int chunks = std::max(1, std::min(n, pool ? pool->size() : 1));
   std::vector<FlappyOutcome> parts(static_cast<std::size_t>(chunks));
   // Chunk c holds individuals c, c + chunks, c + 2 chunks, ...: interleaving spreads strong and weak
   // birds (neighbours in a population are often relatives) evenly over the threads.
   auto run_chunk = [&](int c) {
     std::vector<const float*> g;
-    for (int i = c; i < n; i += chunks) g.push_back(population.col(i).data());
-    parts[static_cast<std::size_t>(c)] = play_flappy(game_, policy_, g, seed);
+    for (int i = c; i < n; i += chunks) g.push_back(genomes + static_cast<Eigen::Index>(i) * params);
+    parts[static_cast<std::size_t>(c)] = play_flappy(cfg, shape, g, pipe_seed);
   };
-  if (ctx.pool && chunks > 1) ctx.pool->parallel_for(chunks, run_chunk);
+  if (pool && chunks > 1) pool->parallel_for(chunks, run_chunk);
   else for (int c = 0; c < chunks; ++c) run_chunk(c);
 
-  Evaluation ev;
-  ev.fitness.assign(static_cast<std::size_t>(n), 0.0);
-  int best_pipes = 0, frames = 0;
-  long long pipes_sum = 0, bird_frames = 0;
+  FlappyOutcome out;
+  const auto un = static_cast<std::size_t>(n);
+  out.fitness.assign(un, 0.0);
+  out.pipes.assign(un, 0);
+  out.frames.assign(un, 0);
+  out.deaths.assign(un, FlappyDeath::None);
   for (int c = 0; c < chunks; ++c) {
     const FlappyOutcome& p = parts[static_cast<std::size_t>(c)];
     for (std::size_t k = 0; k < p.fitness.size(); ++k) {
-      ev.fitness[static_cast<std::size_t>(c) + k * static_cast<std::size_t>(chunks)] = p.fitness[k];
-      best_pipes = std::max(best_pipes, p.pipes[k]);
-      pipes_sum += p.pipes[k];
+      const std::size_t i = static_cast<std::size_t>(c) + k * static_cast<std::size_t>(chunks);
+      out.fitness[i] = p.fitness[k];
+      out.pipes[i] = p.pipes[k];
+      out.frames[i] = p.frames[k];
+      out.deaths[i] = p.deaths[k];
     }
-    frames = std::max(frames, p.frames_played);
-    bird_frames += p.bird_frames;
+    out.frames_played = std::max(out.frames_played, p.frames_played);
+    out.bird_frames += p.bird_frames;
   }
-  ev.metrics = {{"best_pipes", best_pipes},
-                {"mean_pipes", static_cast<double>(pipes_sum) / n},
-                {"frames", frames},
-                {"bird_frames", static_cast<double>(bird_frames)}};
-  return ev;
+  return out;
+}
+
+std::vector<std::pair<std::string, double>> flappy_metrics(const FlappyOutcome& o) {
+  int best_pipes = 0;
+  long long pipes_sum = 0;
+  for (int p : o.pipes) {
+    best_pipes = std::max(best_pipes, p);
+    pipes_sum += p;
+  }
+  return {{"best_pipes", best_pipes},
+          {"mean_pipes", static_cast<double>(pipes_sum) / static_cast<double>(o.pipes.size())},
+          {"frames", o.frames_played},
+          {"bird_frames", static_cast<double>(o.bird_frames)}};
 }
 
 }  // namespace anv1

@@ -11,8 +11,11 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
+#include <utility>
 #include <vector>
 
+#include "anv1/core/thread_pool.hpp"
 #include "anv1/env/flappy_game.hpp"
 #include "anv1/evolve/mlp.hpp"
 #include "anv1/evolve/population.hpp"
@@ -35,6 +38,17 @@ struct FlappyOutcome {
 /// Throws std::invalid_argument unless the shape has 3 inputs and 1 output.
 FlappyOutcome play_flappy(const FlappyConfig& cfg, const MlpShape& shape, const std::vector<const float*>& genomes,
                           std::uint64_t pipe_seed, const std::function<void(const FlappyGame&)>& on_frame = {});
+
+/// Flies the `n` genomes stored one after another at `genomes` (genome i at genomes + i *
+/// shape.num_params(): the columns of a Population, or the rows of a C-contiguous (N, P) array) in games
+/// with `pipe_seed`, spread over `pool` (null: the calling thread) in interleaved chunks, one game per
+/// chunk. Results per bird in population order; frames_played is the longest game's, bird_frames the sum.
+/// FlappyTask::evaluate and the Python package share this one implementation.
+FlappyOutcome play_flappy_population(const FlappyConfig& cfg, const MlpShape& shape, const float* genomes, int n,
+                                     std::uint64_t pipe_seed, ThreadPool* pool);
+
+/// A generation's metrics from its outcome: best_pipes, mean_pipes, frames (the game's length), bird_frames.
+std::vector<std::pair<std::string, double>> flappy_metrics(const FlappyOutcome& outcome);
 
 /// The evolution loop's view of Flappy Bird.
 class FlappyTask : public Task {

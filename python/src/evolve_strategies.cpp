@@ -1,0 +1,261 @@
+// anv1.Anv1Strategy and anv1.BatchuStrategy: the library's strategies with an ask/tell API on numpy.
+#include <nanobind/nanobind.h>
+#include <nanobind/stl/filesystem.h>
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/string.h>
+
+#include <cstring>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "anv1/evolve/anv1_strategy.hpp"
+#include "anv1/evolve/batchu_strategy.hpp"
+#include "anv1/evolve/loop.hpp"
+#include "arrays.hpp"
+#include "bindings.hpp"
+#include "configs.hpp"
+#include "errors.hpp"
+
+namespace nb = nanobind;
+using namespace nb::literals;
+
+namespace anv1::python {
+
+namespace {
+
+/// The best individual of one told generation.
+struct Winner {
+  Genome genome;
+  double fitness = 0.0;
+  int index = 0;       ///< its row in that generation's ask()
+  int generation = 0;  ///< the generation it was told in
+};
+
+/// A strategy with what Python adds: its seed (for pickling) and the Winner of the last tell().
+template <class S>
+struct Handle {
+  S strategy;
+  std::uint64_t seed;
+  std::optional<Winner> best;
+};
+
+using Anv1Handle = Handle<Anv1Strategy>;
+using BatchuHandle = Handle<BatchuStrategy>;
+
+Array2<float> population_copy(const Strategy& s) {
+  const Population& p = s.ask();
+  float* d = nullptr;
+  Array2<float> out = new_array2<float>(static_cast<std::size_t>(p.cols()), static_cast<std::size_t>(p.rows()), &d);
+  std::memcpy(d, p.data(), sizeof(float) * static_cast<std::size_t>(p.size()));  // column i of p = row i
+  return out;
+}
+
+template <class H>
+void tell(H& h, const ArrayLike& fitness_in) {
+  InArray<double> a = as_array<double>(fitness_in, "fitness");
+  require_ndim(a, 1, "fitness", "(N,)");
+  std::vector<double> f(a.data(), a.data() + a.shape(0));
+  const Population& pop = h.strategy.ask();
+  if (std::string problem = fitness_problem(f, pop.cols()); !problem.empty())
+    throw nb::value_error(("fitness: " + problem).c_str());
+  Winner w;
+  w.index = winner_index(f);
+  w.fitness = f[static_cast<std::size_t>(w.index)];
+  w.genome = pop.col(w.index);
+  w.generation = h.strategy.generation();
+  {
+    nb::gil_scoped_release release;
+    h.strategy.tell(f);
+  }
+  h.best = std::move(w);
+}
+
+template <class H>
+void load_file(H& h, const std::filesystem::path& path) {
+  const std::string st = read_strategy_state(path, h.strategy.shape().num_params());
+  h.strategy.restore(st, "'" + path.string() + "'");
+  h.best.reset();
+}
+
+template <class H>
+std::string repr(const H& h, const char* cls) {
+  return std::string(cls) + "(" + h.strategy.shape().describe() + ", seed=" + std::to_string(h.seed) +
+         ", population=" + std::to_string(h.strategy.population_size()) +
+         ", generation=" + std::to_string(h.strategy.generation()) + ")";
+}
+
+// What both strategies offer, on top of their own constructors.
+template <class H>
+void bind_common(nb::class_<H>& c, const char* cls) {
+  c.def("ask", [](const H& h) { return population_copy(h.strategy); },
+        "The population to evaluate now: a fresh (N, P) float32 array, row i = individual i. A copy, so\n"
+        "it stays valid (and unchanged) after tell(); float32 C-contiguous, so anv1.flappy.evaluate and\n"
+        "Mlp read it without another copy.")
+      .def("tell", &tell<H>, "fitness"_a,
+           nb::sig("def tell(self, fitness: numpy.typing.ArrayLike) -> None"),
+           "Takes one finite fitness per row of ask() (higher is better; any 1-D real array-like of length\n"
+           "N) and breeds the next generation. Raises ValueError naming `fitness` for a wrong length or a\n"
+           "NaN/inf value, leaving the strategy unchanged.")
+      .def_prop_ro("best", [](const H& h) { return h.best; },
+                   "The Winner of the last told generation (genome, fitness, index, generation), or None before\n"
+                   "the first tell() and after restore()/load() (a strategy state holds no fitness).")
+      .def_prop_ro("generation", [](const H& h) { return h.strategy.generation(); },
+                   "Generations told so far (ask() returns generation `generation`).")
+      .def_prop_ro("resistance", [](const H& h) { return h.strategy.mutation_resistance(); },
+                   "Mutation resistance: the probability that a weight is NOT mutated in the offspring ask()\n"
+                   "returns now (ANv1: the adaptive schedule; the baseline: 1 - mutation_probability).")
+      .def_prop_ro("population_size", [](const H& h) { return h.strategy.population_size(); }, "N.")
+      .def_prop_ro("num_params", [](const H& h) { return static_cast<long long>(h.strategy.shape().num_params()); },
+                   "P, parameters per genome.")
+      .def_prop_ro("shape", [](const H& h) { return h.strategy.shape(); }, "The genomes' MlpShape.")
+      .def_prop_ro("seed", [](const H& h) { return h.seed; }, "The seed the strategy was made with.")
+      .def_prop_ro("config", [](const H& h) { return to_dict(h.strategy.config()); },
+                   "The settings as a dict of this class's keyword arguments: cls(shape, seed, **config)\n"
+                   "makes the same strategy.")
+      .def("state", [](const H& h) { const std::string s = h.strategy.state(); return nb::bytes(s.data(), s.size()); },
+           "The whole state (population, RNG, schedule, generation) as the bytes of the ANV1STAT\n"
+           "strategy-state container that checkpoints embed.")
+      .def(
+          "restore",
+          [](H& h, nb::bytes b) {
+            h.strategy.restore(std::string(b.c_str(), b.size()));
+            h.best.reset();
+          },
+          "state"_a,
+          "Restores a state() of a strategy of the same kind, shape and population size. Raises\n"
+          "anv1.FormatError (a ValueError) otherwise, leaving the strategy unchanged.")
+      .def("save", [](const H& h, const std::filesystem::path& p) { h.strategy.save(p); }, "path"_a,
+           "Writes state() to `path` atomically: a file `anv1 flappy train --init-state` starts a CLI run\n"
+           "from. Raises OSError when it cannot be written.")
+      .def("load", &load_file<H>, "path"_a,
+           "Restores the state in `path`: a file save() wrote, or a run folder's checkpoint.bin. Raises\n"
+           "OSError (file missing or unreadable) or anv1.FormatError (a ValueError: not such a file, damaged,\n"
+           "or for another strategy, shape or population size), both naming the file; the strategy is then\n"
+           "unchanged.")
+      .def("__copy__", [](const H& h) { return H(h); })
+      .def("__deepcopy__", [](const H& h, nb::handle) { return H(h); }, "memo"_a)
+      .def("__getstate__",
+           [](const H& h) {
+             const std::string s = h.strategy.state();
+             nb::object best = nb::none();
+             if (h.best)
+               best = nb::make_tuple(copy_array1(h.best->genome.data(), static_cast<std::size_t>(h.best->genome.size())),
+                                     h.best->fitness, h.best->index, h.best->generation);
+             return nb::make_tuple(h.strategy.shape(), h.seed, to_dict(h.strategy.config()), nb::bytes(s.data(), s.size()),
+                                   best);
+           })
+      .def("__setstate__",
+           [](H& self, nb::tuple t) {
+             // Built as the constructor builds it (the same checks), then the state on top.
+             nb::object cls = nb::borrow(nb::type<H>());
+             nb::object fresh = cls(t[0], t[1], **nb::borrow<nb::dict>(t[2]));
+             new (&self) H(nb::cast<H&>(fresh));
+             nb::bytes b = nb::borrow<nb::bytes>(t[3]);
+             self.strategy.restore(std::string(b.c_str(), b.size()));
+             if (!t[4].is_none()) {
+               nb::tuple w = nb::borrow<nb::tuple>(t[4]);
+               InArray<float> g = nb::cast<InArray<float>>(w[0]);
+               self.best = Winner{Eigen::Map<const Genome>(g.data(), static_cast<Eigen::Index>(g.shape(0))),
+                                  nb::cast<double>(w[1]), nb::cast<int>(w[2]), nb::cast<int>(w[3])};
+             }
+           })
+      .def("__repr__", [cls](const H& h) { return repr(h, cls); });
+}
+
+}  // namespace
+
+void bind_strategies(nb::module_& m) {
+  nb::class_<Winner>(m, "Winner", "The best individual of one told generation.")
+      .def_prop_ro("genome",
+                   [](const Winner& w) { return copy_array1(w.genome.data(), static_cast<std::size_t>(w.genome.size())); },
+                   nb::rv_policy::move, "Its genome, (P,) float32 (a copy).")
+      .def_ro("fitness", &Winner::fitness, "Its fitness.")
+      .def_ro("index", &Winner::index, "Its row in that generation's ask() (ties: the lowest).")
+      .def_ro("generation", &Winner::generation, "The generation it was told in (0-based).")
+      .def("__repr__", [](const Winner& w) {
+        return "Winner(fitness=" + format_number(w.fitness) + ", index=" + std::to_string(w.index) +
+               ", generation=" + std::to_string(w.generation) + ")";
+      });
+
+  const Anv1Config a;  // the library's defaults are the keyword arguments' defaults
+  nb::class_<Anv1Handle> anv1(m, "Anv1Strategy",
+                              "ANv1 (Aly & Dugan): the Winner kept, a Royal Family of mutated Winner clones, every\n"
+                              "other slot a checkered crossover of the Winner with the next best, then mutated, with\n"
+                              "adaptive mutation resistance.\n\n"
+                              "    s = anv1.Anv1Strategy(anv1.MlpShape([3, 50, 1]), seed=1)\n"
+                              "    for _ in range(75):\n"
+                              "        pop = s.ask()          # (N, P) float32\n"
+                              "        s.tell(my_fitness(pop))  # (N,), higher is better\n"
+                              "\nThe same seed and settings give the same numbers as the C++ library and the CLI.");
+  anv1.def(
+      "__init__",
+      [](Anv1Handle* self, const MlpShape& shape, std::uint64_t seed, int population, int royal_family,
+         double mutation_magnitude, const std::string& mutation_kind, double resistance_start, double resistance_step,
+         double resistance_floor, double resistance_stagnation_low, double resistance_stagnation_high,
+         const std::string& resistance_metric, const std::string& init, double init_scale) {
+        Anv1Config c;
+        c.population = population;
+        c.royal_family = royal_family;
+        c.mutation_magnitude = mutation_magnitude;
+        c.mutation_kind = parse_mutation_kind(mutation_kind, "mutation_kind");
+        c.resistance.start = resistance_start;
+        c.resistance.step = resistance_step;
+        c.resistance.floor = resistance_floor;
+        c.resistance.stagnation_low = resistance_stagnation_low;
+        c.resistance.stagnation_high = resistance_stagnation_high;
+        c.resistance.metric = parse_metric(resistance_metric, "resistance_metric");
+        c.init = InitConfig{parse_init_kind(init, "init"), init_scale};
+        naming_kwargs(anv1_kwargs(), [&] { new (self) Anv1Handle{Anv1Strategy(c, shape, seed), seed, std::nullopt}; });
+      },
+      "shape"_a, "seed"_a, nb::kw_only(), "population"_a = a.population, "royal_family"_a = a.royal_family,
+      "mutation_magnitude"_a = a.mutation_magnitude, "mutation_kind"_a = mutation_kind_name(a.mutation_kind),
+      "resistance_start"_a = a.resistance.start, "resistance_step"_a = a.resistance.step,
+      "resistance_floor"_a = a.resistance.floor, "resistance_stagnation_low"_a = a.resistance.stagnation_low,
+      "resistance_stagnation_high"_a = a.resistance.stagnation_high,
+      "resistance_metric"_a = metric_name(a.resistance.metric), "init"_a = init_kind_name(a.init.kind),
+      "init_scale"_a = a.init.scale,
+      "shape: the genomes' MlpShape; seed: the run's seed (the CLI's --seed).\n"
+      "population: N (2..1000000); royal_family: mutated Winner clones (0..N-1).\n"
+      "mutation_magnitude: perturbation size m; mutation_kind: 'uniform' adds U(-m, m), 'gaussian' N(0, m^2).\n"
+      "resistance_*: the adaptive mutation resistance (the probability that a weight is not mutated):\n"
+      "  start (initial and reset value), step (drop per stagnant generation), floor (lowest value),\n"
+      "  stagnation_low/high (a relative change of the metric in [low, high] is stagnation), metric\n"
+      "  ('winner': the Winner's fitness, as the paper; 'mean': the generation's mean).\n"
+      "init: 'uniform' draws every parameter from U(-init_scale, init_scale); 'glorot_uniform' as Keras.\n"
+      "A value out of range raises ValueError naming the keyword argument.");
+  bind_common(anv1, "Anv1Strategy");
+
+  const BatchuConfig b;
+  nb::class_<BatchuHandle> batchu(m, "BatchuStrategy",
+                                  "The Batchu 2017 Flappy Bird GA (the paper's baseline): N/2 roulette-drawn pairs, a\n"
+                                  "layer-swap crossover, per-row mutation, no elitism.");
+  batchu.def(
+      "__init__",
+      [](BatchuHandle* self, const MlpShape& shape, std::uint64_t seed, int population, double mutation_probability,
+         double mutation_magnitude, int swap_layer, const std::string& crossover, const std::string& init,
+         double init_scale) {
+        BatchuConfig c;
+        c.population = population;
+        c.mutation_probability = mutation_probability;
+        c.mutation_magnitude = mutation_magnitude;
+        c.swap_layer = swap_layer;
+        c.swap_mode = parse_swap_mode(crossover, "crossover");
+        c.init = InitConfig{parse_init_kind(init, "init"), init_scale};
+        naming_kwargs(batchu_kwargs(),
+                      [&] { new (self) BatchuHandle{BatchuStrategy(c, shape, seed), seed, std::nullopt}; });
+      },
+      "shape"_a, "seed"_a, nb::kw_only(), "population"_a = b.population,
+      "mutation_probability"_a = b.mutation_probability, "mutation_magnitude"_a = b.mutation_magnitude,
+      "swap_layer"_a = b.swap_layer, "crossover"_a = swap_mode_name(b.swap_mode), "init"_a = init_kind_name(b.init.kind),
+      "init_scale"_a = b.init.scale,
+      "shape: the genomes' MlpShape; seed: the run's seed.\n"
+      "population: N; mutation_probability: per site (a row of a weight matrix, a bias); mutation_magnitude:\n"
+      "one U(-m, m) added to a whole site; swap_layer: the weight matrix crossover exchanges;\n"
+      "crossover: 'intended' (both children swap) or 'aliased' (the original code as written: the second\n"
+      "child is the second parent, sharing the swapped matrix); init: 'glorot_uniform' (Keras' default)\n"
+      "or 'uniform' U(-init_scale, init_scale). A value out of range raises ValueError naming it.");
+  bind_common(batchu, "BatchuStrategy");
+}
+
+}  // namespace anv1::python
