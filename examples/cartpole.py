@@ -17,7 +17,7 @@ def episodes(genomes, net, seeds):
     """Return of each genome (row) on each episode seed, all carts stepped together; and the env steps."""
     envs = [gym.make("CartPole-v1") for _ in range(len(genomes) * len(seeds))]
     rows = np.repeat(np.arange(len(genomes)), len(seeds))
-    obs = np.array([env.reset(seed=s)[0] for env, s in zip(envs, np.tile(seeds, len(genomes)))])
+    obs = np.array([env.reset(seed=int(s))[0] for env, s in zip(envs, np.tile(seeds, len(genomes)))])
     returns, alive, steps = np.zeros(len(envs)), np.ones(len(envs), bool), 0
     while alive.any():
         live = np.flatnonzero(alive)

@@ -38,25 +38,32 @@ def best_of(repeats: int, iters: int, f) -> float:
     return best
 
 
-def ask_tell(bench_dir: Path) -> dict:
+def ask_tell(bench_dir: Path, rounds: int) -> dict:
     shape = anv1.MlpShape([3, 50, 1])
     r = anv1.Rng(1)
     fitness = np.array([r.uniform(0, 1000) for _ in range(50)])
-    out = {}
-    for name, strategy in (("anv1", anv1.Anv1Strategy(shape, 1)), ("batchu", anv1.BatchuStrategy(shape, 1))):
-        def step():
-            strategy.ask()
-            strategy.tell(fitness)
-        out[f"python_{name}_ask_tell_us"] = best_of(5, 200, step)
-    cxx = json.loads(subprocess.run([str(bench_dir / "evolve" / "bench_evolve")], check=True, capture_output=True,
-                                    text=True).stdout)
-    for name in ("anv1", "batchu"):
-        out[f"cxx_{name}_ask_tell_us"] = cxx[f"{name}_ask_tell_us"]
-        out[f"{name}_python_overhead_us"] = out[f"python_{name}_ask_tell_us"] - cxx[f"{name}_ask_tell_us"]
-        out[f"{name}_python_to_cxx_time"] = out[f"python_{name}_ask_tell_us"] / cxx[f"{name}_ask_tell_us"]
-    out["population"], out["parameters"] = 50, shape.num_params
-    out["reference_us"] = cxx["reference_us"]
-    out["reference"] = cxx["reference"]
+    strategies = {"anv1": anv1.Anv1Strategy(shape, 1), "batchu": anv1.BatchuStrategy(shape, 1)}
+    py = {name: [] for name in strategies}
+    cxx = {name: [] for name in strategies}
+    reference = None
+    for _ in range(rounds):  # alternating with the C++ bench, so that a change of load hits both
+        j = json.loads(subprocess.run([str(bench_dir / "evolve" / "bench_evolve")], check=True, capture_output=True,
+                                      text=True).stdout)
+        reference = j["reference"]
+        for name, strategy in strategies.items():
+            def step():
+                strategy.ask()
+                strategy.tell(fitness)
+            py[name].append(best_of(5, 200, step))
+            cxx[name].append(j[f"{name}_ask_tell_us"])
+    out = {"population": 50, "parameters": shape.num_params, "rounds": rounds,
+           "note": "microseconds per generation (ask + tell), best of 5 x 200 per round; medians over rounds",
+           "cxx_reference": reference}
+    for name in strategies:
+        out[name] = {"python_us": statistics.median(py[name]), "cxx_us": statistics.median(cxx[name]),
+                     "python_overhead_us": statistics.median(p - c for p, c in zip(py[name], cxx[name])),
+                     "python_to_cxx_time": statistics.median(p / c for p, c in zip(py[name], cxx[name])),
+                     "python_rounds_us": py[name], "cxx_rounds_us": cxx[name]}
     return out
 
 
@@ -97,12 +104,12 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--bench-dir", default="build-py/bench", help="the build's bench/ (bench_evolve, flappy_throughput)")
     ap.add_argument("--seconds", type=float, default=2.0, help="seconds per measurement and round")
-    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--out", help="write the JSON here instead of stdout")
     a = ap.parse_args()
     bench_dir = Path(a.bench_dir)
     result = {"benchmark": "python_api", "anv1_version": anv1.__version__, "python": sys.version.split()[0],
-              "ask_tell": ask_tell(bench_dir), "flappy_evaluate_1_thread": flappy(bench_dir, a.seconds, a.rounds)}
+              "ask_tell": ask_tell(bench_dir, a.rounds), "flappy_evaluate_1_thread": flappy(bench_dir, a.seconds, a.rounds)}
     load = os.getloadavg()
     result["load_average_1_5_15_min"] = list(load)
     text = json.dumps(result, indent=2)

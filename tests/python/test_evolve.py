@@ -341,3 +341,14 @@ def test_help_explains():
                 anv1.Anv1Strategy.ask, anv1.Anv1Strategy.tell, anv1.Anv1Strategy.load, anv1.flappy.evaluate):
         assert obj.__doc__ and len(obj.__doc__) > 20, obj
     assert "resistance_floor" in anv1.Anv1Strategy.__init__.__doc__
+
+
+def test_stubs_describe_the_arrays():
+    from pathlib import Path
+    stub = (Path(anv1.__file__).parent / "_evolve.pyi").read_text()
+    assert "def ask(self) -> Annotated[NDArray[numpy.float32], dict(shape=(None, None))]" in stub
+    assert "def tell(self, fitness: numpy.typing.ArrayLike) -> None" in stub
+    assert "resistance_stagnation_high: float = 0.1" in stub
+    flappy_stub = (Path(anv1.__file__).parent / "_flappy.pyi").read_text()
+    assert "def evaluate(population: numpy.typing.ArrayLike, shape: anv1._evolve.MlpShape" in flappy_stub
+    assert (Path(anv1.__file__).parent / "py.typed").exists()

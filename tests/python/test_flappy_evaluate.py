@@ -111,3 +111,19 @@ def test_preset_errors_name_the_argument():
         flappy.baseline_strategy(seed=1, crossover="no")
     with pytest.raises(ValueError, match="resistance_floor must be"):
         flappy.anv1_strategy(seed=1, resistance_floor=2)
+
+
+def test_read_only_population_is_read_in_place(population):
+    frozen = population.copy()
+    frozen.setflags(write=False)  # what a zero-copy read needs: nothing but the data
+    np.testing.assert_array_equal(flappy.evaluate(frozen, SHAPE, 3, 0), flappy.evaluate(population, SHAPE, 3, 0))
+
+
+def test_concurrent_calls_from_python_threads(population):
+    # The GIL is released while the birds fly; calls from several threads give the numbers of one.
+    from concurrent.futures import ThreadPoolExecutor
+    want = [flappy.evaluate(population, SHAPE, 3, g) for g in range(4)]
+    with ThreadPoolExecutor(4) as pool:
+        got = list(pool.map(lambda g: flappy.evaluate(population, SHAPE, 3, g), range(4)))
+    for w, g in zip(want, got):
+        np.testing.assert_array_equal(w, g)
