@@ -26,7 +26,9 @@ file(WRITE ${ANV1_PYTHON_BUILD_DIR}/__init__.py "# build-tree staging of anv1's 
 # anv1_python_module(<name> SOURCES ... LIBS ...): anv1.<name>, its stub anv1/<name>.pyi, both installed.
 function(anv1_python_module name)
   cmake_parse_arguments(M "" "" "SOURCES;LIBS" ${ARGN})
-  nanobind_add_module(${name} NB_DOMAIN anv1 ${M_SOURCES})
+  # NOMINSIZE: nanobind builds with -Os by default; the strategies' breeding (header code compiled into
+  # _evolve) then runs at about half the speed of the CLI's -O3 build.
+  nanobind_add_module(${name} NB_DOMAIN anv1 NOMINSIZE ${M_SOURCES})
   target_link_libraries(${name} PRIVATE ${M_LIBS})
   target_compile_definitions(${name} PRIVATE ANV1_VERSION_STRING="${PROJECT_VERSION}")
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
