@@ -92,6 +92,34 @@ TEST(FlappyTask, ResultsAreIdenticalForAnyThreadCount) {
   }
 }
 
+// play_flappy_population (what FlappyTask::evaluate and the Python package share): per-bird results in
+// population order whatever the chunking, the same as one game of all the birds, and the task's numbers.
+TEST(FlappyTask, PopulationPlayKeepsPopulationOrderAndMatchesEvaluate) {
+  FlappyConfig c;
+  c.max_frames = 2000;
+  MlpShape s({3, 50, 1});
+  Population p = mixed_population(s, 11, 4);
+  std::vector<const float*> all;
+  for (int i = 0; i < p.cols(); ++i) all.push_back(p.col(i).data());
+  const std::uint64_t seed = FlappyTask::pipe_seed(5, 2);
+  const FlappyOutcome one_game = play_flappy(c, s, all, seed);
+  ThreadPool three(3);
+  for (ThreadPool* pool : {static_cast<ThreadPool*>(nullptr), &three}) {
+    const FlappyOutcome o = play_flappy_population(c, s, p.data(), static_cast<int>(p.cols()), seed, pool);
+    EXPECT_EQ(o.fitness, one_game.fitness);
+    EXPECT_EQ(o.pipes, one_game.pipes);
+    EXPECT_EQ(o.frames, one_game.frames);
+    EXPECT_EQ(o.deaths, one_game.deaths);
+    EXPECT_EQ(o.frames_played, one_game.frames_played);
+    EXPECT_EQ(o.bird_frames, one_game.bird_frames);
+  }
+  FlappyTask t(c, s);
+  Evaluation ev = t.evaluate(p, EvalContext{5, 2, &three});
+  EXPECT_EQ(ev.fitness, one_game.fitness);
+  EXPECT_EQ(ev.metrics, flappy_metrics(one_game));
+  EXPECT_THROW(play_flappy_population(c, s, p.data(), 0, seed, nullptr), std::invalid_argument);
+}
+
 TEST(FlappyTask, EachGenerationFliesItsOwnSeededPipes) {
   EXPECT_EQ(FlappyTask::pipe_seed(5, 3), derive_seed(5, {3}));
   EXPECT_NE(FlappyTask::pipe_seed(5, 3), FlappyTask::pipe_seed(5, 4));
