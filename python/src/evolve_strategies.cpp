@@ -64,10 +64,8 @@ void tell(H& h, const ArrayLike& fitness_in) {
   w.fitness = f[static_cast<std::size_t>(w.index)];
   w.genome = pop.col(w.index);
   w.generation = h.strategy.generation();
-  {
-    nb::gil_scoped_release release;
-    h.strategy.tell(f);
-  }
+  // Breeding keeps the GIL: another thread's ask() on this strategy must not see a half-bred population.
+  h.strategy.tell(f);
   h.best = std::move(w);
 }
 
