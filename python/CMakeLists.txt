@@ -26,7 +26,9 @@ file(WRITE ${ANV1_PYTHON_BUILD_DIR}/__init__.py "# build-tree staging of anv1's 
 # anv1_python_module(<name> SOURCES ... LIBS ...): anv1.<name>, its stub anv1/<name>.pyi, both installed.
 function(anv1_python_module name)
   cmake_parse_arguments(M "" "" "SOURCES;LIBS" ${ARGN})
-  nanobind_add_module(${name} NB_DOMAIN anv1 ${M_SOURCES})
+  # NOMINSIZE: nanobind builds with -Os by default; the strategies' breeding (header code compiled into
+  # _evolve) then runs at about half the speed of the CLI's -O3 build.
+  nanobind_add_module(${name} NB_DOMAIN anv1 NOMINSIZE ${M_SOURCES})
   target_link_libraries(${name} PRIVATE ${M_LIBS})
   # The anv1 static libraries are not built with hidden visibility: without this every module would
   # export its copy of them, and a module loaded RTLD_GLOBAL would interpose them on the others.
@@ -41,7 +43,8 @@ function(anv1_python_module name)
   install(FILES ${ANV1_PYTHON_BUILD_DIR}/${name}.pyi DESTINATION ${ANV1_PYTHON_DIR} COMPONENT python)
 endfunction()
 
-anv1_python_module(_evolve SOURCES src/evolve_module.cpp LIBS anv1::evolve)
+anv1_python_module(_evolve SOURCES src/evolve_module.cpp src/evolve_shape.cpp src/evolve_operators.cpp
+  src/evolve_strategies.cpp LIBS anv1::evolve)
 anv1_python_module(_flappy SOURCES src/flappy_module.cpp src/flappy_game_binding.cpp LIBS anv1::tasks anv1::flappy)
 add_dependencies(_flappy_stub _evolve)
 anv1_python_module(_locnet SOURCES src/locnet_module.cpp LIBS anv1::locnet)

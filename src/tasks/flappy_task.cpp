@@ -62,48 +62,71 @@ std::uint64_t FlappyTask::pipe_seed(std::uint64_t run_seed, int generation) {
   return derive_seed(run_seed, {static_cast<std::uint64_t>(generation)});
 }
 
-void FlappyTask::evaluate_subset(const Population& genomes, const std::vector<int>& individuals,
-                                 const EvalContext& ctx, double* records) {
-  if (genomes.rows() != policy_.num_params())
-    throw std::invalid_argument("FlappyTask: population has " + std::to_string(genomes.rows()) +
-                                " parameters per individual, the policy " + policy_.describe() + " needs " +
-                                std::to_string(policy_.num_params()));
-  const int n = static_cast<int>(genomes.cols());
+FlappyOutcome play_flappy_population(const FlappyConfig& cfg, const MlpShape& shape, const float* genomes, int n,
+                                     std::uint64_t pipe_seed, ThreadPool* pool) {
+  check_policy(shape);
   if (n < 1) throw std::invalid_argument("FlappyTask: empty population");
-  if (static_cast<int>(individuals.size()) != n)
-    throw std::invalid_argument("FlappyTask: " + std::to_string(individuals.size()) + " indices for " +
-                                std::to_string(n) + " genomes");
-  // Every bird of a generation flies the same pipes and birds never interact, so a bird's outcome does
-  // not depend on which game (or process) it flies in: only the generation sets the seed.
-  const std::uint64_t seed = pipe_seed(ctx.seed, ctx.generation);
-  const int chunks = std::max(1, std::min(n, ctx.pool ? ctx.pool->size() : 1));
-  // Chunk c holds columns c, c + chunks, c + 2 chunks, ...: interleaving spreads strong and weak birds
-  // (neighbours in a population are often relatives) evenly over the threads.
+  const Eigen::Index params = shape.num_params();
+  const int chunks = std::max(1, std::min(n, pool ? pool->size() : 1));
+  std::vector<FlappyOutcome> parts(static_cast<std::size_t>(chunks));
+  // Chunk c holds individuals c, c + chunks, c + 2 chunks, ...: interleaving spreads strong and weak
+  // birds (neighbours in a population are often relatives) evenly over the threads.
   auto run_chunk = [&](int c) {
     std::vector<const float*> g;
-    for (int i = c; i < n; i += chunks) g.push_back(genomes.col(i).data());
-    const FlappyOutcome p = play_flappy(game_, policy_, g, seed);
-    for (std::size_t k = 0; k < p.fitness.size(); ++k) {
-      double* r = records + (static_cast<std::size_t>(c) + k * static_cast<std::size_t>(chunks)) * 3;
-      r[0] = p.fitness[k];
-      r[1] = p.pipes[k];
-      r[2] = p.lifetimes[k];
-    }
+    for (int i = c; i < n; i += chunks) g.push_back(genomes + static_cast<Eigen::Index>(i) * params);
+    parts[static_cast<std::size_t>(c)] = play_flappy(cfg, shape, g, pipe_seed);
   };
-  if (ctx.pool && chunks > 1) ctx.pool->parallel_for(chunks, run_chunk);
+  if (pool && chunks > 1) pool->parallel_for(chunks, run_chunk);
   else for (int c = 0; c < chunks; ++c) run_chunk(c);
+
+  FlappyOutcome out;
+  const auto un = static_cast<std::size_t>(n);
+  out.fitness.assign(un, 0.0);
+  out.pipes.assign(un, 0);
+  out.frames.assign(un, 0);
+  out.deaths.assign(un, FlappyDeath::None);
+  out.lifetimes.assign(un, 0);
+  for (int c = 0; c < chunks; ++c) {
+    const FlappyOutcome& p = parts[static_cast<std::size_t>(c)];
+    for (std::size_t k = 0; k < p.fitness.size(); ++k) {
+      const std::size_t i = static_cast<std::size_t>(c) + k * static_cast<std::size_t>(chunks);
+      out.fitness[i] = p.fitness[k];
+      out.pipes[i] = p.pipes[k];
+      out.frames[i] = p.frames[k];
+      out.deaths[i] = p.deaths[k];
+      out.lifetimes[i] = p.lifetimes[k];
+    }
+    out.frames_played = std::max(out.frames_played, p.frames_played);
+    out.bird_frames += p.bird_frames;
+  }
+  return out;
 }
 
-Evaluation FlappyTask::combine(const std::vector<double>& records, int n) const {
-  if (n < 1 || records.size() != static_cast<std::size_t>(n) * 3)
+namespace {
+constexpr int kRecordWidth = FlappyTask::kRecordWidth;
+
+// The records of every bird of `o`, in its order.
+void write_records(const FlappyOutcome& o, double* records) {
+  for (std::size_t i = 0; i < o.fitness.size(); ++i) {
+    double* r = records + i * kRecordWidth;
+    r[0] = o.fitness[i];
+    r[1] = o.pipes[i];
+    r[2] = o.lifetimes[i];
+  }
+}
+
+// A generation's fitness and metrics from its birds' records: the one reduction, whether the birds flew
+// in one process or were spread over MPI ranks.
+Evaluation combine_records(const std::vector<double>& records, int n) {
+  if (n < 1 || records.size() != static_cast<std::size_t>(n) * kRecordWidth)
     throw std::invalid_argument("FlappyTask::combine: " + std::to_string(records.size()) + " values for " +
-                                std::to_string(n) + " records of 3");
+                                std::to_string(n) + " records of " + std::to_string(kRecordWidth));
   Evaluation ev;
   ev.fitness.resize(static_cast<std::size_t>(n));
   // Integer totals (exact in any order): pipes and lifetimes are counts, held exactly in a double.
   long long best_pipes = 0, pipes_sum = 0, frames = 0, bird_frames = 0;
   for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
-    const double* r = &records[i * 3];
+    const double* r = &records[i * kRecordWidth];
     ev.fitness[i] = r[0];
     const auto pipes = static_cast<long long>(r[1]), life = static_cast<long long>(r[2]);
     best_pipes = std::max(best_pipes, pipes);
@@ -117,5 +140,32 @@ Evaluation FlappyTask::combine(const std::vector<double>& records, int n) const 
                 {"bird_frames", static_cast<double>(bird_frames)}};
   return ev;
 }
+}  // namespace
+
+std::vector<std::pair<std::string, double>> flappy_metrics(const FlappyOutcome& outcome) {
+  const int n = static_cast<int>(outcome.fitness.size());
+  std::vector<double> records(outcome.fitness.size() * kRecordWidth);
+  write_records(outcome, records.data());
+  return combine_records(records, n).metrics;
+}
+
+void FlappyTask::evaluate_subset(const Population& genomes, const std::vector<int>& individuals,
+                                 const EvalContext& ctx, double* records) {
+  if (genomes.rows() != policy_.num_params())
+    throw std::invalid_argument("FlappyTask: population has " + std::to_string(genomes.rows()) +
+                                " parameters per individual, the policy " + policy_.describe() + " needs " +
+                                std::to_string(policy_.num_params()));
+  const int n = static_cast<int>(genomes.cols());
+  if (n < 1) throw std::invalid_argument("FlappyTask: empty population");
+  if (static_cast<int>(individuals.size()) != n)
+    throw std::invalid_argument("FlappyTask: " + std::to_string(individuals.size()) + " indices for " +
+                                std::to_string(n) + " genomes");
+  // Every bird of a generation flies the same pipes and birds never interact, so a bird's outcome does
+  // not depend on which game (or process) it flies in: only the generation sets the seed.
+  write_records(play_flappy_population(game_, policy_, genomes.data(), n, pipe_seed(ctx.seed, ctx.generation), ctx.pool),
+                records);
+}
+
+Evaluation FlappyTask::combine(const std::vector<double>& records, int n) const { return combine_records(records, n); }
 
 }  // namespace anv1
