@@ -33,7 +33,10 @@ function(anv1_python_module name)
   # The anv1 static libraries are not built with hidden visibility: without this every module would
   # export its copy of them, and a module loaded RTLD_GLOBAL would interpose them on the others.
   # Each module exports its PyInit only.
-  target_link_options(${name} PRIVATE LINKER:--exclude-libs,ALL)
+  # A version script, since template instances compiled into a module itself (std::vector of a header's
+  # lambda) are default-visible even under -fvisibility=hidden.
+  target_link_options(${name} PRIVATE LINKER:--exclude-libs,ALL LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
+  set_property(TARGET ${name} APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
   target_compile_definitions(${name} PRIVATE ANV1_VERSION_STRING="${PROJECT_VERSION}")
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${ANV1_PYTHON_BUILD_DIR})
