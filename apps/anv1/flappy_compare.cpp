@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,37 @@ std::vector<CompareRun> compare_runs(const FlappyCompareOptions& o) {
       runs.push_back({t, flappy_run(t, 1)});  // one thread per run; the runs share the pool
     }
   return runs;
+}
+
+// Pipes a run's best bird must pass to count as having learned the game: 50 is far past the first-pipe
+// trap (a trapped run's best passes a handful), 200 is a bird that flies on with the pipes.
+constexpr int kCapablePipes[] = {50, 200};
+
+// summary.json's "learning" entry of one algorithm (runs algo, algo + kNumAlgos, ...: seed order), from
+// the best_pipes metric of every generation.
+nlohmann::json learning_of(const std::vector<std::vector<GenerationRecord>>& histories, std::size_t algo) {
+  std::vector<std::vector<double>> best_pipes;
+  std::vector<double> last;
+  for (std::size_t i = algo; i < histories.size(); i += kNumAlgos) {
+    std::vector<double> run;
+    for (const GenerationRecord& r : histories[i]) run.push_back(metric(r, "best_pipes"));
+    last.push_back(run.back());
+    best_pipes.push_back(std::move(run));
+  }
+  nlohmann::json fraction, to_capable, at_last;
+  for (int t : kCapablePipes) {
+    const LearningStats s = learning_stats(best_pipes, t);
+    const std::string key = std::to_string(t);
+    fraction[key] = s.capable_fraction;
+    at_last[key] = s.capable_at_last_generation;
+    nlohmann::json g = nlohmann::json::array();
+    for (const std::optional<int>& x : s.generations_to_capable) g.push_back(x ? nlohmann::json(*x) : nlohmann::json(nullptr));
+    to_capable[key] = g;
+  }
+  return {{"capable_fraction", fraction},
+          {"generations_to_capable", to_capable},
+          {"capable_at_last_generation", at_last},
+          {"final_best_pipes_median", quantile(last, 0.5)}};
 }
 
 }  // namespace
@@ -191,6 +223,19 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
                      std::to_string(o.generations) + " generations; the claim needs at least " +
                      std::to_string(kClaimMinSeeds) + " seeds, population " + std::to_string(kClaimMinPop) + " and " +
                      std::to_string(kClaimMinGenerations) + " generations (the paper's experiment)";
+  nlohmann::json seeds = nlohmann::json::array();
+  for (int s = 0; s < o.seeds; ++s) seeds.push_back(runs[static_cast<std::size_t>(2 * s)].options.seed);
+  const nlohmann::json learning = {
+      {"anv1", learning_of(histories, 0)},
+      {"batchu", learning_of(histories, 1)},
+      {"seeds", seeds},
+      {"definition",
+       "per algorithm, from the best bird's pipes passed (best_pipes) in each generation of each seed's run; keys "
+       "\"50\" and \"200\" are the thresholds in pipes. capable_fraction: share of seeds whose best bird passed >= "
+       "the threshold in any generation; generations_to_capable: per seed (in the order of \"seeds\"), the first "
+       "such generation (0-based, as in the CSVs) or null; capable_at_last_generation: share of seeds whose last "
+       "generation's best bird passed >= the threshold; final_best_pipes_median: median over seeds of the last "
+       "generation's best pipes"}};
   nlohmann::json summary = {
       {"ratio", ratio},
       {"ratio_definition", "median over seeds of (ANv1 / baseline) normalized score (mean fitness) at the final generation"},
@@ -211,6 +256,7 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
       {"anv1_final_normalized_score_median", quantile(finals[0], 0.5)},
       {"batchu_final_normalized_score_median", quantile(finals[1], 0.5)},
       {"per_seed", per_seed},
+      {"learning", learning},
       {"generations", o.generations},
       {"seeds", o.seeds},
       {"pop", o.pop},
@@ -227,6 +273,8 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
                                        {"claim_met", claim_met},
                                        {"anv1_final_median", quantile(finals[0], 0.5)},
                                        {"batchu_final_median", quantile(finals[1], 0.5)},
+                                       {"anv1_capable_fraction", learning["anv1"]["capable_fraction"]},
+                                       {"batchu_capable_fraction", learning["batchu"]["capable_fraction"]},
                                        {"out", dir.string()}}
                             .dump()
                             .c_str());

@@ -81,6 +81,34 @@ std::string fmt(const char* f, double v) {
   return b;
 }
 
+// How often the runs learned the game (summary.json's "learning"): the ratio alone hides runs whose best
+// bird never leaves the first pipes.
+void flappy_learning_table(const nlohmann::json& learning, std::ostream& md) {
+  const nlohmann::json& a = learning["anv1"];
+  const nlohmann::json& b = learning["batchu"];
+  const auto seeds = static_cast<double>(learning["seeds"].size());
+  auto share = [&](const nlohmann::json& v) {
+    return fmt("%.0f%%", 100.0 * v.get<double>()) + fmt(" (%.0f", v.get<double>() * seeds) + fmt(" of %.0f)", seeds);
+  };
+  auto firsts = [](const nlohmann::json& gens) {
+    std::string s;
+    for (const auto& g : gens) s += (s.empty() ? "" : ", ") + (g.is_null() ? std::string("-") : std::to_string(g.get<int>()));
+    return s;
+  };
+  md << "How often a run learned the game (share of seeds; the best bird of a generation):\n\n"
+     << "| | ANv1 | baseline |\n|---|---|---|\n";
+  for (const char* t : {"50", "200"})
+    md << "| passed >= " << t << " pipes in some generation | " << share(a["capable_fraction"][t]) << " | "
+       << share(b["capable_fraction"][t]) << " |\n";
+  for (const char* t : {"50", "200"})
+    md << "| passed >= " << t << " pipes in the last generation | " << share(a["capable_at_last_generation"][t])
+       << " | " << share(b["capable_at_last_generation"][t]) << " |\n";
+  md << "| median best pipes, last generation | " << fmt("%g", a["final_best_pipes_median"].get<double>()) << " | "
+     << fmt("%g", b["final_best_pipes_median"].get<double>()) << " |\n"
+     << "| first generation >= 50 pipes, seeds " << firsts(learning["seeds"]) << " | "
+     << firsts(a["generations_to_capable"]["50"]) << " | " << firsts(b["generations_to_capable"]["50"]) << " |\n\n";
+}
+
 nlohmann::json run_center_suite(const ReproduceOptions& o, const std::filesystem::path& dir, std::ostream& md) {
   nlohmann::json runs = nlohmann::json::array();
   std::vector<std::string> labels;
@@ -216,6 +244,7 @@ void run_reproduce(const ReproduceOptions& given) {
        << "Measured: median ratio at the final generation **" << fmt("%.2f", fs_.value("ratio", 0.0)) << "x**; the paper's claim "
        << fs_.value("claim_assessment", std::string()) << ".\n\n"
        << "![normalized score per generation](flappy/compare.png)\n\n";
+    flappy_learning_table(fs_["learning"], md);
   }
   if (!o.skip_center) {
     fs::create_directories(dir / "center");

@@ -32,4 +32,23 @@ std::pair<double, double> bootstrap_median_interval(const std::vector<double>& v
   return {quantile(medians, lo_q), quantile(medians, hi_q)};
 }
 
+LearningStats learning_stats(const std::vector<std::vector<double>>& best_pipes, double threshold) {
+  if (best_pipes.empty()) throw std::invalid_argument("learning_stats: no runs");
+  LearningStats s;
+  s.threshold = threshold;
+  int ever = 0, at_last = 0;
+  for (const std::vector<double>& run : best_pipes) {
+    if (run.empty()) throw std::invalid_argument("learning_stats: a run without generations");
+    const auto first = std::find_if(run.begin(), run.end(), [&](double p) { return p >= threshold; });
+    s.generations_to_capable.push_back(first == run.end() ? std::nullopt
+                                                          : std::optional<int>(static_cast<int>(first - run.begin())));
+    ever += first != run.end();
+    at_last += run.back() >= threshold;
+  }
+  const auto n = static_cast<double>(best_pipes.size());
+  s.capable_fraction = ever / n;
+  s.capable_at_last_generation = at_last / n;
+  return s;
+}
+
 }  // namespace anv1::cli

@@ -378,6 +378,73 @@ TEST(FlappyCli, CompareWritesPerSeedCsvsAChartAndTheRatio) {
   expect_usage_error(run("flappy compare --seeds 1 --generations 1 --out '" + out.string() + "'"), "already holds");
 }
 
+// A generations CSV's column `name`, one value per generation.
+std::vector<double> csv_column(const fs::path& csv_path, const std::string& name) {
+  std::istringstream csv(read_file(csv_path));
+  std::string line, cell;
+  std::getline(csv, line);
+  std::istringstream header(line);
+  int index = 0;
+  while (std::getline(header, cell, ',') && cell != name) ++index;
+  EXPECT_EQ(cell, name) << csv_path;
+  std::vector<double> v;
+  while (std::getline(csv, line)) {
+    std::istringstream row(line);
+    for (int i = 0; i <= index; ++i) std::getline(row, cell, ',');
+    v.push_back(std::stod(cell));
+  }
+  return v;
+}
+
+// summary.json's "learning" is what the runs' CSVs say: per algorithm and threshold, the seeds whose best
+// bird ever passed that many pipes, the first generation it did (or null), the share at the last
+// generation, and the median of the last generation's best pipes. ANv1's seed 8 passes 50 pipes within
+// 25 generations (generation 22 today) and neither run passes 200, so both a generation and a null are checked.
+TEST(FlappyCli, CompareReportsHowOftenRunsLearnedFromTheirBestPipes) {
+  const fs::path out = scratch("compare_learning");
+  Result r = run("flappy compare --seeds 2 --first-seed 7 --generations 25 --threads 2 --out '" + out.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json learning = json_file(out / "summary.json")["learning"];
+  EXPECT_EQ(learning["seeds"], nlohmann::json::parse("[7, 8]"));
+  EXPECT_TRUE(learning["definition"].is_string());
+  bool some_generation = false, some_null = false;
+  for (const char* algo : {"anv1", "batchu"}) {
+    const nlohmann::json& a = learning[algo];
+    std::vector<double> last;
+    for (const char* t : {"50", "200"}) {
+      const double threshold = std::stod(t);
+      int ever = 0, at_last = 0;
+      ASSERT_EQ(a["generations_to_capable"][t].size(), 2u) << algo << " " << t;
+      for (int s = 0; s < 2; ++s) {
+        const std::vector<double> best =
+            csv_column(out / (std::string(algo) + "_seed" + std::to_string(7 + s) + ".csv"), "best_pipes");
+        ASSERT_EQ(best.size(), 25u);
+        const auto first = std::find_if(best.begin(), best.end(), [&](double p) { return p >= threshold; });
+        const nlohmann::json& g = a["generations_to_capable"][t][s];
+        if (first == best.end()) {
+          EXPECT_TRUE(g.is_null()) << algo << " seed " << 7 + s << " " << t;
+          some_null = true;
+        } else {
+          EXPECT_EQ(g, first - best.begin()) << algo << " seed " << 7 + s << " " << t;
+          some_generation = true;
+        }
+        ever += first != best.end();
+        at_last += best.back() >= threshold;
+        if (t[0] == '5') last.push_back(best.back());
+      }
+      EXPECT_DOUBLE_EQ(a["capable_fraction"][t].get<double>(), ever / 2.0) << algo << " " << t;
+      EXPECT_DOUBLE_EQ(a["capable_at_last_generation"][t].get<double>(), at_last / 2.0) << algo << " " << t;
+    }
+    EXPECT_DOUBLE_EQ(a["final_best_pipes_median"].get<double>(), (last[0] + last[1]) / 2);  // the median of two
+  }
+  EXPECT_TRUE(some_generation);
+  EXPECT_TRUE(some_null);
+  // The printed line carries the capable fractions too.
+  const nlohmann::json printed = nlohmann::json::parse(r.out);
+  EXPECT_EQ(printed["anv1_capable_fraction"], learning["anv1"]["capable_fraction"]);
+  EXPECT_EQ(printed["batchu_capable_fraction"], learning["batchu"]["capable_fraction"]);
+}
+
 // The normalized_score column (the third) of a generations CSV; the seconds column is not reproducible.
 std::vector<double> score_column(const fs::path& csv_path) {
   std::istringstream csv(read_file(csv_path));

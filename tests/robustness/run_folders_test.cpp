@@ -271,6 +271,9 @@ TEST(RunFolders, CompareResumesAnInterruptedComparison) {
   for (const char* f : {"anv1_seed1.csv", "anv1_seed2.csv", "batchu_seed1.csv", "batchu_seed2.csv"})
     EXPECT_EQ(csv_without_seconds(a / f), csv_without_seconds(b / f)) << f;
   EXPECT_EQ(json_of(a / "summary.json")["ratio"], json_of(b / "summary.json")["ratio"]);
+  // The learning statistics come from the histories, whole also for the runs that resumed.
+  EXPECT_EQ(json_of(a / "summary.json")["learning"], json_of(b / "summary.json")["learning"]);
+  EXPECT_EQ(json_of(b / "summary.json")["learning"]["anv1"]["generations_to_capable"]["50"].size(), 2u);
 }
 
 // Item 8: `reproduce --resume DIR` keeps what finished and completes the rest.
@@ -291,6 +294,9 @@ TEST(RunFolders, ReproduceResumesAnInterruptedRun) {
   EXPECT_TRUE(fs::exists(b / "report.md"));
   EXPECT_EQ(csv_without_seconds(a / "flappy/batchu_seed1.csv"), csv_without_seconds(b / "flappy/batchu_seed1.csv"));
   EXPECT_EQ(json_of(a / "summary.json")["flappy"]["ratio"], json_of(b / "summary.json")["flappy"]["ratio"]);
+  EXPECT_EQ(json_of(a / "summary.json")["flappy"]["learning"], json_of(b / "summary.json")["flappy"]["learning"]);
+  // report.md embeds the comparison's learning table.
+  EXPECT_NE(read_file(b / "report.md").find("| passed >= 50 pipes in some generation |"), std::string::npos);
 }
 
 }  // namespace anv1::robustness
