@@ -98,8 +98,8 @@ def analyse_population(pop, fit_own, shape, hidden, k_fresh, max_frames):
     }
 
 
-def run_seed(seed, generations, snapshots, k_fresh, k_sat, max_frames, limit):
-    s = anv1.flappy.anv1_strategy(seed)
+def run_seed(seed, generations, snapshots, k_fresh, k_sat, max_frames, limit, init_scale, mutation_magnitude):
+    s = anv1.flappy.anv1_strategy(seed, init_scale=init_scale, mutation_magnitude=mutation_magnitude)
     shape, hidden = s.shape, anv1.flappy.ANV1_HIDDEN
     best_pipes, gap_tops, snaps = [], [], {}
     for g in range(generations):
@@ -146,6 +146,10 @@ def main(argv=None):
     p.add_argument("--saturation-games", type=int, default=3, help="fresh sequences flown for (b)")
     p.add_argument("--max-frames", type=int, default=anv1.flappy.MAX_FRAMES)
     p.add_argument("--limit", type=float, default=5.0, help="|z| above which a sigmoid unit counts as saturated")
+    p.add_argument("--init-scale", type=float, default=anv1.flappy.ANV1_INIT_SCALE,
+                   help="ANv1's initial weights U(+-s) (compare's --anv1-init-scale)")
+    p.add_argument("--mutation-magnitude", type=float, default=anv1.flappy.ANV1_MUTATION_MAGNITUDE,
+                   help="ANv1's mutated weight U(+-m) (compare's --anv1-mutation-magnitude)")
     p.add_argument("--out", required=True, help="JSON file for every number")
     p.add_argument("--summarise-only", action="store_true", help="print the numbers of an existing --out file")
     a = p.parse_args(argv)
@@ -156,7 +160,8 @@ def main(argv=None):
     snapshots = {int(x) for x in a.snapshots.split(",")}
     runs = []
     for seed in seed_range(a.seeds):
-        runs.append(run_seed(seed, a.generations, snapshots, a.fresh, a.saturation_games, a.max_frames, a.limit))
+        runs.append(run_seed(seed, a.generations, snapshots, a.fresh, a.saturation_games, a.max_frames, a.limit,
+                             a.init_scale, a.mutation_magnitude))
         print(f"seed {seed}: max best pipes {max(runs[-1]['best_pipes'])}", file=sys.stderr)
     init = {str(sc): float(np.mean([init_saturation(sd, sc, a.saturation_games, a.max_frames, a.limit)
                                     for sd in seed_range(a.seeds)[:10]]))

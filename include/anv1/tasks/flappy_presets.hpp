@@ -22,8 +22,13 @@ inline constexpr int kFlappyRoyalFamily = 4;
 /// pre-activation by about 1, the scale at which a sigmoid switches; a mutated weight gets U(-3, 3),
 /// a tenth of that range. With the evolve core's generic U(-1, 1) / 0.5 the populations converge on
 /// "hover" policies that die at the first pipe, and 0.5 mutations ruin good Winners (see the report).
-/// Re-checked on seeds 501-540 (75 generations): runs still trapped at the first pipe in the final
-/// generation: U(-1, 1) / 0.5: 26 of 40, U(-3, 3) / 0.3: 18, U(-30, 30) / 3: 15 (the baseline: ~80 of 100).
+/// Historical check (commit e6ae28a, seeds 501-540, 75 generations; its definition of "trapped" was not
+/// recorded): runs trapped at the first pipe in the final generation: U(-1, 1) / 0.5: 26 of 40,
+/// U(-3, 3) / 0.3: 18, U(-30, 30) / 3: 15 (the baseline: ~80 of 100). Re-measured with compare's
+/// learning keys (docs/flappy_trap.md), the same seeds: best bird >= 50 pipes in some generation
+/// U(-1, 1) / 0.5: 28 of 40, U(-30, 30) / 3: 15 of 40; in the last generation 6 and 8; no pipe passed by
+/// the last generation's best bird 0 and 7. U(-1, 1) / 0.5 finds 50 pipes more often but keeps it less
+/// often, and its mean score (the paper's measure) is lower: ratio 1.11 against 1.66.
 inline constexpr double kFlappyAnv1InitScale = 30.0;
 inline constexpr double kFlappyAnv1MutationMagnitude = 3.0;
 
