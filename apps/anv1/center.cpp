@@ -14,6 +14,7 @@
 #include <limits>
 #include <optional>
 #include <stdexcept>
+#include <vector>
 
 #include "anv1/core/validate.hpp"
 #include "anv1/env/head_world.hpp"
@@ -41,6 +42,7 @@ bool is_sim(const CenterOptions& o) { return o.robot == "sim"; }
 CenterConfig task_config(const CenterOptions& o) {
   CenterConfig c;
   c.start = o.start;
+  c.dof = o.dof;
   c.episodes = o.episodes;
   c.hidden = o.hidden;
   c.perception = o.perception;
@@ -74,6 +76,7 @@ HeadWorldConfig head_world_config(const CenterOptions& o) {
   HeadWorldConfig hc;
   hc.width = hc.height = o.image_size;
   hc.yaw_increment = o.increment_deg * kPi / 180.0;
+  hc.pitch_increment = hc.yaw_increment;  // square images: a row spans the angle of a column
   hc.validate();
   return hc;
 }
@@ -125,6 +128,8 @@ Workers make_workers(const CenterOptions& o, int threads, const std::atomic<bool
   } else {
     nao::NaoHeadConfig nc;
     nc.yaw_increment = increment;
+    nc.control_pitch = o.dof == 2;
+    nc.pitch_increment = increment;
     nc.session.auth_user = o.user;
     nc.session.auth_token = o.token;
     nc.session.cancel = cancel;
@@ -207,12 +212,14 @@ nlohmann::json run_center(const CenterOptions& given) {
   std::optional<RunFolder> folder_to_resume = resumed;
   if (resumed) {
     // A setting given with --resume that the run was not started with is refused, not ignored.
-    refuse_conflicts(*resumed, given, given.given,
-                     {{"--robot", "robot"}, {"--start", "start"}, {"--seed", "seed"}, {"--pop", "pop"},
+    // A run folder from before --dof existed is a 1-DOF run.
+    if (!folder_to_resume->config.contains("dof")) folder_to_resume->config["dof"] = 1;
+    refuse_conflicts(*folder_to_resume, given, given.given,
+                     {{"--robot", "robot"}, {"--start", "start"}, {"--dof", "dof"}, {"--seed", "seed"}, {"--pop", "pop"},
                       {"--hidden", "hidden"}, {"--episodes", "episodes"}, {"--converge-count", "converge_count"},
                       {"--increment", "increment_deg"}, {"--perception", "perception"}, {"--judge", "judge"},
                       {"--reward", "reward"}, {"--model", "model"}, {"--image-size", "image_size"}});
-    o = resumed_options(*resumed, "center", o);
+    o = resumed_options(*folder_to_resume, "center", o);
     // The run continues as configured; an explicit --max-generations sets the new limit.
     if (given.given.count("--max-generations")) {
       o.max_generations = given.max_generations;
@@ -261,10 +268,11 @@ nlohmann::json run_center(const CenterOptions& given) {
 
   RunReport report;
   report.generations_flag = "--max-generations";
-  report.title = "center (" + name_of(o.start) + " start, " + name_of(o.perception) + ")";
+  report.title = "center (" + name_of(o.start) + " start, " + (o.dof == 2 ? "2-DOF, " : "") + name_of(o.perception) + ")";
   report.fitness_label = "reward (max " + std::to_string(static_cast<int>(tc.max_fitness())) + ")";
   report.extend_summary = [&](nlohmann::json& s) {
     s["start"] = o.start;  // by name, as in config.json
+    s["dof"] = o.dof;
     s["perception"] = o.perception;
     s["judge"] = o.judge;
     s["reward"] = o.reward;
@@ -278,7 +286,12 @@ nlohmann::json run_center(const CenterOptions& given) {
     if (has_truth) {
       nlohmann::json check;
       bool all = true;
-      for (StartSide side : {StartSide::Left, StartSide::Center, StartSide::Right}) {
+      // 1-DOF: the paper's three starts; 2-DOF: all nine cells.
+      std::vector<StartSide> sides = {StartSide::Left, StartSide::Center, StartSide::Right};
+      if (o.dof == 2)
+        sides.insert(sides.end(), {StartSide::TopLeft, StartSide::Top, StartSide::TopRight, StartSide::BottomLeft,
+                                   StartSide::Bottom, StartSide::BottomRight});
+      for (StartSide side : sides) {
         EpisodeTrace t = task.run_episode(ev.champion(), side, tc.episodes,
                                           derive_seed(o.seed, {0xc105e, static_cast<std::uint64_t>(side)}));
         nlohmann::json actions = nlohmann::json::array();
@@ -290,6 +303,7 @@ nlohmann::json run_center(const CenterOptions& given) {
                                         {"final_yaw_deg", t.final_yaw * 180.0 / kPi},
                                         {"reward", t.fitness},
                                         {"actions", actions}};
+        if (o.dof == 2) check[start_side_name(side)]["final_pitch_deg"] = t.final_pitch * 180.0 / kPi;
       }
       s["closing_check"] = check;
       s["closing_check_all_centered"] = all;
@@ -316,6 +330,9 @@ namespace {
 const FlagNames kCenterFlags = {
     {"Anv1Config.population", "--pop"},
     {"CenterConfig.hidden", "--hidden"},
+    {"CenterConfig.dof", "--dof"},
+    {"CenterConfig.start", "--start"},
+    {"CenterConfig.reward", "--reward"},
     {"CenterConfig.episodes", "--episodes"},
     {"EvolutionConfig.max_generations", "--max-generations"},
     {"EvolutionConfig.threads", "--threads"},
@@ -341,12 +358,19 @@ void setup_center(CLI::App& root) {
   auto o = std::make_shared<CenterOptions>();
   CLI::App* c = root.add_subcommand("center", "Evolve a head controller that centres an object (sim or NAO)");
   c->add_option("--robot", o->robot, "sim, or tcp://host:port of a NAO (or of `anv1 nao sim`)")->capture_default_str();
-  add_enum_option(*c, "--start", o->start, "Where the object starts: left, center or right");
+  add_enum_option(*c, "--start", o->start,
+                  "Where the object starts: left, center or right; with --dof 2 any of the 9 cells");
+  c->add_option("--dof", o->dof,
+                center_help("--dof",
+                            "Degrees of freedom: 1 HeadYaw (the paper, 10 -> hidden -> 3), 2 HeadYaw and HeadPitch "
+                            "(10 -> hidden -> 5: left, none, right, up, down)",
+                            [](auto& x) { x.dof = kBadInt; }))
+      ->capture_default_str();
   add_seed(*c, o->seed);
   c->add_option("--pop", o->pop, center_help("--pop", "Population size", [](auto& x) { x.pop = kBadInt; }))
       ->capture_default_str();
   c->add_option("--hidden", o->hidden,
-                center_help("--hidden", "Control net hidden units (10 -> hidden -> 3)", [](auto& x) { x.hidden = kBadInt; }))
+                center_help("--hidden", "Control net hidden units (10 -> hidden -> 3, or 5 with --dof 2)", [](auto& x) { x.hidden = kBadInt; }))
       ->capture_default_str();
   c->add_option("--episodes", o->episodes,
                 center_help("--episodes", "Perceive-act steps per individual", [](auto& x) { x.episodes = kBadInt; }))
@@ -360,7 +384,7 @@ void setup_center(CLI::App& root) {
                 "Converged when this many score the maximum; must be in 1..pop")
       ->capture_default_str();
   c->add_option("--increment", o->increment_deg,
-                center_help("--increment", "HeadYaw change per move",
+                center_help("--increment", "HeadYaw (and with --dof 2 HeadPitch) change per move",
                             [](auto& x) { x.increment_deg = std::numeric_limits<double>::quiet_NaN(); }))
       ->capture_default_str();
   add_enum_option(*c, "--perception", o->perception, "locnet (the camera through LocNet) or oracle (sim ground truth)");

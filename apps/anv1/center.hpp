@@ -17,6 +17,7 @@ namespace anv1::cli {
 struct CenterOptions {
   std::string robot = "sim";       ///< "sim" or tcp://host:port (a NAO, or `anv1 nao sim`)
   StartSide start = StartSide::Left;
+  int dof = 1;                     ///< 1: HeadYaw (the paper); 2: HeadYaw and HeadPitch (5 actions, 9 starts)
   std::uint64_t seed = 1;
   int pop = 15;
   int hidden = 10;
@@ -24,7 +25,9 @@ struct CenterOptions {
   int max_generations = 50;
   int converge_count = 7;          ///< stop when this many score the maximum
   double increment_deg = 15.0;       ///< about one column of the 47.64 deg view: one move takes the object from the
-                                    ///< middle of a side column to the middle of the centre column
+                                    ///< middle of a side column to the middle of the centre column. With
+                                    ///< dof 2 also the HeadPitch change: the square view's rows span what
+                                    ///< its columns do, so the same step moves the object about one row
   Perception perception = Perception::LocNet;
   Judge judge = Judge::Auto;
   Reward reward = Reward::Center;
@@ -44,7 +47,7 @@ struct CenterOptions {
 /// config.json's settings of a centering run (with "command" and "version" beside); --resume reads
 /// every one back, except --max-generations when given, which sets the new limit (config.json records
 /// it). Another setting given with --resume must match the recorded one.
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CenterOptions, robot, start, seed, pop, hidden, episodes, max_generations,
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CenterOptions, robot, start, dof, seed, pop, hidden, episodes, max_generations,
                                    converge_count, increment_deg, perception, judge, reward, model, image_size)
 
 /// Most HeadYaw change per move, degrees: about the camera's 47.64 deg view (square sim images), so that one move

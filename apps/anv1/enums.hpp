@@ -21,7 +21,13 @@ namespace anv1 {
 // An unknown name reads as the table's first entry (nlohmann's rule): cli::resumed_options refuses it.
 NLOHMANN_JSON_SERIALIZE_ENUM(StartSide, {{StartSide::Left, start_side_name(StartSide::Left)},
                                          {StartSide::Center, start_side_name(StartSide::Center)},
-                                         {StartSide::Right, start_side_name(StartSide::Right)}})
+                                         {StartSide::Right, start_side_name(StartSide::Right)},
+                                         {StartSide::TopLeft, start_side_name(StartSide::TopLeft)},
+                                         {StartSide::Top, start_side_name(StartSide::Top)},
+                                         {StartSide::TopRight, start_side_name(StartSide::TopRight)},
+                                         {StartSide::BottomLeft, start_side_name(StartSide::BottomLeft)},
+                                         {StartSide::Bottom, start_side_name(StartSide::Bottom)},
+                                         {StartSide::BottomRight, start_side_name(StartSide::BottomRight)}})
 NLOHMANN_JSON_SERIALIZE_ENUM(Perception, {{Perception::LocNet, perception_name(Perception::LocNet)},
                                           {Perception::Oracle, perception_name(Perception::Oracle)}})
 NLOHMANN_JSON_SERIALIZE_ENUM(Judge, {{Judge::Auto, judge_name(Judge::Auto)},
@@ -48,7 +54,10 @@ template <class E>
 struct EnumNames;
 template <>
 struct EnumNames<StartSide> {
-  static constexpr StartSide values[] = {StartSide::Left, StartSide::Center, StartSide::Right};
+  // The paper's middle row first (a 1-DOF run's starts), then the 2-DOF rows.
+  static constexpr StartSide values[] = {StartSide::Left,     StartSide::Center, StartSide::Right,
+                                         StartSide::TopLeft,  StartSide::Top,    StartSide::TopRight,
+                                         StartSide::BottomLeft, StartSide::Bottom, StartSide::BottomRight};
 };
 template <>
 struct EnumNames<Perception> {

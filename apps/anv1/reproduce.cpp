@@ -88,7 +88,7 @@ nlohmann::json run_center_suite(const ReproduceOptions& o, const std::filesystem
   std::vector<plot::Rgb> colors;
   int converged = 0, within5 = 0, total = 0;
   Progress progress("center", 3L * o.center_seeds);
-  for (StartSide side : EnumNames<StartSide>::values) {
+  for (StartSide side : {StartSide::Left, StartSide::Center, StartSide::Right}) {  // the paper's (1-DOF)
     const std::string start = name_of(side);
     for (int k = 0; k < o.center_seeds; ++k) {
       CenterOptions c = center_options(o, side, k, dir);

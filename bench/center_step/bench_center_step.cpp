@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
   Mlp policy(cc.shape());
   Rng rng(1);
   Genome g = random_genome(cc.shape(), {}, rng);
-  Eigen::VectorXf in(kNumCells), out(kNumHeadCommands);
+  Eigen::VectorXf in(kNumCells), out(head_command_count(1));
 
   std::vector<double> render, classify, control, physics, whole;
   world.reset(StartSide::Left, 1);

@@ -49,7 +49,7 @@ void make_osmesa_global() {
 }
 
 anv1::HeadCommand command_from(int command, const char* name) {
-  if (command < 0 || command >= anv1::kNumHeadCommands)
+  if (command < 0 || command >= anv1::head_command_count(1))  // the Python API is 1-DOF
     throw nb::value_error((std::string(name) + " must be 0 (move-left), 1 (no-movement) or 2 (move-right), got " +
                            std::to_string(command))
                               .c_str());
@@ -129,6 +129,9 @@ NB_MODULE(_head, m) {
           "reset",
           [](PyHeadWorld& w, const std::string& start, std::uint64_t seed) {
             const anv1::StartSide side = anv1::parse_start_side(start);
+            // The Python API is 1-DOF (three actions): only the middle row can be centred.
+            if (!anv1::is_middle_row(side))
+              throw nb::value_error(("start must be left, center or right, got '" + start + "'").c_str());
             nb::gil_scoped_release no_gil;
             Lock lk(w.mutex);
             w.world.reset(side, seed);

@@ -24,6 +24,8 @@ HeadWorldBackend::~HeadWorldBackend() = default;
 
 double HeadWorldBackend::yaw() { return world_->yaw(); }
 void HeadWorldBackend::set_yaw_target(double t, double f) { world_->set_yaw_target(t, f); }
+double HeadWorldBackend::pitch() { return world_->pitch(); }
+void HeadWorldBackend::set_pitch_target(double t, double f) { world_->set_pitch_target(t, f); }
 void HeadWorldBackend::advance(double s) { world_->step(s); }
 std::pair<double, double> HeadWorldBackend::yaw_limits() { return world_->yaw_limits(); }
 double HeadWorldBackend::max_yaw_velocity() { return world_->config().max_speed; }

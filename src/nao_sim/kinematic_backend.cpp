@@ -32,6 +32,7 @@ void KinematicBackend::advance(double seconds) {
 }
 
 bool KinematicBackend::reset_scene(StartSide side, std::uint64_t seed) {
+  if (!is_middle_row(side)) return false;  // a yaw-only view: the disc has no row to start in
   const double base = side == StartSide::Left ? 0.35 : side == StartSide::Right ? -0.35 : 0.0;
   bearing_ = base + (static_cast<double>(seed % 61) - 30.0) * 0.001;
   yaw_ = target_ = 0.0;

@@ -1,4 +1,4 @@
-// The simulated NAO's ALMotion: HeadYaw through the backend, HeadPitch kinematic, the NAO's limits.
+// The simulated NAO's ALMotion: HeadYaw and HeadPitch through the backend, the NAO's limits.
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -76,7 +76,7 @@ void add_motion(ServiceTable& table, SimBackend& backend, MotionState& state) {
     std::vector<float> out;
     for (const std::string& j : joints(a[0])) {
       if (j == "HeadYaw") out.push_back(static_cast<float>(a[1].to_bool() ? b->yaw() : st->yaw_command));
-      else out.push_back(static_cast<float>(st->pitch));
+      else out.push_back(static_cast<float>(a[1].to_bool() ? b->pitch() : st->pitch_command));
     }
     return Value::floats(out);
   });
@@ -92,7 +92,9 @@ void add_motion(ServiceTable& table, SimBackend& backend, MotionState& state) {
         st->yaw_command = std::clamp(relative ? b->yaw() + xs[k] : xs[k], lim.first, lim.second);
         b->set_yaw_target(st->yaw_command, f);
       } else if (st->pitch_stiffness > 0.0) {
-        st->pitch = std::clamp(relative ? st->pitch + xs[k] : xs[k], nao_spec::kHeadPitchMin, nao_spec::kHeadPitchMax);
+        st->pitch_command =
+            std::clamp(relative ? b->pitch() + xs[k] : xs[k], nao_spec::kHeadPitchMin, nao_spec::kHeadPitchMax);
+        b->set_pitch_target(st->pitch_command, f);
       }
     }
     return Value();

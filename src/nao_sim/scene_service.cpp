@@ -14,6 +14,7 @@ void add_simulation(ServiceTable& table, SimBackend& backend, MotionState& motio
     if (!b->reset_scene(parse_start_side(a[0].to_bytes()), a[1].to_uint()))
       throw std::runtime_error("ANV1Simulation.resetScene: this backend cannot reset its scene");
     st->yaw_command = b->yaw();
+    st->pitch_command = b->pitch();
     return Value();
   });
   sim.add(101, kGroundTruthMethod, "m", "()", [b](const Args&) {

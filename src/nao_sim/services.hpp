@@ -23,7 +23,7 @@ struct MotionState {
   double yaw_stiffness = 0.0;    ///< a joint without stiffness does not move
   double pitch_stiffness = 0.0;  ///< see yaw_stiffness
   double yaw_command = 0.0;      ///< the last commanded HeadYaw (getAngles without sensors), rad
-  double pitch = 0.0;            ///< HeadPitch, rad: moved at once, no backend behind it
+  double pitch_command = 0.0;    ///< the last commanded HeadPitch (getAngles without sensors), rad
 };
 
 /// One camera subscription.

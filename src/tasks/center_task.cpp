@@ -38,6 +38,17 @@ double reward_center(Cell cell, HeadCommand action) {
   return action == kCorrect[*col] ? kFullStepReward : 0.0;
 }
 
+double reward_center_2dof(Cell cell, HeadCommand action) {
+  auto col = cell_column(cell);
+  auto row = cell_row(cell);
+  if (!col || !row) return 0.0;
+  if (*col == 1 && *row == 1) return action == HeadCommand::NoMovement ? kFullStepReward : 0.0;
+  // Toward the centre: a left-column object needs the head turned left, a top-row one the camera up.
+  const bool correct = (*col == 0 && action == HeadCommand::MoveLeft) || (*col == 2 && action == HeadCommand::MoveRight) ||
+                       (*row == 0 && action == HeadCommand::MoveUp) || (*row == 2 && action == HeadCommand::MoveDown);
+  return correct ? kFullStepReward : 0.0;
+}
+
 double reward_left_third(Cell cell, HeadCommand action) {
   auto col = cell_column(cell);
   if (!col) return 0.0;
@@ -69,7 +80,7 @@ RewardFn reward_function(Reward r) {
 HeadCommand best_action(const RewardFn& reward, Cell cell) {
   HeadCommand best = HeadCommand::NoMovement;
   double best_r = reward(cell, best);
-  for (HeadCommand a : {HeadCommand::MoveLeft, HeadCommand::MoveRight})
+  for (HeadCommand a : {HeadCommand::MoveLeft, HeadCommand::MoveRight, HeadCommand::MoveUp, HeadCommand::MoveDown})
     if (reward(cell, a) > best_r) best = a, best_r = reward(cell, a);
   return best;
 }
@@ -80,10 +91,17 @@ void CenterConfig::validate() const {
   require_above("CenterConfig.step_reward", step_reward, 0.0);
   require(reward == Reward::Center || reward == Reward::LeftThird, "CenterConfig.reward", "center or left-third",
           std::to_string(static_cast<int>(reward)));
+  require_in("CenterConfig.dof", dof, 1, 2);
+  require(is_start_side(start), "CenterConfig.start", "one of the 9 starts", std::to_string(static_cast<int>(start)));
+  if (dof == 1)
+    require(is_middle_row(start), "CenterConfig.start", "left, center or right with dof 1 (the others need dof 2)",
+            std::string("'") + start_side_name(start) + "'");
+  else
+    require(reward == Reward::Center, "CenterConfig.reward", "center with dof 2", reward_name(reward));
 }
 
 MlpShape CenterConfig::shape() const {
-  return MlpShape({kNumCells, hidden, kNumHeadCommands}, hidden_activation, Activation::Linear);
+  return MlpShape({kNumCells, hidden, head_command_count(dof)}, hidden_activation, Activation::Linear);
 }
 
 CenterTask::CenterTask(CenterConfig config, WorkerFactory make_worker, int max_workers)
@@ -91,7 +109,7 @@ CenterTask::CenterTask(CenterConfig config, WorkerFactory make_worker, int max_w
   config_.validate();
   if (!make_worker_) throw std::invalid_argument("CenterTask: a worker factory is required");
   if (max_workers_ < 1) throw std::invalid_argument("CenterTask: max_workers must be >= 1");
-  reward_ = reward_function(config_.reward);
+  reward_ = config_.dof == 2 ? RewardFn(reward_center_2dof) : reward_function(config_.reward);
   scale_ = config_.step_reward / kFullStepReward;
 }
 
@@ -119,7 +137,7 @@ EpisodeTrace CenterTask::run(CenterWorker& w, const Genome& genome, StartSide st
   Mlp net(shape);
   EpisodeTrace t;
   w.robot->reset(start, seed);
-  Eigen::VectorXf input(kNumCells), out(kNumHeadCommands);
+  Eigen::VectorXf input(kNumCells), out(head_command_count(config_.dof));
   for (int s = 0; s < steps; ++s) {
     auto truth = w.robot->ground_truth();
     if (config_.perception == Perception::Oracle) {
@@ -149,6 +167,7 @@ EpisodeTrace CenterTask::run(CenterWorker& w, const Genome& genome, StartSide st
   t.has_truth = end.has_value();
   t.final_truth = end ? end->cell : Cell::None;
   t.final_yaw = w.robot->yaw();
+  if (config_.dof == 2) t.final_pitch = w.robot->pitch();  // 1-DOF: no extra call on a robot's wire
   return t;
 }
 

@@ -2,6 +2,10 @@
 // protocol, as `anv1 nao sim` serves it.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "anv1/core/nao_spec.hpp"
+
 #include "anv1/nao/nao_head.hpp"
 #include "anv1/nao_sim/head_world_backend.hpp"
 #include "anv1/nao_sim/sim_server.hpp"
@@ -40,4 +44,61 @@ TEST(HeadWorldSim, NaoHeadCentresTheObjectThroughTheProtocol) {
   }
   EXPECT_EQ(anv1::cell_column(head.ground_truth()->cell), 1) << "after " << moves << " moves";
   EXPECT_GE(moves, 1);
+}
+
+TEST(HeadWorldSim, HeadPitchMovesTheSimulatedCameraThroughTheProtocol) {
+  // `nao sim` used to store HeadPitch without rendering it: now setAngles("HeadPitch") moves the
+  // MuJoCo head, so the frame, the ground truth and the sensed angle all follow.
+  auto cfg = HeadWorldBackend::default_config();
+  cfg.width = 320;
+  cfg.height = 240;
+  HeadWorldBackend backend(cfg);
+  SimServerConfig sc;
+  sc.listen = "tcp://127.0.0.1:0";
+  SimServer server(backend, sc);
+  server.start();
+  NaoHeadConfig hc;
+  hc.camera.resolution = Resolution::QQVGA;
+  hc.fraction_max_speed = 0.5;
+  hc.settle_tolerance = 0.01;
+  hc.control_pitch = true;
+  hc.pitch_increment = 15.0 * M_PI / 180.0;
+  NaoHead head(server.url(), hc);
+  ASSERT_TRUE(head.pitch_limits().has_value());
+  EXPECT_NEAR(head.pitch_limits()->min, anv1::nao_spec::kHeadPitchMin, 1e-6);
+  EXPECT_NEAR(head.pitch_limits()->max, anv1::nao_spec::kHeadPitchMax, 1e-6);
+  head.reset(anv1::StartSide::Top, 3);
+  auto g0 = head.ground_truth();
+  ASSERT_TRUE(g0.has_value());
+  EXPECT_EQ(g0->cell, anv1::Cell::TopCenter);
+  const anv1::Image before = head.observe();
+  const double p0 = head.pitch();
+  head.apply(anv1::HeadCommand::MoveUp);
+  EXPECT_NEAR(head.pitch() - p0, -hc.pitch_increment, 0.02);  // NAO: up is the smaller angle
+  EXPECT_NEAR(backend.world().pitch(), head.pitch(), 1e-4);
+  auto g1 = head.ground_truth();
+  EXPECT_GT(g1->v, g0->v + 0.15);  // the object moved down in the image
+  EXPECT_EQ(g1->cell, anv1::Cell::Center);
+  const anv1::Image after = head.observe();
+  ASSERT_EQ(after.data.size(), before.data.size());
+  EXPECT_NE(after.data, before.data) << "the frame did not follow HeadPitch";
+  head.apply(anv1::HeadCommand::MoveDown);  // back to level: the object rises to the top row again
+  EXPECT_NEAR(head.pitch(), p0, 0.02);
+  EXPECT_EQ(head.ground_truth()->cell, anv1::Cell::TopCenter);
+}
+
+TEST(HeadWorldSim, AOneDofNaoHeadRefusesPitchCommands) {
+  auto cfg = HeadWorldBackend::default_config();
+  cfg.width = 160;
+  cfg.height = 120;
+  HeadWorldBackend backend(cfg);
+  SimServerConfig sc;
+  sc.listen = "tcp://127.0.0.1:0";
+  SimServer server(backend, sc);
+  server.start();
+  NaoHeadConfig hc;
+  hc.camera.resolution = Resolution::QQVGA;
+  NaoHead head(server.url(), hc);
+  EXPECT_FALSE(head.pitch_limits().has_value());
+  EXPECT_THROW(head.apply(anv1::HeadCommand::MoveUp), std::invalid_argument);
 }

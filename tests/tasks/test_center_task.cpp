@@ -23,6 +23,7 @@ class FakeHead : public HeadRobot {
   }
   Image observe() override { return Image(4, 4, 3); }
   double yaw() override { return -bearing * M_PI / 180; }
+  double pitch() override { return 0; }
   void apply(HeadCommand c) override {
     if (c == HeadCommand::MoveLeft) bearing -= inc;
     if (c == HeadCommand::MoveRight) bearing += inc;

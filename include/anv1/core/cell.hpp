@@ -54,4 +54,10 @@ inline std::optional<int> cell_column(Cell c) {
   return static_cast<int>(c) % 3;
 }
 
+/// Row of a cell: 0 top, 1 middle, 2 bottom; empty for Cell::None.
+inline std::optional<int> cell_row(Cell c) {
+  if (c == Cell::None) return std::nullopt;
+  return static_cast<int>(c) / 3;
+}
+
 }  // namespace anv1

@@ -53,7 +53,12 @@ struct HeadWorldConfig {
   bool shadows = false;    ///< shadow mapping (about 8x slower on llvmpipe)
   bool antialias = false;  ///< 4x multisampling
 
-  double yaw_increment = 0.17453292519943295;  ///< rad added per Move, (0, 1]; default 10 deg
+  double yaw_increment = 0.17453292519943295;  ///< rad added per Move Left/Right, (0, 1]; default 10 deg
+  /// rad per Move Up/Down, (0, 1]; default 10 deg. A row spans the same angle as a column in the
+  /// default square image (47.64 deg each way), and a top or bottom start lies 14.5-18.2 deg off the
+  /// axis (the row's centre, 16.4 deg, +- start_jitter), so one 10 deg step brings it 4-8 deg off,
+  /// inside the centre row's +-8.4 deg; the same reasoning as the yaw's.
+  double pitch_increment = 0.17453292519943295;
   double yaw_min = nao_spec::kHeadYawMin;      ///< command clamp, rad, within [-pi, pi], < yaw_max
   double yaw_max = nao_spec::kHeadYawMax;      ///< command clamp, rad
   double pitch_min = nao_spec::kHeadPitchMin;  ///< rad, < pitch_max, within [-pi/2, pi/2]
@@ -126,16 +131,21 @@ class HeadWorld final : public HeadRobot {
   HeadWorld& operator=(const HeadWorld&) = delete;
 
   // --- HeadRobot ---
-  /// Head to (start_yaw, start_pitch) at rest; the object to the left / centre / right column of
-  /// the middle row, at a depth in [start_depth_min, start_depth_max], jittered by the seed; its
-  /// look from config.object or drawn from the seed. The same seed gives the same scene.
+  /// Head to (start_yaw, start_pitch) at rest; the object to the start's cell (start_cell: its
+  /// column and row), at a depth in [start_depth_min, start_depth_max], jittered by the seed; its
+  /// look from config.object or drawn from the seed. The same seed gives the same scene (the middle
+  /// row's three starts: the same scenes as before the other six existed).
   void reset(StartSide start, std::uint64_t seed) override;
   /// render().
   Image observe() override;
   /// HeadYaw joint angle, rad.
   double yaw() override;
-  /// Target = yaw() +- yaw_increment (MoveLeft adds), clamped to [yaw_min, yaw_max]; moves at
-  /// move_speed_fraction and simulates (no rendering) until settled or settle_timeout.
+  /// HeadPitch joint angle, rad (positive looks down).
+  double pitch() override;
+  /// Move Left/Right: target = yaw() +- yaw_increment (MoveLeft adds), clamped to [yaw_min, yaw_max];
+  /// Move Up/Down: target = pitch() -+ pitch_increment (MoveUp subtracts: the camera tilts up),
+  /// clamped to [pitch_min, pitch_max]. Moves at move_speed_fraction and simulates (no rendering)
+  /// until settled or settle_timeout.
   void apply(HeadCommand command) override;
   /// The object's projected centre, its cell (None out of view) and bearing.
   std::optional<GroundTruth> ground_truth() override;
@@ -149,8 +159,8 @@ class HeadWorld final : public HeadRobot {
   void set_pitch_target(double rad, double fraction_max_speed = 1.0);
   /// Current yaw target, rad (after clamping).
   double yaw_target() const;
-  /// HeadPitch joint angle, rad.
-  double pitch() const;
+  /// HeadPitch joint angle, rad (pitch(), for a const world).
+  double joint_pitch() const;
   /// Advances the physics by `seconds` (>= 0, rounded to whole timesteps).
   void step(double seconds);
   /// Steps until both joints are within settle_tolerance of their targets and slower than

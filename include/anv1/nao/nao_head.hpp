@@ -41,6 +41,12 @@ struct NaoHeadConfig {
   double fraction_max_speed = 0.1; ///< gentle: 10% of the joint's top speed, in (0, 1]
   double stiffness = 1.0;          ///< applied to `joint` on start, in (0, 1]
   double start_yaw = 0.0;          ///< rad, where reset() puts the head (clamped to the limits)
+  /// Whether Move Up/Down drive `pitch_joint` (2-DOF). Off, the 1-DOF client touches HeadYaw only
+  /// (its calls on the wire are as before the pitch existed) and refuses Move Up/Down.
+  bool control_pitch = false;
+  std::string pitch_joint = "HeadPitch";  ///< non-empty, != joint
+  double pitch_increment = 0.17453292519943295;  ///< rad per Move Up/Down, in (0, 1]
+  double start_pitch = 0.0;        ///< rad, reset()'s pitch with control_pitch (clamped to the limits)
   double settle_tolerance = 0.02;  ///< rad, |sensed - target| that counts as arrived, in (0, 0.5]
   std::chrono::milliseconds settle_timeout{4000};  ///< longest wait for a move, 1 ms .. 60 s
   std::chrono::milliseconds poll_interval{40};     ///< between encoder reads, 1 ms .. 1 s
@@ -71,7 +77,11 @@ class NaoHead : public HeadRobot {
   Image observe() override;
   /// HeadYaw from the encoders.
   double yaw() override;
-  /// getAngles, +/- increment (clamped to the limits), setAngles at fraction_max_speed, wait.
+  /// HeadPitch (pitch_joint) from the encoders.
+  double pitch() override;
+  /// getAngles, +/- increment (clamped to the limits), setAngles at fraction_max_speed, wait: HeadYaw
+  /// for Move Left/Right, HeadPitch for Move Up (the angle decreases: NAO's pitch is positive down)
+  /// and Move Down. Move Up/Down without control_pitch: std::invalid_argument.
   void apply(HeadCommand command) override;
   /// Empty on a real robot; against `anv1 nao sim`, the simulator's ground truth.
   std::optional<GroundTruth> ground_truth() override;
@@ -79,19 +89,26 @@ class NaoHead : public HeadRobot {
   bool simulated() const { return simulation_.has_value(); }
   /// The joint's limits, as the robot reported them.
   const JointLimits& limits() const { return limits_; }
+  /// pitch_joint's limits, as the robot reported them (with control_pitch; else empty).
+  const std::optional<JointLimits>& pitch_limits() const { return pitch_limits_; }
   /// The settings in force.
   const NaoHeadConfig& config() const { return config_; }
   /// Moves to `target` (clamped to the limits) and polls the encoders until within
   /// settle_tolerance or settle_timeout has passed; returns the sensed yaw.
   double move_to(double target);
+  /// As move_to, for pitch_joint (needs control_pitch); returns the sensed pitch.
+  double move_pitch_to(double target);
 
  private:
+  double move_joint(const std::string& joint, const JointLimits& limits, double target);
+
   NaoHeadConfig config_;
   PlaceObject place_object_;
   Session session_;
   Motion motion_;
   VideoDevice video_;
   JointLimits limits_;
+  std::optional<JointLimits> pitch_limits_;
   std::optional<RemoteObject> simulation_;
   std::unique_ptr<CameraSubscription> camera_;
 };

@@ -25,6 +25,10 @@ class HeadWorldBackend : public SimBackend {
   double yaw() override;
   /// HeadWorld::set_yaw_target().
   void set_yaw_target(double target, double fraction_max_speed) override;
+  /// HeadWorld::pitch(): the camera follows HeadPitch.
+  double pitch() override;
+  /// HeadWorld::set_pitch_target().
+  void set_pitch_target(double target, double fraction_max_speed) override;
   /// HeadWorld::step(seconds).
   void advance(double seconds) override;
   /// The world's frame, resized to width x height by area averaging (resize_area: a box filter for

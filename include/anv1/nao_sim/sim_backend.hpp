@@ -27,6 +27,12 @@ class SimBackend {
   virtual Image render(int width, int height) = 0;
   /// HeadYaw's range, rad (min, max).
   virtual std::pair<double, double> yaw_limits() = 0;
+  /// Current (sensed) HeadPitch, rad, positive down. By default the backend has no pitch joint of
+  /// its own: the pitch is where set_pitch_target last put it, at once, and the view ignores it.
+  virtual double pitch() { return pitch_; }
+  /// Starts a HeadPitch move towards `target` (already clamped to nao_spec's pitch range) at
+  /// `fraction_max_speed`; non-blocking. By default the pitch is there at once (see pitch()).
+  virtual void set_pitch_target(double target, double /*fraction_max_speed*/) { pitch_ = target; }
   /// HeadYaw's top speed, rad/s; by default the NAO's (nao_spec).
   virtual double max_yaw_velocity() { return nao_spec::kHeadYawMaxVelocity; }
   /// Sets up an experiment's start (head and object), as HeadRobot::reset. Served as
@@ -34,6 +40,9 @@ class SimBackend {
   virtual bool reset_scene(StartSide, std::uint64_t) { return false; }
   /// Where the object really is; served as ANV1Simulation.groundTruth.
   virtual std::optional<GroundTruth> ground_truth() { return std::nullopt; }
+
+ private:
+  double pitch_ = 0.0;  // the default pitch(): a joint without dynamics or camera
 };
 
 }  // namespace anv1::nao

@@ -1,6 +1,9 @@
 #pragma once
 /// \file The object-centering experiment (Aly & Dugan): LocNet's 10-vector feeds an evolved control net
-/// (10 -> hidden -> 3) whose argmax moves the head: Move Left, No Movement, Move Right.
+/// (10 -> hidden -> 3) whose argmax moves the head: Move Left, No Movement, Move Right. With two
+/// degrees of freedom (CenterConfig::dof 2) the net is 10 -> hidden -> 5, its outputs in HeadCommand
+/// order (Move Left, No Movement, Move Right, Move Up, Move Down), the head moves HeadYaw and HeadPitch,
+/// the object starts in any of the 9 cells and reward_center_2dof judges each action.
 ///
 /// One individual = `episodes` perceive-act steps on a robot reset to the experiment's start:
 /// observe -> perception (LocNet, or the simulator's ground truth) -> control net -> apply. Each step
@@ -55,6 +58,11 @@ inline constexpr double kFullStepReward = 100.0;
 
 /// The paper's reward: +100 for the action that moves the object toward the centre column.
 double reward_center(Cell cell, HeadCommand action);
+/// The 2-DOF reward: +100 when the action moves the object toward the centre cell along an axis on
+/// which it is off-centre (left column: Move Left; right column: Move Right; top row: Move Up, which
+/// tilts the camera up so the object moves down in view; bottom row: Move Down; a corner cell: either
+/// of its two), or is No Movement in the centre cell; 0 otherwise and for None.
+double reward_center_2dof(Cell cell, HeadCommand action);
 /// Another behaviour from another reward (the paper's point): keep the object in the left third.
 /// left column -> No Movement, centre or right column -> Move Right (the object drifts left in view).
 double reward_left_third(Cell cell, HeadCommand action);
@@ -81,7 +89,11 @@ struct CenterWorker {
 
 /// Settings of the centering task; validated by the constructor.
 struct CenterConfig {
+  /// Where the object starts: a middle-row start (left, center, right) with dof 1, any of the 9 with dof 2.
   StartSide start = StartSide::Left;
+  /// Controlled joints, 1..2: 1 HeadYaw (the paper: 3 actions, reward), 2 HeadYaw and HeadPitch (5
+  /// actions, reward_center_2dof; needs Reward::Center).
+  int dof = 1;
   int episodes = 5;                        ///< perceive-act steps per individual, 1..1000
   int hidden = 10;                         ///< control net hidden units, 1..1024
   Activation hidden_activation = Activation::Tanh;
@@ -91,7 +103,7 @@ struct CenterConfig {
   double step_reward = 100.0;              ///< what reward_center pays; max fitness = episodes * this
 
   void validate() const;
-  /// The control net's shape: 10 -> hidden -> 3, linear outputs (argmax).
+  /// The control net's shape: 10 -> hidden -> 3 (dof 1) or 5 (dof 2), linear outputs (argmax).
   MlpShape shape() const;
   /// Highest fitness an individual can score (episodes x step_reward). A sum of scaled rewards may
   /// round below it (5 x 13.7 < 68.5): count EpisodeTrace::correct to know who reached it.
@@ -106,6 +118,7 @@ struct EpisodeTrace {
   bool has_truth = false;         ///< whether the robot knows the truth (a simulator)
   Cell final_truth = Cell::None;  ///< ground truth after the last step (None where unknown)
   double final_yaw = 0;
+  double final_pitch = 0;         ///< HeadPitch after the last step (read with dof 2 only, else 0)
   double fitness = 0;
   int correct = 0;                ///< steps whose action earned the full reward (kFullStepReward)
   /// Whether every step was correct: the maximum, counted rather than compared as a float sum.

@@ -127,32 +127,42 @@ HeadWorld::~HeadWorld() = default;
 
 void HeadWorld::reset(StartSide start, std::uint64_t seed) {
   Impl& I = *impl_;
+  if (!is_start_side(start)) throw std::invalid_argument("start must be one of the 9 cells' starts");
   const int s = static_cast<int>(start);
-  if (s < 0 || s > 2) throw std::invalid_argument("start must be left, center or right");
+  const Cell cell = start_cell(start);
+  const int column = *cell_column(cell), row = *cell_row(cell);
   mj_resetData(I.m(), I.d.get());
   I.set_pose(I.cfg.start_yaw, I.cfg.start_pitch);
   Rng rng(derive_seed(seed, {0x5e7, static_cast<std::uint64_t>(s)}));
   ObjectSpec o = I.cfg.object ? *I.cfg.object : random_object(derive_seed(seed, {0x100c}));
-  // Middle row; the column of the start side, at a cell's centre plus jitter. A draw whose object
-  // would stick out of the image or touch the scene is re-drawn (same seed, same sequence); when
-  // none of kMaxDraws fits, reset fails rather than keep the last bad placement.
+  // The start cell's centre plus jitter (the middle row: v = 0.5 exactly, as before the rows). A draw
+  // whose object would stick out of the image or touch the scene is re-drawn (same seed, same
+  // sequence); when none of kMaxDraws fits, reset fails rather than keep the last bad placement.
+  // A top or bottom row leaves an object a sixth of the image to fit in on that axis too (and the
+  // bottom row has the table in front): there, a drawn look that fits nowhere is replaced by the next
+  // look of the seed, up to kMaxLooks. The middle row keeps its one look (its scenes are unchanged).
   o.visible = true;
   const CameraPose pose = I.pose();
   const ObjectSpec before = I.object;
   constexpr int kMaxDraws = 50;
+  const int max_looks = I.cfg.object || row == 1 ? 1 : 10;
   int out_of_view = 0, colliding = 0;
   for (int attempt = 0;; ++attempt) {
-    if (attempt == kMaxDraws) {
+    if (attempt == kMaxDraws * max_looks) {
       I.object = before;
       I.sync_object();
       I.forward();
       throw std::runtime_error(
           std::string("HeadWorld::reset: no placement for the ") + start_side_name(start) + " start after " +
-          std::to_string(kMaxDraws) + " draws (" + std::to_string(out_of_view) + " out of view, " +
+          std::to_string(attempt) + " draws (" + std::to_string(out_of_view) + " out of view, " +
           std::to_string(colliding) + " colliding): the object, start_depth_min/max or the scene leave no room");
     }
-    const double u = (static_cast<double>(s) + 0.5) / 3.0 + rng.uniform(-1.0, 1.0) * I.cfg.start_jitter;
-    const double v = 0.5 + rng.uniform(-1.0, 1.0) * I.cfg.start_jitter;
+    if (attempt > 0 && attempt % kMaxDraws == 0) {
+      o = random_object(derive_seed(seed, {0x100c, static_cast<std::uint64_t>(attempt / kMaxDraws)}));
+      o.visible = true;
+    }
+    const double u = (static_cast<double>(column) + 0.5) / 3.0 + rng.uniform(-1.0, 1.0) * I.cfg.start_jitter;
+    const double v = (static_cast<double>(row) + 0.5) / 3.0 + rng.uniform(-1.0, 1.0) * I.cfg.start_jitter;
     const double depth = rng.uniform(I.cfg.start_depth_min, I.cfg.start_depth_max);
     o.position = unproject_point(pose, I.lens, u, v, depth);
     const double yaw_jitter = rng.uniform(-0.3, 0.3);
@@ -175,18 +185,21 @@ Image HeadWorld::observe() { return render(); }
 
 double HeadWorld::yaw() { return impl_->d->qpos[impl_->M.yaw_qpos]; }
 
-double HeadWorld::pitch() const { return impl_->d->qpos[impl_->M.pitch_qpos]; }
+double HeadWorld::joint_pitch() const { return impl_->d->qpos[impl_->M.pitch_qpos]; }
+
+double HeadWorld::pitch() { return joint_pitch(); }
 
 void HeadWorld::apply(HeadCommand command) {
   Impl& I = *impl_;
-  double target = yaw();
   switch (command) {
-    case HeadCommand::MoveLeft: target += I.cfg.yaw_increment; break;
-    case HeadCommand::MoveRight: target -= I.cfg.yaw_increment; break;
-    case HeadCommand::NoMovement: break;
-    default: throw std::invalid_argument("command must be move-left, no-movement or move-right");
+    case HeadCommand::MoveLeft: set_yaw_target(yaw() + I.cfg.yaw_increment, I.cfg.move_speed_fraction); break;
+    case HeadCommand::MoveRight: set_yaw_target(yaw() - I.cfg.yaw_increment, I.cfg.move_speed_fraction); break;
+    // Positive pitch looks down: up is the smaller angle.
+    case HeadCommand::MoveUp: set_pitch_target(pitch() - I.cfg.pitch_increment, I.cfg.move_speed_fraction); break;
+    case HeadCommand::MoveDown: set_pitch_target(pitch() + I.cfg.pitch_increment, I.cfg.move_speed_fraction); break;
+    case HeadCommand::NoMovement: set_yaw_target(yaw(), I.cfg.move_speed_fraction); break;
+    default: throw std::invalid_argument("command must be move-left, no-movement, move-right, move-up or move-down");
   }
-  set_yaw_target(target, I.cfg.move_speed_fraction);
   settle();
 }
 

@@ -32,6 +32,7 @@ void HeadWorldConfig::validate() const {
   require_in(field("height"), height, 8, 1024);
   require_open(field("fovy_deg"), fovy_deg, 1.0, 170.0);
   require_left_open("yaw_increment", yaw_increment, 0.0, 1.0);
+  require_left_open("pitch_increment", pitch_increment, 0.0, 1.0);
   require_named_range("yaw_min", yaw_min, -kPi, kPi, "[-pi, pi]");
   require_named_range("yaw_max", yaw_max, -kPi, kPi, "[-pi, pi]");
   require(yaw_min < yaw_max, field("yaw_min"), "< yaw_max (" + format_number(yaw_max) + ")", format_number(yaw_min));
