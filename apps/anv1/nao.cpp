@@ -142,6 +142,9 @@ nao::SimServerConfig sim_config(const NaoSimOptions& o) {
   sc.validate();
   require_in("--duration", o.duration, 0.0, kMaxDurationS);
   if (o.auth_user.empty() != o.auth_token.empty()) throw UsageError("--auth-user and --auth-token go together");
+  if (o.backend == SimBackendKind::Kinematic && !is_middle_row(o.start))
+    throw UsageError(std::string("--start ") + start_side_name(o.start) +
+                     " needs --backend mujoco: the kinematic backend's view has the middle row only");
   return sc;
 }
 
@@ -233,7 +236,7 @@ void setup_nao(CLI::App& root) {
                   "--allow-remote or --auth-user/--auth-token")
       ->capture_default_str();
   add_enum_option(*sim, "--backend", s->backend, "mujoco (the head world) or kinematic (no physics, a red disc)");
-  add_enum_option(*sim, "--start", s->start, "Initial scene: object left, center or right");
+  add_enum_option(*sim, "--start", s->start, "Initial scene: the object's start cell (left, center, right; the other six for 2-DOF clients)");
   add_seed(*sim, s->seed);
   sim->add_option("--duration", s->duration,
                   sim_help("--duration", "Stop after this many seconds (0 = until Ctrl-C)", [](auto& b) { b.duration = kNaN; }))

@@ -2,5 +2,5 @@ anv1_add_test(test_center_task SOURCES test_center_task.cpp test_center_task_2do
 target_compile_definitions(test_center_task PRIVATE ANV1_MODEL_CARD="${PROJECT_SOURCE_DIR}/models/locnet.json")
 if(TARGET anv1_cli)
   add_test(NAME center_over_nao_sim COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/center_over_nao_sim.sh $<TARGET_FILE:anv1_cli>)
-  set_tests_properties(center_over_nao_sim PROPERTIES LABELS "tasks;cli;slow" TIMEOUT 300)
+  set_tests_properties(center_over_nao_sim PROPERTIES LABELS "tasks;cli;slow" TIMEOUT 500)
 endif()

@@ -25,7 +25,9 @@ refused "--converge-count must be in 1..15, got 16" --converge-count 16
 refused "--increment must be in (0, 45] degrees, got 50" --increment 50
 refused "--threads must be >= 0, got -1" --threads -1
 refused "--robot must be sim or tcp://host:port, got 'udp://nao'" --robot udp://nao
-refused "--start must be one of left, center, right, got 'up'" --start up
+refused "--start must be one of left, center, right, top-left, top, top-right, bottom-left, bottom, bottom-right, got 'up'" --start up
+refused "--start must be left, center or right with dof 1 (the others need dof 2), got 'top'" --start top
+refused "--dof must be in 1..2, got 3" --dof 3
 refused "--perception must be one of locnet, oracle, got 'sonar'" --perception sonar
 refused "--judge must be one of auto, perceived, truth, got 'maybe'" --judge maybe
 refused "--reward must be one of center, left-third, got 'spin'" --reward spin
@@ -39,7 +41,7 @@ common=(--start right --perception oracle --judge perceived --reward left-third 
 python3 - "$work/part/config.json" <<'PY'
 import json, sys
 c = json.load(open(sys.argv[1]))
-want = {"start": "right", "perception": "oracle", "judge": "perceived", "reward": "left-third", "robot": "sim",
+want = {"dof": 1, "start": "right", "perception": "oracle", "judge": "perceived", "reward": "left-third", "robot": "sim",
         "max_generations": 2, "converge_count": 15, "pop": 15, "seed": 4, "command": "center"}
 assert all(c[k] == v for k, v in want.items()), c
 assert set(c) == set(want) | {"episodes", "hidden", "image_size", "increment_deg", "model", "version"}, sorted(c)
@@ -50,7 +52,7 @@ PY
 diff <(sed 's/,[^,]*$//' "$work/whole/generations.csv") <(sed 's/,[^,]*$//' "$work/part/generations.csv") ||
   { echo "resumed centering run differs from the uninterrupted one"; exit 1; }
 cmp -s "$work/whole/champion.genome" "$work/part/champion.genome" || { echo "resumed champion differs"; exit 1; }
-"$anv1" nao sim --listen tcp://127.0.0.1:0 --start left --time-scale 20 --duration 240 >"$work/sim.json" 2>"$work/sim.err" &
+"$anv1" nao sim --listen tcp://127.0.0.1:0 --start left --time-scale 20 --duration 420 >"$work/sim.json" 2>"$work/sim.err" &
 sim=$!
 for _ in $(seq 100); do
   grep -q listening "$work/sim.json" 2>/dev/null && break
@@ -67,4 +69,17 @@ s = json.load(open(sys.argv[1]))
 assert s["generations"] <= 10, s["generations"]
 assert s["closing_check"]["left"]["centered"], s["closing_check"]["left"]
 print("converged in", s["generations"], "generations over the qi protocol")
+PY
+# Two degrees of freedom over the same server: HeadPitch goes through ALMotion to the MuJoCo head, whose
+# camera follows it; the run ends (converged or at its cap) with a closing check from all nine cells.
+"$anv1" center --robot "$url" --dof 2 --start top --seed 1 --max-generations 8 --out "$work/run2"
+python3 - "$work/run2/summary.json" "$work/run2/config.json" <<'PY'
+import json, sys
+s, c = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+assert c["dof"] == 2 and s["dof"] == 2, (c, s)
+assert len(s["closing_check"]) == 9, s["closing_check"].keys()
+moved = [v["final_pitch_deg"] for v in s["closing_check"].values() if abs(v["final_pitch_deg"]) > 1]
+print("2-DOF over the qi protocol:", "converged" if s["converged"] else "did not converge", "after",
+      s["generations"], "generations; closing check centred", sum(v["centered"] for v in s["closing_check"].values()),
+      "of 9; pitch moved in", len(moved))
 PY
