@@ -363,7 +363,7 @@ void setup_center(CLI::App& root) {
   c->add_option("--dof", o->dof,
                 center_help("--dof",
                             "Degrees of freedom: 1 HeadYaw (the paper, 10 -> hidden -> 3), 2 HeadYaw and HeadPitch "
-                            "(10 -> hidden -> 5: left, none, right, up, down)",
+                            "(10 -> hidden -> 5: left, no movement, right, up, down)",
                             [](auto& x) { x.dof = kBadInt; }))
       ->capture_default_str();
   add_seed(*c, o->seed);
