@@ -2,7 +2,7 @@
 # Issue 15 part 1: `anv1 center --dof 2` from each of the 9 start cells x 3 seeds, LocNet in the loop
 # (the default perception), the default settings otherwise. Prints one TSV row per run:
 # start, seed, converged, generations, champion best, mean perception accuracy, closing-check cells centred.
-# Usage: scripts/center_dof2_results.sh ANV1_BINARY OUT_DIR [extra anv1 center flags...]
+# Usage: tools/center_dof2_results.sh ANV1_BINARY OUT_DIR [extra anv1 center flags...]
 set -euo pipefail
 anv1=$1
 out=$2
