@@ -34,6 +34,8 @@ const FlagNames kTrainFlags = {
     {"Anv1Config.mutation_magnitude", "--mutation-magnitude"},
     {"Anv1Config.init.scale", "--init-scale"},
     {"Anv1Config.resistance.floor", "--resistance-floor"},
+    {"Anv1Config.magnitude.min", "--magnitude-min"},
+    {"Anv1Config.magnitude.max", "--magnitude-max"},
 };
 const FlagNames kPlayFlags = {{"FlappyConfig.max_frames", "--max-frames"}};
 const FlagNames kCompareFlags = {
@@ -45,6 +47,8 @@ const FlagNames kCompareFlags = {
     {"Anv1Config.mutation_magnitude", "--anv1-mutation-magnitude"},
     {"Anv1Config.init.scale", "--anv1-init-scale"},
     {"Anv1Config.resistance.floor", "--anv1-resistance-floor"},
+    {"Anv1Config.magnitude.min", "--anv1-magnitude-min"},
+    {"Anv1Config.magnitude.max", "--anv1-magnitude-max"},
 };
 
 // `help` with what the command's check requires of `flag` (set to a bad value by `spoil`).
@@ -107,6 +111,17 @@ void setup_train(CLI::App& flappy) {
   train->add_option("--resistance-floor", t->resistance_floor,
                     train_help("--resistance-floor", "anv1: lowest mutation resistance (paper: 0)",
                                [](auto& o) { o.resistance_floor = kBadDouble; }))
+      ->capture_default_str();
+  train->add_flag("--adaptive-magnitude", t->adaptive_magnitude,
+                  "anv1: adapt the mutation magnitude by Rechenberg's 1/5th success rule on the Winner (not the "
+                  "paper's; starts at --mutation-magnitude; adds a mutation_magnitude column to generations.csv)");
+  train->add_option("--magnitude-min", t->magnitude_min,
+                    train_help("--magnitude-min", "anv1 with --adaptive-magnitude: lowest magnitude",
+                               [](auto& o) { o.magnitude_min = kBadDouble; }))
+      ->capture_default_str();
+  train->add_option("--magnitude-max", t->magnitude_max,
+                    train_help("--magnitude-max", "anv1 with --adaptive-magnitude: highest magnitude",
+                               [](auto& o) { o.magnitude_max = kBadDouble; }))
       ->capture_default_str();
   add_enum_option(*train, "--crossover", t->crossover,
                   "batchu: aliased (the original code as written, the baseline the paper ran: child 2 = a copy of "
@@ -177,6 +192,17 @@ void setup_compare(CLI::App& flappy) {
   cmp->add_option("--anv1-resistance-floor", c->anv1_resistance_floor,
                   compare_help("--anv1-resistance-floor", "ANv1: lowest mutation resistance (paper: 0)",
                                [](auto& o) { o.anv1_resistance_floor = kBadDouble; }))
+      ->capture_default_str();
+  cmp->add_flag("--anv1-adaptive-magnitude", c->anv1_adaptive_magnitude,
+                "ANv1: adapt the mutation magnitude by Rechenberg's 1/5th success rule on the Winner (not the "
+                "paper's; starts at --anv1-mutation-magnitude)");
+  cmp->add_option("--anv1-magnitude-min", c->anv1_magnitude_min,
+                  compare_help("--anv1-magnitude-min", "ANv1 with --anv1-adaptive-magnitude: lowest magnitude",
+                               [](auto& o) { o.anv1_magnitude_min = kBadDouble; }))
+      ->capture_default_str();
+  cmp->add_option("--anv1-magnitude-max", c->anv1_magnitude_max,
+                  compare_help("--anv1-magnitude-max", "ANv1 with --anv1-adaptive-magnitude: highest magnitude",
+                               [](auto& o) { o.anv1_magnitude_max = kBadDouble; }))
       ->capture_default_str();
   add_enum_option(*cmp, "--baseline-crossover", c->baseline_crossover,
                   "Baseline crossover: aliased (the original code as written: child 2 = a copy of parent 2; the "

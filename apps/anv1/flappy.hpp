@@ -26,6 +26,9 @@ struct FlappyTrainOptions {
   double mutation_magnitude = kFlappyAnv1MutationMagnitude;  ///< anv1: a mutated weight gets U(-m, m) (not fixed by the paper)
   double init_scale = kFlappyAnv1InitScale;  ///< anv1: initial parameters ~ U(-s, s) (not fixed by the paper)
   double resistance_floor = 0.0;  ///< anv1: lowest mutation resistance (0: the paper's schedule, no floor)
+  bool adaptive_magnitude = false;  ///< anv1: adapt the magnitude by the 1/5th success rule (not the paper's)
+  double magnitude_min = kFlappyMagnitudeMin;  ///< anv1, adaptive: lowest magnitude
+  double magnitude_max = kFlappyMagnitudeMax;  ///< anv1, adaptive: highest magnitude
   LayerSwapMode crossover = LayerSwapMode::Aliased;  ///< batchu: Aliased is the original code as written
   std::string out;
   std::string resume;
@@ -40,7 +43,12 @@ struct FlappyTrainOptions {
 /// --resume reads them back: a run continues as configured, unless --generations is given, which raises
 /// the limit (and config.json then records it). Another setting given with --resume must match.
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FlappyTrainOptions, algo, pop, hidden, generations, seed, max_frames,
-                                   mutation_magnitude, init_scale, resistance_floor, crossover)
+                                   mutation_magnitude, init_scale, resistance_floor, crossover, adaptive_magnitude,
+                                   magnitude_min, magnitude_max)
+/// config.json keys added after the first release: a run folder written before lacks them and resumes
+/// with their defaults (which are what that build ran).
+inline const std::set<std::string> kFlappyTrainKeysAddedLater = {"adaptive_magnitude", "magnitude_min",
+                                                                  "magnitude_max"};
 /// Runs (or resumes) a training run; returns summary.json's content. Bad input: ConfigError (a value out of
 /// range, naming the library field) or UsageError, before any write.
 nlohmann::json run_flappy_train(const FlappyTrainOptions& o);
@@ -80,6 +88,9 @@ struct FlappyCompareOptions {
   double anv1_mutation_magnitude = kFlappyAnv1MutationMagnitude;  ///< ANv1: a mutated weight gets U(-m, m)
   double anv1_init_scale = kFlappyAnv1InitScale;  ///< ANv1: initial parameters ~ U(-s, s)
   double anv1_resistance_floor = 0.0;              ///< ANv1: lowest mutation resistance (the paper's: none)
+  bool anv1_adaptive_magnitude = false;            ///< ANv1: the 1/5th-rule magnitude (not the paper's)
+  double anv1_magnitude_min = kFlappyMagnitudeMin;  ///< ANv1, adaptive: lowest magnitude
+  double anv1_magnitude_max = kFlappyMagnitudeMax;  ///< ANv1, adaptive: highest magnitude
   LayerSwapMode baseline_crossover = LayerSwapMode::Aliased;  ///< baseline: Aliased is the original code as written
   std::string out;
   std::string resume;  ///< continue the comparison in this folder: finished runs are kept, the others resume
@@ -91,7 +102,11 @@ struct FlappyCompareOptions {
 /// --resume reads them back. Each run checkpoints into <algo>_seed<N>.checkpoint.bin beside its CSV.
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FlappyCompareOptions, seeds, first_seed, generations, pop, max_frames,
                                    anv1_mutation_magnitude, anv1_init_scale, anv1_resistance_floor,
-                                   baseline_crossover)
+                                   baseline_crossover, anv1_adaptive_magnitude, anv1_magnitude_min,
+                                   anv1_magnitude_max)
+/// As kFlappyTrainKeysAddedLater, for a comparison's config.json.
+inline const std::set<std::string> kFlappyCompareKeysAddedLater = {"anv1_adaptive_magnitude", "anv1_magnitude_min",
+                                                                    "anv1_magnitude_max"};
 /// The smallest comparison whose summary judges the paper's claim (ratio >= 1.7): the paper's population
 /// and generations over at least 10 seeds. Below it summary.json's claim_met is null ("not assessed").
 inline constexpr int kClaimMinSeeds = 10;

@@ -16,6 +16,7 @@
 #include "cli.hpp"
 #include "flappy.hpp"
 #include "flappy_run.hpp"
+#include "magnitude_column.hpp"
 #include "mpi_run.hpp"
 #include "run_folder.hpp"
 #include "statistics.hpp"
@@ -51,6 +52,9 @@ std::vector<CompareRun> compare_runs(const FlappyCompareOptions& o) {
       t.mutation_magnitude = o.anv1_mutation_magnitude;
       t.init_scale = o.anv1_init_scale;
       t.resistance_floor = o.anv1_resistance_floor;
+      t.adaptive_magnitude = o.anv1_adaptive_magnitude;
+      t.magnitude_min = o.anv1_magnitude_min;
+      t.magnitude_max = o.anv1_magnitude_max;
       t.crossover = o.baseline_crossover;
       runs.push_back({t, flappy_run(t, 1)});  // one thread per run; the runs share the pool
     }
@@ -64,7 +68,8 @@ void check_flappy_compare(const FlappyCompareOptions& o) { (void)compare_runs(o)
 nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
   if (given.mpi && !mpi_lead(given.threads)) return nullptr;  // a worker rank: served rank 0, done
   FlappyCompareOptions o = given;
-  const std::optional<RunFolder> resumed = resume_folder(o.out, o.resume);
+  std::optional<RunFolder> resumed = resume_folder(o.out, o.resume);
+  if (resumed) resumed = with_settings_added_later<FlappyCompareOptions>(*resumed, kFlappyCompareKeysAddedLater);
   if (resumed) {
     // A setting given with --resume that the comparison was not started with is refused, not ignored.
     refuse_conflicts(*resumed, given, given.given,
@@ -72,7 +77,9 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
                       {"--pop", "pop"}, {"--max-frames", "max_frames"},
                       {"--anv1-mutation-magnitude", "anv1_mutation_magnitude"},
                       {"--anv1-init-scale", "anv1_init_scale"}, {"--anv1-resistance-floor", "anv1_resistance_floor"},
-                      {"--baseline-crossover", "baseline_crossover"}});
+                      {"--baseline-crossover", "baseline_crossover"},
+                      {"--anv1-adaptive-magnitude", "anv1_adaptive_magnitude"},
+                      {"--anv1-magnitude-min", "anv1_magnitude_min"}, {"--anv1-magnitude-max", "anv1_magnitude_max"}});
     o = resumed_options(*resumed, "flappy compare", o);
     o.out = o.resume;
   }
@@ -105,7 +112,8 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
     CommandTask evaluator(o.mpi, task, "flappy", spec);
     EvolutionConfig ec = run.settings.evolution;
     if (o.mpi) ec.threads = threads;  // results do not depend on it
-    Evolution ev(*strategy, evaluator.task(), ec);
+    std::unique_ptr<Task> column;
+    Evolution ev(*strategy, with_magnitude_column(evaluator.task(), *strategy, column), ec);
     // Each run checkpoints every generation, so that --resume continues an interrupted comparison
     // where each run stopped (a finished run loads as finished).
     const fs::path checkpoint = dir / (algo + "_seed" + seed + ".checkpoint.bin");

@@ -8,6 +8,7 @@
 #include "cli.hpp"
 #include "flappy.hpp"
 #include "flappy_run.hpp"
+#include "magnitude_column.hpp"
 #include "mpi_run.hpp"
 #include "run_folder.hpp"
 
@@ -49,7 +50,8 @@ std::string shell_quoted(const std::string& s) {
 nlohmann::json run_flappy_train(const FlappyTrainOptions& given) {
   if (given.mpi && !mpi_lead(given.threads)) return nullptr;  // a worker rank: served rank 0, done
   FlappyTrainOptions o = given;
-  const std::optional<RunFolder> resumed = resume_folder(o.out, o.resume);
+  std::optional<RunFolder> resumed = resume_folder(o.out, o.resume);
+  if (resumed) resumed = with_settings_added_later<FlappyTrainOptions>(*resumed, kFlappyTrainKeysAddedLater);
   std::optional<RunFolder> folder_to_resume = resumed;
   if (resumed) {
     // A setting given with --resume that the run was not started with is refused, not ignored.
@@ -57,7 +59,8 @@ nlohmann::json run_flappy_train(const FlappyTrainOptions& given) {
                      {{"--algo", "algo"}, {"--pop", "pop"}, {"--hidden", "hidden"}, {"--seed", "seed"},
                       {"--max-frames", "max_frames"}, {"--mutation-magnitude", "mutation_magnitude"},
                       {"--init-scale", "init_scale"}, {"--resistance-floor", "resistance_floor"},
-                      {"--crossover", "crossover"}});
+                      {"--crossover", "crossover"}, {"--adaptive-magnitude", "adaptive_magnitude"},
+                      {"--magnitude-min", "magnitude_min"}, {"--magnitude-max", "magnitude_max"}});
     o = resumed_options(*resumed, "flappy train", o);
     // The run continues as configured; an explicit --generations raises (or sets) the limit.
     if (given.given.count("--generations")) {
@@ -104,7 +107,8 @@ nlohmann::json run_flappy_train(const FlappyTrainOptions& given) {
   nlohmann::json spec = o;
   CommandTask evaluator(o.mpi, task, "flappy", spec);
   if (o.mpi) mpi_note_run_folder(folder.dir.string());
-  Evolution ev(*strategy, evaluator.task(), run.evolution);
+  std::unique_ptr<Task> column;
+  Evolution ev(*strategy, with_magnitude_column(evaluator.task(), *strategy, column), run.evolution);
   RunReport report;
   report.title = "flappy " + name_of(o.algo) + " " + strategy->shape().describe() + " seed " + std::to_string(o.seed);
   report.fitness_label = "fitness (+1/frame, +25/pipe)";

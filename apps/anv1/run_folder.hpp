@@ -76,6 +76,17 @@ Options resumed_options(const RunFolder& folder, const std::string& command, Opt
   return given;
 }
 
+/// `folder` whose config.json lacks some of the settings `added_later` (written by a build before they
+/// existed) with each of them set to Options{}'s value, the behaviour that build had; resumed_options
+/// and refuse_conflicts then treat the run as started with it.
+template <class Options>
+RunFolder with_settings_added_later(RunFolder folder, const std::set<std::string>& added_later) {
+  const nlohmann::json defaults = Options{};
+  for (const std::string& key : added_later)
+    if (!folder.config.contains(key)) folder.config[key] = defaults.at(key);
+  return folder;
+}
+
 /// What run_in_folder draws and writes beyond the generic columns.
 struct RunReport {
   std::string title;                 ///< learning-curve title

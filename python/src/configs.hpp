@@ -19,6 +19,7 @@ inline const char* mutation_kind_name(MutationKind k) { return k == MutationKind
 inline const char* init_kind_name(InitKind k) { return k == InitKind::Uniform ? "uniform" : "glorot_uniform"; }
 inline const char* metric_name(ResistanceMetric m) { return m == ResistanceMetric::Winner ? "winner" : "mean"; }
 inline const char* swap_mode_name(LayerSwapMode m) { return m == LayerSwapMode::Intended ? "intended" : "aliased"; }
+inline const char* adaptation_name(MagnitudeAdaptation a) { return a == MagnitudeAdaptation::Off ? "off" : "one_fifth"; }
 
 [[noreturn]] inline void bad_choice(const char* kwarg, const char* allowed, const std::string& got) {
   throw nb::value_error((std::string(kwarg) + " must be " + allowed + ", got '" + got + "'").c_str());
@@ -38,6 +39,11 @@ inline ResistanceMetric parse_metric(const std::string& s, const char* kwarg) {
   if (s == "mean") return ResistanceMetric::Mean;
   bad_choice(kwarg, "'winner' or 'mean'", s);
 }
+inline MagnitudeAdaptation parse_adaptation(const std::string& s, const char* kwarg) {
+  if (s == "off") return MagnitudeAdaptation::Off;
+  if (s == "one_fifth") return MagnitudeAdaptation::OneFifth;
+  bad_choice(kwarg, "'off' or 'one_fifth'", s);
+}
 inline LayerSwapMode parse_swap_mode(const std::string& s, const char* kwarg) {
   if (s == "intended") return LayerSwapMode::Intended;
   if (s == "aliased") return LayerSwapMode::Aliased;
@@ -55,6 +61,10 @@ inline const KwargNames& anv1_kwargs() {
                                    {"Anv1Config.resistance.stagnation_low", "resistance_stagnation_low"},
                                    {"Anv1Config.resistance.stagnation_high", "resistance_stagnation_high"},
                                    {"Anv1Config.init.scale", "init_scale"},
+                                   {"Anv1Config.magnitude.min", "magnitude_min"},
+                                   {"Anv1Config.magnitude.max", "magnitude_max"},
+                                   {"Anv1Config.magnitude.increase", "magnitude_increase"},
+                                   {"Anv1Config.magnitude.target", "magnitude_target"},
                                    // MutationResistance checks its config first, under its own prefix
                                    {"ResistanceConfig.start", "resistance_start"},
                                    {"ResistanceConfig.step", "resistance_step"},
@@ -87,6 +97,11 @@ inline nb::dict to_dict(const Anv1Config& c) {
   d["resistance_metric"] = metric_name(c.resistance.metric);
   d["init"] = init_kind_name(c.init.kind);
   d["init_scale"] = c.init.scale;
+  d["magnitude_adaptation"] = adaptation_name(c.magnitude.adaptation);
+  d["magnitude_min"] = c.magnitude.min;
+  d["magnitude_max"] = c.magnitude.max;
+  d["magnitude_increase"] = c.magnitude.increase;
+  d["magnitude_target"] = c.magnitude.target;
   return d;
 }
 

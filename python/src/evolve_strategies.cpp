@@ -191,7 +191,9 @@ void bind_strategies(nb::module_& m) {
       [](Anv1Handle* self, const MlpShape& shape, std::uint64_t seed, int population, int royal_family,
          double mutation_magnitude, const std::string& mutation_kind, double resistance_start, double resistance_step,
          double resistance_floor, double resistance_stagnation_low, double resistance_stagnation_high,
-         const std::string& resistance_metric, const std::string& init, double init_scale) {
+         const std::string& resistance_metric, const std::string& init, double init_scale,
+         const std::string& magnitude_adaptation, double magnitude_min, double magnitude_max, double magnitude_increase,
+         double magnitude_target) {
         Anv1Config c;
         c.population = population;
         c.royal_family = royal_family;
@@ -204,6 +206,11 @@ void bind_strategies(nb::module_& m) {
         c.resistance.stagnation_high = resistance_stagnation_high;
         c.resistance.metric = parse_metric(resistance_metric, "resistance_metric");
         c.init = InitConfig{parse_init_kind(init, "init"), init_scale};
+        c.magnitude.adaptation = parse_adaptation(magnitude_adaptation, "magnitude_adaptation");
+        c.magnitude.min = magnitude_min;
+        c.magnitude.max = magnitude_max;
+        c.magnitude.increase = magnitude_increase;
+        c.magnitude.target = magnitude_target;
         naming_kwargs(anv1_kwargs(), [&] { new (self) Anv1Handle{Anv1Strategy(c, shape, seed), seed, std::nullopt}; });
       },
       "shape"_a, "seed"_a, nb::kw_only(), "population"_a = a.population, "royal_family"_a = a.royal_family,
@@ -212,7 +219,9 @@ void bind_strategies(nb::module_& m) {
       "resistance_floor"_a = a.resistance.floor, "resistance_stagnation_low"_a = a.resistance.stagnation_low,
       "resistance_stagnation_high"_a = a.resistance.stagnation_high,
       "resistance_metric"_a = metric_name(a.resistance.metric), "init"_a = init_kind_name(a.init.kind),
-      "init_scale"_a = a.init.scale,
+      "init_scale"_a = a.init.scale, "magnitude_adaptation"_a = adaptation_name(a.magnitude.adaptation),
+      "magnitude_min"_a = a.magnitude.min, "magnitude_max"_a = a.magnitude.max,
+      "magnitude_increase"_a = a.magnitude.increase, "magnitude_target"_a = a.magnitude.target,
       "shape: the genomes' MlpShape; seed: the run's seed (the CLI's --seed).\n"
       "population: N (2..1000000); royal_family: mutated Winner clones (0..N-1).\n"
       "mutation_magnitude: perturbation size m; mutation_kind: 'uniform' adds U(-m, m), 'gaussian' N(0, m^2).\n"
@@ -221,8 +230,17 @@ void bind_strategies(nb::module_& m) {
       "  stagnation_low/high (a relative change of the metric in [low, high] is stagnation), metric\n"
       "  ('winner': the Winner's fitness, as the paper; 'mean': the generation's mean).\n"
       "init: 'uniform' draws every parameter from U(-init_scale, init_scale); 'glorot_uniform' as Keras.\n"
+      "magnitude_*: the adaptive mutation magnitude (not the paper's; the CLI's --adaptive-magnitude):\n"
+      "  adaptation ('off': the constant mutation_magnitude; 'one_fifth': Rechenberg's 1/5th success rule,\n"
+      "  a generation whose Winner is an offspring, not the kept Winner, multiplies m by `increase`, any\n"
+      "  other by increase^(-target/(1-target))), min and max (the bounds, which must hold\n"
+      "  mutation_magnitude when it adapts), increase (> 1, default exp(1/3)), target (the success rate\n"
+      "  at which m is steady, default 1/5).\n"
       "A value out of range raises ValueError naming the keyword argument.");
   bind_common(anv1, "Anv1Strategy");
+  anv1.def_prop_ro("magnitude", [](const Anv1Handle& h) { return h.strategy.mutation_magnitude(); },
+                   "Mutation magnitude m that bred the offspring ask() now returns (mutation_magnitude unless\n"
+                   "magnitude_adaptation adapts it).");
 
   const BatchuConfig b;
   nb::class_<BatchuHandle> batchu(m, "BatchuStrategy",

@@ -230,9 +230,10 @@ TEST(FlappyCli, TrainWritesTheRunFolderAndResumesToTheSameNumbers) {
   const nlohmann::json config = json_file(a / "config.json");
   std::vector<std::string> keys;
   for (const auto& item : config.items()) keys.push_back(item.key());
-  EXPECT_EQ(keys, (std::vector<std::string>{"algo", "command", "crossover", "game", "generations", "hidden",
-                                            "init_scale", "max_frames", "mutation_magnitude", "network", "pop",
-                                            "resistance_floor", "seed", "version"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{"adaptive_magnitude", "algo", "command", "crossover", "game",
+                                            "generations", "hidden", "init_scale", "magnitude_max", "magnitude_min",
+                                            "max_frames", "mutation_magnitude", "network", "pop", "resistance_floor",
+                                            "seed", "version"}));
   EXPECT_EQ(config["algo"], "anv1");
   EXPECT_EQ(config["crossover"], "aliased");
   EXPECT_EQ(config["hidden"], 50);

@@ -149,7 +149,9 @@ def test_defaults_are_the_library_s():
     assert a.config == {"population": 50, "royal_family": 4, "mutation_magnitude": 0.5, "mutation_kind": "uniform",
                         "resistance_start": 0.95, "resistance_step": 0.05, "resistance_floor": 0.5,
                         "resistance_stagnation_low": -0.05, "resistance_stagnation_high": 0.10,
-                        "resistance_metric": "winner", "init": "uniform", "init_scale": 1.0}
+                        "resistance_metric": "winner", "init": "uniform", "init_scale": 1.0,
+                        "magnitude_adaptation": "off", "magnitude_min": 1e-3, "magnitude_max": 1e3,
+                        "magnitude_increase": pytest.approx(np.exp(1 / 3)), "magnitude_target": 0.2}
     assert a.resistance == 0.95 and a.population_size == 50 and a.generation == 0 and a.num_params == 251
     b = anv1.BatchuStrategy(SHAPE, 1)
     assert b.config == {"population": 50, "mutation_probability": 0.15, "mutation_magnitude": 0.5, "swap_layer": 0,

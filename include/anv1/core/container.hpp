@@ -24,6 +24,7 @@ struct ContainerKind {
   const char* magic;  ///< exactly 8 characters
   std::uint32_t version;
   const char* name;
+  std::uint32_t oldest_readable = 0;  ///< oldest version still read (0: only `version`)
 };
 
 /// Size of the header (magic, version, payload size) and of the trailing checksum.
@@ -51,15 +52,21 @@ inline bool has_container_magic(const ContainerKind& kind, const std::string& by
 /// 'x.genome'") when the bytes are of another kind, of another format version (the message names
 /// both versions), truncated, padded or corrupted. Checks run in that order, so a file of an older
 /// version is reported as such, not as corrupted.
-inline std::string decode_container(const ContainerKind& kind, const std::string& bytes, const std::string& what) {
+/// A kind with `oldest_readable` also accepts the versions from it to `version`; `version_read`, when
+/// given, receives the file's version.
+inline std::string decode_container(const ContainerKind& kind, const std::string& bytes, const std::string& what,
+                                    std::uint32_t* version_read = nullptr) {
   if (!has_container_magic(kind, bytes)) throw FormatError(what + ": not an anv1 " + kind.name);
   if (bytes.size() < kContainerHeaderBytes + kContainerChecksumBytes)
     throw FormatError(what + ": truncated (" + std::to_string(bytes.size()) + " bytes)");
   BinaryReader head(bytes.substr(8, 12), what);
   const std::uint32_t version = head.u32();
-  if (version != kind.version)
+  const std::uint32_t oldest = kind.oldest_readable == 0 ? kind.version : kind.oldest_readable;
+  if (version < oldest || version > kind.version)
     throw FormatError(what + ": format version " + std::to_string(version) + ", this build of anv1 reads version " +
-                      std::to_string(kind.version) + " (see docs/file_formats.md)");
+                      (oldest == kind.version ? "" : std::to_string(oldest) + " to ") + std::to_string(kind.version) +
+                      " (see docs/file_formats.md)");
+  if (version_read) *version_read = version;
   const std::uint64_t size = head.u64();
   const std::uint64_t expected = kContainerHeaderBytes + kContainerChecksumBytes;
   if (size != bytes.size() - expected)
@@ -79,7 +86,9 @@ inline void write_container_file(const std::filesystem::path& path, const Contai
 
 /// Reads a container file's payload. Throws FormatError naming the file for anything that is not a
 /// readable, intact container of `kind` (a missing file, a folder, a FIFO included).
-inline std::string read_container_file(const std::filesystem::path& path, const ContainerKind& kind) {
+/// `version_read` as for decode_container.
+inline std::string read_container_file(const std::filesystem::path& path, const ContainerKind& kind,
+                                       std::uint32_t* version_read = nullptr) {
   const std::string what = std::string(kind.name) + " '" + path.string() + "'";
   std::string bytes;
   try {
@@ -87,7 +96,7 @@ inline std::string read_container_file(const std::filesystem::path& path, const 
   } catch (const FileError& e) {
     throw FormatError(what + ": " + e.reason());
   }
-  return decode_container(kind, bytes, what);
+  return decode_container(kind, bytes, what, version_read);
 }
 
 }  // namespace anv1

@@ -26,8 +26,9 @@ namespace anv1 {
 
 /// Strategy states, alone (Strategy::save) or embedded in a checkpoint. Payload: str kind, shape
 /// record, u64 generation, 4 x u64 RNG state, u64 population size, genome record of the population
-/// (column after column), then the strategy's own fields (docs/file_formats.md).
-inline constexpr ContainerKind kStrategyStateKind{"ANV1STAT", 1, "strategy state"};
+/// (column after column), then the strategy's own fields (docs/file_formats.md). Version 2 added anv1's
+/// mutation magnitude; version 1 states still load (their magnitude is the configured one).
+inline constexpr ContainerKind kStrategyStateKind{"ANV1STAT", 2, "strategy state", 1};
 
 /// What is wrong with `fitness` as the result of a population of `n`: "" when it is one finite value
 /// per individual, else the first problem ("3 fitness values for a population of 5", "the fitness of
@@ -84,14 +85,17 @@ class Strategy {
   /// unchanged.
   void restore(const std::string& state_bytes, const std::string& what = "strategy state",
                std::optional<std::uint64_t> expected_generation = std::nullopt) {
-    restore_payload(decode_container(kStrategyStateKind, state_bytes, what), what, expected_generation);
+    std::uint32_t version = 0;
+    const std::string payload = decode_container(kStrategyStateKind, state_bytes, what, &version);
+    restore_payload(payload, version, what, expected_generation);
   }
   /// Writes state() to `path` atomically.
   void save(const std::filesystem::path& path) const { atomic_write_file(path, state()); }
   /// Restores the state saved at `path` (see restore()).
   void load(const std::filesystem::path& path) {
-    restore_payload(read_container_file(path, kStrategyStateKind),
-                    std::string(kStrategyStateKind.name) + " '" + path.string() + "'");
+    std::uint32_t version = 0;
+    const std::string payload = read_container_file(path, kStrategyStateKind, &version);
+    restore_payload(payload, version, std::string(kStrategyStateKind.name) + " '" + path.string() + "'");
   }
 
  protected:
@@ -99,8 +103,9 @@ class Strategy {
   virtual void breed(const std::vector<double>& fitness) = 0;
   /// Appends the subclass's own state to state()'s payload.
   virtual void save_extra(BinaryWriter&) const {}
-  /// Reads and validates what save_extra wrote, keeping it aside: nothing may change yet.
-  virtual void load_extra(BinaryReader&) {}
+  /// Reads and validates what save_extra wrote in state format `version`, keeping it aside: nothing
+  /// may change yet.
+  virtual void load_extra(BinaryReader&, std::uint32_t /*version*/) {}
   /// Adopts what load_extra read, once the whole state has been validated.
   virtual void commit_extra() {}
 
@@ -111,7 +116,7 @@ class Strategy {
 
  private:
   // Reads a state payload; every field is validated before anything of this strategy changes.
-  void restore_payload(const std::string& payload, const std::string& what,
+  void restore_payload(const std::string& payload, std::uint32_t version, const std::string& what,
                        std::optional<std::uint64_t> expected_generation = std::nullopt) {
     BinaryReader r(payload, what);
     std::string kind = r.str();
@@ -130,7 +135,7 @@ class Strategy {
     if (cols != static_cast<std::uint64_t>(population_.cols()))
       r.fail("state has population " + std::to_string(cols) + ", this run uses " + std::to_string(population_.cols()));
     Genome pop = read_genome(r, population_.size(), "population");
-    load_extra(r);  // subclasses validate before anything below is committed
+    load_extra(r, version);  // subclasses validate before anything below is committed
     r.expect_end();
     generation_ = static_cast<int>(gen);
     rng_.set_state(st);

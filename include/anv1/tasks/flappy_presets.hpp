@@ -26,6 +26,20 @@ inline constexpr int kFlappyRoyalFamily = 4;
 /// generation: U(-1, 1) / 0.5: 26 of 40, U(-3, 3) / 0.3: 18, U(-30, 30) / 3: 15 (the baseline: ~80 of 100).
 inline constexpr double kFlappyAnv1InitScale = 30.0;
 inline constexpr double kFlappyAnv1MutationMagnitude = 3.0;
+/// Bounds of the adaptive magnitude (`--adaptive-magnitude`, off by default) on Flappy: a tenth and ten
+/// times the constant 3. Chosen on seeds 2001-2010 only (README, "Adaptive mutation magnitude").
+inline constexpr double kFlappyMagnitudeMin = 0.3;
+inline constexpr double kFlappyMagnitudeMax = 30.0;
+
+/// The adaptive magnitude as the CLI runs it: the 1/5th rule with its library factors, or off.
+inline MagnitudeConfig flappy_magnitude_config(bool adaptive, double min = kFlappyMagnitudeMin,
+                                               double max = kFlappyMagnitudeMax) {
+  MagnitudeConfig m;
+  m.adaptation = adaptive ? MagnitudeAdaptation::OneFifth : MagnitudeAdaptation::Off;
+  m.min = min;
+  m.max = max;
+  return m;
+}
 
 /// The Flappy policy: the baseline's 3 inputs, `hidden` sigmoid units, one sigmoid output (flap at <= 0.5).
 inline MlpShape flappy_policy_shape(int hidden) {
@@ -34,13 +48,15 @@ inline MlpShape flappy_policy_shape(int hidden) {
 
 /// ANv1 as `anv1 flappy train --algo anv1` runs it. Validated (ConfigError naming Anv1Config.<field>).
 inline Anv1Config flappy_anv1_config(int population, double mutation_magnitude = kFlappyAnv1MutationMagnitude,
-                                     double init_scale = kFlappyAnv1InitScale, double resistance_floor = 0.0) {
+                                     double init_scale = kFlappyAnv1InitScale, double resistance_floor = 0.0,
+                                     MagnitudeConfig magnitude = {}) {
   Anv1Config c;
   c.population = population;
   c.royal_family = std::min(kFlappyRoyalFamily, std::max(population, 1) - 1);  // max: no overflow for a bad population
   c.mutation_magnitude = mutation_magnitude;
   c.init = InitConfig{InitKind::Uniform, init_scale};
   c.resistance.floor = resistance_floor;
+  c.magnitude = magnitude;
   c.validate();
   return c;
 }
