@@ -13,7 +13,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// increase 16 with target 1/5: a failure multiplies by 16^(-1/4) = 1/2; every value below is exact.
+// increase 16 with target 1/5: the factor for success rate p is 16^((p - 1/5) / (4/5)) = 2^(5p - 1):
+// p = 0 halves, p = 1/5 keeps, p = 2/5 doubles, p = 1 multiplies by 16.
 MagnitudeConfig sixteen_and_a_half(double min, double max) {
   MagnitudeConfig c;
   c.adaptation = MagnitudeAdaptation::OneFifth;
@@ -31,6 +32,15 @@ Anv1Config small_adaptive(double start, double min, double max) {
   c.mutation_magnitude = start;
   c.magnitude = sixteen_and_a_half(min, max);
   return c;
+}
+
+// Fitness of 6 (the kept Winner and 5 offspring): slot 0 scores 1, the first k offspring 2, the others 0,
+// so the success rate is k / 5.
+std::vector<double> beating(int k) {
+  std::vector<double> f(6, 0.0);
+  f[0] = 1.0;
+  for (int i = 1; i <= k; ++i) f[static_cast<std::size_t>(i)] = 2.0;
+  return f;
 }
 
 // Fitness that makes individual `w` the only Winner (others 0, w 1).
@@ -68,32 +78,41 @@ std::string as_version_1(const std::string& state_v2) {
 
 TEST(AdaptiveMagnitude, FollowsAHandComputedSchedule) {
   AdaptiveMagnitude m(sixteen_and_a_half(0.25, 100), 1.0);
-  // outcome:  S    F   F   F   F    F     F (at min)  S   S    S (1024 clamped)
-  // value:   16    8   4   2   1   0.5   0.25  0.25   4   64   100
-  const bool success[] = {true, false, false, false, false, false, false, false, true, true, true};
-  const double want[] = {16, 8, 4, 2, 1, 0.5, 0.25, 0.25, 4, 64, 100};
-  for (int i = 0; i < 11; ++i) {
-    m.update(success[i]);
-    EXPECT_EQ(m.value(), want[i]) << "after update " << i;
+  // rate p:   1    0   0   0   0    0     0 (at min)   1   1    1 (1024 clamped)   0.2   0.4
+  // factor:   16  1/2 1/2 1/2 1/2  1/2   1/2          16  16   16                  1     2
+  // value:    16   8   4   2   1   0.5  0.25  0.25    4   64   100                 100   100 (clamped)
+  const double rate[] = {1, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 0.2, 0.4};
+  const double want[] = {16, 8, 4, 2, 1, 0.5, 0.25, 0.25, 4, 64, 100, 100, 100};
+  for (int i = 0; i < 13; ++i) {
+    m.update(rate[i]);
+    EXPECT_DOUBLE_EQ(m.value(), want[i]) << "after update " << i;
   }
+  m.update(0);    // 50
+  m.update(0.4);  // 2^(5 * 0.4 - 1) = 2: 100
+  EXPECT_DOUBLE_EQ(m.value(), 100);
+  m.update(0);
+  m.update(0.6);  // 2^(5 * 0.6 - 1) = 4: 200, clamped to 100
+  EXPECT_DOUBLE_EQ(m.value(), 100);
+  EXPECT_THROW(m.update(1.5), std::invalid_argument);
 }
 
 TEST(AdaptiveMagnitude, TheDefaultFactorsBalanceAtOneSuccessInFive) {
   MagnitudeConfig c;
   c.adaptation = MagnitudeAdaptation::OneFifth;
   EXPECT_NEAR(c.increase, std::exp(1.0 / 3.0), 1e-15);
-  EXPECT_NEAR(c.decrease(), std::exp(-1.0 / 12.0), 1e-15);
+  EXPECT_NEAR(c.factor(0.0), std::exp(-1.0 / 12.0), 1e-15);
+  EXPECT_NEAR(c.factor(0.2), 1.0, 1e-15);
   AdaptiveMagnitude m(c, 3.0);
-  m.update(true);
+  m.update(1.0);
   EXPECT_NEAR(m.value(), 3.0 * std::exp(1.0 / 3.0), 1e-12);
-  for (int i = 0; i < 4; ++i) m.update(false);  // 1 success in 5: back where it started
+  for (int i = 0; i < 4; ++i) m.update(0.0);  // rates averaging 1/5: back where it started
   EXPECT_NEAR(m.value(), 3.0, 1e-12);
 }
 
 TEST(AdaptiveMagnitude, OffNeverChanges) {
   AdaptiveMagnitude m(MagnitudeConfig{}, 0.5);
-  m.update(true);
-  m.update(false);
+  m.update(1.0);
+  m.update(0.0);
   EXPECT_EQ(m.value(), 0.5);
 }
 
@@ -126,21 +145,29 @@ TEST(AdaptiveMagnitude, ValidationNamesTheField) {
   EXPECT_EQ(message(c), "no error");
 }
 
-// Success = the Winner is not the kept one (slot 0); generation 0 has no kept Winner; ties go to slot 0.
-TEST(Anv1AdaptiveMagnitude, ASuccessIsAnOffspringBeatingTheKeptWinner) {
-  Anv1Strategy s(small_adaptive(1.0, 1.0 / 64, 64), MlpShape({2, 3, 1}), 5);
-  //   told:                 gen 0 (no kept Winner)  offspring wins  kept wins  tie 0/3   offspring wins
-  //   magnitude after:      1                       16              8          4         64
-  s.tell(winner_at(2));
+// The success rate = the fraction of offspring (slots 1..N-1) above the kept Winner (slot 0); a tie is
+// no success; generation 0 has no kept Winner and changes nothing.
+TEST(Anv1AdaptiveMagnitude, TheSuccessRateIsTheShareOfOffspringBeatingTheKeptWinner) {
+  Anv1Config c = small_adaptive(1.0, 1.0 / 64, 64);
+  c.population = 6;
+  Anv1Strategy s(c, MlpShape({2, 3, 1}), 5);
+  //   told:       gen 0   5 of 5 beat  0 of 5   all tie with slot 0   2 of 5   3 of 5   1 of 5
+  //   factor:     -       16           1/2      1/2                   2        4        1
+  //   magnitude:  1       16           8        4                     8        32       32
+  s.tell(beating(5));
   EXPECT_EQ(s.mutation_magnitude(), 1.0);
-  s.tell(winner_at(3));
-  EXPECT_EQ(s.mutation_magnitude(), 16.0);
-  s.tell(winner_at(0));
-  EXPECT_EQ(s.mutation_magnitude(), 8.0);
-  s.tell({1.0, 0.0, 0.0, 1.0});
-  EXPECT_EQ(s.mutation_magnitude(), 4.0);
-  s.tell(winner_at(1));
-  EXPECT_EQ(s.mutation_magnitude(), 64.0);
+  s.tell(beating(5));
+  EXPECT_DOUBLE_EQ(s.mutation_magnitude(), 16.0);
+  s.tell(beating(0));
+  EXPECT_DOUBLE_EQ(s.mutation_magnitude(), 8.0);
+  s.tell(std::vector<double>(6, 1.0));
+  EXPECT_DOUBLE_EQ(s.mutation_magnitude(), 4.0);
+  s.tell(beating(2));
+  EXPECT_DOUBLE_EQ(s.mutation_magnitude(), 8.0);
+  s.tell(beating(3));
+  EXPECT_DOUBLE_EQ(s.mutation_magnitude(), 32.0);
+  s.tell(beating(1));
+  EXPECT_DOUBLE_EQ(s.mutation_magnitude(), 32.0);
 }
 
 TEST(Anv1AdaptiveMagnitude, OffspringAreMutatedWithTheAdaptedMagnitude) {
@@ -149,7 +176,7 @@ TEST(Anv1AdaptiveMagnitude, OffspringAreMutatedWithTheAdaptedMagnitude) {
   c.resistance.floor = 0.0;
   Anv1Strategy s(c, MlpShape({2, 3, 1}), 5);
   s.tell(winner_at(1));
-  for (int i = 0; i < 6; ++i) s.tell(winner_at(0));  // six failures: 1 / 64
+  for (int i = 0; i < 7; ++i) s.tell(winner_at(0));  // rate 0 seven times: 1 / 128, clamped to 1 / 64
   ASSERT_EQ(s.mutation_magnitude(), 1.0 / 64);
   const Population& p = s.ask();
   const float moved = (p.col(1) - p.col(0)).cwiseAbs().maxCoeff();  // slot 1: the Winner's Royal copy
@@ -176,7 +203,7 @@ TEST(Anv1AdaptiveMagnitude, OffIsTheConstantMagnitudeWhateverTheBounds) {
 TEST(Anv1AdaptiveMagnitude, StateCarriesTheMagnitudeAtVersion2) {
   Anv1Strategy s(small_adaptive(1.0, 1.0 / 64, 64), MlpShape({2, 3, 1}), 5);
   s.tell(winner_at(0));
-  s.tell(winner_at(2));  // 16
+  s.tell({0.0, 1.0, 1.0, 1.0});  // every offspring beat the kept Winner: 16
   const std::string state = s.state();
   std::uint32_t version = 0;
   (void)decode_container(kStrategyStateKind, state, "state", &version);

@@ -21,7 +21,8 @@ def winner_at(w, n=4):
 
 
 def adaptive(**kw):
-    # increase 16 with target 1/5: a failure halves the magnitude (16 ** -0.25), so every value is exact.
+    # increase 16 with target 1/5: success rate p multiplies the magnitude by 16 ** ((p - 0.2) / 0.8) =
+    # 2 ** (5p - 1): p = 0 halves, p = 1 multiplies by 16.
     args = dict(population=4, royal_family=1, mutation_magnitude=1.0, magnitude_adaptation="one_fifth",
                 magnitude_min=1 / 64, magnitude_max=64.0, magnitude_increase=16.0, magnitude_target=0.2)
     args.update(kw)
@@ -40,21 +41,27 @@ def test_off_by_default_with_the_library_s_defaults():
     assert "magnitude" in dir(s)
 
 
+def beating(k):
+    # 6 individuals: the kept Winner (slot 0) scores 1, the first k of its 5 offspring 2: rate k / 5.
+    return np.array([1.0] + [2.0] * k + [0.0] * (5 - k))
+
+
 def test_the_schedule_by_hand():
-    s = adaptive()
-    # told:        gen 0 (no kept Winner)  offspring wins  kept Winner wins  tie with the kept one  offspring
-    # magnitude:   1                       16              8                 4                      64
-    s.tell(winner_at(2))
+    s = adaptive(population=6)
+    # told:        gen 0   5 of 5 beat slot 0   0 of 5   all tie   2 of 5   5 of 5 (128, clamped)
+    # factor:      -       16                   1/2      1/2       2        16
+    # magnitude:   1       16                   8        4         8        64
+    s.tell(beating(5))
     assert s.magnitude == 1.0
-    s.tell(winner_at(3))
-    assert s.magnitude == 16.0
-    s.tell(winner_at(0))
-    assert s.magnitude == 8.0
-    s.tell(np.array([1.0, 0.0, 0.0, 1.0]))
-    assert s.magnitude == 4.0
-    s.tell(winner_at(1))
-    assert s.magnitude == 64.0
-    s.tell(winner_at(1))  # 1024, clamped to magnitude_max
+    s.tell(beating(5))
+    assert s.magnitude == pytest.approx(16.0)
+    s.tell(beating(0))
+    assert s.magnitude == pytest.approx(8.0)
+    s.tell(np.ones(6))
+    assert s.magnitude == pytest.approx(4.0)
+    s.tell(beating(2))
+    assert s.magnitude == pytest.approx(8.0)
+    s.tell(beating(5))
     assert s.magnitude == 64.0
 
 
@@ -75,12 +82,12 @@ def test_bad_values_name_the_keyword(kwargs, needle):
 def test_state_pickle_and_copy_keep_the_magnitude():
     s = adaptive()
     s.tell(winner_at(0))
-    s.tell(winner_at(2))
+    s.tell(np.array([0.0, 1.0, 1.0, 1.0]))  # all 3 offspring beat the kept Winner: 16
     assert s.magnitude == 16.0
     for t in (pickle.loads(pickle.dumps(s)), copy.copy(s), copy.deepcopy(s)):
         assert t.magnitude == 16.0 and t.config == s.config
-        t.tell(winner_at(0))
-        assert t.magnitude == 8.0
+        t.tell(winner_at(0))  # none did: 8
+        assert t.magnitude == pytest.approx(8.0)
     u = adaptive()
     u.restore(s.state())
     assert u.magnitude == 16.0

@@ -45,8 +45,8 @@ struct Anv1Config {
 ///                     child (starting with the Winner) for even j, the second for odd j; then mutated.
 /// Mutation: each weight with probability 1 - resistance gets U(-m, m) (or N(0, m^2)); m is the
 /// configured magnitude, or with MagnitudeAdaptation::OneFifth the one adapted so far (magnitude.hpp):
-/// from the second generation told on, a generation whose Winner is not slot 0 (an offspring beat the
-/// kept Winner on the same evaluation) is a success.
+/// from the second generation told on, its success rate is the fraction of the N - 1 offspring (slots
+/// 1..N-1) whose fitness is above the kept Winner's (slot 0) in the same evaluation.
 class Anv1Strategy : public Strategy {
  public:
   Anv1Strategy(Anv1Config cfg, MlpShape shape, std::uint64_t seed)
@@ -74,7 +74,10 @@ class Anv1Strategy : public Strategy {
     resistance_.update(metric);
     const double p = resistance_.mutation_probability();
     // Slot 0 holds the kept Winner only after a first breeding; generation 0 is all random.
-    if (generation_ > 0) magnitude_.update(w != 0);
+    if (generation_ > 0) {
+      const auto beat = std::count_if(fitness.begin() + 1, fitness.end(), [&](double f) { return f > fitness[0]; });
+      magnitude_.update(static_cast<double>(beat) / (n - 1));
+    }
     const double m = magnitude_.value();
 
     const Genome winner = population_.col(w);

@@ -3,16 +3,19 @@
 /// rule, applied to the Winner.
 ///
 /// Why this rule: ANv1 is elitist, a (1 + lambda) scheme around its Winner, which is the setting the
-/// 1/5th rule was made for, and the rule needs one number of state (the magnitude), not a sigma per
-/// genome. Why "success" is judged inside one generation: on Flappy every generation flies a new pipe
-/// sequence, so comparing this Winner's fitness with the last one's mostly measures the pipes. The kept
-/// Winner (slot 0) flies the same pipes as its offspring, so "an offspring beat the kept Winner" is a fair
-/// comparison: a generation is a success when its Winner is not the kept one (ties go to the kept one,
-/// slot 0). Update, as the 1/5th rule is usually implemented for a (1+1)-ES (e.g. Kern et al. 2004):
-///   success:  m <- m * increase                       (default increase exp(1/3))
-///   failure:  m <- m * increase^(-target / (1 - target))   (target 1/5: exp(-1/12))
-/// so m is steady when a fraction `target` of generations succeed, grows when more do (steps too cautious)
-/// and shrinks when fewer do (steps overshoot); then m is clamped to [min, max].
+/// 1/5th rule was made for (Rechenberg: about a fifth of the mutations should succeed), and it needs one
+/// number of state, not a sigma per genome. What "success" means: on Flappy every generation flies a new
+/// pipe sequence, so comparing this Winner's fitness with the last one's mostly measures the pipes. The
+/// kept Winner (slot 0) flies the same pipes as its offspring, so "an offspring scored above the kept
+/// Winner" is a fair comparison; a generation's success rate p is the fraction of its N - 1 offspring
+/// that did (a tie is no success). (Counting a generation as one success whenever any offspring won
+/// saturates the rule with 49 offspring: some offspring nearly always out-fly a Winner on new pipes.)
+/// Update, the rule's usual multiplicative form (as for a (1+1)-ES, e.g. Kern et al. 2004), generalised
+/// to a rate:
+///   m <- m * increase^((p - target) / (1 - target))     (default increase exp(1/3), target 1/5)
+/// so p = 1 multiplies by `increase`, p = 0 by increase^(-1/4), and m is steady at p = target: it grows
+/// while more offspring than that improve (steps too cautious) and shrinks while fewer do (steps
+/// overshoot); then m is clamped to [min, max].
 
 #include <algorithm>
 #include <cmath>
@@ -37,7 +40,7 @@ struct MagnitudeConfig {
   MagnitudeAdaptation adaptation = MagnitudeAdaptation::Off;
   double min = 1e-3;                   ///< lowest magnitude
   double max = 1e3;                    ///< highest magnitude
-  double increase = 1.3956124250860895;  ///< factor on a success, exp(1/3)
+  double increase = 1.3956124250860895;  ///< factor when every offspring succeeds, exp(1/3)
   double target = 0.2;                 ///< success rate at which the magnitude is steady (the 1/5th)
 
   /// Throws ConfigError naming `prefix`.<field>; `start` (the initial magnitude, named `start_field`)
@@ -49,11 +52,11 @@ struct MagnitudeConfig {
     require_open(prefix + ".target", target, 0.0, 1.0);
     if (adaptation != MagnitudeAdaptation::Off) require_in(start_field, start, min, max);
   }
-  /// The factor on a failure: increase^(-target / (1 - target)).
-  double decrease() const { return std::pow(increase, -target / (1.0 - target)); }
+  /// The factor for success rate `p` in [0, 1]: increase^((p - target) / (1 - target)).
+  double factor(double p) const { return std::pow(increase, (p - target) / (1.0 - target)); }
 };
 
-/// The magnitude schedule: one update per generation, from whether it was a success.
+/// The magnitude schedule: one update per generation, from its success rate.
 class AdaptiveMagnitude {
  public:
   AdaptiveMagnitude(MagnitudeConfig cfg, double start) : cfg_(cfg), value_(start) {}
@@ -61,11 +64,13 @@ class AdaptiveMagnitude {
   double value() const { return value_; }
   const MagnitudeConfig& config() const { return cfg_; }
 
-  /// Feeds one generation's outcome; the new value applies to the next generation's offspring. Does
-  /// nothing when the rule is off.
-  void update(bool success) {
+  /// Feeds one generation's success rate (the fraction of offspring that beat their parent, in [0, 1]);
+  /// the new value applies to the next generation's offspring. Does nothing when the rule is off.
+  void update(double success_rate) {
+    if (!(success_rate >= 0.0 && success_rate <= 1.0))
+      throw std::invalid_argument("AdaptiveMagnitude: success rate must be in [0, 1]");
     if (cfg_.adaptation == MagnitudeAdaptation::Off) return;
-    value_ = std::clamp(value_ * (success ? cfg_.increase : cfg_.decrease()), cfg_.min, cfg_.max);
+    value_ = std::clamp(value_ * cfg_.factor(success_rate), cfg_.min, cfg_.max);
   }
   /// Restores a value saved from value() (checkpoints); it must be finite and > 0.
   void restore(double value) {
