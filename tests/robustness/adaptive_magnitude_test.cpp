@@ -36,23 +36,23 @@ TEST(AdaptiveMagnitude, BadBoundsNameTheFlagAndCreateNothing) {
   const fs::path dir = s.path / "none";
   expect_one_line_error(run_cli(train(dir, "--adaptive-magnitude --magnitude-min 0")), 2,
                         "--magnitude-min must be finite and > 0, got 0");
-  expect_one_line_error(run_cli(train(dir, "--magnitude-max 0.1")), 2, "--magnitude-max must be in [0.3, 1000000], got 0.1");
+  expect_one_line_error(run_cli(train(dir, "--magnitude-max 0.1")), 2, "--magnitude-max must be in [1, 1000000], got 0.1");
   expect_one_line_error(run_cli(train(dir, "--magnitude-min 2 --magnitude-max 1")), 2,
                         "--magnitude-max must be in [2, 1000000], got 1");
   // The starting magnitude must lie inside the bounds when it adapts (only then).
   expect_one_line_error(run_cli(train(dir, "--adaptive-magnitude --mutation-magnitude 50")), 2,
-                        "--mutation-magnitude must be in [0.3, 30], got 50");
+                        "--mutation-magnitude must be in [1, 9], got 50");
   expect_one_line_error(run_cli(compare(dir, "--anv1-magnitude-min -1")), 2,
                         "--anv1-magnitude-min must be finite and > 0, got -1");
   expect_one_line_error(run_cli(compare(dir, "--anv1-magnitude-max 1e7")), 2,
-                        "--anv1-magnitude-max must be in [0.3, 1000000], got ");
+                        "--anv1-magnitude-max must be in [1, 1000000], got ");
   expect_one_line_error(run_cli(compare(dir, "--anv1-adaptive-magnitude --anv1-mutation-magnitude 0.1")), 2,
-                        "--anv1-mutation-magnitude must be in [0.3, 30], got 0.1");
+                        "--anv1-mutation-magnitude must be in [1, 9], got 0.1");
   EXPECT_FALSE(fs::exists(dir));
   expect_help_states("flappy train", "--magnitude-min", "must be finite and > 0");
-  expect_help_states("flappy train", "--magnitude-max", "must be in [0.3, 1000000]");
+  expect_help_states("flappy train", "--magnitude-max", "must be in [1, 1000000]");
   expect_help_states("flappy compare", "--anv1-magnitude-min", "must be finite and > 0");
-  expect_help_states("flappy compare", "--anv1-magnitude-max", "must be in [0.3, 1000000]");
+  expect_help_states("flappy compare", "--anv1-magnitude-max", "must be in [1, 1000000]");
 }
 
 TEST(AdaptiveMagnitude, TrainRecordsItResumesExactlyAndAddsTheColumnOnlyWhenOn) {
@@ -92,13 +92,13 @@ TEST(AdaptiveMagnitude, ResumeRefusesAConflictingSetting) {
   const std::string before = tree_hash(dir), resume = "flappy train --resume '" + dir.string() + "' ";
   expect_one_line_error(run_cli(resume + "--adaptive-magnitude"), 2,
                         "--adaptive-magnitude true conflicts with the run");
-  expect_one_line_error(run_cli(resume + "--magnitude-max 10"), 2, "started with magnitude_max = 30");
+  expect_one_line_error(run_cli(resume + "--magnitude-max 10"), 2, "started with magnitude_max = 9");
   EXPECT_EQ(tree_hash(dir), before);
   const fs::path cmp = s.path / "cmp";
   ASSERT_EQ(run_cli(compare(cmp, "--anv1-adaptive-magnitude")).code, 0);
   const std::string cmp_before = tree_hash(cmp);
-  expect_one_line_error(run_cli("flappy compare --resume '" + cmp.string() + "' --anv1-magnitude-min 1"), 2,
-                        "started with anv1_magnitude_min = 0.3");
+  expect_one_line_error(run_cli("flappy compare --resume '" + cmp.string() + "' --anv1-magnitude-min 2"), 2,
+                        "started with anv1_magnitude_min = 1");
   EXPECT_EQ(tree_hash(cmp), cmp_before);
 }
 

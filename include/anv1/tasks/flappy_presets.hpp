@@ -26,10 +26,10 @@ inline constexpr int kFlappyRoyalFamily = 4;
 /// generation: U(-1, 1) / 0.5: 26 of 40, U(-3, 3) / 0.3: 18, U(-30, 30) / 3: 15 (the baseline: ~80 of 100).
 inline constexpr double kFlappyAnv1InitScale = 30.0;
 inline constexpr double kFlappyAnv1MutationMagnitude = 3.0;
-/// Bounds of the adaptive magnitude (`--adaptive-magnitude`, off by default) on Flappy: a tenth and ten
-/// times the constant 3. Chosen on seeds 2001-2010 only (README, "Adaptive mutation magnitude").
-inline constexpr double kFlappyMagnitudeMin = 0.3;
-inline constexpr double kFlappyMagnitudeMax = 30.0;
+/// Bounds of the adaptive magnitude (`--adaptive-magnitude`, off by default) on Flappy, chosen on seeds
+/// 2001-2010 only, against [0.3, 30] (README, "Adaptive mutation magnitude").
+inline constexpr double kFlappyMagnitudeMin = 1.0;
+inline constexpr double kFlappyMagnitudeMax = 9.0;
 
 /// The adaptive magnitude as the CLI runs it: the 1/5th rule with its library factors, or off.
 inline MagnitudeConfig flappy_magnitude_config(bool adaptive, double min = kFlappyMagnitudeMin,
