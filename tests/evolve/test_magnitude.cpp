@@ -272,7 +272,8 @@ TEST(Anv1AdaptiveMagnitude, ResumedRunEqualsUninterruptedRun) {
   });
   full.run();
   // The run exercised the rule: the magnitude moved.
-  EXPECT_NE(*std::max_element(magnitudes.begin(), magnitudes.end()), 0.5);
+  EXPECT_LT(*std::min_element(magnitudes.begin(), magnitudes.end()),
+            *std::max_element(magnitudes.begin(), magnitudes.end()));
 
   Anv1Strategy s2(c, MlpShape({3, 8, 1}), 9);
   NoisyBowl t2;
