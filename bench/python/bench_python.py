@@ -8,7 +8,7 @@
   the same 50 birds (flappy_throughput --write-population), the same games (seed 7, generations 0..15,
   4000-frame cap). The machine is shared, so the two alternate in rounds and the medians are compared.
 
-    python bench/python/bench_python.py --bench-dir build-py/bench [--seconds 2] [--out FILE]
+    python bench/python/bench_python.py --bench-dir build/bench [--seconds 2] [--out FILE]
 """
 from __future__ import annotations
 
@@ -102,7 +102,7 @@ def flappy(bench_dir: Path, seconds: float, rounds: int) -> dict:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--bench-dir", default="build-py/bench", help="the build's bench/ (bench_evolve, flappy_throughput)")
+    ap.add_argument("--bench-dir", default="build/bench", help="the build's bench/ (bench_evolve, flappy_throughput)")
     ap.add_argument("--seconds", type=float, default=2.0, help="seconds per measurement and round")
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--out", help="write the JSON here instead of stdout")
