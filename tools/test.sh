@@ -44,7 +44,7 @@ if [ "${ANV1_SKIP_ASAN:-0}" != 1 ]; then
   export LSAN_OPTIONS="suppressions=$root/tools/lsan.supp:print_suppressions=0"
   export ASAN_OPTIONS="detect_odr_violation=0:abort_on_error=0"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-  # nosanitize: among others the MPI tests (label mpi), left to the Release pass above, since
-  # LeakSanitizer would report Open MPI's own allocations.
-  ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 900 -LE "nosanitize"
+  # The MPI tests (label mpi) stay in the Release pass above: LeakSanitizer would report Open MPI's own
+  # allocations. Both labels are named, since gtest_discover_tests keeps only the first of a label list.
+  ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 900 -LE "nosanitize|mpi"
 fi
