@@ -200,12 +200,8 @@ TEST(Evolution, ARunFromASavedStrategyContinuesTheUninterruptedRun) {
 
   Anv1Strategy s2({}, MlpShape({3, 8, 1}), 9);
   ToyTask t2;
-  for (int g = 0; g < 4; ++g) {
-    EvalContext ctx{cfg.seed, g, nullptr};
-    ThreadPool pool(1);
-    ctx.pool = &pool;
-    s2.tell(t2.evaluate(s2.ask(), ctx).fitness);
-  }
+  ThreadPool pool(1);
+  for (int g = 0; g < 4; ++g) s2.tell(t2.evaluate(s2.ask(), EvalContext{cfg.seed, g, &pool}).fitness);
   s2.save(scratch.path / "state");
 
   Anv1Strategy s3({}, MlpShape({3, 8, 1}), 9);

@@ -41,6 +41,13 @@ Population mixed_population(const MlpShape& s, int n, std::uint64_t seed) {
   return p;
 }
 
+// The columns of `p` as play_flappy takes them.
+std::vector<const float*> genome_pointers(const Population& p) {
+  std::vector<const float*> g;
+  for (Eigen::Index i = 0; i < p.cols(); ++i) g.push_back(p.col(i).data());
+  return g;
+}
+
 TEST(FlappyTask, RejectsPoliciesOfTheWrongShape) {
   EXPECT_THROW(FlappyTask(FlappyConfig{}, MlpShape({4, 7, 1})), std::invalid_argument);
   EXPECT_THROW(FlappyTask(FlappyConfig{}, MlpShape({3, 7, 2})), std::invalid_argument);
@@ -124,9 +131,7 @@ TEST(FlappyTask, AnySplitOfAGenerationCombinesToItsEvaluation) {
   EXPECT_EQ(split.fitness, whole.fitness);
   EXPECT_EQ(split.metrics, whole.metrics);
   // The metrics are the game's: its length and its bird-frames, with all birds in one game.
-  std::vector<const float*> g;
-  for (int i = 0; i < n; ++i) g.push_back(p.col(i).data());
-  const FlappyOutcome game = play_flappy(c, s, g, FlappyTask::pipe_seed(23, 3));
+  const FlappyOutcome game = play_flappy(c, s, genome_pointers(p), FlappyTask::pipe_seed(23, 3));
   EXPECT_EQ(split.metrics[2], std::make_pair(std::string("frames"), static_cast<double>(game.frames_played)));
   EXPECT_EQ(split.metrics[3], std::make_pair(std::string("bird_frames"), static_cast<double>(game.bird_frames)));
   EXPECT_THROW(t.combine(records, n - 1), std::invalid_argument);
@@ -139,8 +144,7 @@ TEST(FlappyTask, PopulationPlayKeepsPopulationOrderAndMatchesEvaluate) {
   c.max_frames = 2000;
   MlpShape s({3, 50, 1});
   Population p = mixed_population(s, 11, 4);
-  std::vector<const float*> all;
-  for (int i = 0; i < p.cols(); ++i) all.push_back(p.col(i).data());
+  const std::vector<const float*> all = genome_pointers(p);
   const std::uint64_t seed = FlappyTask::pipe_seed(5, 2);
   const FlappyOutcome one_game = play_flappy(c, s, all, seed);
   ThreadPool three(3);
@@ -184,8 +188,7 @@ TEST(FlappyTask, GoldenTrajectoryHashOfAFixedPopulation) {
   c.max_frames = 3000;
   MlpShape s({3, 7, 1});
   Population p = mixed_population(s, 9, 4);
-  std::vector<const float*> g;
-  for (int i = 0; i < p.cols(); ++i) g.push_back(p.col(i).data());
+  const std::vector<const float*> g = genome_pointers(p);
   std::uint64_t h = fnv1a64("", 0);
   int frames = 0;
   FlappyOutcome out = play_flappy(c, s, g, 1234, [&](const FlappyGame& game) {
