@@ -9,6 +9,7 @@
 #include "anv1/nao/nao_head.hpp"
 #include "anv1/nao_sim/head_world_backend.hpp"
 #include "anv1/nao_sim/sim_server.hpp"
+#include "support/loopback_sim.hpp"
 
 using namespace anv1::nao;
 
@@ -17,9 +18,7 @@ TEST(HeadWorldSim, NaoHeadCentresTheObjectThroughTheProtocol) {
   cfg.width = 320;  // cheaper than VGA for a test; the geometry (4:3, the spec's vertical FOV) is the same
   cfg.height = 240;
   HeadWorldBackend backend(cfg);
-  SimServerConfig sc;
-  sc.listen = "tcp://127.0.0.1:0";
-  SimServer server(backend, sc);
+  SimServer server(backend, anv1::test::loopback());
   server.start();
   NaoHeadConfig hc;
   hc.camera.resolution = Resolution::QQVGA;  // 160x120, box-filtered from 320x240
@@ -53,9 +52,7 @@ TEST(HeadWorldSim, HeadPitchMovesTheSimulatedCameraThroughTheProtocol) {
   cfg.width = 320;
   cfg.height = 240;
   HeadWorldBackend backend(cfg);
-  SimServerConfig sc;
-  sc.listen = "tcp://127.0.0.1:0";
-  SimServer server(backend, sc);
+  SimServer server(backend, anv1::test::loopback());
   server.start();
   NaoHeadConfig hc;
   hc.camera.resolution = Resolution::QQVGA;
@@ -92,9 +89,7 @@ TEST(HeadWorldSim, AOneDofNaoHeadRefusesPitchCommands) {
   cfg.width = 160;
   cfg.height = 120;
   HeadWorldBackend backend(cfg);
-  SimServerConfig sc;
-  sc.listen = "tcp://127.0.0.1:0";
-  SimServer server(backend, sc);
+  SimServer server(backend, anv1::test::loopback());
   server.start();
   NaoHeadConfig hc;
   hc.camera.resolution = Resolution::QQVGA;

@@ -24,17 +24,14 @@
 #include "anv1/nao/transport.hpp"
 #include "anv1/nao_sim/kinematic_backend.hpp"
 #include "anv1/nao_sim/sim_server.hpp"
+#include "support/loopback_sim.hpp"
 
 using namespace anv1::nao;
 using namespace std::chrono_literals;
 
 namespace {
 
-SimServerConfig loopback() {
-  SimServerConfig c;
-  c.listen = "tcp://127.0.0.1:0";
-  return c;
-}
+using anv1::test::loopback;
 
 std::string config_error(const SimServerConfig& c) {
   try {

@@ -17,17 +17,14 @@
 #include "anv1/nao_sim/head_world_backend.hpp"
 #include "anv1/nao_sim/kinematic_backend.hpp"
 #include "anv1/nao_sim/sim_server.hpp"
+#include "support/loopback_sim.hpp"
 
 using namespace anv1::nao;
 using namespace std::chrono_literals;
 
 namespace {
 
-SimServerConfig loopback() {
-  SimServerConfig c;
-  c.listen = "tcp://127.0.0.1:0";
-  return c;
-}
+using anv1::test::loopback;
 
 struct SimFixture : ::testing::Test {
   KinematicBackend backend{0.3};
