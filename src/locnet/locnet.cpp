@@ -69,6 +69,13 @@ std::mutex& threads_mutex() {
   return m;
 }
 
+// OpenCV's model importers share state and have been seen to race when two threads import at once
+// (opencv/opencv#15757, readNetFromCaffe); imports are rare (one per worker), so they take turns.
+std::mutex& import_mutex() {
+  static std::mutex m;
+  return m;
+}
+
 }  // namespace
 
 ModelCard read_card(const std::filesystem::path& card_path) {
@@ -156,6 +163,7 @@ struct LocNet::Impl {
       : config(std::move(cfg)), card(std::move(c)), bytes(std::move(b)) {
     const std::string where = "model '" + card.model_path.string() + "'";
     try {
+      std::lock_guard<std::mutex> lock(import_mutex());
       net = cv::dnn::readNetFromONNX(bytes->data(), bytes->size());
     } catch (const cv::Exception& e) {
       throw ModelError(where + " is not a readable ONNX network: " + e.msg);

@@ -196,6 +196,10 @@ void CenterTask::evaluate_subset(const Population& genomes, const std::vector<in
   };
   // Each pool thread needs a worker of its own; with fewer workers (one physical robot) run in turn.
   if (ctx.pool && ctx.pool->size() > 1 && max_workers_ >= ctx.pool->size()) {
+    // Every worker exists before any episode runs: building one (a GL context, a LocNet import) while
+    // another thread renders or runs a forward pass is not documented as safe by MuJoCo's GL loader
+    // or OpenCV's importers, and a run crashed once that way on a loaded machine.
+    make_workers(ctx.pool->size());
     ctx.pool->parallel_for_worker(n, one);
   } else {
     for (int k = 0; k < n; ++k) one(k, 0);
@@ -228,8 +232,12 @@ std::function<bool(const Evaluation&)> stop_when_at_max(int count) {
   };
 }
 
-bool CenterTask::prepare(int count) {
+void CenterTask::make_workers(int count) {
   for (int i = 0; i < std::max(1, std::min(count, max_workers_)); ++i) worker(i);
+}
+
+bool CenterTask::prepare(int count) {
+  make_workers(count);
   return worker(0).robot->ground_truth().has_value();
 }
 

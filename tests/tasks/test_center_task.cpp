@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <mutex>
 
 #include "anv1/core/validate.hpp"
 #include "anv1/env/head_world.hpp"
@@ -269,6 +271,45 @@ TEST(CenterTask, AnySplitOfAGenerationCombinesToItsEvaluation) {
   EXPECT_EQ(split.fitness, whole.fitness);
   EXPECT_EQ(split.metrics, whole.metrics);
   ASSERT_EQ(whole.metrics.size(), 2u);  // at_max and perception_accuracy (the simulator knows the truth)
+}
+
+// Building a worker (a GL context, a LocNet import) while another thread runs an episode is what
+// crashed a loaded CI run: every pool thread's worker is made before the first episode starts.
+TEST(CenterTask, EveryWorkerIsMadeBeforeTheFirstEpisode) {
+  struct CountingHead : FakeHead {
+    std::atomic<int>* made;
+    std::vector<int>* seen;
+    std::mutex* m;
+    void reset(StartSide s, std::uint64_t seed) override {
+      std::lock_guard<std::mutex> lk(*m);
+      seen->push_back(made->load());
+      FakeHead::reset(s, seed);
+    }
+  };
+  std::atomic<int> made{0};
+  std::vector<int> seen;
+  std::mutex m;
+  CenterConfig c;
+  c.perception = Perception::Oracle;
+  CenterTask task(
+      c,
+      [&] {
+        auto h = std::make_unique<CountingHead>();
+        h->made = &made;
+        h->seen = &seen;
+        h->m = &m;
+        ++made;
+        return CenterWorker{std::move(h), {}};
+      },
+      3);
+  Anv1Config ac;
+  ac.population = 12;
+  Anv1Strategy s(ac, c.shape(), 1);
+  ThreadPool pool(3);
+  task.evaluate(s.ask(), EvalContext{1, 0, &pool});
+  EXPECT_EQ(made.load(), 3);
+  ASSERT_EQ(seen.size(), 12u);
+  for (int n : seen) EXPECT_EQ(n, 3);
 }
 
 TEST(CenterTaskSim, OracleRunConvergesInTheSimulator) {

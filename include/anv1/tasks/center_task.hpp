@@ -158,6 +158,8 @@ class CenterTask : public PartitionedTask {
  private:
   EpisodeTrace run(CenterWorker& w, const Genome& genome, StartSide start, int steps, std::uint64_t seed) const;
   CenterWorker& worker(int index);
+  /// Makes workers 0..count-1 (at most max_workers) that do not exist yet, one after another.
+  void make_workers(int count);
 
   CenterConfig config_;
   RewardFn reward_;  // unscaled: kFullStepReward for a correct action
