@@ -254,8 +254,8 @@ nlohmann::json run_center(const CenterOptions& given) {
   } catch (const nao::InterruptedError&) {
     throw CenterInterrupted("interrupted while connecting to " + o.robot + "; nothing was written");
   }
-  if (!has_truth && (tc.perception == Perception::Oracle || tc.judge == Judge::Truth))
-    throw UsageError("--perception oracle and --judge truth need a robot with ground truth (--robot sim, or "
+  if (!has_truth && (tc.perception == Perception::Oracle || tc.judge == Judge::Truth || tc.judge == Judge::Effect))
+    throw UsageError("--perception oracle and --judge truth or effect need a robot with ground truth (--robot sim, or "
                      "`anv1 nao sim`); " + o.robot + " has none");
   nlohmann::json config = o;
   config["command"] = "center";
@@ -389,7 +389,8 @@ void setup_center(CLI::App& root) {
       ->capture_default_str();
   add_enum_option(*c, "--perception", o->perception, "locnet (the camera through LocNet) or oracle (sim ground truth)");
   add_enum_option(*c, "--judge", o->judge,
-                  "Reward judged on: auto (ground truth in the sim, perception on a robot), perceived, truth");
+                  "Reward judged on: auto (ground truth in the sim, perception on a robot), perceived, truth, or effect "
+                  "(the action's effect on the object's place in the image; needs ground truth)");
   add_enum_option(*c, "--reward", o->reward, "center (the paper) or left-third (another behaviour)");
   c->add_option("--model", o->model, "LocNet model card (default: the shipped models/locnet.json)");
   c->add_option("--image-size", o->image_size,

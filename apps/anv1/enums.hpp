@@ -32,7 +32,8 @@ NLOHMANN_JSON_SERIALIZE_ENUM(Perception, {{Perception::LocNet, perception_name(P
                                           {Perception::Oracle, perception_name(Perception::Oracle)}})
 NLOHMANN_JSON_SERIALIZE_ENUM(Judge, {{Judge::Auto, judge_name(Judge::Auto)},
                                      {Judge::Perceived, judge_name(Judge::Perceived)},
-                                     {Judge::Truth, judge_name(Judge::Truth)}})
+                                     {Judge::Truth, judge_name(Judge::Truth)},
+                                     {Judge::Effect, judge_name(Judge::Effect)}})
 NLOHMANN_JSON_SERIALIZE_ENUM(Reward, {{Reward::Center, reward_name(Reward::Center)},
                                       {Reward::LeftThird, reward_name(Reward::LeftThird)}})
 // The baseline's crossover: "aliased" is the original code as written.
@@ -65,7 +66,7 @@ struct EnumNames<Perception> {
 };
 template <>
 struct EnumNames<Judge> {
-  static constexpr Judge values[] = {Judge::Auto, Judge::Perceived, Judge::Truth};
+  static constexpr Judge values[] = {Judge::Auto, Judge::Perceived, Judge::Truth, Judge::Effect};
 };
 template <>
 struct EnumNames<Reward> {

@@ -22,10 +22,17 @@ struct Series {
   Rgb color{31, 119, 180};
 };
 
+/// A vertical dashed line across a line chart at x, labelled at its top (e.g. where a world changed).
+struct Marker {
+  double x = 0;
+  std::string label;
+};
+
 /// A line chart.
 struct LineChart {
   std::string title, xlabel, ylabel;
   std::vector<Series> series;
+  std::vector<Marker> markers;  ///< drawn under the lines; each x also widens the x range to hold it
   int width = 900, height = 540;
   bool log_y = false;  ///< logarithmic y axis (values <= 0 are clipped)
 };

@@ -136,6 +136,10 @@ void save(const LineChart& c, const std::string& path) {
       y1 = std::max(y1, ty(std::max(hi, s.y[i])));
     }
   }
+  for (const Marker& m : c.markers) {
+    if (!std::isfinite(m.x)) throw std::invalid_argument("LineChart: marker '" + m.label + "' has a non-finite x");
+    if (std::isfinite(x0)) x0 = std::min(x0, m.x), x1 = std::max(x1, m.x);
+  }
   if (!std::isfinite(x0)) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
   if (x1 <= x0) x1 = x0 + 1;
   if (!c.log_y) y0 = std::min(y0, 0.0);
@@ -153,6 +157,13 @@ void save(const LineChart& c, const std::string& path) {
     if (poly.size() >= 3) cv::fillPoly(overlay, std::vector<std::vector<cv::Point>>{poly}, bgr(s.color), cv::LINE_AA);
   }
   cv::addWeighted(overlay, 0.25, img, 0.75, 0, img);
+  for (std::size_t k = 0; k < c.markers.size(); ++k) {
+    const int px = f.map(c.markers[k].x, f.y0).x;
+    for (int y = f.area.y; y < f.area.y + f.area.height; y += 10)
+      cv::line(img, {px, y}, {px, std::min(y + 5, f.area.y + f.area.height)}, kInk, 1);
+    // Labels alternate between two heights so that close markers stay readable.
+    text(img, c.markers[k].label, {px + 3, f.area.y + 14 + static_cast<int>(k % 2) * 14}, 0.4);
+  }
   for (const auto& s : c.series)
     for (std::size_t i = 1; i < s.x.size(); ++i)
       cv::line(img, f.map(s.x[i - 1], s.y[i - 1]), f.map(s.x[i], s.y[i]), bgr(s.color), 2, cv::LINE_AA);

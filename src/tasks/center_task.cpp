@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "anv1/core/rng.hpp"
@@ -20,13 +22,15 @@ Judge parse_judge(const std::string& s) {
   if (s == "auto") return Judge::Auto;
   if (s == "perceived") return Judge::Perceived;
   if (s == "truth") return Judge::Truth;
-  throw std::invalid_argument("judge must be auto, perceived or truth, got '" + s + "'");
+  if (s == "effect") return Judge::Effect;
+  throw std::invalid_argument("judge must be auto, perceived, truth or effect, got '" + s + "'");
 }
 const char* judge_name(Judge j) {
   switch (j) {
     case Judge::Auto: return "auto";
     case Judge::Perceived: return "perceived";
     case Judge::Truth: return "truth";
+    case Judge::Effect: return "effect";
   }
   return "?";
 }
@@ -77,6 +81,26 @@ RewardFn reward_function(Reward r) {
   throw std::invalid_argument("reward_function: no reward " + std::to_string(static_cast<int>(r)));
 }
 
+GoalRegion goal_region(Reward goal, int dof) {
+  constexpr double kThird = 1.0 / 3.0;
+  if (goal == Reward::LeftThird) return {0.0, kThird, kThird, 2 * kThird, dof == 2};
+  return {kThird, 2 * kThird, kThird, 2 * kThird, dof == 2};
+}
+
+double goal_distance(const GoalRegion& region, const GroundTruth& where) {
+  auto off = [](double x, double lo, double hi) { return std::max({lo - x, 0.0, x - hi}); };
+  const double du = off(where.u, region.u_lo, region.u_hi);
+  const double dv = region.use_v ? off(where.v, region.v_lo, region.v_hi) : 0.0;
+  return std::hypot(du, dv);
+}
+
+double reward_by_effect(const GoalRegion& region, const GroundTruth& before, const GroundTruth& after) {
+  if (before.cell == Cell::None || after.cell == Cell::None) return 0.0;
+  const double d0 = goal_distance(region, before), d1 = goal_distance(region, after);
+  const bool held = d0 == 0.0 && d1 == 0.0;
+  return held || d1 <= d0 - kEffectProgress ? kFullStepReward : 0.0;
+}
+
 HeadCommand best_action(const RewardFn& reward, Cell cell) {
   HeadCommand best = HeadCommand::NoMovement;
   double best_r = reward(cell, best);
@@ -92,12 +116,18 @@ void CenterConfig::validate() const {
   require(reward == Reward::Center || reward == Reward::LeftThird, "CenterConfig.reward", "center or left-third",
           std::to_string(static_cast<int>(reward)));
   require_in("CenterConfig.dof", dof, 1, 2);
-  require(is_start_side(start), "CenterConfig.start", "one of the 9 starts", std::to_string(static_cast<int>(start)));
-  if (dof == 1)
-    require(is_middle_row(start), "CenterConfig.start", "left, center or right with dof 1 (the others need dof 2)",
-            std::string("'") + start_side_name(start) + "'");
-  else
-    require(reward == Reward::Center, "CenterConfig.reward", "center with dof 2", reward_name(reward));
+  require(judge == Judge::Auto || judge == Judge::Perceived || judge == Judge::Truth || judge == Judge::Effect,
+          "CenterConfig.judge", "auto, perceived, truth or effect", std::to_string(static_cast<int>(judge)));
+  require(starts.size() <= static_cast<std::size_t>(kNumStartSides), "CenterConfig.starts",
+          "at most " + std::to_string(kNumStartSides) + " starts", std::to_string(starts.size()));
+  for (StartSide s : start_list()) {
+    const std::string field = starts.empty() ? "CenterConfig.start" : "CenterConfig.starts";
+    require(is_start_side(s), field, "one of the 9 starts", std::to_string(static_cast<int>(s)));
+    if (dof == 1)
+      require(is_middle_row(s), field, "left, center or right with dof 1 (the others need dof 2)",
+              std::string("'") + start_side_name(s) + "'");
+  }
+  if (dof == 2) require(reward == Reward::Center, "CenterConfig.reward", "center with dof 2", reward_name(reward));
 }
 
 MlpShape CenterConfig::shape() const {
@@ -110,6 +140,7 @@ CenterTask::CenterTask(CenterConfig config, WorkerFactory make_worker, int max_w
   if (!make_worker_) throw std::invalid_argument("CenterTask: a worker factory is required");
   if (max_workers_ < 1) throw std::invalid_argument("CenterTask: max_workers must be >= 1");
   reward_ = config_.dof == 2 ? RewardFn(reward_center_2dof) : reward_function(config_.reward);
+  starts_ = config_.start_list();
   scale_ = config_.step_reward / kFullStepReward;
 }
 
@@ -138,8 +169,9 @@ EpisodeTrace CenterTask::run(CenterWorker& w, const Genome& genome, StartSide st
   EpisodeTrace t;
   w.robot->reset(start, seed);
   Eigen::VectorXf input(kNumCells), out(head_command_count(config_.dof));
+  const GoalRegion goal = goal_region(config_.reward, config_.dof);
+  std::optional<GroundTruth> truth = w.robot->ground_truth();  // before each step: the last one's after
   for (int s = 0; s < steps; ++s) {
-    auto truth = w.robot->ground_truth();
     if (config_.perception == Perception::Oracle) {
       if (!truth) throw std::runtime_error("oracle perception needs a simulator's ground truth; this robot has none");
       input.setZero();
@@ -152,20 +184,25 @@ EpisodeTrace CenterTask::run(CenterWorker& w, const Genome& genome, StartSide st
     net.forward(genome, input, out);
     const auto action = static_cast<HeadCommand>(argmax(out));
     Cell judged = perceived;
-    if (config_.judge == Judge::Truth && !truth)
-      throw std::runtime_error("judging by ground truth needs a simulator; this robot has none");
+    if ((config_.judge == Judge::Truth || config_.judge == Judge::Effect) && !truth)
+      throw std::runtime_error(std::string("judging by ") +
+                               (config_.judge == Judge::Truth ? "ground truth" : "effect") +
+                               " needs a simulator; this robot has none");
     if (config_.judge != Judge::Perceived && truth) judged = truth->cell;
-    const double paid = reward_(judged, action);
-    t.fitness += scale_ * paid;
-    t.correct += paid == kFullStepReward;
     t.perceived.push_back(perceived);
     t.truth.push_back(truth ? truth->cell : Cell::None);
     t.actions.push_back(action);
     w.robot->apply(action);
+    std::optional<GroundTruth> after = w.robot->ground_truth();
+    if (config_.judge == Judge::Effect && !after)
+      throw std::runtime_error("judging by effect needs a simulator; this robot has none");
+    const double paid = config_.judge == Judge::Effect ? reward_by_effect(goal, *truth, *after) : reward_(judged, action);
+    t.fitness += scale_ * paid;
+    t.correct += paid == kFullStepReward;
+    truth = after;
   }
-  auto end = w.robot->ground_truth();
-  t.has_truth = end.has_value();
-  t.final_truth = end ? end->cell : Cell::None;
+  t.has_truth = truth.has_value();
+  t.final_truth = truth ? truth->cell : Cell::None;
   t.final_yaw = w.robot->yaw();
   if (config_.dof == 2) t.final_pitch = w.robot->pitch();  // 1-DOF: no extra call on a robot's wire
   return t;
@@ -181,16 +218,22 @@ void CenterTask::evaluate_subset(const Population& genomes, const std::vector<in
     const int i = individuals[static_cast<std::size_t>(k)];
     const std::uint64_t seed =
         derive_seed(ctx.seed, {static_cast<std::uint64_t>(ctx.generation), static_cast<std::uint64_t>(i)});
-    const EpisodeTrace t = run(worker(worker_index), genomes.col(k), config_.start, config_.episodes, seed);
+    double fitness = 0;
+    bool at_max = true;
     int seen = 0, right = 0;
-    if (t.has_truth)  // a robot has nothing to score perception against
-      for (std::size_t s = 0; s < t.perceived.size(); ++s) {
-        ++seen;
-        right += t.perceived[s] == t.truth[s];
-      }
+    for (StartSide start : starts_) {
+      const EpisodeTrace t = run(worker(worker_index), genomes.col(k), start, config_.episodes, seed);
+      fitness += t.fitness;
+      at_max = at_max && t.at_max();
+      if (t.has_truth)  // a robot has nothing to score perception against
+        for (std::size_t s = 0; s < t.perceived.size(); ++s) {
+          ++seen;
+          right += t.perceived[s] == t.truth[s];
+        }
+    }
     double* r = records + static_cast<std::size_t>(k) * 4;
-    r[0] = t.fitness;
-    r[1] = t.at_max() ? 1 : 0;
+    r[0] = fitness;
+    r[1] = at_max ? 1 : 0;
     r[2] = seen;
     r[3] = right;
   };

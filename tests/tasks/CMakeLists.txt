@@ -1,6 +1,13 @@
 anv1_add_test(test_center_task SOURCES test_center_task.cpp test_center_task_2dof.cpp LIBS anv1::tasks anv1::head anv1::locnet LABELS tasks)
 target_compile_definitions(test_center_task PRIVATE ANV1_MODEL_CARD="${PROJECT_SOURCE_DIR}/models/locnet.json")
+anv1_add_test(test_world_change SOURCES test_world_change.cpp LIBS anv1::tasks LABELS tasks)
 if(TARGET anv1_cli)
   add_test(NAME center_over_nao_sim COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/center_over_nao_sim.sh $<TARGET_FILE:anv1_cli>)
   set_tests_properties(center_over_nao_sim PROPERTIES LABELS "tasks;cli;slow" TIMEOUT 500)
 endif()
+# The lifelong schedule file (the CLI's own source file, as the compare statistics' test does).
+anv1_add_test(test_lifelong_schedule
+  SOURCES test_lifelong_schedule.cpp ${PROJECT_SOURCE_DIR}/apps/anv1/lifelong_schedule.cpp
+  LIBS anv1::tasks anv1::head CLI11::CLI11 nlohmann_json::nlohmann_json
+  LABELS tasks)
+target_include_directories(test_lifelong_schedule PRIVATE ${PROJECT_SOURCE_DIR}/apps/anv1)

@@ -40,13 +40,17 @@ enum class Perception {
 Perception parse_perception(const std::string& s);
 const char* perception_name(Perception p);
 
-/// Which cell a step's reward is judged on.
+/// What a step's reward is judged on.
 enum class Judge {
   Auto,       ///< Truth where the robot has ground truth, else Perceived
   Perceived,  ///< the perceived class (argmax of the input vector), as on a robot
-  Truth       ///< the simulator's ground-truth cell
+  Truth,      ///< the simulator's ground-truth cell
+  /// The action's effect in the world, never its name (reward_by_effect on the ground truth before
+  /// and after it): what a world whose camera or motor changed still judges correctly. Needs a
+  /// simulator.
+  Effect
 };
-/// "auto" | "perceived" | "truth".
+/// "auto" | "perceived" | "truth" | "effect".
 Judge parse_judge(const std::string& s);
 const char* judge_name(Judge j);
 
@@ -67,6 +71,11 @@ double reward_center_2dof(Cell cell, HeadCommand action);
 /// left column -> No Movement, centre or right column -> Move Right (the object drifts left in view).
 double reward_left_third(Cell cell, HeadCommand action);
 
+/// How much nearer the goal region (fraction of the image side) the object must end for an action to
+/// count as moving it toward the goal: a tenth of a 10 deg head step, so that a No Movement whose
+/// servo settles a little never pays as a move.
+inline constexpr double kEffectProgress = 0.02;
+
 /// Which behaviour the reward asks for.
 enum class Reward {
   Center,    ///< reward_center (the paper)
@@ -77,6 +86,19 @@ Reward parse_reward(const std::string& s);
 const char* reward_name(Reward r);
 /// The reward function of `r`; throws std::invalid_argument for a value outside the enum.
 RewardFn reward_function(Reward r);
+/// The goal region of `goal` in normalised image coordinates: u (and with dof 2, v) in [lo, hi].
+/// Center: the middle third (the centre column; with dof 2 the centre cell); LeftThird: u in [0, 1/3].
+struct GoalRegion {
+  double u_lo, u_hi, v_lo, v_hi;
+  bool use_v;
+};
+GoalRegion goal_region(Reward goal, int dof);
+/// Distance of the object's projected centre from the region (0 inside), in image fractions.
+double goal_distance(const GoalRegion& region, const GroundTruth& where);
+/// Judge::Effect's reward for one action: kFullStepReward when the object is in view before and after
+/// it and either ends at least kEffectProgress nearer the goal region, or was inside it and stays
+/// inside; 0 otherwise.
+double reward_by_effect(const GoalRegion& region, const GroundTruth& before, const GroundTruth& after);
 /// The action a reward pays most for in `cell` (NoMovement when all pay the same, e.g. for None).
 HeadCommand best_action(const RewardFn& reward, Cell cell);
 
@@ -91,6 +113,10 @@ struct CenterWorker {
 struct CenterConfig {
   /// Where the object starts: a middle-row start (left, center, right) with dof 1, any of the 9 with dof 2.
   StartSide start = StartSide::Left;
+  /// When not empty, each individual runs one episode from each of these starts (replacing `start`),
+  /// with the same reset seed; its fitness is their sum, and it is at the maximum when every step of
+  /// every episode is correct. The same rule as `start` for each.
+  std::vector<StartSide> starts;
   /// Controlled joints, 1..2: 1 HeadYaw (the paper: 3 actions, reward), 2 HeadYaw and HeadPitch (5
   /// actions, reward_center_2dof; needs Reward::Center).
   int dof = 1;
@@ -107,7 +133,9 @@ struct CenterConfig {
   MlpShape shape() const;
   /// Highest fitness an individual can score (episodes x step_reward). A sum of scaled rewards may
   /// round below it (5 x 13.7 < 68.5): count EpisodeTrace::correct to know who reached it.
-  double max_fitness() const { return episodes * step_reward; }
+  double max_fitness() const { return episodes * step_reward * static_cast<double>(start_list().size()); }
+  /// `starts`, or {start} when it is empty.
+  std::vector<StartSide> start_list() const { return starts.empty() ? std::vector<StartSide>{start} : starts; }
 };
 
 /// What one individual did, step by step.
@@ -164,6 +192,7 @@ class CenterTask : public PartitionedTask {
   CenterConfig config_;
   RewardFn reward_;  // unscaled: kFullStepReward for a correct action
   double scale_ = 1;  // step_reward / kFullStepReward
+  std::vector<StartSide> starts_;  // config_.start_list()
   WorkerFactory make_worker_;
   int max_workers_;
   std::vector<std::unique_ptr<CenterWorker>> workers_;
