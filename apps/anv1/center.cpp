@@ -103,7 +103,7 @@ Workers make_workers(const CenterOptions& o, int threads, const std::atomic<bool
   Workers w;
   std::shared_ptr<locnet::LocNet> base;
   if (o.perception == Perception::LocNet) {
-    w.model_card = o.model.empty() ? default_model_file("locnet.json").string() : o.model;
+    w.model_card = model_card_or_default(o.model).string();
     locnet::LocNetConfig lc;
     lc.card = w.model_card;
     lc.threads = 1;  // parallelism comes from the workers, one LocNet each

@@ -302,7 +302,7 @@ nlohmann::json run_lifelong(const LifelongOptions& given) {
   std::shared_ptr<locnet::LocNet> base;
   std::string model_card;
   if (o.perception == Perception::LocNet) {
-    model_card = o.model.empty() ? default_model_file("locnet.json").string() : o.model;
+    model_card = model_card_or_default(o.model).string();
     locnet::LocNetConfig lc;
     lc.card = model_card;
     lc.threads = 1;  // parallelism comes from the workers, one LocNet each

@@ -121,6 +121,16 @@ TEST(CliMessages, BadRobotAddressIsBadUsage) {
   EXPECT_FALSE(fs::exists(s.path / "run"));
 }
 
+// A --model path that is not there is the user's bad input (exit 2) in every command that takes one.
+TEST(CliMessages, MissingModelCardIsBadInputForCenterAndLifelong) {
+  Scratch s;
+  const std::string card = (s.path / "no.json").string(), out = " --out '" + (s.path / "run").string() + "'";
+  for (const std::string command : {"center", "lifelong --seeds 1"})
+    expect_one_line_error(run_cli(command + " --model '" + card + "'" + out), 2,
+                          "model card '" + card + "' not found (use --model CARD)");
+  EXPECT_FALSE(fs::exists(s.path / "run"));
+}
+
 TEST(CliMessages, ModelThatCannotRunIsOneLineWithoutOpenCvsLog) {
   const CliResult r = run_cli(std::string("locnet classify '") + ANV1_SOURCE_DIR + "/tests/data/locnet/ref_0.png' --model '" +
                               ANV1_SOURCE_DIR + "/tests/data/locnet/bad/gray_input.json'");
