@@ -27,6 +27,7 @@
 #include "anv1/tasks/center_task.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
+#include "magnitude_column.hpp"
 #include "models.hpp"
 #include "mpi_run.hpp"
 #include "run_folder.hpp"
@@ -56,6 +57,15 @@ Anv1Config strategy_config(const CenterOptions& o) {
   Anv1Config c;
   c.population = o.pop;
   c.royal_family = std::min(4, std::max(o.pop, 1) - 1);  // max: no overflow for a bad --pop, refused below
+  c.magnitude.adaptation = o.adaptive_magnitude ? MagnitudeAdaptation::OneFifth : MagnitudeAdaptation::Off;
+  c.magnitude.min = o.magnitude_min;
+  c.magnitude.max = o.magnitude_max;
+  if (o.adaptive_magnitude) {  // the range must hold the magnitude it starts from, which has no flag here
+    require(o.magnitude_min <= c.mutation_magnitude, "--magnitude-min",
+            "<= " + format_number(c.mutation_magnitude) + " (the starting magnitude)", format_number(o.magnitude_min));
+    require(o.magnitude_max >= c.mutation_magnitude, "--magnitude-max",
+            ">= " + format_number(c.mutation_magnitude) + " (the starting magnitude)", format_number(o.magnitude_max));
+  }
   c.validate();
   return c;
 }
@@ -212,13 +222,18 @@ nlohmann::json run_center(const CenterOptions& given) {
   std::optional<RunFolder> folder_to_resume = resumed;
   if (resumed) {
     // A setting given with --resume that the run was not started with is refused, not ignored.
-    // A run folder from before --dof existed is a 1-DOF run.
+    // A run folder from before --dof (or the adaptive magnitude) existed is a 1-DOF run with the
+    // paper's constant magnitude.
     if (!folder_to_resume->config.contains("dof")) folder_to_resume->config["dof"] = 1;
+    folder_to_resume = with_settings_added_later<CenterOptions>(
+        *folder_to_resume, {"adaptive_magnitude", "magnitude_min", "magnitude_max"});
     refuse_conflicts(*folder_to_resume, given, given.given,
                      {{"--robot", "robot"}, {"--start", "start"}, {"--dof", "dof"}, {"--seed", "seed"}, {"--pop", "pop"},
                       {"--hidden", "hidden"}, {"--episodes", "episodes"}, {"--converge-count", "converge_count"},
                       {"--increment", "increment_deg"}, {"--perception", "perception"}, {"--judge", "judge"},
-                      {"--reward", "reward"}, {"--model", "model"}, {"--image-size", "image_size"}});
+                      {"--reward", "reward"}, {"--model", "model"}, {"--image-size", "image_size"},
+                      {"--adaptive-magnitude", "adaptive_magnitude"}, {"--magnitude-min", "magnitude_min"},
+                      {"--magnitude-max", "magnitude_max"}});
     o = resumed_options(*folder_to_resume, "center", o);
     // The run continues as configured; an explicit --max-generations sets the new limit.
     if (given.given.count("--max-generations")) {
@@ -264,7 +279,8 @@ nlohmann::json run_center(const CenterOptions& given) {
   nlohmann::json spec = o;
   CommandTask evaluator(o.mpi, task, "center", spec);
   if (o.mpi) mpi_note_run_folder(folder.dir.string());
-  Evolution ev(strategy, evaluator.task(), ec);
+  std::unique_ptr<Task> column;
+  Evolution ev(strategy, with_magnitude_column(evaluator.task(), strategy, column), ec);
 
   RunReport report;
   report.generations_flag = "--max-generations";
@@ -339,6 +355,8 @@ const FlagNames kCenterFlags = {
     {"ThreadPool.threads", "--threads"},
     {"HeadWorldConfig.width", "--image-size"},
     {"HeadWorldConfig.height", "--image-size"},
+    {"Anv1Config.magnitude.min", "--magnitude-min"},
+    {"Anv1Config.magnitude.max", "--magnitude-max"},
 };
 
 // `help` with what check_center requires of `flag` (set to a bad value by `spoil`).
@@ -395,6 +413,17 @@ void setup_center(CLI::App& root) {
   c->add_option("--model", o->model, "LocNet model card (default: the shipped models/locnet.json)");
   c->add_option("--image-size", o->image_size,
                 center_help("--image-size", "Simulated camera image side, pixels", [](auto& x) { x.image_size = kBadInt; }))
+      ->capture_default_str();
+  c->add_flag("--adaptive-magnitude", o->adaptive_magnitude,
+              "Adapt ANv1's mutation magnitude by Rechenberg's 1/5th success rule on the Winner (not the paper's; "
+              "starts at 0.5; adds a mutation_magnitude column to generations.csv)");
+  c->add_option("--magnitude-min", o->magnitude_min,
+                center_help("--magnitude-min", "With --adaptive-magnitude: lowest magnitude",
+                            [](auto& x) { x.adaptive_magnitude = true, x.magnitude_min = -1; }))
+      ->capture_default_str();
+  c->add_option("--magnitude-max", o->magnitude_max,
+                center_help("--magnitude-max", "With --adaptive-magnitude: highest magnitude",
+                            [](auto& x) { x.adaptive_magnitude = true, x.magnitude_max = 1e9; }))
       ->capture_default_str();
   add_threads(*c, o->threads);
   add_out(*c, o->out, false, "Run folder (config.json, generations.csv, champion, summary.json, PNG)");

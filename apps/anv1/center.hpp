@@ -33,6 +33,11 @@ struct CenterOptions {
   Reward reward = Reward::Center;
   std::string model;               ///< LocNet card; empty = the shipped models/locnet.json
   int image_size = 64;             ///< simulator camera, pixels (square)
+  /// ANv1's mutation magnitude adapted by the 1/5th success rule on the Winner (not the paper's), from
+  /// the library's 0.5 within [magnitude_min, magnitude_max], a factor 10 either way by default.
+  bool adaptive_magnitude = false;
+  double magnitude_min = 0.05;
+  double magnitude_max = 5.0;
   int threads = 0;
   std::string out;
   std::string resume;
@@ -48,7 +53,8 @@ struct CenterOptions {
 /// every one back, except --max-generations when given, which sets the new limit (config.json records
 /// it). Another setting given with --resume must match the recorded one.
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CenterOptions, robot, start, dof, seed, pop, hidden, episodes, max_generations,
-                                   converge_count, increment_deg, perception, judge, reward, model, image_size)
+                                   converge_count, increment_deg, perception, judge, reward, model, image_size,
+                                   adaptive_magnitude, magnitude_min, magnitude_max)
 
 /// Most HeadYaw change per move, degrees: about the camera's 47.64 deg view (square sim images), so that one move
 /// cannot carry the object from one side of the view past the other.

@@ -1,4 +1,4 @@
-// --adaptive-magnitude, --magnitude-min/-max (flappy train) and their --anv1-* twins (flappy compare):
+// --adaptive-magnitude, --magnitude-min/-max (flappy train, center) and their --anv1-* twins (flappy compare):
 // bad values named by flag, --help ranges, config.json and resume (also of a run folder written before
 // the flags existed), refused conflicts, and the mutation_magnitude column only when the option is on.
 #include <nlohmann/json.hpp>
@@ -135,6 +135,42 @@ TEST(AdaptiveMagnitude, CompareRunsAnv1WithItAndLeavesTheBaselineAlone) {
   EXPECT_EQ(json_of(dir / "config.json")["anv1_magnitude_max"], 9.0);
   EXPECT_NE(header(dir / "anv1_seed1.csv").find(",mutation_magnitude,"), std::string::npos);
   EXPECT_EQ(header(dir / "batchu_seed1.csv").find("mutation_magnitude"), std::string::npos);
+}
+
+// `anv1 center --adaptive-magnitude`: the range must hold the starting magnitude (0.5); the column and
+// config.json keys appear only when on; a stopped run resumes to the uninterrupted one; a folder from
+// before the flags resumes with the constant magnitude and refuses the flag.
+TEST(AdaptiveMagnitude, CenterTakesItWithTheSameRulesAsFlappyTrain) {
+  Scratch s;
+  const std::string small = "center --perception oracle --pop 6 --converge-count 6 --threads 1 --seed 3 ";
+  const fs::path none = s.path / "none";
+  expect_one_line_error(run_cli(small + "--adaptive-magnitude --magnitude-max 0.1 --out '" + none.string() + "'"), 2,
+                        "--magnitude-max must be >= 0.5 (the starting magnitude), got 0.1");
+  expect_one_line_error(run_cli(small + "--adaptive-magnitude --magnitude-min 0.6 --out '" + none.string() + "'"), 2,
+                        "--magnitude-min must be <= 0.5 (the starting magnitude), got 0.6");
+  EXPECT_FALSE(fs::exists(none));
+  const fs::path on = s.path / "on", half = s.path / "half", old = s.path / "old";
+  const std::string flags = "--adaptive-magnitude --magnitude-min 0.1 --magnitude-max 2 ";
+  ASSERT_EQ(run_cli(small + flags + "--max-generations 4 --out '" + on.string() + "'").code, 0);
+  if (json_of(on / "summary.json")["generations"] != 4) GTEST_SKIP() << "converged before generation 4";
+  EXPECT_NE(header(on / "generations.csv").find(",mutation_magnitude,mutation_resistance,seconds"), std::string::npos);
+  EXPECT_EQ(json_of(on / "config.json")["magnitude_max"], 2.0);
+  ASSERT_EQ(run_cli(small + flags + "--max-generations 2 --out '" + half.string() + "'").code, 0);
+  ASSERT_EQ(run_cli("center --resume '" + half.string() + "' --max-generations 4").code, 0);
+  EXPECT_EQ(csv_without_seconds(on / "generations.csv"), csv_without_seconds(half / "generations.csv"));
+  expect_one_line_error(run_cli("center --resume '" + half.string() + "' --magnitude-min 0.2"), 2,
+                        "started with magnitude_min = 0.1");
+
+  ASSERT_EQ(run_cli(small + "--max-generations 1 --out '" + old.string() + "'").code, 0);
+  EXPECT_EQ(header(old / "generations.csv").find("mutation_magnitude"), std::string::npos);
+  nlohmann::json c = json_of(old / "config.json");
+  for (const char* key : {"adaptive_magnitude", "magnitude_min", "magnitude_max"}) c.erase(key);
+  atomic_write_file(old / "config.json", c.dump(2));
+  expect_one_line_error(run_cli("center --resume '" + old.string() + "' --adaptive-magnitude"), 2,
+                        "started with adaptive_magnitude = false");
+  const CliResult r = run_cli("center --resume '" + old.string() + "' --max-generations 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json_of(old / "config.json")["adaptive_magnitude"], false);
 }
 
 }  // namespace anv1::robustness
