@@ -2,9 +2,13 @@
 // line naming the file and the field (the CLI's own source file, apps/anv1/lifelong_schedule.cpp).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <memory>
 #include <string>
 
 #include "anv1/core/files.hpp"
+#include "anv1/env/head_world.hpp"
+#include "anv1/tasks/changed_head.hpp"
 #include "cli.hpp"
 #include "lifelong_schedule.hpp"
 #include "support/temp_dir.hpp"
@@ -142,5 +146,53 @@ TEST(LifelongSchedule, AMissingOrOversizedFileIsAUsageError) {
     FAIL() << "accepted";
   } catch (const UsageError& e) {
     EXPECT_EQ(std::string(e.what()).rfind("--schedule '", 0), 0u) << e.what();
+  }
+}
+
+namespace {
+
+// 10 -> 10 -> 3 net mapping a one-hot middle-row cell to `cmd[column]`.
+Genome column_controller(const MlpShape& s, std::array<HeadCommand, 3> cmd) {
+  Genome g = Genome::Zero(s.num_params());
+  for (int k = 0; k < 10; ++k) g[s.weight_offset(0) + k * 10 + k] = 1.0f;
+  for (int k = 0; k < 9; ++k) g[s.weight_offset(1) + k * 3 + static_cast<int>(cmd[static_cast<std::size_t>(k % 3)])] = 1.0f;
+  return g;
+}
+
+}  // namespace
+
+// Every default phase can be learnt in the simulator: the map the header promises for it scores the
+// maximum by effect from the phase's start (oracle perception, seeds 1..6 of the start's jitter), and
+// the previous phase's map does not: each phase but the perception one changes what is right.
+TEST(LifelongScheduleSim, EachDefaultPhaseHasTheMapItsCommentStatesAndThePreviousOneFails) {
+  using C = HeadCommand;
+  const std::array<std::array<C, 3>, 6> maps = {{
+      {C::MoveLeft, C::NoMovement, C::MoveRight},   // paper: seen left -> Move Left
+      {C::MoveRight, C::NoMovement, C::MoveLeft},   // mirrored: seen left -> Move Right
+      {C::NoMovement, C::MoveLeft, C::MoveLeft},    // mirrored, left third: right and centre -> Move Left
+      {C::NoMovement, C::MoveRight, C::MoveRight},  // left third: right and centre -> Move Right
+      {C::NoMovement, C::MoveRight, C::MoveRight},  // the new object: the same map
+      {C::MoveLeft, C::NoMovement, C::MoveRight},   // the paper's again
+  }};
+  const auto phases = default_schedule();
+  auto model = HeadModel::load("");
+  for (std::size_t k = 0; k < phases.size(); ++k) {
+    CenterConfig c;
+    c.perception = Perception::Oracle;
+    c.judge = Judge::Effect;
+    c.reward = phases[k].goal;
+    c.starts = phases[k].starts;
+    HeadWorldConfig hc;
+    hc.yaw_increment = 15.0 * M_PI / 180.0;  // `anv1 lifelong`'s default --increment
+    hc.object = phases[k].object;
+    const WorldChange change = phases[k].change;
+    CenterTask task(c, [&] { return CenterWorker{std::make_unique<ChangedHead>(std::make_unique<HeadWorld>(hc, model), change), {}}; }, 1);
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      const EpisodeTrace t = task.run_episode(column_controller(c.shape(), maps[k]), phases[k].starts.front(), 5, seed);
+      EXPECT_TRUE(t.at_max()) << phases[k].name << " seed " << seed << ": " << t.correct << " of 5";
+      if (k == 0 || phases[k].measures != PhaseMeasure::Adaptation) continue;
+      EXPECT_FALSE(task.run_episode(column_controller(c.shape(), maps[k - 1]), phases[k].starts.front(), 5, seed).at_max())
+          << phases[k].name << " seed " << seed << ": the previous phase's map still works";
+    }
   }
 }
