@@ -1,0 +1,51 @@
+"""A small smoke of bench/python/larger_tasks (issue 17 part 3): every method on Acrobot-v1 and Hopper-v5
+with a tiny step budget and one seed. Checks the results.json keys, that every return is finite, and
+that no run spent more environment steps than its budget. cma, pygad and gymnasium's mujoco extra come
+with tools/setup-python.sh, so they are required here, not skipped."""
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+BENCH = Path(__file__).resolve().parents[2] / "bench" / "python" / "larger_tasks"
+sys.path.insert(0, str(BENCH))
+
+import methods  # noqa: E402
+import sweep  # noqa: E402
+
+# Acrobot: one generation of 50 episodes that time out costs 25,000 steps, so 26,000 gives the
+# population-50 methods one generation and a cut-short second. Hopper's falling starts are short.
+BUDGET = {"Acrobot-v1": 26_000, "Hopper-v5": 4_000}
+RUN_KEYS = {"method", "env", "seed", "budget", "steps_used", "best_per_generation", "steps_per_generation",
+            "generations", "population", "final_return", "final_return_std", "final_episodes",
+            "final_genome", "num_params", "wall_seconds", "train_wall_seconds", "cpu_seconds", "versions"}
+
+
+def test_the_sweep_s_json_on_a_tiny_budget(tmp_path):
+    args = ["--out", str(tmp_path), "--seeds", "1", "--jobs", "1",
+            "--budget", *(f"{e}={b}" for e, b in BUDGET.items()),
+            "--episodes", "Acrobot-v1=3", "Hopper-v5=2"]
+    assert sweep.main(args) == 0
+    data = json.loads((tmp_path / "results.json").read_text())
+    for key in ("budget", "final_episodes", "methods", "envs", "seeds", "wall_seconds", "cpu_seconds",
+                "invocations", "versions", "runs"):
+        assert key in data
+    assert data["budget"] == BUDGET and len(data["invocations"]) == 1
+    for peer in ("anv1", "cma", "pygad", "gymnasium", "mujoco", "numpy"):
+        assert data["versions"][peer]
+    assert {(r["method"], r["env"]) for r in data["runs"]} == {(m, e) for m in methods.NAMES for e in BUDGET}
+    for r in data["runs"]:
+        what = f"{r['method']} on {r['env']}"
+        assert RUN_KEYS <= set(r), what
+        assert r["budget"] == BUDGET[r["env"]]
+        assert 0 < r["steps_used"] <= r["budget"], what
+        assert r["generations"] == len(r["best_per_generation"]) == len(r["steps_per_generation"]) >= 1, what
+        steps = r["steps_per_generation"]
+        assert steps == sorted(steps) and steps[-1] <= r["steps_used"], what
+        assert all(math.isfinite(v) for v in r["best_per_generation"]), what
+        assert math.isfinite(r["final_return"]) and math.isfinite(r["final_return_std"]), what
+        assert len(r["final_genome"]) == r["num_params"], what
+        if r["env"] == "Acrobot-v1":
+            assert -500 <= r["final_return"] <= 0, what  # -1 per step, 500 steps at most
