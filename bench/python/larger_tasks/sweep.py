@@ -83,14 +83,13 @@ def main(argv=None) -> int:
     grid = [(m, e, s) for e in sorted(a.envs, key=lambda e: -budget[e]) for m in a.methods for s in a.seeds]
     run_dir = a.out / "runs"
     run_dir.mkdir(parents=True, exist_ok=True)
+    gathered_runs(run_dir, budget)  # before spending any time
     todo = [(m, e, s) for m, e, s in grid if not run_file(run_dir, m, e, s).exists()]
     wall0 = time.perf_counter()
     finished = 0
 
     def keep(r: dict) -> None:
         nonlocal finished
-        if r["budget"] != budget[r["env"]]:
-            raise SystemExit(f"{r['env']}: budget {r['budget']} differs from {budget[r['env']]}")
         run_file(run_dir, r["method"], r["env"], r["seed"]).write_text(json.dumps(r) + "\n")
         finished += 1
         print(f"[{finished}/{len(todo)}] {r['method']} {r['env']} seed {r['seed']}: final {r['final_return']:.1f}, "
@@ -118,6 +117,17 @@ def run_file(run_dir: Path, method: str, env: str, seed: int) -> Path:
     return run_dir / f"{env}__{method}__seed{seed}.json"
 
 
+def gathered_runs(run_dir: Path, budget: dict) -> list[dict]:
+    """Every run file in run_dir; each must have this invocation's budget for its environment, since
+    an earlier invocation's run with another budget would not compare with this one's."""
+    runs = [json.loads(p.read_text()) for p in sorted(run_dir.glob("*.json"))]
+    for r in runs:
+        if r["budget"] != budget.get(r["env"]):
+            raise SystemExit(f"{run_dir} holds a {r['env']} run with budget {r['budget']}, not "
+                             f"{budget.get(r['env'])}: use another --out or the same --budget")
+    return runs
+
+
 def write_results(out: Path, budget: dict, episodes: dict, invocation: dict) -> None:
     """results.json from every run file in out/runs (this invocation's and earlier ones'), with the
     history of the invocations that made them, so that a sweep can be resumed or completed in parts."""
@@ -126,7 +136,7 @@ def write_results(out: Path, budget: dict, episodes: dict, invocation: dict) -> 
     old = out / "results.json"
     invocations = json.loads(old.read_text())["invocations"] if old.exists() else []
     invocations.append(invocation)
-    runs = [json.loads(p.read_text()) for p in sorted((out / "runs").glob("*.json"))]
+    runs = gathered_runs(out / "runs", budget)
     envs = sorted({r["env"] for r in runs}, key=lambda e: -budget.get(e, 0))
     order = {m: i for i, m in enumerate(methods.NAMES)}
     results = {"budget": {e: budget[e] for e in envs}, "final_episodes": {e: episodes[e] for e in envs},
