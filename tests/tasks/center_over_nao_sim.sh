@@ -29,7 +29,7 @@ refused "--start must be one of left, center, right, top-left, top, top-right, b
 refused "--start must be left, center or right with dof 1 (the others need dof 2), got 'top'" --start top
 refused "--dof must be in 1..2, got 3" --dof 3
 refused "--perception must be one of locnet, oracle, got 'sonar'" --perception sonar
-refused "--judge must be one of auto, perceived, truth, got 'maybe'" --judge maybe
+refused "--judge must be one of auto, perceived, truth, effect, got 'maybe'" --judge maybe
 refused "--reward must be one of center, left-third, got 'spin'" --reward spin
 "$anv1" center --help | grep -F -- "--pop " | grep -qF "must be in 2..1000000" || { echo "--help lacks --pop's range"; exit 1; }
 
