@@ -44,7 +44,8 @@ c = json.load(open(sys.argv[1]))
 want = {"dof": 1, "start": "right", "perception": "oracle", "judge": "perceived", "reward": "left-third", "robot": "sim",
         "max_generations": 2, "converge_count": 15, "pop": 15, "seed": 4, "command": "center"}
 assert all(c[k] == v for k, v in want.items()), c
-assert set(c) == set(want) | {"episodes", "hidden", "image_size", "increment_deg", "model", "version"}, sorted(c)
+assert set(c) == set(want) | {"episodes", "hidden", "image_size", "increment_deg", "model", "version",
+                                "adaptive_magnitude", "magnitude_min", "magnitude_max"}, sorted(c)
 c["max_generations"] = 4
 json.dump(c, open(sys.argv[1], "w"), indent=2)
 PY
