@@ -1,8 +1,11 @@
 <!-- anv1 head world: a NAO-like head (HeadYaw + HeadPitch) with the NAO top camera, standing in front
      of a table in a plain-walled room, and one object that the library places and styles per episode.
      Names that the library looks up: joints HeadYaw, HeadPitch; actuators HeadYaw_pos, HeadPitch_pos;
-     camera CameraTop; geoms object, table_top, backdrop_*; light key; textures tex_checker,
-     tex_gradient, tex_noise. Units: metres, radians. World frame: x forward, y left, z up. -->
+     camera CameraTop; geoms object, table_top, backdrop_*, floor; light key; materials mat_checker,
+     mat_gradient, mat_noise (object patterns) and, optionally, room_<pattern> (room surface patterns
+     of textured dataset scenes; room_wood, room_bricks and room_blobs are placeholders whose pixels
+     the library generates). Nothing uses the room_ materials unless a look asks for them, so the
+     plain room renders as without them. Units: metres, radians. World frame: x forward, y left, z up. -->
 <mujoco model="anv1_head_world">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.002" gravity="0 0 -9.81"/>
@@ -24,6 +27,28 @@
     <material name="mat_checker" texture="tex_checker" texrepeat="2 2" specular="0.1"/>
     <material name="mat_gradient" texture="tex_gradient" specular="0.1"/>
     <material name="mat_noise" texture="tex_noise" specular="0.1"/>
+    <!-- room surface patterns: grey, tinted by the surface colour; texrepeat is per metre -->
+    <texture name="room_checker" type="2d" builtin="checker" width="64" height="64" rgb1="1 1 1"
+             rgb2="0.55 0.55 0.55"/>
+    <texture name="room_gradient" type="2d" builtin="gradient" width="64" height="64" rgb1="1 1 1"
+             rgb2="0.4 0.4 0.4"/>
+    <texture name="room_noise" type="2d" builtin="flat" width="64" height="64" rgb1="1 1 1" rgb2="1 1 1"
+             mark="random" random="0.3" markrgb="0.5 0.5 0.5"/>
+    <texture name="room_grid" type="2d" builtin="flat" width="64" height="64" rgb1="1 1 1" rgb2="1 1 1"
+             mark="edge" markrgb="0.35 0.35 0.35"/>
+    <texture name="room_cross" type="2d" builtin="flat" width="64" height="64" rgb1="1 1 1" rgb2="1 1 1"
+             mark="cross" markrgb="0.35 0.35 0.35"/>
+    <texture name="room_wood" type="2d" builtin="flat" width="128" height="128" rgb1="1 1 1" rgb2="1 1 1"/>
+    <texture name="room_bricks" type="2d" builtin="flat" width="128" height="128" rgb1="1 1 1" rgb2="1 1 1"/>
+    <texture name="room_blobs" type="2d" builtin="flat" width="128" height="128" rgb1="1 1 1" rgb2="1 1 1"/>
+    <material name="room_checker" texture="room_checker" texrepeat="2 2" texuniform="true"/>
+    <material name="room_gradient" texture="room_gradient" texrepeat="0.6 0.6" texuniform="true"/>
+    <material name="room_noise" texture="room_noise" texrepeat="1.5 1.5" texuniform="true"/>
+    <material name="room_grid" texture="room_grid" texrepeat="3 3" texuniform="true"/>
+    <material name="room_cross" texture="room_cross" texrepeat="3 3" texuniform="true"/>
+    <material name="room_wood" texture="room_wood" texrepeat="1 1" texuniform="true"/>
+    <material name="room_bricks" texture="room_bricks" texrepeat="1.5 1.5" texuniform="true"/>
+    <material name="room_blobs" texture="room_blobs" texrepeat="0.7 0.7" texuniform="true"/>
   </asset>
   <default>
     <geom contype="0" conaffinity="0"/>

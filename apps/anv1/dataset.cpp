@@ -26,6 +26,9 @@ struct DatasetOptions {
   double absent = 0.25;
   int sheet = 40;
   std::string mjcf;
+  std::string scene = "mixed";
+  double textured = 0.5;
+  std::string split = "train";
 };
 
 // Library field -> flag.
@@ -39,7 +42,18 @@ const FlagNames kDatasetFlags = {
     {"DatasetConfig.absent_fraction", "--absent"},
     {"DatasetConfig.sheet_tiles", "--sheet"},
     {"DatasetConfig.mjcf_path", "--mjcf"},
+    {"DatasetConfig.textured_fraction", "--textured"},
 };
+
+// A name flag's value through the library's parser: an unknown name is bad usage (exit 2).
+template <class Parse>
+auto parse_name(const std::string& flag, const std::string& value, Parse parse) {
+  try {
+    return parse(value);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(flag + ": " + e.what());
+  }
+}
 
 // The generator's settings, validated (bad values exit 2 before anything is written).
 DatasetConfig dataset_config(const DatasetOptions& o) {
@@ -54,6 +68,9 @@ DatasetConfig dataset_config(const DatasetOptions& o) {
   c.absent_fraction = o.absent;
   c.sheet_tiles = o.sheet;
   c.mjcf_path = o.mjcf;
+  c.scene = parse_name("--scene", o.scene, parse_dataset_scene);
+  c.textured_fraction = o.textured;
+  c.split = parse_name("--split", o.split, parse_texture_split);
   c.validate();
   return c;
 }
@@ -84,6 +101,9 @@ void run_dataset(const DatasetOptions& o) {
   j["threads"] = c.threads;
   j["seconds"] = s.seconds;
   j["images_per_second"] = s.seconds > 0 ? static_cast<double>(c.count) / s.seconds : 0.0;
+  j["scene"] = dataset_scene_name(c.scene);
+  j["split"] = texture_split_name(c.split);
+  j["textured"] = s.textured;
   j["pairs"] = s.pairs;
   j["redraws"] = s.redraws;
   nlohmann::json counts = nlohmann::json::object();
@@ -143,6 +163,18 @@ void setup_dataset(CLI::App& root) {
       ->capture_default_str();
   app->add_option("--sheet", opts->sheet,
                   dataset_help("--sheet", "Images on contact_sheet.png (0 = none)", [](auto& o) { o.sheet = kBadInt; }))
+      ->capture_default_str();
+  app->add_option("--scene", opts->scene,
+                  "Rooms: plain (one-colour walls, as the paper), textured (patterned walls, table and floor, "
+                  "coloured light, clutter, camera faults) or mixed (each image or pair either, see --textured)")
+      ->capture_default_str();
+  app->add_option("--textured", opts->textured,
+                  dataset_help("--textured", "With --scene mixed: the share of textured images",
+                               [bad](auto& o) { o.textured = bad; }))
+      ->capture_default_str();
+  app->add_option("--split", opts->split,
+                  "Texture families and clutter shapes of textured images: train (checker, gradient, noise, grid, "
+                  "wood, bricks; box, cylinder) or test (held out: cross, blobs; capsule, ellipsoid)")
       ->capture_default_str();
   app->add_option("--mjcf", opts->mjcf, "MJCF scene to use instead of the built-in one")->check(CLI::ExistingFile);
   app->callback([opts]() { naming_flags(kDatasetFlags, [&] { run_dataset(*opts); }); });

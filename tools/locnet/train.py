@@ -80,8 +80,9 @@ def load_folder(folder, size):
     return torch.from_numpy(x), torch.from_numpy(y)
 
 
-def render(anv1, out, count, size, seed):
-    cmd = [str(anv1), "dataset", "--out", str(out), "--count", str(count), "--size", str(size), "--seed", str(seed)]
+def render(anv1, out, count, size, seed, scene="mixed", split="train"):
+    cmd = [str(anv1), "dataset", "--out", str(out), "--count", str(count), "--size", str(size), "--seed", str(seed),
+           "--scene", scene, "--split", split]
     log("render: " + " ".join(cmd))
     t = time.time()
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
@@ -156,6 +157,22 @@ def predict(net, x_uint8, mean, std, batch=256):
     return torch.cat(out) if out else torch.empty(0, dtype=torch.long)
 
 
+# The textured test set's held-out texture families and clutter shapes (anv1 dataset --split test),
+# fixed before the model was trained; training (--split train) never draws them.
+HELD_OUT = {"room_patterns_train": ["checker", "gradient", "noise", "grid", "wood", "bricks"],
+            "room_patterns_test_only": ["cross", "blobs"],
+            "clutter_shapes_train": ["box", "cylinder", "poster (box on a wall)"],
+            "clutter_shapes_test_only": ["capsule", "ellipsoid"],
+            "note": "the object itself (random_object: box, cylinder, sphere, sign) is drawn alike in both"}
+
+
+def test_metrics(pred, y):
+    cm = confusion(pred, y)
+    per_class = (cm.diag().float() / cm.sum(1).clamp_min(1).float()).tolist()
+    return {"accuracy": (pred == y).float().mean().item(), "size": len(y), "confusion": cm.tolist(),
+            "per_class_accuracy": per_class, "none_recall": per_class[9]}
+
+
 def confusion(pred, y):
     m = torch.zeros(10, 10, dtype=torch.long)
     for t, p in zip(y.tolist(), pred.tolist()):
@@ -174,7 +191,11 @@ def main():
     ap.add_argument("--count", type=int, default=5000, help="training + validation images to render")
     ap.add_argument("--test-count", type=int, default=2000, help="fresh test images to render")
     ap.add_argument("--data-seed", type=int, default=101, help="dataset seed of the training set")
-    ap.add_argument("--test-seed", type=int, default=9001, help="dataset seed of the fresh test set")
+    ap.add_argument("--test-seed", type=int, default=9001, help="dataset seed of the fresh plain test set")
+    ap.add_argument("--scene", default="mixed", choices=["plain", "textured", "mixed"],
+                    help="rooms of the training set (anv1 dataset --scene)")
+    ap.add_argument("--textured-test-seed", type=int, default=9002,
+                    help="dataset seed of the fresh textured test set (held-out split; 0 = none)")
     ap.add_argument("--seed", type=int, default=1, help="seed of initialisation, split, shuffling, augmentation")
     ap.add_argument("--size", type=int, default=64, help="input size (square, multiple of 32)")
     ap.add_argument("--width", type=float, default=0.125, help="width multiplier on VGG16's channels")
@@ -201,17 +222,28 @@ def main():
 
     # --- data
     tmp = None
+    textured_dir = None
     if args.anv1:
         work = pathlib.Path(args.work) if args.work else pathlib.Path(tmp := tempfile.mkdtemp(prefix="locnet-"))
-        train_dir = work / f"train-s{args.data_seed}-n{args.count}-{args.size}px"
-        test_dir = work / f"test-s{args.test_seed}-n{args.test_count}-{args.size}px"
-        if args.data_seed == args.test_seed:
-            ap.error("--test-seed must differ from --data-seed")
-        for d, n, s in ((train_dir, args.count, args.data_seed), (test_dir, args.test_count, args.test_seed)):
+        train_dir = work / f"train-{args.scene}-s{args.data_seed}-n{args.count}-{args.size}px"
+        test_dir = work / f"test-plain-s{args.test_seed}-n{args.test_count}-{args.size}px"
+        if args.data_seed in (args.test_seed, args.textured_test_seed):
+            ap.error("--test-seed and --textured-test-seed must differ from --data-seed")
+        sets = [(train_dir, args.count, args.data_seed, args.scene, "train"),
+                (test_dir, args.test_count, args.test_seed, "plain", "train")]
+        if args.textured_test_seed:
+            textured_dir = work / f"test-textured-s{args.textured_test_seed}-n{args.test_count}-{args.size}px"
+            sets.append((textured_dir, args.test_count, args.textured_test_seed, "textured", "test"))
+        for d, n, s, scene, split in sets:
             if not (d / "labels.csv").is_file():
-                render(args.anv1, d, n, args.size, s)
-        dataset_info = {"source": "anv1 dataset", "count": args.count, "seed": args.data_seed,
-                        "test_count": args.test_count, "test_seed": args.test_seed, "size": args.size}
+                render(args.anv1, d, n, args.size, s, scene, split)
+        dataset_info = {"source": "anv1 dataset", "count": args.count, "seed": args.data_seed, "scene": args.scene,
+                        "split": "train", "test_count": args.test_count, "test_seed": args.test_seed,
+                        "test_scene": "plain", "size": args.size}
+        if args.textured_test_seed:
+            dataset_info.update(textured_test_count=args.test_count, textured_test_seed=args.textured_test_seed,
+                                textured_test_scene="textured", textured_test_split="test",
+                                held_out=HELD_OUT)
     else:
         train_dir, test_dir = pathlib.Path(args.data), pathlib.Path(args.test_data) if args.test_data else None
         dataset_info = {"source": "folder", "folder": str(train_dir),
@@ -224,10 +256,13 @@ def main():
     val_idx, train_idx = order[:n_val], order[n_val:]
     x_tr, y_tr, x_val, y_val = x_all[train_idx], y_all[train_idx], x_all[val_idx], y_all[val_idx]
     dataset_info.update(train_size=len(y_tr), val_size=len(y_val))
-    x_te = y_te = None
+    x_te = y_te = x_tt = y_tt = None
     if test_dir is not None:
         x_te, y_te = load_folder(test_dir, args.size)
         dataset_info["test_size"] = len(y_te)
+    if args.anv1 and textured_dir is not None:
+        x_tt, y_tt = load_folder(textured_dir, args.size)
+        dataset_info["textured_test_size"] = len(y_tt)
 
     # Normalisation from the training part, per channel.
     xf = x_tr.float() / 255.0
@@ -274,14 +309,15 @@ def main():
     train_acc = (predict(net, x_tr, mean, std) == y_tr).float().mean().item()
     val_pred = predict(net, x_val, mean, std)
     val_acc = (val_pred == y_val).float().mean().item()
-    test = None
+    test = textured_test = None
     if x_te is not None:
-        te_pred = predict(net, x_te, mean, std)
-        cm = confusion(te_pred, y_te)
-        test = {"accuracy": (te_pred == y_te).float().mean().item(), "size": len(y_te),
-                "confusion": cm.tolist(),
-                "per_class_accuracy": (cm.diag().float() / cm.sum(1).clamp_min(1).float()).tolist()}
-        log(f"fresh test set: accuracy {test['accuracy']:.4f} on {len(y_te)} images")
+        test = test_metrics(predict(net, x_te, mean, std), y_te)
+        log(f"fresh plain test set: accuracy {test['accuracy']:.4f} on {len(y_te)} images, "
+            f"none recall {test['none_recall']:.4f}")
+    if x_tt is not None:
+        textured_test = test_metrics(predict(net, x_tt, mean, std), y_tt)
+        log(f"fresh textured test set (held-out split): accuracy {textured_test['accuracy']:.4f} on {len(y_tt)} "
+            f"images, none recall {textured_test['none_recall']:.4f}")
     log(f"train accuracy {train_acc:.4f}, validation accuracy {val_acc:.4f}")
 
     # --- export + check against torch with onnxruntime when it is importable (.venv), else onnx only
@@ -314,6 +350,7 @@ def main():
                      "torch": torch.__version__, "seconds": round(time.time() - t_start, 1),
                      "date": datetime.date.today().isoformat()},
         "metrics": {"train_accuracy": train_acc, "val_accuracy": val_acc, "fresh_test": test,
+                    "fresh_textured_test": textured_test,
                     "export_max_abs_diff": export_check},
         "history": history,
     }

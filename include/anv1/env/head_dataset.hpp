@@ -18,6 +18,24 @@
 /// centre from the camera,
 /// or, for class 9, when any part of it could be in view.
 ///
+/// Scenes: plain (one-colour walls, table and floor as in the MJCF, white key light; the generator as
+/// it was before textured scenes), textured, or a mix. A textured image adds to the plain draw: room
+/// patterns on walls, table and floor, a coloured key light, clutter and camera faults (white balance,
+/// exposure, gamma, motion blur, sensor noise, JPEG; anv1/env/camera_faults.hpp). In a mix, an image's
+/// plain-or-textured choice has its own seed and its plain draws are those of the plain dataset, so
+/// a plain image of a mixed dataset equals the same index of the plain one.
+///
+/// Clutter rule (what makes the object "the object"): the object is the one saturated thing (HSV
+/// saturation >= 0.55, random_object) in front of the camera within depth_max (<= 1.4 m, 1.1 by
+/// default) of it; clutter is desaturated (HSV saturation <= 0.35) and stands on the floor 1.38-1.5 m
+/// from the head's axis (behind any object at the default depths) or hangs flat on a wall (posters).
+/// Clutter never changes the label: class 9 images may hold clutter and no object.
+///
+/// Texture split: training draws room patterns from {checker, gradient, noise, grid, wood, bricks}
+/// and free-standing clutter shapes from {box, cylinder}; the held-out test split draws patterns from
+/// {cross, blobs} and clutter from {capsule, ellipsoid} only, so a test score measures what training
+/// never saw.
+///
 /// Adversarial pairs: with probability `pair_fraction`, images 2k and 2k+1 share the same object
 /// (shape, size, colour, texture), backdrop, table and light, and (their classes being two entries
 /// of one shuffled block) lie in different cells, so that only the location tells them apart.
@@ -29,10 +47,25 @@
 #include <vector>
 
 #include "anv1/core/cell.hpp"
+#include "anv1/env/camera_faults.hpp"
 #include "anv1/env/head_world.hpp"
 #include "anv1/core/image.hpp"
 
 namespace anv1 {
+
+/// Which rooms a dataset renders.
+enum class DatasetScene : int { Plain = 0, Textured = 1, Mixed = 2 };
+/// "plain", "textured", "mixed".
+const char* dataset_scene_name(DatasetScene s);
+/// Parses a scene name; throws std::invalid_argument("unknown scene ...") otherwise.
+DatasetScene parse_dataset_scene(const std::string& name);
+
+/// Which texture families and clutter shapes textured images draw (see the file comment).
+enum class TextureSplit : int { Train = 0, Test = 1 };
+/// "train", "test".
+const char* texture_split_name(TextureSplit s);
+/// Parses a split name; throws std::invalid_argument("unknown texture split ...") otherwise.
+TextureSplit parse_texture_split(const std::string& name);
 
 /// Settings of a dataset; validated by render_dataset.
 struct DatasetConfig {
@@ -54,6 +87,9 @@ struct DatasetConfig {
   int max_redraws = 500;           ///< per image; more means the settings cannot be met, [1, 100000]
   int sheet_tiles = 40;            ///< images on the contact sheet (0 = no sheet), [0, 400]
   int sheet_columns = 8;           ///< [1, 40]
+  DatasetScene scene = DatasetScene::Plain;  ///< plain, textured or mixed rooms
+  double textured_fraction = 0.5;  ///< Mixed: probability that an image (a pair) is textured, [0, 1]
+  TextureSplit split = TextureSplit::Train;  ///< texture families and clutter of textured images
   std::string mjcf_xml;            ///< scene override (see HeadWorldConfig)
   std::string mjcf_path;           ///< scene override
 
@@ -72,6 +108,8 @@ struct DatasetSample {
   bool has_object = true;    ///< false: class 9 with no object at all
   ObjectSpec object;         ///< the object as placed
   SceneLook look;            ///< the scene's look
+  bool textured = false;     ///< a textured scene (look's patterns, clutter and faults)
+  CameraFaults faults;       ///< applied after rendering (defaults, i.e. none, in plain scenes)
   double yaw = 0.0, pitch = 0.0;  ///< head pose, rad
   int redraws = 0;           ///< poses rejected before this one
 };
@@ -80,6 +118,7 @@ struct DatasetSample {
 struct DatasetSummary {
   std::array<long, kNumCells> class_counts{};  ///< images per class id
   long pairs = 0;            ///< adversarial pairs
+  long textured = 0;         ///< images of textured scenes
   long redraws = 0;          ///< rejected poses, all images
   double seconds = 0.0;      ///< wall time
   std::vector<DatasetSample> samples;  ///< in index order
@@ -90,7 +129,7 @@ struct DatasetSummary {
 DatasetSample make_dataset_sample(HeadWorld& world, const DatasetConfig& c, long index, Image& image);
 
 /// Renders the dataset: c.out/NNNNNN.png, c.out/labels.csv (file,class_id,class_name,u,v,pair,
-/// object,texture,yaw,pitch), c.out/contact_sheet.png (the first sheet_tiles images with their labels,
+/// object,texture,yaw,pitch,scene), c.out/contact_sheet.png (the first sheet_tiles images with their labels,
 /// "*" marking pair members; when sheet_tiles > 0) and c.out/dataset.json.
 /// `progress(done)` (optional) is called from worker threads, serialised. Validates everything
 /// before writing anything.

@@ -1,11 +1,12 @@
 #pragma once
 /// \file What the head world's scene holds besides the robot: the one object (shape, size, colour,
-/// texture, pose) and the look of the room (backdrop, table, light). Plain values without MuJoCo, so
-/// the dataset and the tests can draw, keep and compare them.
+/// texture, pose) and the look of the room (backdrop, table, floor, light, drawn-only clutter). Plain
+/// values without MuJoCo, so the dataset and the tests can draw, keep and compare them.
 
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "anv1/core/validate.hpp"
 
@@ -47,7 +48,39 @@ struct ObjectSpec {
   void validate() const;
 };
 
-/// Scene appearance that the dataset randomises: backdrop, table and light.
+/// A pattern on a room surface (walls, table, floor), multiplied by the surface's colour. Checker to
+/// Cross are MuJoCo builtin textures of the MJCF; Wood, Bricks and Blobs are images the library
+/// generates (room_textures.cpp) into the MJCF's placeholders of those names.
+enum class SurfaceTexture : int { None = 0, Checker, Gradient, Noise, Grid, Cross, Wood, Bricks, Blobs };
+/// Number of surface textures (None included).
+inline constexpr int kNumSurfaceTextures = 9;
+/// "none", "checker", "gradient", "noise", "grid", "cross", "wood", "bricks", "blobs".
+const char* surface_texture_name(SurfaceTexture t);
+
+/// The shape of a clutter object.
+enum class ClutterShape : int { Box = 0, Cylinder = 1, Capsule = 2, Ellipsoid = 3 };
+/// Number of clutter shapes.
+inline constexpr int kNumClutterShapes = 4;
+/// "box", "cylinder", "capsule", "ellipsoid".
+const char* clutter_shape_name(ClutterShape s);
+
+/// Something in the room that is not the object: drawn only. It has no body in the physics, so it
+/// never counts for the object's overlap and line-of-sight checks, nor for the label.
+struct ClutterSpec {
+  ClutterShape shape = ClutterShape::Box;
+  /// Half extents, m, each in [0.005, 1]: box x, y, z; cylinder and capsule radius, (unused), half
+  /// length; ellipsoid x, y, z.
+  std::array<double, 3> half_size{0.05, 0.05, 0.05};
+  std::array<double, 3> position{1.4, 0.0, 0.05};  ///< centre, world frame, m, finite
+  double yaw = 0.0;                                ///< about z, rad, finite
+  std::array<double, 3> rgb{0.5, 0.5, 0.5};        ///< each in [0,1]
+};
+/// Most clutter objects in one look.
+inline constexpr int kMaxClutter = 8;
+
+/// Scene appearance that the dataset randomises: backdrop, table, floor, light and clutter. The
+/// defaults (no surface texture, white light, no clutter, floor as in the MJCF) draw the plain room
+/// exactly as before these fields existed.
 struct SceneLook {
   std::array<double, 3> backdrop_rgb{0.78, 0.80, 0.82};  ///< walls, each in [0,1]
   std::array<double, 3> table_rgb{0.55, 0.42, 0.30};     ///< table top, each in [0,1]
@@ -57,6 +90,16 @@ struct SceneLook {
   /// forward from behind the head, onto the front wall.
   double light_azimuth = 0.3;
   double light_elevation = 1.0;     ///< key light: its angle below the horizon, radians (0, pi/2]
+  std::array<double, 3> light_rgb{1.0, 1.0, 1.0};  ///< key light colour, multiplies its diffuse, each in [0,1]
+
+  SurfaceTexture backdrop_texture = SurfaceTexture::None;  ///< pattern on the four walls
+  SurfaceTexture table_texture = SurfaceTexture::None;     ///< pattern on the table top
+  /// None: the floor keeps the MJCF's colour (and floor_rgb is unused); else floor_rgb with this pattern.
+  SurfaceTexture floor_texture = SurfaceTexture::None;
+  std::array<double, 3> floor_rgb{0.45, 0.45, 0.47};       ///< each in [0,1]
+  double texture_repeat = 1.0;   ///< scales every surface pattern's repeat, [0.25, 8]
+  std::vector<ClutterSpec> clutter;  ///< at most kMaxClutter, each valid
+
 
   /// Throws ConfigError ("SceneLook.<field> must be <requirement>, got <value>") for the first
   /// field outside its range.

@@ -22,6 +22,8 @@ add_library(anv1_head STATIC
   object_placement.cpp    # the object's mocap pose, overlap and line of sight
   osmesa_context.cpp      # the software GL context
   scene_renderer.cpp      # MuJoCo's renderer, restyled per frame
+  room_textures.cpp       # the generated room patterns (wood, bricks, blobs)
+  camera_faults.cpp       # what a real camera does to an image (white balance, noise, blur, JPEG...)
   head_world.cpp          # HeadWorld, tying these together
   mujoco_errors.cpp
   dataset.cpp             # LocNet's labelled images

@@ -67,6 +67,91 @@ Appearance draw_appearance(std::uint64_t seed) {
   return a;
 }
 
+// Room patterns and free-standing clutter shapes of each texture split (see head_dataset.hpp).
+constexpr std::array<SurfaceTexture, 6> kTrainPatterns = {SurfaceTexture::Checker, SurfaceTexture::Gradient,
+                                                          SurfaceTexture::Noise,   SurfaceTexture::Grid,
+                                                          SurfaceTexture::Wood,    SurfaceTexture::Bricks};
+constexpr std::array<SurfaceTexture, 2> kTestPatterns = {SurfaceTexture::Cross, SurfaceTexture::Blobs};
+constexpr std::array<ClutterShape, 2> kTrainClutter = {ClutterShape::Box, ClutterShape::Cylinder};
+constexpr std::array<ClutterShape, 2> kTestClutter = {ClutterShape::Capsule, ClutterShape::Ellipsoid};
+
+SurfaceTexture draw_pattern(Rng& rng, TextureSplit split) {
+  if (split == TextureSplit::Train) return kTrainPatterns[static_cast<std::size_t>(rng.below(kTrainPatterns.size()))];
+  return kTestPatterns[static_cast<std::size_t>(rng.below(kTestPatterns.size()))];
+}
+
+// A grey with a faint colour: HSV saturation <= 0.35 (the clutter rule), value in [vlo, vhi].
+std::array<double, 3> desaturated(Rng& rng, double vlo, double vhi) {
+  const double v = rng.uniform(vlo, vhi), s = rng.uniform(0.0, 0.35), hue = rng.uniform(0.0, 2.0 * kPi);
+  std::array<double, 3> c{};
+  // Channels between v(1 - s) and v: the spread of a saturation-s colour.
+  for (int k = 0; k < 3; ++k)
+    c[static_cast<std::size_t>(k)] = v * (1.0 - s * 0.5 * (1.0 + std::cos(hue + 2.0 * kPi * k / 3.0)));
+  return c;
+}
+
+// Clutter: free-standing things on the floor behind any object, or flat posters on a wall.
+ClutterSpec draw_clutter(Rng& rng, TextureSplit split) {
+  ClutterSpec c;
+  c.rgb = desaturated(rng, 0.2, 0.95);
+  if (rng.bernoulli(0.3)) {  // a poster: a thin board on one of the four walls (inner faces at 1.58 m)
+    const double wall = static_cast<double>(rng.below(4)) * kPi / 2, along = rng.uniform(-1.3, 1.3);
+    c.shape = ClutterShape::Box;
+    c.half_size = {0.006, rng.uniform(0.08, 0.35), rng.uniform(0.08, 0.3)};
+    c.position = {1.57 * std::cos(wall) - along * std::sin(wall), 1.57 * std::sin(wall) + along * std::cos(wall),
+                  rng.uniform(0.45, 1.3)};
+    c.yaw = wall;
+    return c;
+  }
+  const auto& shapes = split == TextureSplit::Train ? kTrainClutter : kTestClutter;
+  c.shape = shapes[static_cast<std::size_t>(rng.below(shapes.size()))];
+  const double a = rng.uniform(0.03, 0.08), h = rng.uniform(0.03, 0.35);
+  c.half_size = {a, rng.uniform(0.5, 1.0) * a, h};
+  if (c.shape == ClutterShape::Capsule) c.half_size[2] = std::max(0.005, h - a);  // half length between the caps
+  const double phi = rng.uniform(-kPi, kPi), r = rng.uniform(1.38, 1.5);
+  c.position = {r * std::cos(phi), r * std::sin(phi), h};
+  c.yaw = rng.uniform(-kPi, kPi);
+  return c;
+}
+
+// The textured part of a look: patterns, coloured light, clutter. Drawn from its own seed, so the
+// plain part (draw_appearance) is the same as in a plain dataset.
+void draw_textured_look(std::uint64_t seed, TextureSplit split, SceneLook& look) {
+  Rng rng(derive_seed(seed, {3}));
+  look.backdrop_texture = rng.bernoulli(0.85) ? draw_pattern(rng, split) : SurfaceTexture::None;
+  look.table_texture = rng.bernoulli(0.7) ? draw_pattern(rng, split) : SurfaceTexture::None;
+  look.floor_texture = rng.bernoulli(0.7) ? draw_pattern(rng, split) : SurfaceTexture::None;
+  look.floor_rgb = muted_colour(rng, 0.2, 0.75);
+  look.texture_repeat = std::exp(rng.uniform(std::log(0.5), std::log(2.5)));
+  // Warm, cool or tinted light: one channel at full, the others down to 0.6.
+  const auto tint = muted_colour(rng, 0.8, 0.8);
+  const double top = std::max({tint[0], tint[1], tint[2]});
+  for (std::size_t k = 0; k < 3; ++k) look.light_rgb[k] = std::clamp(tint[k] / top, 0.0, 1.0);
+  look.light_intensity = rng.uniform(0.35, 1.3);
+  look.ambient = rng.uniform(0.05, 0.45);
+  const auto n = static_cast<int>(rng.below(7));
+  look.clutter.clear();
+  for (int k = 0; k < n; ++k) look.clutter.push_back(draw_clutter(rng, split));
+}
+
+// A NAO camera's faults, each present with its own probability.
+CameraFaults draw_faults(std::uint64_t seed, int size) {
+  Rng rng(derive_seed(seed, {0xfa17}));
+  CameraFaults f;
+  if (rng.bernoulli(0.6))
+    for (auto& g : f.white_balance) g = rng.uniform(0.75, 1.25);
+  if (rng.bernoulli(0.5)) f.exposure = std::exp(rng.uniform(std::log(0.45), std::log(2.0)));
+  if (rng.bernoulli(0.5)) f.gamma = std::exp(rng.uniform(std::log(0.6), std::log(1.8)));
+  if (rng.bernoulli(0.35)) {
+    f.blur_length = 2 + static_cast<int>(rng.below(static_cast<std::uint64_t>(std::max(1, size / 10))));
+    f.blur_angle = rng.uniform(0.0, kPi);
+  }
+  if (rng.bernoulli(0.5)) f.noise_sigma = rng.uniform(2.0, 14.0);
+  f.noise_seed = derive_seed(seed, {0x5e});
+  if (rng.bernoulli(0.5)) f.jpeg_quality = 15 + static_cast<int>(rng.below(76));
+  return f;
+}
+
 // Block of 10 images -> a shuffled permutation of the 10 classes.
 Cell class_of(std::uint64_t seed, long index) {
   const long block = index / kNumCells;
@@ -132,6 +217,29 @@ void remove_unfinished_dataset(const std::filesystem::path& out, long count) {
 
 }  // namespace
 
+const char* dataset_scene_name(DatasetScene s) {
+  switch (s) {
+    case DatasetScene::Plain: return "plain";
+    case DatasetScene::Textured: return "textured";
+    case DatasetScene::Mixed: return "mixed";
+  }
+  return "?";
+}
+
+DatasetScene parse_dataset_scene(const std::string& name) {
+  for (DatasetScene s : {DatasetScene::Plain, DatasetScene::Textured, DatasetScene::Mixed})
+    if (name == dataset_scene_name(s)) return s;
+  throw std::invalid_argument("unknown scene '" + name + "' (known: plain, textured, mixed)");
+}
+
+const char* texture_split_name(TextureSplit s) { return s == TextureSplit::Train ? "train" : "test"; }
+
+TextureSplit parse_texture_split(const std::string& name) {
+  for (TextureSplit s : {TextureSplit::Train, TextureSplit::Test})
+    if (name == texture_split_name(s)) return s;
+  throw std::invalid_argument("unknown texture split '" + name + "' (known: train, test)");
+}
+
 namespace {
 
 std::string field(const char* name) { return std::string("DatasetConfig.") + name; }
@@ -164,6 +272,11 @@ void DatasetConfig::validate() const {
   require_in(field("max_redraws"), max_redraws, 1, 100000);
   require_in(field("sheet_tiles"), sheet_tiles, 0, 400);
   require_in(field("sheet_columns"), sheet_columns, 1, 40);
+  const int sc = static_cast<int>(scene);
+  require(sc >= 0 && sc <= 2, field("scene"), "plain (0), textured (1) or mixed (2)", std::to_string(sc));
+  require_in(field("textured_fraction"), textured_fraction, 0.0, 1.0);
+  const int sp = static_cast<int>(split);
+  require(sp == 0 || sp == 1, field("split"), "train (0) or test (1)", std::to_string(sp));
 }
 
 
@@ -181,8 +294,17 @@ DatasetSample make_dataset_sample(HeadWorld& world, const DatasetConfig& c, long
   // The pair's partner must exist for the pair to count.
   const bool paired = pair_rng.bernoulli(c.pair_fraction) && (pair * 2 + 1) < c.count;
   if (paired) s.pair = pair;
-  const Appearance app = draw_appearance(paired ? derive_seed(c.seed, {0xa99, static_cast<std::uint64_t>(pair)})
-                                                : derive_seed(c.seed, {0xa9e, idx}));
+  const std::uint64_t look_seed = paired ? derive_seed(c.seed, {0xa99, static_cast<std::uint64_t>(pair)})
+                                         : derive_seed(c.seed, {0xa9e, idx});
+  Appearance app = draw_appearance(look_seed);
+  // A pair shares its room as it shares its look.
+  Rng scene_rng(derive_seed(look_seed, {0x5ce}));
+  s.textured = c.scene == DatasetScene::Textured ||
+               (c.scene == DatasetScene::Mixed && scene_rng.bernoulli(c.textured_fraction));
+  if (s.textured) {
+    draw_textured_look(look_seed, c.split, app.look);
+    s.faults = draw_faults(derive_seed(c.seed, {0xfa, idx}), c.size);
+  }
   world.set_look(app.look);
   s.look = app.look;
   Rng rng(derive_seed(c.seed, {0x905e, idx}));
@@ -240,6 +362,7 @@ DatasetSample make_dataset_sample(HeadWorld& world, const DatasetConfig& c, long
     break;
   }
   world.render_into(image);
+  if (s.textured) apply_camera_faults(s.faults, image);
   return s;
 }
 
@@ -288,7 +411,7 @@ DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(l
     }
   });
 
-  std::string csv = "file,class_id,class_name,u,v,pair,object,texture,yaw,pitch\n";
+  std::string csv = "file,class_id,class_name,u,v,pair,object,texture,yaw,pitch,scene\n";
   for (const auto& s : sum.samples) {
     const int id = static_cast<int>(s.cell);
     ++sum.class_counts[static_cast<std::size_t>(id)];
@@ -297,7 +420,8 @@ DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(l
     csv += s.file + "," + std::to_string(id) + "," + cell_name(id) + "," + csv_double(s.u) + "," + csv_double(s.v) +
            "," + std::to_string(s.pair) + "," + (s.has_object ? object_shape_name(s.object.shape) : "absent") + "," +
            (s.has_object ? object_texture_name(s.object.texture) : "none") + "," + csv_double(s.yaw) + "," +
-           csv_double(s.pitch) + "\n";
+           csv_double(s.pitch) + "," + (s.textured ? "textured" : "plain") + "\n";
+    sum.textured += s.textured ? 1 : 0;
   }
   atomic_write_file(out / "labels.csv", csv);
   if (n_sheet > 0) {
@@ -316,7 +440,9 @@ DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(l
      << ",\n  \"threads\": " << c.threads << ",\n  \"margin\": " << c.margin << ",\n  \"pair_fraction\": "
      << c.pair_fraction << ",\n  \"absent_fraction\": " << c.absent_fraction << ",\n  \"depth\": [" << c.depth_min
      << ", " << c.depth_max << "],\n  \"yaw_range\": " << c.yaw_range << ",\n  \"pitch\": [" << c.pitch_min << ", "
-     << c.pitch_max << "],\n  \"pairs\": " << sum.pairs << ",\n  \"redraws\": " << sum.redraws
+     << c.pitch_max << "],\n  \"scene\": \"" << dataset_scene_name(c.scene) << "\",\n  \"textured_fraction\": "
+     << c.textured_fraction << ",\n  \"split\": \"" << texture_split_name(c.split) << "\",\n  \"textured\": "
+     << sum.textured << ",\n  \"pairs\": " << sum.pairs << ",\n  \"redraws\": " << sum.redraws
      << ",\n  \"class_counts\": {";
   for (int k = 0; k < kNumCells; ++k)
     js << (k ? ", " : "") << "\"" << kCellNames[static_cast<std::size_t>(k)] << "\": "

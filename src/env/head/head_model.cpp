@@ -84,6 +84,11 @@ std::shared_ptr<const HeadModel> HeadModel::load(const std::string& mjcf_xml, co
   I.texture_material[1] = need(mjOBJ_MATERIAL, "mat_checker");
   I.texture_material[2] = need(mjOBJ_MATERIAL, "mat_gradient");
   I.texture_material[3] = need(mjOBJ_MATERIAL, "mat_noise");
+  I.floor_geom = mj_name2id(m, mjOBJ_GEOM, "floor");
+  I.room_material.fill(-1);
+  for (int t = 1; t < kNumSurfaceTextures; ++t)
+    I.room_material[static_cast<std::size_t>(t)] =
+        mj_name2id(m, mjOBJ_MATERIAL, (std::string("room_") + surface_texture_name(static_cast<SurfaceTexture>(t))).c_str());
   return hm;
 }
 

@@ -24,6 +24,9 @@ struct HeadModel::Impl {
   std::vector<int> backdrop_geoms;
   /// Material per ObjectTexture; -1 for None.
   std::array<int, kNumObjectTextures> texture_material{-1, -1, -1, -1};
+  int floor_geom = -1;  ///< "floor", optional: restyled only by looks with a floor texture
+  /// Material "room_<name>" per SurfaceTexture (optional in the MJCF; -1 when absent, and for None).
+  std::array<int, kNumSurfaceTextures> room_material{};
 
   Impl() = default;
   Impl(const Impl&) = delete;

@@ -53,6 +53,23 @@ ObjectTexture parse_object_texture(const std::string& name) {
   throw std::invalid_argument("unknown object texture '" + name + "' (known: none, checker, gradient, noise)");
 }
 
+const char* surface_texture_name(SurfaceTexture t) {
+  static const char* const names[kNumSurfaceTextures] = {"none", "checker", "gradient", "noise", "grid",
+                                                         "cross", "wood", "bricks", "blobs"};
+  const int i = static_cast<int>(t);
+  return i >= 0 && i < kNumSurfaceTextures ? names[i] : "?";
+}
+
+const char* clutter_shape_name(ClutterShape s) {
+  switch (s) {
+    case ClutterShape::Box: return "box";
+    case ClutterShape::Cylinder: return "cylinder";
+    case ClutterShape::Capsule: return "capsule";
+    case ClutterShape::Ellipsoid: return "ellipsoid";
+  }
+  return "?";
+}
+
 namespace head_detail {
 
 void check_object(const ObjectSpec& o, const std::string& prefix) {
@@ -77,6 +94,31 @@ void check_look(const SceneLook& s, const std::string& prefix) {
   require_finite(prefix + ".light_azimuth", s.light_azimuth);
   require(s.light_elevation > 0.0 && s.light_elevation <= kPi / 2, prefix + ".light_elevation", "in (0, pi/2]",
           format_number(s.light_elevation));
+  check_rgb(prefix + ".light_rgb", s.light_rgb);
+  auto check_texture = [&](const char* name, SurfaceTexture t) {
+    const int i = static_cast<int>(t);
+    require(i >= 0 && i < kNumSurfaceTextures, prefix + "." + name, "a known surface texture (0..8)",
+            std::to_string(i));
+  };
+  check_texture("backdrop_texture", s.backdrop_texture);
+  check_texture("table_texture", s.table_texture);
+  check_texture("floor_texture", s.floor_texture);
+  check_rgb(prefix + ".floor_rgb", s.floor_rgb);
+  require_in(prefix + ".texture_repeat", s.texture_repeat, 0.25, 8.0);
+  require(s.clutter.size() <= static_cast<std::size_t>(kMaxClutter), prefix + ".clutter",
+          "at most " + std::to_string(kMaxClutter) + " objects", std::to_string(s.clutter.size()));
+  for (std::size_t k = 0; k < s.clutter.size(); ++k) {
+    const ClutterSpec& c = s.clutter[k];
+    const std::string f = prefix + ".clutter[" + std::to_string(k) + "]";
+    const int shape = static_cast<int>(c.shape);
+    require(shape >= 0 && shape < kNumClutterShapes, f + ".shape", "a known clutter shape (0..3)",
+            std::to_string(shape));
+    for (std::size_t i = 0; i < 3; ++i)
+      require_in(f + ".half_size[" + std::to_string(i) + "]", c.half_size[i], 0.005, 1.0);
+    for (std::size_t i = 0; i < 3; ++i) require_finite(f + ".position[" + std::to_string(i) + "]", c.position[i]);
+    require_finite(f + ".yaw", c.yaw);
+    check_rgb(f + ".rgb", c.rgb);
+  }
 }
 
 }  // namespace head_detail

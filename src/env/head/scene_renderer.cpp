@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "mujoco_errors.hpp"
+#include "room_textures.hpp"
 
 namespace anv1::head_detail {
 
@@ -67,6 +68,16 @@ SceneRenderer::SceneRenderer(const HeadModel::Impl& model, const RenderSettings&
   sized.vis.quality.offsamples = settings_.antialias ? 4 : 0;
   // No shadow map unless shadows are on: allocating it is most of a context's creation time.
   if (!settings_.shadows) sized.vis.quality.shadowsize = 0;
+  // The generated room patterns go into the copy's texture pixels, uploaded by mjr_makeContext.
+  for (int t = 1; t < kNumSurfaceTextures; ++t) {
+    const auto st = static_cast<SurfaceTexture>(t);
+    if (!generated_room_texture(st)) continue;
+    const int id = mj_name2id(m, mjOBJ_TEXTURE, (std::string("room_") + surface_texture_name(st)).c_str());
+    if (id < 0 || m->tex_type[id] != mjTEXTURE_2D) continue;
+    if (tex_rgb_.empty()) tex_rgb_.assign(m->tex_rgb, m->tex_rgb + m->ntexdata);  // ntexdata counts bytes
+    fill_room_texture(st, m->tex_width[id], m->tex_height[id], tex_rgb_.data() + m->tex_adr[id]);
+  }
+  if (!tex_rgb_.empty()) sized.tex_rgb = tex_rgb_.data();
   mjrContext& con = resources_.con;
   mjr_defaultContext(&con);
   mjr_makeContext(&sized, &con, mjFONTSCALE_50);
@@ -146,12 +157,18 @@ void SceneRenderer::style(const mjData* d, const ObjectSpec& object, const Scene
       }
     } else if (g.objtype == mjOBJ_GEOM && g.objid == model_.table_geom) {
       for (int k = 0; k < 3; ++k) g.rgba[k] = static_cast<float>(look.table_rgb[static_cast<std::size_t>(k)]);
+      pattern(g, look.table_texture, look.texture_repeat);
     } else if (g.objtype == mjOBJ_GEOM && std::find(model_.backdrop_geoms.begin(), model_.backdrop_geoms.end(),
                                                     g.objid) != model_.backdrop_geoms.end()) {
       for (int k = 0; k < 3; ++k) g.rgba[k] = static_cast<float>(look.backdrop_rgb[static_cast<std::size_t>(k)]);
+      pattern(g, look.backdrop_texture, look.texture_repeat);
+    } else if (g.objtype == mjOBJ_GEOM && g.objid == model_.floor_geom && look.floor_texture != SurfaceTexture::None) {
+      for (int k = 0; k < 3; ++k) g.rgba[k] = static_cast<float>(look.floor_rgb[static_cast<std::size_t>(k)]);
+      pattern(g, look.floor_texture, look.texture_repeat);
     }
     ++i;
   }
+  add_clutter(look.clutter);
   // The key light only: the MJCF's other lights (and the headlight) keep the look their author gave.
   if (const int key = key_scene_light(model_.m, d, scn, model_.key_light); key >= 0) {
     mjvLight& L = scn.lights[key];
@@ -160,7 +177,7 @@ void SceneRenderer::style(const mjData* d, const ObjectSpec& object, const Scene
     L.dir[1] = static_cast<float>(ce * std::sin(look.light_azimuth));
     L.dir[2] = static_cast<float>(-se);
     for (int k = 0; k < 3; ++k) {
-      L.diffuse[k] = static_cast<float>(look.light_intensity);
+      L.diffuse[k] = static_cast<float>(look.light_intensity * look.light_rgb[static_cast<std::size_t>(k)]);
       L.ambient[k] = static_cast<float>(look.ambient);
     }
     L.castshadow = settings_.shadows ? 1 : 0;
@@ -171,6 +188,65 @@ void SceneRenderer::style(const mjData* d, const ObjectSpec& object, const Scene
     c.frustum_top = static_cast<float>(c.frustum_near * settings_.tan_half_fovy);
     c.frustum_bottom = -c.frustum_top;
     c.frustum_center = 0.0f;
+  }
+}
+
+// Puts room pattern `t` on `g` (None: leaves it as the model has it). MuJoCo maps a 2-D texture on a
+// box through the box's own x and y, so a wall (thin along one of them) would show stripes: the box is
+// re-expressed with its thinnest axis as local z, the same solid, so that its broad faces take the
+// pattern in both directions.
+void SceneRenderer::pattern(mjvGeom& g, SurfaceTexture t, double repeat_scale) const {
+  if (t == SurfaceTexture::None) return;
+  const int mat_id = model_.room_material[static_cast<std::size_t>(t)];
+  if (mat_id < 0)
+    throw MujocoError(std::string("the MJCF has no material 'room_") + surface_texture_name(t) +
+                      "' for the look's surface texture");
+  const mjModel* mm = model_.m;
+  g.texid = mm->mat_texid[mat_id];
+  g.texuniform = 1;
+  g.texrepeat[0] = static_cast<float>(mm->mat_texrepeat[2 * mat_id] * repeat_scale);
+  g.texrepeat[1] = static_cast<float>(mm->mat_texrepeat[2 * mat_id + 1] * repeat_scale);
+  if (g.type != mjGEOM_BOX) return;
+  int thin = 0;
+  for (int k = 1; k < 3; ++k)
+    if (g.size[k] < g.size[thin]) thin = k;
+  if (thin == 2) return;
+  const int a = thin == 0 ? 1 : 0, b = thin == 2 ? 1 : 2;
+  const float size[3] = {g.size[a], g.size[b], g.size[thin]};
+  float mat[9];
+  // mat is row-major (world = mat * local): column c is local axis c in the world. The new axes
+  // (a, b, thin) keep a right-handed frame: for thin = 1 the order (0, 2, 1) flips it, so negate z.
+  const float flip = thin == 1 ? -1.0f : 1.0f;
+  for (int r = 0; r < 3; ++r) {
+    mat[3 * r + 0] = g.mat[3 * r + a];
+    mat[3 * r + 1] = g.mat[3 * r + b];
+    mat[3 * r + 2] = flip * g.mat[3 * r + thin];
+  }
+  std::memcpy(g.size, size, sizeof(size));
+  std::memcpy(g.mat, mat, sizeof(mat));
+}
+
+// Appends the look's clutter to the scene as decoration geoms (no model element behind them).
+void SceneRenderer::add_clutter(const std::vector<ClutterSpec>& clutter) {
+  mjvScene& scn = scene_.scn;
+  for (const ClutterSpec& c : clutter) {
+    if (scn.ngeom >= scn.maxgeom) throw MujocoError("the scene has no room for the look's clutter");
+    int type = mjGEOM_BOX;
+    mjtNum size[3] = {c.half_size[0], c.half_size[1], c.half_size[2]};
+    switch (c.shape) {
+      case ClutterShape::Box: break;
+      case ClutterShape::Cylinder: type = mjGEOM_CYLINDER; size[1] = size[0]; break;
+      case ClutterShape::Capsule: type = mjGEOM_CAPSULE; size[1] = size[0]; break;
+      case ClutterShape::Ellipsoid: type = mjGEOM_ELLIPSOID; break;
+    }
+    const mjtNum pos[3] = {c.position[0], c.position[1], c.position[2]};
+    const mjtNum cs = std::cos(c.yaw), sn = std::sin(c.yaw);
+    const mjtNum mat[9] = {cs, -sn, 0, sn, cs, 0, 0, 0, 1};
+    const float rgba[4] = {static_cast<float>(c.rgb[0]), static_cast<float>(c.rgb[1]), static_cast<float>(c.rgb[2]),
+                           1.0f};
+    mjvGeom& g = scn.geoms[scn.ngeom++];
+    mjv_initGeom(&g, type, size, pos, mat, rgba);
+    g.category = mjCAT_DECOR;
   }
 }
 

@@ -48,6 +48,8 @@ class SceneRenderer {
   };
 
   void style(const mjData* d, const ObjectSpec& object, const SceneLook& look);
+  void pattern(mjvGeom& g, SurfaceTexture t, double repeat_scale) const;
+  void add_clutter(const std::vector<ClutterSpec>& clutter);
 
   const HeadModel::Impl& model_;
   RenderSettings settings_;
@@ -57,6 +59,7 @@ class SceneRenderer {
   mjvCamera cam_;
   mjvOption vopt_;
   std::vector<unsigned char> rgb_;  // bottom-up, as read back
+  std::vector<mjtByte> tex_rgb_;    // the model's texture pixels with the generated room patterns
 };
 
 }  // namespace anv1::head_detail
