@@ -153,13 +153,42 @@ int main(int argc, char** argv) {
                          {"max_abs_output_diff", diff},
                          {"onnxruntime", ort_version}});
     }
-    // The whole classify() path (preprocessing from an 8-bit RGB image included), batch 1.
+    // The whole classify() path (preprocessing from an 8-bit RGB image included) against the bare
+    // forward pass on that image's own network input, batch 1: the same input, the same statistic
+    // (fastest and median of interleaved rounds), so that the difference is classify()'s own cost.
     anv1::Image img(c.width, c.height, 3);
     for (std::size_t k = 0; k < img.data.size(); ++k) img.data[k] = static_cast<std::uint8_t>(k * 31);
-    for (int w = 0; w < 20; ++w) net.classify(img);
-    auto t0 = std::chrono::steady_clock::now();
-    for (int k = 0; k < iters; ++k) net.classify(img);
-    double classify_ms = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() * 1e3 / iters;
+    const std::vector<float> x1 = net.preprocess(img);
+    for (int w = 0; w < 20; ++w) {
+      net.classify(img);
+      (void)net.forward(x1, 1);
+    }
+    std::vector<double> classify_rounds, forward_rounds;
+    for (int r = 0; r < rounds; ++r) {
+      auto t0 = std::chrono::steady_clock::now();
+      for (int k = 0; k < iters; ++k) (void)net.forward(x1, 1);
+      forward_rounds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() * 1e3 /
+                               iters);
+      t0 = std::chrono::steady_clock::now();
+      for (int k = 0; k < iters; ++k) (void)net.classify(img);
+      classify_rounds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() * 1e3 /
+                                iters);
+    }
+    const double classify_best = *std::min_element(classify_rounds.begin(), classify_rounds.end());
+    const double forward_best = *std::min_element(forward_rounds.begin(), forward_rounds.end());
+    const json classify_json = {
+        {"input", "one 8-bit RGB image of the network's size; forward gets its preprocessed floats"},
+        {"statistic", "fastest and median of interleaved rounds (forward round, then classify round)"},
+        {"iters_per_round", iters},
+        {"classify_best_round_ms", classify_best},
+        {"forward_best_round_ms", forward_best},
+        {"ratio_classify_over_forward_best", classify_best / forward_best},
+        {"classify_median_ms", median(classify_rounds)},
+        {"forward_median_ms", median(forward_rounds)},
+        {"ratio_classify_over_forward_median", median(classify_rounds) / median(forward_rounds)},
+        {"classify_within_10pct_of_forward", classify_best <= 1.1 * forward_best},
+        {"classify_rounds_ms", classify_rounds},
+        {"forward_rounds_ms", forward_rounds}};
     fs::remove_all(tmp);
     json j = {{"bench", "locnet"},
               {"model", c.model_path.string()},
@@ -171,8 +200,9 @@ int main(int argc, char** argv) {
               {"reference", "onnxruntime CPUExecutionProvider, intra_op_num_threads = threads, default graph optimisation"},
               {"statistic",
                "median over rounds (ratio, within_1_3x) and fastest round; rounds alternate OpenCV and onnxruntime"},
+              {"rounds", rounds},
               {"results", results},
-              {"opencv_classify_batch1_ms_incl_preprocess", classify_ms},
+              {"classify_vs_forward_batch1", classify_json},
               {"target", "OpenCV within 1.3x of onnxruntime"},
               {"all_within_target", all_within}};
     std::printf("%s\n", j.dump(2).c_str());

@@ -8,3 +8,6 @@ add_test(NAME head.dataset_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dataset_cli_test.sh $<TARGET_FILE:anv1_cli>
           ${CMAKE_CURRENT_BINARY_DIR}/dataset_cli_work)
 set_tests_properties(head.dataset_cli PROPERTIES LABELS "head;cli")
+# Textured rooms (patterns, light colour, clutter) and camera faults.
+anv1_add_test(test_textured_scene SOURCES test_textured_scene.cpp LIBS anv1::head mujoco::mujoco LABELS "head;locnet")
+anv1_add_test(test_camera_faults SOURCES test_camera_faults.cpp LIBS anv1::head LABELS "head;locnet")

@@ -138,7 +138,7 @@ TEST(Dataset, WritesImagesLabelsSheetAndSummary) {
   const auto sum = anv1::render_dataset(c);
   const auto rows = lines(fs::path(c.out) / "labels.csv");
   ASSERT_EQ(rows.size(), 21u);
-  EXPECT_EQ(rows[0], "file,class_id,class_name,u,v,pair,object,texture,yaw,pitch");
+  EXPECT_EQ(rows[0], "file,class_id,class_name,u,v,pair,object,texture,yaw,pitch,scene");
   for (std::size_t i = 1; i < rows.size(); ++i) {
     std::stringstream ss(rows[i]);
     std::string file, id, name;
@@ -345,3 +345,121 @@ TEST(Dataset, ContactSheetRefusesAnImageWhoseBufferIsShorterThanItsSize) {
 }
 
 }  // namespace
+
+// --- textured scenes
+
+namespace {
+
+bool in(anv1::SurfaceTexture t, std::initializer_list<anv1::SurfaceTexture> set) {
+  return std::find(set.begin(), set.end(), t) != set.end();
+}
+
+}  // namespace
+
+TEST(DatasetScene, NamesParseAndBadOnesAreRefused) {
+  EXPECT_EQ(anv1::parse_dataset_scene("plain"), anv1::DatasetScene::Plain);
+  EXPECT_EQ(anv1::parse_dataset_scene("textured"), anv1::DatasetScene::Textured);
+  EXPECT_EQ(anv1::parse_dataset_scene("mixed"), anv1::DatasetScene::Mixed);
+  EXPECT_THROW(anv1::parse_dataset_scene("fancy"), std::invalid_argument);
+  EXPECT_EQ(anv1::parse_texture_split("test"), anv1::TextureSplit::Test);
+  EXPECT_THROW(anv1::parse_texture_split("val"), std::invalid_argument);
+  DatasetConfig c = small("unused");
+  c.textured_fraction = 1.5;
+  EXPECT_THROW(c.validate(), anv1::ConfigError);
+}
+
+// The flag's three choices: plain never textures, textured always does, mixed does about
+// textured_fraction of the images, and a mixed dataset's plain images are the plain dataset's.
+TEST(DatasetScene, PlainTexturedAndMixedChooseTheRoom) {
+  using anv1::DatasetScene;
+  DatasetConfig c = small("unused");
+  anv1::HeadWorldConfig wc;
+  wc.width = wc.height = c.size;
+  anv1::HeadWorld w(wc);
+  anv1::Image plain_im, mixed_im, textured_im;
+  int textured_in_mix = 0, compared = 0;
+  for (long i = 0; i < 40; ++i) {
+    c.scene = DatasetScene::Plain;
+    const auto p = anv1::make_dataset_sample(w, c, i, plain_im);
+    EXPECT_FALSE(p.textured);
+    EXPECT_TRUE(p.look.clutter.empty());
+    c.scene = DatasetScene::Textured;
+    const auto t = anv1::make_dataset_sample(w, c, i, textured_im);
+    EXPECT_TRUE(t.textured);
+    EXPECT_NE(textured_im.data, plain_im.data) << i;
+    c.scene = DatasetScene::Mixed;
+    const auto m = anv1::make_dataset_sample(w, c, i, mixed_im);
+    textured_in_mix += m.textured ? 1 : 0;
+    EXPECT_EQ(m.cell, p.cell);
+    if (!m.textured) {
+      EXPECT_EQ(mixed_im.data, plain_im.data) << i;
+      ++compared;
+    } else {
+      EXPECT_EQ(mixed_im.data, textured_im.data) << i;
+    }
+    // A pair shares its room.
+    if (m.pair >= 0 && i % 2 == 1) {
+      EXPECT_EQ(m.textured, anv1::make_dataset_sample(w, c, i - 1, mixed_im).textured);
+    }
+  }
+  EXPECT_GT(textured_in_mix, 8);
+  EXPECT_LT(textured_in_mix, 32);
+  EXPECT_GT(compared, 0);
+  c.textured_fraction = 0.0;
+  for (long i = 0; i < 10; ++i) EXPECT_FALSE(anv1::make_dataset_sample(w, c, i, mixed_im).textured);
+}
+
+TEST(DatasetScene, TexturedImagesAreSeeded) {
+  DatasetConfig c = small("unused");
+  c.scene = anv1::DatasetScene::Textured;
+  anv1::HeadWorldConfig wc;
+  wc.width = wc.height = c.size;
+  anv1::HeadWorld w(wc), other(wc);
+  anv1::Image a, b;
+  for (long i : {0L, 5L, 17L}) {
+    anv1::make_dataset_sample(w, c, i, a);
+    anv1::make_dataset_sample(other, c, i, b);
+    EXPECT_EQ(a.data, b.data) << i;
+  }
+  c.seed = 8;
+  anv1::make_dataset_sample(w, c, 17, b);
+  EXPECT_NE(a.data, b.data);
+}
+
+// The held-out split: training never draws the test patterns or clutter shapes, the test split draws
+// nothing else (posters, flat boxes on a wall, are in both); clutter is desaturated and far.
+TEST(DatasetScene, TheTestSplitHoldsOnlyHeldOutPatternsAndClutter) {
+  using anv1::ClutterShape;
+  using anv1::SurfaceTexture;
+  DatasetConfig c = small("unused");
+  c.scene = anv1::DatasetScene::Textured;
+  anv1::HeadWorldConfig wc;
+  wc.width = wc.height = c.size;
+  anv1::HeadWorld w(wc);
+  anv1::Image im;
+  int faulted = 0, clutter = 0;
+  for (auto split : {anv1::TextureSplit::Train, anv1::TextureSplit::Test}) {
+    c.split = split;
+    const bool test = split == anv1::TextureSplit::Test;
+    for (long i = 0; i < 60; ++i) {
+      const auto s = anv1::make_dataset_sample(w, c, i, im);
+      for (SurfaceTexture t : {s.look.backdrop_texture, s.look.table_texture, s.look.floor_texture}) {
+        if (t == SurfaceTexture::None) continue;
+        EXPECT_EQ(in(t, {SurfaceTexture::Cross, SurfaceTexture::Blobs}), test) << anv1::surface_texture_name(t);
+      }
+      for (const auto& k : s.look.clutter) {
+        ++clutter;
+        const double mx = std::max({k.rgb[0], k.rgb[1], k.rgb[2]}), mn = std::min({k.rgb[0], k.rgb[1], k.rgb[2]});
+        EXPECT_LE((mx - mn) / mx, 0.35 + 1e-9);
+        EXPECT_GE(std::hypot(k.position[0], k.position[1]), 1.38 - 1e-9);
+        if (k.half_size[0] < 0.01) continue;  // a poster
+        const bool held_out = k.shape == ClutterShape::Capsule || k.shape == ClutterShape::Ellipsoid;
+        EXPECT_EQ(held_out, test);
+      }
+      const auto& f = s.faults;
+      faulted += (f.exposure != 1.0 || f.gamma != 1.0 || f.blur_length > 1 || f.noise_sigma > 0 || f.jpeg_quality > 0);
+    }
+  }
+  EXPECT_GT(clutter, 60);
+  EXPECT_GT(faulted, 90);
+}

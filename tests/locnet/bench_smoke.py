@@ -43,6 +43,14 @@ def main():
               < 1e-9, "bench_locnet: ratio")
         check(r["within_1_3x"] == (r["opencv_ms_per_image"] <= 1.3 * r["onnxruntime_ms_per_image"]),
               "bench_locnet: within_1_3x")
+    cf = b["classify_vs_forward_batch1"]
+    check(len(cf["classify_rounds_ms"]) == 2 and len(cf["forward_rounds_ms"]) == 2, "bench_locnet: classify rounds")
+    check(cf["classify_best_round_ms"] == min(cf["classify_rounds_ms"]), "bench_locnet: classify best round")
+    check(cf["forward_best_round_ms"] == min(cf["forward_rounds_ms"]), "bench_locnet: forward best round")
+    check(abs(cf["ratio_classify_over_forward_best"] - cf["classify_best_round_ms"] / cf["forward_best_round_ms"])
+          < 1e-9, "bench_locnet: classify ratio")
+    check(cf["classify_within_10pct_of_forward"] == (cf["classify_best_round_ms"] <= 1.1 * cf["forward_best_round_ms"]),
+          "bench_locnet: classify_within_10pct_of_forward")
 
     s = run_json([py, sweep, "--bench", a.bench, "--widths", "0.03125,0.0625", "--sizes", "32", "--rounds", "1",
                   "--iters", "3"])

@@ -27,6 +27,14 @@ TEST(CliMessages, SeedAtOrAbove2To64IsRefusedNotClamped) {
   expect_one_line_error(run_cli("flappy compare --first-seed -1 --out x"), 2, "--first-seed must be a whole number");
 }
 
+TEST(CliMessages, DatasetSceneAndSplitNamesAreChecked) {
+  expect_one_line_error(run_cli("dataset --out x --scene fancy"), 2,
+                        "--scene: unknown scene 'fancy' (known: plain, textured, mixed)");
+  expect_one_line_error(run_cli("dataset --out x --split val"), 2,
+                        "--split: unknown texture split 'val' (known: train, test)");
+  expect_one_line_error(run_cli("dataset --out x --textured 2"), 2, "--textured must be in [0, 1], got 2");
+}
+
 TEST(CliMessages, LargestSeedIsTaken) {
   Scratch s;
   const CliResult r = run_cli("flappy train --seed 18446744073709551615 --generations 1 --pop 2 --max-frames 10 --quiet --out '" +
