@@ -32,3 +32,29 @@ TEST(LocNetAccuracy, ShippedModelAbove95PercentOnAFreshRenderedSet) {
   EXPECT_GE(e.accuracy, 0.95) << locnet::confusion_text(e);
   for (int k = 0; k < kNumCells; ++k) EXPECT_GE(e.per_class_accuracy[static_cast<std::size_t>(k)], 0.8) << cell_name(k);
 }
+
+// The held-out textured rooms (patterns and clutter training never drew, camera faults): the shipped
+// model measured 92.85% on 2000 of them (the card); this guards against a model that has lost them.
+// Class 9 is the weak class there (57.5% recall in the card), so it gets its own, lower floor.
+TEST(LocNetAccuracy, ShippedModelHoldsOnHeldOutTexturedRooms) {
+  const fs::path card = fs::path(ANV1_SOURCE_DIR) / "models" / "locnet.json";
+  const std::uint64_t seed = 777014;
+  auto c = locnet::read_card(card);
+  ASSERT_NE(c.dataset_seed, static_cast<std::int64_t>(seed));
+  DatasetConfig d;
+  anv1::test::TempDir scratch("anv1-locnet-acc-textured");
+  d.out = (scratch.path / "d").string();
+  d.count = 400;
+  d.size = c.width;
+  d.seed = seed;
+  d.threads = 2;
+  d.sheet_tiles = 0;
+  d.scene = DatasetScene::Textured;
+  d.split = TextureSplit::Test;
+  render_dataset(d);
+  locnet::LocNet net(locnet::LocNetConfig{card, 1, true});
+  auto e = locnet::evaluate(net, locnet::read_labels(d.out), 64);
+  EXPECT_GE(e.accuracy, 0.88) << locnet::confusion_text(e);
+  for (int k = 0; k < 9; ++k) EXPECT_GE(e.per_class_accuracy[static_cast<std::size_t>(k)], 0.8) << cell_name(k);
+  EXPECT_GE(e.per_class_accuracy[9], 0.4) << locnet::confusion_text(e);
+}

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Reproduces the shipped LocNet: renders 5000 training/validation images (seed 101) and 2000 fresh test
-# images (seed 9001) with `anv1 dataset`, trains 35 epochs on 2 threads, writes models/locnet.onnx +
-# models/locnet.json, then re-records the C++ test's onnxruntime reference (tests/data/locnet).
-# About 5-6 minutes on 2 free cores. Usage: tools/locnet/train.sh [BUILD_DIR] [extra train.py args]
+# Reproduces the shipped LocNet: renders 8000 training/validation images (seed 101, --scene mixed: half
+# plain, half textured rooms of the training split), 2000 fresh plain test images (seed 9001) and 2000
+# fresh textured test images of the held-out split (seed 9002) with `anv1 dataset`, trains 24 epochs on
+# 1 thread, writes models/locnet.onnx + models/locnet.json, then re-records the C++ test's onnxruntime
+# reference (tests/data/locnet). 28 minutes on this shared 2-core machine under a load of about 8.
+# Usage: tools/locnet/train.sh [BUILD_DIR] [extra train.py args]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build=${1:-$root/build}
