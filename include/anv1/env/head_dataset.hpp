@@ -87,7 +87,9 @@ struct DatasetConfig {
   int max_redraws = 500;           ///< per image; more means the settings cannot be met, [1, 100000]
   int sheet_tiles = 40;            ///< images on the contact sheet (0 = no sheet), [0, 400]
   int sheet_columns = 8;           ///< [1, 40]
-  DatasetScene scene = DatasetScene::Plain;  ///< plain, textured or mixed rooms
+  /// Plain, textured or mixed rooms. Plain here, the generator as it was; `anv1 dataset` defaults to
+  /// mixed, the training set of the shipped model.
+  DatasetScene scene = DatasetScene::Plain;
   double textured_fraction = 0.5;  ///< Mixed: probability that an image (a pair) is textured, [0, 1]
   TextureSplit split = TextureSplit::Train;  ///< texture families and clutter of textured images
   std::string mjcf_xml;            ///< scene override (see HeadWorldConfig)
