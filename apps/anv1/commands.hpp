@@ -10,6 +10,7 @@ void setup_flappy(CLI::App& root);   // flappy.cpp: flappy train | play | compar
 void setup_dataset(CLI::App& root);  // dataset.cpp: render LocNet training images
 void setup_locnet(CLI::App& root);   // locnet.cpp: locnet classify | eval
 void setup_center(CLI::App& root);   // center.cpp: the object-centering experiment
+void setup_track(CLI::App& root);    // track.cpp: tracking a moving object
 void setup_nao(CLI::App& root);      // nao.cpp: nao probe | sim
 void setup_reproduce(CLI::App& root);  // reproduce.cpp: the paper's experiments
 

@@ -15,6 +15,7 @@
 #include "anv1/core/validate.hpp"
 #include "anv1/evolve/operators.hpp"
 #include "anv1/tasks/center_task.hpp"
+#include "anv1/tasks/object_motion.hpp"
 
 namespace anv1 {
 
@@ -35,6 +36,9 @@ NLOHMANN_JSON_SERIALIZE_ENUM(Judge, {{Judge::Auto, judge_name(Judge::Auto)},
                                      {Judge::Truth, judge_name(Judge::Truth)}})
 NLOHMANN_JSON_SERIALIZE_ENUM(Reward, {{Reward::Center, reward_name(Reward::Center)},
                                       {Reward::LeftThird, reward_name(Reward::LeftThird)}})
+NLOHMANN_JSON_SERIALIZE_ENUM(Motion, {{Motion::Sweep, motion_name(Motion::Sweep)},
+                                      {Motion::Sine, motion_name(Motion::Sine)},
+                                      {Motion::Walk, motion_name(Motion::Walk)}})
 // The baseline's crossover: "aliased" is the original code as written.
 NLOHMANN_JSON_SERIALIZE_ENUM(LayerSwapMode, {{LayerSwapMode::Aliased, "aliased"}, {LayerSwapMode::Intended, "intended"}})
 
@@ -62,6 +66,10 @@ struct EnumNames<StartSide> {
 template <>
 struct EnumNames<Perception> {
   static constexpr Perception values[] = {Perception::LocNet, Perception::Oracle};
+};
+template <>
+struct EnumNames<Motion> {
+  static constexpr Motion values[] = {Motion::Sine, Motion::Walk, Motion::Sweep};
 };
 template <>
 struct EnumNames<Judge> {

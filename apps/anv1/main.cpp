@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   setup_dataset(app);
   setup_locnet(app);
   setup_center(app);
+  setup_track(app);
   setup_nao(app);
   setup_reproduce(app);
 

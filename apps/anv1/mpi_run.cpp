@@ -12,6 +12,7 @@
 #include "anv1/tasks/center_task.hpp"
 #include "anv1/tasks/flappy_task.hpp"
 #include "center.hpp"
+#include "track.hpp"
 #include "cli.hpp"
 #include "flappy.hpp"
 #include "flappy_run.hpp"
@@ -63,6 +64,7 @@ std::unique_ptr<PartitionedTask> worker_task(const std::string& kind, const std:
     return std::make_unique<FlappyTask>(run.game, run.shape);
   }
   if (kind == "center") return make_center_task(j.get<CenterOptions>(), threads);
+  if (kind == "track") return make_track_task(j.get<TrackOptions>(), threads);
   return nullptr;
 }
 #endif
@@ -83,7 +85,7 @@ std::string mpirun_without_mpi(int argc, char** argv) {
       if (std::strcmp(argv[i], f) == 0) return "";
   return "started by mpirun with " + std::string(size) +
          " ranks but without --mpi: every rank would run the whole command; add --mpi (flappy train, flappy "
-         "compare, center, reproduce) or run it without mpirun";
+         "compare, center, track, reproduce) or run it without mpirun";
 }
 
 bool silent_rank(int argc, char** argv) {

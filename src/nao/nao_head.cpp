@@ -108,6 +108,16 @@ std::optional<GroundTruth> NaoHead::ground_truth() {
   return ground_truth_from_value(simulation_->call(kGroundTruthMethod, {}));
 }
 
+double NaoHead::object_azimuth() {
+  if (!simulation_) throw std::logic_error("NaoHead: only a simulator (its ANV1Simulation service) can say where the object is");
+  return simulation_->call(kObjectAzimuthMethod, {}).to_double();
+}
+
+void NaoHead::set_object_azimuth(double rad) {
+  if (!simulation_) throw std::logic_error("NaoHead: only a simulator (its ANV1Simulation service) can move the object");
+  simulation_->call(kSetObjectAzimuthMethod, {Value(rad)});
+}
+
 void NaoHead::apply(HeadCommand command) {
   // As the paper: read the current angle, add the increment, send the new angle.
   switch (command) {

@@ -34,6 +34,11 @@ bool HeadWorldBackend::reset_scene(StartSide side, std::uint64_t seed) {
   return true;
 }
 std::optional<GroundTruth> HeadWorldBackend::ground_truth() { return world_->ground_truth(); }
+std::optional<double> HeadWorldBackend::object_azimuth() { return world_->object_azimuth(); }
+bool HeadWorldBackend::set_object_azimuth(double rad) {
+  world_->set_object_azimuth(rad);
+  return true;
+}
 
 Image HeadWorldBackend::render(int width, int height) { return resize_area(world_->render(), width, height); }
 

@@ -85,6 +85,17 @@ HeadCommand best_action(const RewardFn& reward, Cell cell) {
   return best;
 }
 
+void perceive(CenterWorker& w, Perception perception, const std::optional<GroundTruth>& truth, float* out) {
+  if (perception == Perception::Oracle) {
+    if (!truth) throw std::runtime_error("oracle perception needs a simulator's ground truth; this robot has none");
+    std::fill(out, out + kNumCells, 0.0f);
+    out[static_cast<int>(truth->cell)] = 1.0f;
+  } else {
+    const auto probs = w.classify(w.robot->observe());
+    std::copy(probs.begin(), probs.end(), out);
+  }
+}
+
 void CenterConfig::validate() const {
   require_in("CenterConfig.episodes", episodes, 1, 1000);
   require_in("CenterConfig.hidden", hidden, 1, 1024);
@@ -140,14 +151,7 @@ EpisodeTrace CenterTask::run(CenterWorker& w, const Genome& genome, StartSide st
   Eigen::VectorXf input(kNumCells), out(head_command_count(config_.dof));
   for (int s = 0; s < steps; ++s) {
     auto truth = w.robot->ground_truth();
-    if (config_.perception == Perception::Oracle) {
-      if (!truth) throw std::runtime_error("oracle perception needs a simulator's ground truth; this robot has none");
-      input.setZero();
-      input[static_cast<int>(truth->cell)] = 1.0f;
-    } else {
-      auto probs = w.classify(w.robot->observe());
-      for (int k = 0; k < kNumCells; ++k) input[k] = probs[static_cast<std::size_t>(k)];
-    }
+    perceive(w, config_.perception, truth, input.data());
     const Cell perceived = static_cast<Cell>(argmax(input));
     net.forward(genome, input, out);
     const auto action = static_cast<HeadCommand>(argmax(out));

@@ -180,6 +180,13 @@ class HeadWorld final : public HeadRobot {
   void place_object(const ObjectSpec& object);
   /// The object as placed now.
   const ObjectSpec& object() const;
+  /// The object's azimuth about the head's yaw axis (the world z axis through the origin), rad,
+  /// positive to the robot's left: where a moving object is on its arc (the tracking task).
+  double object_azimuth() const;
+  /// Moves the object on its arc about the yaw axis to azimuth `rad` (finite, else
+  /// std::invalid_argument): its distance from the axis and its height are kept, and it turns with
+  /// the arc, so the head sees the same face of it from every bearing.
+  void set_object_azimuth(double rad);
   /// Sets backdrop, table and light (validated).
   void set_look(const SceneLook& look);
   /// The current appearance.

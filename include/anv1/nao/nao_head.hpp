@@ -85,6 +85,12 @@ class NaoHead : public HeadRobot {
   void apply(HeadCommand command) override;
   /// Empty on a real robot; against `anv1 nao sim`, the simulator's ground truth.
   std::optional<GroundTruth> ground_truth() override;
+  /// Against `anv1 nao sim`: the object's azimuth about the yaw axis (ANV1Simulation.objectAzimuth),
+  /// rad. A real robot cannot say: std::logic_error without the simulation service.
+  double object_azimuth();
+  /// Against `anv1 nao sim`: moves the object on its arc (ANV1Simulation.setObjectAzimuth). A real
+  /// robot cannot: std::logic_error without the simulation service.
+  void set_object_azimuth(double rad);
   /// True when the robot is the anv1 simulator and use_simulation_service is on.
   bool simulated() const { return simulation_.has_value(); }
   /// The joint's limits, as the robot reported them.

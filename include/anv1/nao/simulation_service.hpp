@@ -14,6 +14,10 @@ inline constexpr const char* kSimulationService = "ANV1Simulation";
 inline constexpr const char* kResetSceneMethod = "resetScene";
 /// groundTruth() -> m: where the object really is, as ground_truth_value.
 inline constexpr const char* kGroundTruthMethod = "groundTruth";
+/// objectAzimuth() -> d: the object's azimuth about the head's yaw axis, rad, positive left.
+inline constexpr const char* kObjectAzimuthMethod = "objectAzimuth";
+/// setObjectAzimuth(azimuth d) -> v: moves the object on its arc about the yaw axis (the tracking task).
+inline constexpr const char* kSetObjectAzimuthMethod = "setObjectAzimuth";
 
 /// groundTruth's answer: [cell i, u d, v d, bearing d], each inside a dynamic.
 Value ground_truth_value(const GroundTruth& truth);

@@ -42,6 +42,10 @@ class HeadWorldBackend : public SimBackend {
   bool reset_scene(StartSide side, std::uint64_t seed) override;
   /// HeadWorld::ground_truth().
   std::optional<GroundTruth> ground_truth() override;
+  /// HeadWorld::object_azimuth().
+  std::optional<double> object_azimuth() override;
+  /// HeadWorld::set_object_azimuth(rad).
+  bool set_object_azimuth(double rad) override;
   /// The world itself.
   HeadWorld& world() { return *world_; }
 

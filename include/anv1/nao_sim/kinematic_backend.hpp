@@ -34,6 +34,13 @@ class KinematicBackend : public SimBackend {
   bool reset_scene(StartSide side, std::uint64_t seed) override;
   /// The disc's projected centre and cell (None out of view).
   std::optional<GroundTruth> ground_truth() override;
+  /// The disc's bearing from the yaw axis at zero yaw.
+  std::optional<double> object_azimuth() override { return bearing_; }
+  /// Moves the disc to bearing `rad`.
+  bool set_object_azimuth(double rad) override {
+    bearing_ = rad;
+    return true;
+  }
   /// Places the head immediately (tests).
   void set_yaw(double y) { yaw_ = target_ = y; }
 

@@ -40,6 +40,12 @@ class SimBackend {
   virtual bool reset_scene(StartSide, std::uint64_t) { return false; }
   /// Where the object really is; served as ANV1Simulation.groundTruth.
   virtual std::optional<GroundTruth> ground_truth() { return std::nullopt; }
+  /// The object's azimuth about the head's yaw axis, rad, positive left (HeadWorld::object_azimuth);
+  /// served as ANV1Simulation.objectAzimuth. Empty when the backend has no object it can move.
+  virtual std::optional<double> object_azimuth() { return std::nullopt; }
+  /// Moves the object on its arc to azimuth `rad` (finite); served as ANV1Simulation.setObjectAzimuth.
+  /// False when the backend cannot (the call then gets an Error).
+  virtual bool set_object_azimuth(double /*rad*/) { return false; }
 
  private:
   double pitch_ = 0.0;  // the default pitch(): a joint without dynamics or camera

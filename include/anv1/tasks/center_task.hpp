@@ -21,6 +21,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,11 @@ struct CenterWorker {
   /// Camera frame -> 10 probabilities in Cell order. Empty with Perception::Oracle.
   std::function<std::array<float, kNumCells>(const Image&)> classify;
 };
+
+/// The control net's perception of the robot's view now, kNumCells values in Cell order written to
+/// `out`: LocNet's probabilities of a camera frame (Perception::LocNet, w.classify), or the one-hot of
+/// `truth`'s cell (Perception::Oracle; std::runtime_error without truth). Shared by the head tasks.
+void perceive(CenterWorker& w, Perception perception, const std::optional<GroundTruth>& truth, float* out);
 
 /// Settings of the centering task; validated by the constructor.
 struct CenterConfig {

@@ -268,6 +268,21 @@ void HeadWorld::place_object(const ObjectSpec& object) {
 
 const ObjectSpec& HeadWorld::object() const { return impl_->object; }
 
+double HeadWorld::object_azimuth() const {
+  const auto& p = impl_->object.position;
+  return std::atan2(p[1], p[0]);
+}
+
+void HeadWorld::set_object_azimuth(double rad) {
+  if (!std::isfinite(rad)) throw std::invalid_argument("HeadWorld::set_object_azimuth: azimuth must be finite");
+  ObjectSpec o = impl_->object;
+  const double r = std::hypot(o.position[0], o.position[1]);
+  o.yaw += rad - object_azimuth();
+  o.position[0] = r * std::cos(rad);
+  o.position[1] = r * std::sin(rad);
+  place_object(o);
+}
+
 void HeadWorld::set_look(const SceneLook& look) {
   look.validate();
   impl_->look = look;
