@@ -1,5 +1,5 @@
 // `mpirun -np N anv1 ... --mpi` against a run without MPI: generations.csv (seconds aside) and the
-// champion identical at N = 1, 2, 3 (oversubscribed on this 2-core host), for flappy train and center;
+// champion identical at N = 1, 2, 3 (oversubscribed on this 2-core host), for flappy train, center and track;
 // summary.json's per-rank counts; faults on rank 1 (an exception, SIGKILL) in bounded time.
 #include <chrono>
 #include <cstdlib>
@@ -115,6 +115,23 @@ TEST(Mpi, CenterIsTheSameAtAnyRankCount) {
   ASSERT_EQ(run_job(0, locnet + " --out '" + lref.string() + "'").code, 0);
   ASSERT_EQ(run_job(3, locnet + " --mpi --out '" + l3.string() + "'").code, 0);
   expect_same_run(l3, lref, 3, 15 * 2);
+}
+
+TEST(Mpi, TrackIsTheSameAtAnyRankCount) {
+  // The tracking task's episode seeds (start and object path) per (run seed, generation, individual).
+  Scratch s;
+  const std::string oracle =
+      "track --perception oracle --motion walk --seed 2 --generations 3 --converge-count 15 --check-episodes 2 --threads 1";
+  const fs::path ref = s.path / "ref";
+  ASSERT_EQ(run_job(0, oracle + " --out '" + ref.string() + "'").code, 0);
+  for (int n : {2, 3}) {
+    const fs::path dir = s.path / ("np" + std::to_string(n));
+    const CliResult r = run_job(n, oracle + " --mpi --out '" + dir.string() + "'");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(line_count(r.out), 1) << r.out;  // rank 0's closing line only
+    expect_same_run(dir, ref, n, 15 * 3);
+    EXPECT_EQ(json_of(dir / "summary.json")["centred_fraction"], json_of(ref / "summary.json")["centred_fraction"]);
+  }
 }
 
 // A fault on rank 1 in generation 2 (0-based): one line of ours, a non-zero exit, within the bound; the

@@ -320,6 +320,18 @@ TEST_F(SimFixture, NaoHeadLetsTheSimulatorSetTheSceneAndReportTheTruth) {
   EXPECT_EQ(head.ground_truth()->cell, anv1::Cell::Right);
 }
 
+TEST_F(SimFixture, NaoHeadMovesTheSimulatorsObjectOnItsArc) {
+  // What `anv1 track --robot tcp://...` does each step: ANV1Simulation.objectAzimuth/setObjectAzimuth.
+  NaoHead head(server->url(), NaoHeadConfig{});
+  ASSERT_TRUE(head.simulated());
+  head.reset(anv1::StartSide::Center, 30);  // seed 30: no jitter, disc at bearing 0
+  EXPECT_NEAR(head.object_azimuth(), 0.0, 1e-12);
+  head.set_object_azimuth(0.35);
+  EXPECT_NEAR(head.object_azimuth(), 0.35, 1e-12);
+  EXPECT_EQ(head.ground_truth()->cell, anv1::Cell::Left);
+  EXPECT_NEAR(head.ground_truth()->bearing, 0.35, 1e-12);
+}
+
 TEST_F(SimFixture, NaoHeadClampsToTheRobotsLimits) {
   NaoHeadConfig cfg;
   cfg.yaw_increment = 1.0;

@@ -4,4 +4,8 @@ target_compile_definitions(test_center_task PRIVATE ANV1_MODEL_CARD="${PROJECT_S
 if(TARGET anv1_cli)
   add_test(NAME center_over_nao_sim COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/center_over_nao_sim.sh $<TARGET_FILE:anv1_cli>)
   set_tests_properties(center_over_nao_sim PROPERTIES LABELS "tasks;cli;slow" TIMEOUT 500)
+  add_test(NAME track_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/track_cli.sh $<TARGET_FILE:anv1_cli>)
+  set_tests_properties(track_cli PROPERTIES LABELS "tasks;cli;slow" TIMEOUT 300)
+  add_test(NAME track_over_nao_sim COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/track_over_nao_sim.sh $<TARGET_FILE:anv1_cli>)
+  set_tests_properties(track_over_nao_sim PROPERTIES LABELS "tasks;cli;slow" TIMEOUT 500)
 endif()
