@@ -52,7 +52,8 @@ void add_motion(ServiceTable& table, SimBackend& backend, MotionState& state);
 /// ALVideoDevice over `backend`'s camera: subscribeCamera, getImageRemote, unsubscribe,
 /// getSubscribers.
 void add_video_device(ServiceTable& table, SimBackend& backend, VideoState& state);
-/// ANV1Simulation (anv1/nao/simulation_service.hpp): resetScene and groundTruth over `backend`;
+/// ANV1Simulation (anv1/nao/simulation_service.hpp): resetScene, groundTruth, objectAzimuth and
+/// setObjectAzimuth over `backend`;
 /// a reset also resets ALMotion's command to the backend's yaw.
 void add_simulation(ServiceTable& table, SimBackend& backend, MotionState& motion);
 
