@@ -42,6 +42,7 @@ TrackConfig task_config(const TrackOptions& o) {
   c.motion.speed = o.speed;
   c.motion.increment = o.increment_deg * kPi / 180.0;
   c.steps = o.steps;
+  c.trials = o.trials;
   c.hidden = o.hidden;
   c.perception = o.perception;
   c.validate();
@@ -63,7 +64,7 @@ EvolutionConfig evolution_config(const TrackOptions& o, int threads) {
   ec.max_generations = o.max_generations;
   ec.stop_when = stop_when_at_goal(o.converge_count);
   ec.stop_when_description =
-      std::to_string(o.converge_count) + " of " + std::to_string(o.pop) + " centred in >= 90% of the steps";
+      std::to_string(o.converge_count) + " of " + std::to_string(o.pop) + " centred in >= 90% of their steps";
   ec.validate();
   return ec;
 }
@@ -190,7 +191,7 @@ nlohmann::json run_track(const TrackOptions& given) {
   if (resumed) {
     refuse_conflicts(*folder_to_resume, given, given.given,
                      {{"--robot", "robot"}, {"--motion", "motion"}, {"--speed", "speed"}, {"--seed", "seed"},
-                      {"--pop", "pop"}, {"--hidden", "hidden"}, {"--steps", "steps"},
+                      {"--pop", "pop"}, {"--hidden", "hidden"}, {"--steps", "steps"}, {"--trials", "trials"},
                       {"--converge-count", "converge_count"}, {"--check-episodes", "check_episodes"},
                       {"--increment", "increment_deg"}, {"--perception", "perception"}, {"--model", "model"},
                       {"--image-size", "image_size"}});
@@ -232,11 +233,12 @@ nlohmann::json run_track(const TrackOptions& given) {
   RunReport report;
   report.generations_flag = "--generations";
   report.title = "track (" + name_of(o.motion) + ", speed " + format_number(o.speed) + ", " + name_of(o.perception) + ")";
-  report.fitness_label = "steps centred (of " + std::to_string(tc.steps) + ")";
+  report.fitness_label = "steps centred (of " + std::to_string(tc.steps * tc.trials) + ")";
   report.extend_summary = [&](nlohmann::json& s) {
     s["motion"] = o.motion;
     s["speed"] = o.speed;
     s["steps"] = tc.steps;
+    s["trials"] = tc.trials;
     s["goal_steps"] = tc.goal_steps();
     s["perception"] = o.perception;
     s["robot"] = o.robot;
@@ -276,6 +278,7 @@ const FlagNames kTrackFlags = {
     {"Anv1Config.population", "--pop"},
     {"TrackConfig.hidden", "--hidden"},
     {"TrackConfig.steps", "--steps"},
+    {"TrackConfig.trials", "--trials"},
     {"MotionConfig.speed", "--speed"},
     {"EvolutionConfig.max_generations", "--generations"},
     {"EvolutionConfig.threads", "--threads"},
@@ -315,6 +318,10 @@ void setup_track(CLI::App& root) {
       ->capture_default_str();
   c->add_option("--steps", o->steps,
                 track_help("--steps", "Perceive-act steps per episode", [](auto& x) { x.steps = kBadInt; }))
+      ->capture_default_str();
+  c->add_option("--trials", o->trials,
+                track_help("--trials", "Episodes per individual, each its own start and path (fitness: centred steps summed)",
+                           [](auto& x) { x.trials = kBadInt; }))
       ->capture_default_str();
   c->add_option("--generations", o->max_generations,
                 track_help("--generations", "Give up after this many generations (with --resume: the new limit)",

@@ -22,6 +22,7 @@ struct TrackOptions {
   int pop = 15;
   int hidden = 10;
   int steps = 30;                  ///< perceive-act steps per episode
+  int trials = 1;                  ///< episodes per individual (fitness: centred steps summed)
   int max_generations = 30;        ///< --generations
   int converge_count = 7;          ///< stop when this many end centred in >= 90% of the steps
   int check_episodes = 20;         ///< fresh episodes for summary.json's centred fractions
@@ -39,7 +40,7 @@ struct TrackOptions {
 
 /// config.json's settings of a tracking run; --resume reads them back (--generations, when given,
 /// sets the new limit).
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrackOptions, robot, motion, speed, seed, pop, hidden, steps, max_generations,
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrackOptions, robot, motion, speed, seed, pop, hidden, steps, trials, max_generations,
                                    converge_count, check_episodes, increment_deg, perception, model, image_size)
 
 /// Checks every value of `o` that needs no robot and no model (ConfigError naming the library field or

@@ -15,6 +15,7 @@ void TrackConfig::validate() const {
   motion.validate();
   require_in("TrackConfig.steps", steps, 1, 1000);
   require_in("TrackConfig.hidden", hidden, 1, 1024);
+  require_in("TrackConfig.trials", trials, 1, 100);
   require(perception == Perception::LocNet || perception == Perception::Oracle, "TrackConfig.perception",
           "locnet or oracle", std::to_string(static_cast<int>(perception)));
   require(goal_fraction > 0.0 && goal_fraction <= 1.0, "TrackConfig.goal_fraction", "in (0, 1]",
@@ -27,7 +28,7 @@ MlpShape TrackConfig::shape() const {
 
 int TrackConfig::goal_steps() const {
   // A tiny margin so that 0.9 * 30 (27.000000000000004 in doubles) asks for 27, not 28.
-  return static_cast<int>(std::ceil(goal_fraction * steps - 1e-9));
+  return static_cast<int>(std::ceil(goal_fraction * steps * trials - 1e-9));
 }
 
 HeadCommand track_rule(Cell perceived) {
@@ -136,15 +137,22 @@ void TrackTask::evaluate_subset(const Population& genomes, const std::vector<int
   const int goal = config_.goal_steps();
   auto one = [&](int k, int worker_index) {
     const int i = individuals[static_cast<std::size_t>(k)];
-    const std::uint64_t seed =
-        derive_seed(ctx.seed, {static_cast<std::uint64_t>(ctx.generation), static_cast<std::uint64_t>(i)});
-    const TrackTrace t = run(worker(worker_index), genome_policy(genomes.col(k)), seed);
-    int right = 0;
-    for (std::size_t s = 0; s < t.perceived.size(); ++s) right += t.perceived[s] == t.seen_truth[s];
+    const auto g = static_cast<std::uint64_t>(ctx.generation), ind = static_cast<std::uint64_t>(i);
+    const TrackPolicy policy = genome_policy(genomes.col(k));
+    int centred = 0, seen = 0, right = 0;
+    for (int trial = 0; trial < config_.trials; ++trial) {
+      // The first trial's seed is the one-trial task's, so trials 1 gives the runs it always gave.
+      const std::uint64_t seed = trial == 0 ? derive_seed(ctx.seed, {g, ind})
+                                            : derive_seed(ctx.seed, {g, ind, static_cast<std::uint64_t>(trial)});
+      const TrackTrace t = run(worker(worker_index), policy, seed);
+      centred += t.centred;
+      seen += static_cast<int>(t.perceived.size());
+      for (std::size_t s = 0; s < t.perceived.size(); ++s) right += t.perceived[s] == t.seen_truth[s];
+    }
     double* r = records + static_cast<std::size_t>(k) * 4;
-    r[0] = t.centred;
-    r[1] = t.centred >= goal ? 1 : 0;
-    r[2] = static_cast<double>(t.perceived.size());
+    r[0] = centred;
+    r[1] = centred >= goal ? 1 : 0;
+    r[2] = seen;
     r[3] = right;
   };
   // Each pool thread needs a worker of its own; with fewer workers (one robot) run in turn.

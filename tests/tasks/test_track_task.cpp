@@ -155,6 +155,29 @@ TEST(TrackTask, FitnessIsTheSameWhateverTheThreadCount) {
   EXPECT_EQ(a.metrics, b.metrics);
 }
 
+TEST(TrackTask, TrialsSumTheCentredStepsOfEpisodesOfTheirOwnSeeds) {
+  // A random net, so that episodes differ; trials 1 keeps the one-trial seeds, trial t > 0 adds t.
+  TrackConfig c = sweep(0.5, 30);
+  c.motion.motion = Motion::Walk;
+  TrackTask one = fake_task(c);
+  c.trials = 3;
+  TrackTask three = fake_task(c);
+  Rng rng(8);
+  Population pop(c.shape().num_params(), 2);
+  for (Eigen::Index i = 0; i < pop.size(); ++i) pop.data()[i] = static_cast<float>(rng.uniform() * 2 - 1);
+  ThreadPool p1(1);
+  const Evaluation a = one.evaluate(pop, {5, 2, &p1}), b = three.evaluate(pop, {5, 2, &p1});
+  for (int i = 0; i < 2; ++i) {
+    const auto ind = static_cast<std::uint64_t>(i);
+    const TrackPolicy policy = one.genome_policy(pop.col(i));
+    const int first = one.run_episode(policy, derive_seed(5, {2, ind})).centred;
+    EXPECT_EQ(a.fitness[ind], first);
+    EXPECT_EQ(b.fitness[ind], first + one.run_episode(policy, derive_seed(5, {2, ind, 1})).centred +
+                                  one.run_episode(policy, derive_seed(5, {2, ind, 2})).centred);
+  }
+  EXPECT_EQ(c.goal_steps(), 81);  // 90% of 3 x 30
+}
+
 TEST(TrackTask, AtGoalMeansNinetyPercentOfTheSteps) {
   EXPECT_EQ(sweep(0.5, 30).goal_steps(), 27);
   EXPECT_EQ(sweep(0.5, 5).goal_steps(), 5);

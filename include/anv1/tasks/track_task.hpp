@@ -49,6 +49,9 @@ struct TrackWorker {
 struct TrackConfig {
   MotionConfig motion;      ///< how the object moves (its increment: the head's yaw increment)
   int steps = 30;           ///< perceive-act steps per episode, 1..1000
+  /// Episodes per individual, 1..100, each with its own start and path: the fitness is their centred
+  /// steps summed, so that selection rewards tracking more than an easy path.
+  int trials = 1;
   int hidden = 10;          ///< control net hidden units, 1..1024
   Activation hidden_activation = Activation::Tanh;
   Perception perception = Perception::LocNet;
@@ -57,7 +60,8 @@ struct TrackConfig {
   void validate() const;
   /// 13 -> hidden -> 3: LocNet's 10 probabilities and the previous action one-hot; linear outputs.
   MlpShape shape() const;
-  /// Steps an individual must end centred to count as at the goal: ceil(goal_fraction * steps).
+  /// Centred steps (over all its trials) an individual needs to count as at the goal:
+  /// ceil(goal_fraction * steps * trials).
   int goal_steps() const;
 };
 
@@ -97,8 +101,9 @@ class TrackTask : public PartitionedTask {
   TrackTask(TrackConfig config, WorkerFactory make_worker, int max_workers);
   ~TrackTask() override;
 
-  /// Records: {fitness = centred steps, at goal (0/1), steps perceived, of them perceived right}.
-  /// Episode seeds derive from (run seed, generation, individual). Metrics: "at_goal",
+  /// Records: {fitness = centred steps over the trials, at goal (0/1), steps perceived, of them
+  /// perceived right}. Episode seeds derive from (run seed, generation, individual) for the first trial
+  /// and (run seed, generation, individual, trial) for the others. Metrics: "at_goal",
   /// "perception_accuracy".
   int record_width() const override { return 4; }
   void evaluate_subset(const Population& genomes, const std::vector<int>& individuals, const EvalContext& ctx,
