@@ -6,7 +6,6 @@
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -37,6 +36,9 @@ constexpr int kMaxCheckEpisodes = 10000;
 bool is_sim(const TrackOptions& o) { return o.robot == "sim"; }
 
 TrackConfig task_config(const TrackOptions& o) {
+  // Degrees here, radians in MotionConfig: checked as the flag first, so the message is in the user's unit.
+  require(o.increment_deg > 0.0 && o.increment_deg <= kMaxIncrementDeg, "--increment",
+          "in (0, " + format_number(kMaxIncrementDeg) + "] degrees", format_number(o.increment_deg));
   TrackConfig c;
   c.motion.motion = o.motion;
   c.motion.speed = o.speed;
@@ -82,8 +84,6 @@ void check_cli_values(const TrackOptions& o) {
   if (!is_sim(o)) check_robot_url("--robot", o.robot);
   require_in("--converge-count", o.converge_count, 1, std::max(o.pop, 1));
   require_in("--check-episodes", o.check_episodes, 1, kMaxCheckEpisodes);
-  require(o.increment_deg > 0.0 && o.increment_deg <= kMaxIncrementDeg, "--increment",
-          "in (0, " + format_number(kMaxIncrementDeg) + "] degrees", format_number(o.increment_deg));
 }
 
 struct Workers {

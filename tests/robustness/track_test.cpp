@@ -47,6 +47,7 @@ TEST(Track, OtherBadFlagsNameTheFlag) {
   const fs::path dir = s.path / "none";
   expect_one_line_error(run_cli("track --steps 0" + out_flag(dir)), 2, "--steps must be in 1..1000, got 0");
   expect_one_line_error(run_cli("track --trials 101" + out_flag(dir)), 2, "--trials must be in 1..100, got 101");
+  expect_one_line_error(run_cli("track --increment 50" + out_flag(dir)), 2, "--increment must be in (0, 45] degrees, got 50");
   expect_one_line_error(run_cli("track --generations 0" + out_flag(dir)), 2, "--generations must be >= 1, got 0");
   expect_one_line_error(run_cli("track --check-episodes 0" + out_flag(dir)), 2, "--check-episodes must be in 1..10000, got 0");
   expect_one_line_error(run_cli("track --robot udp://nao" + out_flag(dir)), 2,
