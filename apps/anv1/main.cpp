@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   setup_locnet(app);
   setup_center(app);
   setup_lifelong(app);
+  setup_track(app);
   setup_nao(app);
   setup_reproduce(app);
 
