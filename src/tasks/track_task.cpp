@@ -157,6 +157,9 @@ void TrackTask::evaluate_subset(const Population& genomes, const std::vector<int
   };
   // Each pool thread needs a worker of its own; with fewer workers (one robot) run in turn.
   if (ctx.pool && ctx.pool->size() > 1 && max_workers_ >= ctx.pool->size()) {
+    // Every worker exists before any episode runs, as in CenterTask: a worker built while another
+    // thread renders and runs LocNet crashed a loaded run there.
+    make_workers(ctx.pool->size());
     ctx.pool->parallel_for_worker(n, one);
   } else {
     for (int k = 0; k < n; ++k) one(k, 0);
@@ -181,8 +184,12 @@ Evaluation TrackTask::combine(const std::vector<double>& records, int n) const {
   return e;
 }
 
-void TrackTask::prepare(int count) {
+void TrackTask::make_workers(int count) {
   for (int i = 0; i < std::max(1, std::min(count, max_workers_)); ++i) worker(i);
+}
+
+void TrackTask::prepare(int count) {
+  make_workers(count);
   if (!worker(0).head.robot->ground_truth())
     throw std::runtime_error("tracking needs a simulator's ground truth; this robot has none");
 }

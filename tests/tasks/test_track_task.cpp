@@ -2,8 +2,11 @@
 // each step's outcome is known by hand.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <memory>
+#include <mutex>
+#include <vector>
 
 #include "anv1/core/rng.hpp"
 #include "anv1/core/thread_pool.hpp"
@@ -212,4 +215,46 @@ TEST(TrackConfig, ValidateNamesTheField) {
   c = TrackConfig{};
   c.motion.speed = -1;
   EXPECT_THROW(c.validate(), ConfigError);
+}
+
+// As in CenterTask: every pool thread's worker exists before the first episode starts, since building
+// one (a GL context, a LocNet import) while another thread renders is what crashed a loaded run.
+TEST(TrackTask, EveryWorkerIsMadeBeforeTheFirstEpisode) {
+  struct CountingHead : TrackFakeHead {
+    std::atomic<int>* made = nullptr;
+    std::vector<int>* seen = nullptr;
+    std::mutex* m = nullptr;
+    void reset(StartSide s, std::uint64_t seed) override {
+      std::lock_guard<std::mutex> lk(*m);
+      seen->push_back(made->load());
+      TrackFakeHead::reset(s, seed);
+    }
+  };
+  std::atomic<int> made{0};
+  std::vector<int> seen;
+  std::mutex m;
+  TrackConfig c = sweep(0.5, 3);
+  c.perception = Perception::Oracle;
+  TrackTask task(
+      c,
+      [&] {
+        auto head = std::make_unique<CountingHead>();
+        CountingHead* h = head.get();
+        h->made = &made;
+        h->seen = &seen;
+        h->m = &m;
+        TrackWorker w;
+        w.mover.azimuth = [h] { return h->azimuth_deg * kDeg; };
+        w.mover.set_azimuth = [h](double rad) { h->azimuth_deg = rad / kDeg; };
+        w.head.robot = std::move(head);
+        ++made;
+        return w;
+      },
+      3);
+  Population pop = Population::Zero(c.shape().num_params(), 12);
+  ThreadPool pool(3);
+  task.evaluate(pop, {1, 0, &pool});
+  EXPECT_EQ(made.load(), 3);
+  ASSERT_EQ(seen.size(), 12u);
+  for (int n : seen) EXPECT_EQ(n, 3);
 }

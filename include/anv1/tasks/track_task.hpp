@@ -125,6 +125,8 @@ class TrackTask : public PartitionedTask {
  private:
   TrackTrace run(TrackWorker& w, const TrackPolicy& policy, std::uint64_t seed) const;
   TrackWorker& worker(int index);
+  /// Makes workers 0..count-1 (at most max_workers) that do not exist yet, one after another.
+  void make_workers(int count);
 
   TrackConfig config_;
   WorkerFactory make_worker_;
