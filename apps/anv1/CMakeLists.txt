@@ -3,7 +3,7 @@
 add_executable(anv1_cli
   main.cpp cli.cpp run_folder.cpp
   flappy.cpp flappy_run.cpp flappy_train.cpp flappy_play.cpp flappy_compare.cpp statistics.cpp
-  dataset.cpp locnet.cpp center.cpp lifelong.cpp lifelong_schedule.cpp track.cpp nao.cpp reproduce.cpp mpi_run.cpp)
+  dataset.cpp locnet.cpp center.cpp lifelong.cpp lifelong_schedule.cpp track.cpp worker_locnet.cpp nao.cpp reproduce.cpp mpi_run.cpp)
 set_target_properties(anv1_cli PROPERTIES OUTPUT_NAME anv1)
 target_link_libraries(anv1_cli PRIVATE anv1_warnings anv1::evolve anv1::imageio anv1::plot anv1::env anv1::locnet
   anv1::nao anv1::nao_sim anv1::tasks CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -18,7 +18,6 @@
 #include "anv1/env/head_world.hpp"
 #include "anv1/evolve/anv1_strategy.hpp"
 #include "anv1/evolve/loop.hpp"
-#include "anv1/locnet/locnet.hpp"
 #include "anv1/plot.hpp"
 #include "anv1/tasks/center_task.hpp"
 #include "anv1/tasks/changed_head.hpp"
@@ -27,6 +26,7 @@
 #include "lifelong_schedule.hpp"
 #include "models.hpp"
 #include "run_folder.hpp"
+#include "worker_locnet.hpp"
 #include "statistics.hpp"
 
 namespace anv1::cli {
@@ -299,15 +299,8 @@ nlohmann::json run_lifelong(const LifelongOptions& given) {
   const int threads = std::min(resolve_threads(o.threads), o.pop);
 
   // The models load before anything is written: a bad --model fails here.
-  std::shared_ptr<locnet::LocNet> base;
-  std::string model_card;
-  if (o.perception == Perception::LocNet) {
-    model_card = model_card_or_default(o.model).string();
-    locnet::LocNetConfig lc;
-    lc.card = model_card;
-    lc.threads = 1;  // parallelism comes from the workers, one LocNet each
-    base = std::make_shared<locnet::LocNet>(lc);
-  }
+  const WorkerLocNet locnet = load_worker_locnet(o.perception, o.model);
+  const std::string& model_card = locnet.card;
   auto head_model = HeadModel::load("");
   // One task per phase, shared by every seed and by the carried and scratch runs: a task keeps only
   // its workers (a simulated head, changed as the phase says, and a LocNet each).
@@ -315,13 +308,10 @@ nlohmann::json run_lifelong(const LifelongOptions& given) {
   for (std::size_t k = 0; k < phases.size(); ++k) {
     const HeadWorldConfig hc = world_config(o, phases[k]);
     const WorldChange change = phases[k].change;
-    auto factory = [hc, change, head_model, base]() {
+    auto factory = [hc, change, head_model, locnet]() {
       CenterWorker w;
       w.robot = std::make_unique<ChangedHead>(std::make_unique<HeadWorld>(hc, head_model), change);
-      if (base) {
-        auto net = std::make_shared<locnet::LocNet>(base->clone());
-        w.classify = [net](const Image& im) { return net->classify(im).probs; };
-      }
+      w.classify = locnet.classifier();
       return w;
     };
     tasks.push_back(std::make_unique<CenterTask>(task_configs[k], factory, threads));

@@ -24,6 +24,7 @@
 #include "models.hpp"
 #include "mpi_run.hpp"
 #include "run_folder.hpp"
+#include "worker_locnet.hpp"
 
 namespace anv1::cli {
 
@@ -94,19 +95,9 @@ struct Workers {
 
 Workers make_workers(const TrackOptions& o, int threads, const std::atomic<bool>* cancel) {
   Workers w;
-  std::shared_ptr<locnet::LocNet> base;
-  if (o.perception == Perception::LocNet) {
-    w.model_card = o.model.empty() ? default_model_file("locnet.json").string() : o.model;
-    locnet::LocNetConfig lc;
-    lc.card = w.model_card;
-    lc.threads = 1;  // parallelism comes from the workers, one LocNet each
-    base = std::make_shared<locnet::LocNet>(lc);
-  }
-  auto classifier = [base]() -> std::function<std::array<float, kNumCells>(const Image&)> {
-    if (!base) return {};
-    auto net = std::make_shared<locnet::LocNet>(base->clone());
-    return [net](const Image& img) { return net->classify(img).probs; };
-  };
+  const WorkerLocNet locnet = load_worker_locnet(o.perception, o.model);
+  w.model_card = locnet.card;
+  auto classifier = [locnet] { return locnet.classifier(); };
   if (is_sim(o)) {
     const HeadWorldConfig hc = head_world_config(o);
     auto model = HeadModel::load("");

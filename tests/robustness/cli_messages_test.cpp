@@ -130,10 +130,10 @@ TEST(CliMessages, BadRobotAddressIsBadUsage) {
 }
 
 // A --model path that is not there is the user's bad input (exit 2) in every command that takes one.
-TEST(CliMessages, MissingModelCardIsBadInputForCenterAndLifelong) {
+TEST(CliMessages, MissingModelCardIsBadInputForEveryHeadCommand) {
   Scratch s;
   const std::string card = (s.path / "no.json").string(), out = " --out '" + (s.path / "run").string() + "'";
-  for (const std::string command : {"center", "lifelong --seeds 1"})
+  for (const std::string command : {"center", "lifelong --seeds 1", "track"})
     expect_one_line_error(run_cli(command + " --model '" + card + "'" + out), 2,
                           "model card '" + card + "' not found (use --model CARD)");
   EXPECT_FALSE(fs::exists(s.path / "run"));
