@@ -86,17 +86,16 @@ const FlagNames kLifelongFlags = {
     {"HeadWorldConfig.height", "--image-size"},
 };
 
-// One unit of work: a seed's phase, continuing the carried population or from scratch.
+// One unit of work: a seed's phase, continuing the carried population or from scratch; its files are
+// <stem>.checkpoint.bin and <stem>.csv.
 struct Unit {
   std::uint64_t seed = 0;
-  int phase = 0;
-  bool scratch = false;
-  std::string stem;  // file names: <stem>.checkpoint.bin, <stem>.csv
+  std::string stem;
 };
 
-std::string unit_stem(std::uint64_t seed, int phase, bool scratch, const std::string& name) {
-  return "seed" + std::to_string(seed) + "_" + (scratch ? "scratch" : "carried") + "_" + std::to_string(phase + 1) +
-         "-" + name;
+Unit make_unit(std::uint64_t seed, int phase, bool scratch, const std::string& name) {
+  return {seed, "seed" + std::to_string(seed) + "_" + (scratch ? "scratch" : "carried") + "_" +
+                    std::to_string(phase + 1) + "-" + name};
 }
 
 struct UnitResult {
@@ -349,7 +348,7 @@ nlohmann::json run_lifelong(const LifelongOptions& given) {
       const int cap = phases[k].max_generations;
       // The population the last phase left: its last checkpoint holds the strategy after its last tell.
       if (!previous.empty()) carried.restore(read_strategy_state(previous), "'" + previous.string() + "'");
-      Unit u{seed, static_cast<int>(k), false, unit_stem(seed, static_cast<int>(k), false, phases[k].name)};
+      const Unit u = make_unit(seed, static_cast<int>(k), false, phases[k].name);
       const UnitResult r = run_unit(carried, *tasks[k], u, cap, o.converge_count, threads, dir);
       record(outcome[k], r, false, cap);
       add_seconds(r);
@@ -363,7 +362,7 @@ nlohmann::json run_lifelong(const LifelongOptions& given) {
         continue;
       }
       Anv1Strategy fresh(ac, shape, seed);
-      Unit su{seed, static_cast<int>(k), true, unit_stem(seed, static_cast<int>(k), true, phases[k].name)};
+      const Unit su = make_unit(seed, static_cast<int>(k), true, phases[k].name);
       const UnitResult sr = run_unit(fresh, *tasks[k], su, cap, o.converge_count, threads, dir);
       record(outcome[k], sr, true, cap);
       add_seconds(sr);
