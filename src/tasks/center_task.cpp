@@ -146,29 +146,21 @@ MlpShape CenterConfig::shape() const {
 }
 
 CenterTask::CenterTask(CenterConfig config, WorkerFactory make_worker, int max_workers)
-    : config_(std::move(config)), make_worker_(std::move(make_worker)), max_workers_(max_workers) {
+    : config_(std::move(config)),
+      workers_(std::move(make_worker), max_workers,
+               [perception = config_.perception](const CenterWorker& w) {
+                 if (!w.robot) throw std::runtime_error("CenterTask: the worker factory returned no robot");
+                 if (perception == Perception::LocNet && !w.classify)
+                   throw std::runtime_error("CenterTask: LocNet perception needs a classifier in every worker");
+               },
+               "CenterTask") {
   config_.validate();
-  if (!make_worker_) throw std::invalid_argument("CenterTask: a worker factory is required");
-  if (max_workers_ < 1) throw std::invalid_argument("CenterTask: max_workers must be >= 1");
   reward_ = config_.dof == 2 ? RewardFn(reward_center_2dof) : reward_function(config_.reward);
   starts_ = config_.start_list();
   scale_ = config_.step_reward / kFullStepReward;
 }
 
 CenterTask::~CenterTask() = default;
-
-CenterWorker& CenterTask::worker(int index) {
-  std::lock_guard<std::mutex> lk(workers_mutex_);
-  if (static_cast<int>(workers_.size()) <= index) workers_.resize(static_cast<std::size_t>(index) + 1);
-  auto& w = workers_[static_cast<std::size_t>(index)];
-  if (!w) {
-    w = std::make_unique<CenterWorker>(make_worker_());
-    if (!w->robot) throw std::runtime_error("CenterTask: the worker factory returned no robot");
-    if (config_.perception == Perception::LocNet && !w->classify)
-      throw std::runtime_error("CenterTask: LocNet perception needs a classifier in every worker");
-  }
-  return *w;
-}
 
 EpisodeTrace CenterTask::run(CenterWorker& w, const Genome& genome, StartSide start, int steps,
                              std::uint64_t seed) const {
@@ -218,7 +210,7 @@ void CenterTask::evaluate_subset(const Population& genomes, const std::vector<in
   if (static_cast<int>(individuals.size()) != n)
     throw std::invalid_argument("CenterTask: " + std::to_string(individuals.size()) + " indices for " +
                                 std::to_string(n) + " genomes");
-  auto one = [&](int k, int worker_index) {
+  workers_.run(n, ctx.pool, [&](int k, CenterWorker& worker) {
     const int i = individuals[static_cast<std::size_t>(k)];
     const std::uint64_t seed =
         derive_seed(ctx.seed, {static_cast<std::uint64_t>(ctx.generation), static_cast<std::uint64_t>(i)});
@@ -226,7 +218,7 @@ void CenterTask::evaluate_subset(const Population& genomes, const std::vector<in
     bool at_max = true;
     int seen = 0, right = 0;
     for (StartSide start : starts_) {
-      const EpisodeTrace t = run(worker(worker_index), genomes.col(k), start, config_.episodes, seed);
+      const EpisodeTrace t = run(worker, genomes.col(k), start, config_.episodes, seed);
       fitness += t.fitness;
       at_max = at_max && t.at_max();
       if (t.has_truth)  // a robot has nothing to score perception against
@@ -240,17 +232,7 @@ void CenterTask::evaluate_subset(const Population& genomes, const std::vector<in
     r[1] = at_max ? 1 : 0;
     r[2] = seen;
     r[3] = right;
-  };
-  // Each pool thread needs a worker of its own; with fewer workers (one physical robot) run in turn.
-  if (ctx.pool && ctx.pool->size() > 1 && max_workers_ >= ctx.pool->size()) {
-    // Every worker exists before any episode runs: building one (a GL context, a LocNet import) while
-    // another thread renders or runs a forward pass is not documented as safe by MuJoCo's GL loader
-    // or OpenCV's importers, and a run crashed once that way on a loaded machine.
-    make_workers(ctx.pool->size());
-    ctx.pool->parallel_for_worker(n, one);
-  } else {
-    for (int k = 0; k < n; ++k) one(k, 0);
-  }
+  });
 }
 
 Evaluation CenterTask::combine(const std::vector<double>& records, int n) const {
@@ -279,17 +261,13 @@ std::function<bool(const Evaluation&)> stop_when_at_max(int count) {
   };
 }
 
-void CenterTask::make_workers(int count) {
-  for (int i = 0; i < std::max(1, std::min(count, max_workers_)); ++i) worker(i);
-}
-
 bool CenterTask::prepare(int count) {
-  make_workers(count);
-  return worker(0).robot->ground_truth().has_value();
+  workers_.make(count);
+  return workers_.get(0).robot->ground_truth().has_value();
 }
 
 EpisodeTrace CenterTask::run_episode(const Genome& genome, StartSide start, int steps, std::uint64_t seed) {
-  return run(worker(0), genome, start, steps, seed);
+  return run(workers_.get(0), genome, start, steps, seed);
 }
 
 }  // namespace anv1

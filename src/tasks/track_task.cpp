@@ -56,28 +56,20 @@ std::function<bool(const Evaluation&)> stop_when_at_goal(int count) {
 }
 
 TrackTask::TrackTask(TrackConfig config, WorkerFactory make_worker, int max_workers)
-    : config_(std::move(config)), make_worker_(std::move(make_worker)), max_workers_(max_workers) {
+    : config_(std::move(config)),
+      workers_(std::move(make_worker), max_workers,
+               [perception = config_.perception](const TrackWorker& w) {
+                 if (!w.head.robot) throw std::runtime_error("TrackTask: the worker factory returned no robot");
+                 if (!w.mover.azimuth || !w.mover.set_azimuth)
+                   throw std::runtime_error("TrackTask: the worker factory returned no object mover");
+                 if (perception == Perception::LocNet && !w.head.classify)
+                   throw std::runtime_error("TrackTask: LocNet perception needs a classifier in every worker");
+               },
+               "TrackTask") {
   config_.validate();
-  if (!make_worker_) throw std::invalid_argument("TrackTask: a worker factory is required");
-  if (max_workers_ < 1) throw std::invalid_argument("TrackTask: max_workers must be >= 1");
 }
 
 TrackTask::~TrackTask() = default;
-
-TrackWorker& TrackTask::worker(int index) {
-  std::lock_guard<std::mutex> lk(workers_mutex_);
-  if (static_cast<int>(workers_.size()) <= index) workers_.resize(static_cast<std::size_t>(index) + 1);
-  auto& w = workers_[static_cast<std::size_t>(index)];
-  if (!w) {
-    w = std::make_unique<TrackWorker>(make_worker_());
-    if (!w->head.robot) throw std::runtime_error("TrackTask: the worker factory returned no robot");
-    if (!w->mover.azimuth || !w->mover.set_azimuth)
-      throw std::runtime_error("TrackTask: the worker factory returned no object mover");
-    if (config_.perception == Perception::LocNet && !w->head.classify)
-      throw std::runtime_error("TrackTask: LocNet perception needs a classifier in every worker");
-  }
-  return *w;
-}
 
 TrackPolicy TrackTask::genome_policy(const Genome& genome) const {
   const MlpShape shape = config_.shape();
@@ -135,7 +127,7 @@ void TrackTask::evaluate_subset(const Population& genomes, const std::vector<int
     throw std::invalid_argument("TrackTask: " + std::to_string(individuals.size()) + " indices for " +
                                 std::to_string(n) + " genomes");
   const int goal = config_.goal_steps();
-  auto one = [&](int k, int worker_index) {
+  workers_.run(n, ctx.pool, [&](int k, TrackWorker& worker) {
     const int i = individuals[static_cast<std::size_t>(k)];
     const auto g = static_cast<std::uint64_t>(ctx.generation), ind = static_cast<std::uint64_t>(i);
     const TrackPolicy policy = genome_policy(genomes.col(k));
@@ -144,7 +136,7 @@ void TrackTask::evaluate_subset(const Population& genomes, const std::vector<int
       // The first trial's seed is the one-trial task's, so trials 1 gives the runs it always gave.
       const std::uint64_t seed = trial == 0 ? derive_seed(ctx.seed, {g, ind})
                                             : derive_seed(ctx.seed, {g, ind, static_cast<std::uint64_t>(trial)});
-      const TrackTrace t = run(worker(worker_index), policy, seed);
+      const TrackTrace t = run(worker, policy, seed);
       centred += t.centred;
       seen += static_cast<int>(t.perceived.size());
       for (std::size_t s = 0; s < t.perceived.size(); ++s) right += t.perceived[s] == t.seen_truth[s];
@@ -154,16 +146,7 @@ void TrackTask::evaluate_subset(const Population& genomes, const std::vector<int
     r[1] = centred >= goal ? 1 : 0;
     r[2] = seen;
     r[3] = right;
-  };
-  // Each pool thread needs a worker of its own; with fewer workers (one robot) run in turn.
-  if (ctx.pool && ctx.pool->size() > 1 && max_workers_ >= ctx.pool->size()) {
-    // Every worker exists before any episode runs, as in CenterTask: a worker built while another
-    // thread renders and runs LocNet crashed a loaded run there.
-    make_workers(ctx.pool->size());
-    ctx.pool->parallel_for_worker(n, one);
-  } else {
-    for (int k = 0; k < n; ++k) one(k, 0);
-  }
+  });
 }
 
 Evaluation TrackTask::combine(const std::vector<double>& records, int n) const {
@@ -184,18 +167,14 @@ Evaluation TrackTask::combine(const std::vector<double>& records, int n) const {
   return e;
 }
 
-void TrackTask::make_workers(int count) {
-  for (int i = 0; i < std::max(1, std::min(count, max_workers_)); ++i) worker(i);
-}
-
 void TrackTask::prepare(int count) {
-  make_workers(count);
-  if (!worker(0).head.robot->ground_truth())
+  workers_.make(count);
+  if (!workers_.get(0).head.robot->ground_truth())
     throw std::runtime_error("tracking needs a simulator's ground truth; this robot has none");
 }
 
 TrackTrace TrackTask::run_episode(const TrackPolicy& policy, std::uint64_t seed) {
-  return run(worker(0), policy, seed);
+  return run(workers_.get(0), policy, seed);
 }
 
 }  // namespace anv1

@@ -2,6 +2,7 @@ anv1_add_test(test_center_task SOURCES test_center_task.cpp test_center_task_2do
 anv1_add_test(test_track_task SOURCES test_track_task.cpp test_object_motion.cpp LIBS anv1::tasks LABELS tasks)
 target_compile_definitions(test_center_task PRIVATE ANV1_MODEL_CARD="${PROJECT_SOURCE_DIR}/models/locnet.json")
 anv1_add_test(test_world_change SOURCES test_world_change.cpp LIBS anv1::tasks LABELS tasks)
+anv1_add_test(test_worker_set SOURCES test_worker_set.cpp LIBS anv1::tasks LABELS tasks)
 if(TARGET anv1_cli)
   add_test(NAME center_over_nao_sim COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/center_over_nao_sim.sh $<TARGET_FILE:anv1_cli>)
   set_tests_properties(center_over_nao_sim PROPERTIES LABELS "tasks;cli;slow" TIMEOUT 500)

@@ -29,6 +29,7 @@
 #include "anv1/core/head_robot.hpp"
 #include "anv1/evolve/mlp.hpp"
 #include "anv1/evolve/partitioned_task.hpp"
+#include "anv1/tasks/worker_set.hpp"
 
 namespace anv1 {
 
@@ -191,18 +192,12 @@ class CenterTask : public PartitionedTask {
 
  private:
   EpisodeTrace run(CenterWorker& w, const Genome& genome, StartSide start, int steps, std::uint64_t seed) const;
-  CenterWorker& worker(int index);
-  /// Makes workers 0..count-1 (at most max_workers) that do not exist yet, one after another.
-  void make_workers(int count);
 
   CenterConfig config_;
   RewardFn reward_;  // unscaled: kFullStepReward for a correct action
   double scale_ = 1;  // step_reward / kFullStepReward
   std::vector<StartSide> starts_;  // config_.start_list()
-  WorkerFactory make_worker_;
-  int max_workers_;
-  std::vector<std::unique_ptr<CenterWorker>> workers_;
-  std::mutex workers_mutex_;
+  WorkerSet<CenterWorker> workers_;
 };
 
 }  // namespace anv1

@@ -30,6 +30,7 @@
 #include "anv1/evolve/partitioned_task.hpp"
 #include "anv1/tasks/center_task.hpp"
 #include "anv1/tasks/object_motion.hpp"
+#include "anv1/tasks/worker_set.hpp"
 
 namespace anv1 {
 
@@ -124,15 +125,9 @@ class TrackTask : public PartitionedTask {
 
  private:
   TrackTrace run(TrackWorker& w, const TrackPolicy& policy, std::uint64_t seed) const;
-  TrackWorker& worker(int index);
-  /// Makes workers 0..count-1 (at most max_workers) that do not exist yet, one after another.
-  void make_workers(int count);
 
   TrackConfig config_;
-  WorkerFactory make_worker_;
-  int max_workers_;
-  std::vector<std::unique_ptr<TrackWorker>> workers_;
-  std::mutex workers_mutex_;
+  WorkerSet<TrackWorker> workers_;
 };
 
 }  // namespace anv1
