@@ -3,19 +3,20 @@
 
 #include <cstddef>
 #include <mutex>
+#include <shared_mutex>
 
 #include "anv1/env/head_world.hpp"
 
 namespace anv1::head_detail {
 
-namespace {
-// OSMesa context creation is not documented as thread-safe; it is rare, so serialise it.
-std::mutex g_create_mutex;
-}  // namespace
+std::shared_mutex& gl_lifecycle_mutex() {
+  static std::shared_mutex m;
+  return m;
+}
 
 OsmesaContext::OsmesaContext(int width, int height) : width_(width), height_(height) {
   {
-    std::lock_guard<std::mutex> lock(g_create_mutex);
+    std::unique_lock<std::shared_mutex> lock(gl_lifecycle_mutex());
     gl_ = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
   }
   if (!gl_) throw MujocoError("OSMesaCreateContextExt failed");
@@ -24,6 +25,7 @@ OsmesaContext::OsmesaContext(int width, int height) : width_(width), height_(hei
 
 OsmesaContext::~OsmesaContext() {
   release();
+  std::unique_lock<std::shared_mutex> lock(gl_lifecycle_mutex());
   OSMesaDestroyContext(gl_);
 }
 

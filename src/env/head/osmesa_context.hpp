@@ -5,9 +5,18 @@
 
 #include <GL/osmesa.h>
 
+#include <shared_mutex>
 #include <vector>
 
 namespace anv1::head_detail {
+
+/// Every GL context's life in the process: held exclusively while a context is created, set up by
+/// MuJoCo (mjr_makeContext loads the GL function pointers, process globals, and compiles llvmpipe's
+/// shaders) or freed; shared while one draws. Worlds then draw in parallel, but never while another is
+/// being made or destroyed: two CI runs crashed early, each time a world was made on one thread while
+/// another thread's world rendered (a centering run, a dataset render), which neither MuJoCo nor Mesa
+/// documents as safe.
+std::shared_mutex& gl_lifecycle_mutex();
 
 class OsmesaContext {
  public:

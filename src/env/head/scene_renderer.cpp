@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <mutex>
+#include <shared_mutex>
 
 #include "mujoco_errors.hpp"
 #include "room_textures.hpp"
@@ -39,6 +41,7 @@ SceneRenderer::Scene::~Scene() {
 
 SceneRenderer::GlResources::~GlResources() {
   if (!made) return;
+  std::unique_lock<std::shared_mutex> lock(gl_lifecycle_mutex());
   gl.try_make_current();
   mjr_freeContext(&con);
   OsmesaContext::release();
@@ -47,6 +50,7 @@ SceneRenderer::GlResources::~GlResources() {
 SceneRenderer::SceneRenderer(const HeadModel::Impl& model, const RenderSettings& settings)
     : model_(model), settings_(settings), gl_(settings.width, settings.height), resources_(gl_) {
   const mjModel* m = model_.m;
+  std::unique_lock<std::shared_mutex> lock(gl_lifecycle_mutex());  // no other world draws meanwhile
   // Current before mjr_makeContext: MuJoCo loads the GL functions there.
   OsmesaContext::Current current(gl_);
   mjv_defaultScene(&scene_.scn);
@@ -93,6 +97,7 @@ void SceneRenderer::render(mjData* d, const ObjectSpec& object, const SceneLook&
   const int w = settings_.width, h = settings_.height;
   if (out.width != w || out.height != h || out.channels != 3 || out.data.size() != static_cast<std::size_t>(w) * h * 3)
     out = Image(w, h, 3);
+  std::shared_lock<std::shared_mutex> lock(gl_lifecycle_mutex());  // worlds draw in parallel
   OsmesaContext::Current current(gl_);
   mjv_updateScene(model_.m, d, &vopt_, nullptr, &cam_, mjCAT_ALL, &scene_.scn);
   style(d, object, look);
