@@ -196,3 +196,19 @@ TEST(LifelongScheduleSim, EachDefaultPhaseHasTheMapItsCommentStatesAndThePreviou
     }
   }
 }
+
+// The new object is the one the simulator shows in phase 5: its shape and colour, at the start's place.
+TEST(LifelongScheduleSim, TheNewObjectPhasePutsItsObjectInTheWorld) {
+  const auto phases = default_schedule();
+  HeadWorldConfig hc;
+  hc.object = phases[4].object;
+  HeadWorld world(hc, HeadModel::load(""));
+  world.reset(phases[4].starts.front(), 3);
+  EXPECT_EQ(world.object().shape, ObjectShape::Sphere);
+  EXPECT_EQ(world.object().rgb, phases[4].object->rgb);
+  EXPECT_EQ(world.ground_truth()->cell, Cell::Right);  // the right start, camera as mounted
+  hc.object = phases[0].object;
+  HeadWorld paper(hc, HeadModel::load(""));
+  paper.reset(StartSide::Left, 3);
+  EXPECT_EQ(paper.object().shape, ObjectShape::Box);
+}
