@@ -20,7 +20,6 @@
 #include "anv1/env/head_world.hpp"
 #include "anv1/evolve/anv1_strategy.hpp"
 #include "anv1/evolve/genome_io.hpp"
-#include "anv1/locnet/locnet.hpp"
 #include "anv1/nao/errors.hpp"
 #include "anv1/nao/nao_head.hpp"
 #include "anv1/nao/scoped_interrupt.hpp"

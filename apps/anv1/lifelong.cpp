@@ -170,6 +170,12 @@ double mean_of(const std::vector<double>& v) {
   return n ? s / n : -1.0;
 }
 
+// mean_of for summary.json: null when nothing was measured.
+json mean_or_null(const std::vector<double>& v) {
+  const double m = mean_of(v);
+  return m >= 0 ? json(m) : json(nullptr);
+}
+
 // Phase 1 has nothing to carry over; elsewhere the medians (unconverged runs counted at their cap) decide.
 std::string finding(int phase, const PhaseOutcome& p, bool scratch) {
   if (phase == 0) return "the starting world (its scratch run is this run)";
@@ -380,14 +386,13 @@ nlohmann::json run_lifelong(const LifelongOptions& given) {
     e["converged"] = converged_list(p.carried);
     e["converged_count"] = count_converged(p.carried);
     e["median_generations_to_recover"] = median_of(p.carried_used);
-    e["perception_accuracy"] = mean_of(p.carried_perception) >= 0 ? json(mean_of(p.carried_perception)) : json(nullptr);
+    e["perception_accuracy"] = mean_or_null(p.carried_perception);
     if (o.scratch) {
       e["scratch_generations"] = optional_list(p.scratch);
       e["scratch_converged"] = converged_list(p.scratch);
       e["scratch_converged_count"] = count_converged(p.scratch);
       e["median_scratch_generations"] = median_of(p.scratch_used);
-      e["scratch_perception_accuracy"] =
-          mean_of(p.scratch_perception) >= 0 ? json(mean_of(p.scratch_perception)) : json(nullptr);
+      e["scratch_perception_accuracy"] = mean_or_null(p.scratch_perception);
     } else {
       e["scratch_generations"] = nullptr;
       e["scratch_converged"] = nullptr;

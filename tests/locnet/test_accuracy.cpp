@@ -11,12 +11,16 @@
 namespace fs = std::filesystem;
 using namespace anv1;
 
-TEST(LocNetAccuracy, ShippedModelAbove95PercentOnAFreshRenderedSet) {
-  const fs::path card = fs::path(ANV1_SOURCE_DIR) / "models" / "locnet.json";
-  const std::uint64_t seed = 777013;  // not the card's dataset seed nor its test seed
-  auto c = locnet::read_card(card);
-  ASSERT_NE(c.dataset_seed, static_cast<std::int64_t>(seed));
-  ASSERT_NE(c.test_seed, static_cast<std::int64_t>(seed));
+namespace {
+
+const fs::path kCard = fs::path(ANV1_SOURCE_DIR) / "models" / "locnet.json";
+
+// The shipped model's evaluation on 400 images rendered here with `seed` (never a seed of the card's)
+// in `scene` rooms of `split`.
+locnet::ClassificationReport evaluate_fresh(std::uint64_t seed, DatasetScene scene, TextureSplit split) {
+  const auto c = locnet::read_card(kCard);
+  EXPECT_NE(c.dataset_seed, static_cast<std::int64_t>(seed));
+  EXPECT_NE(c.test_seed, static_cast<std::int64_t>(seed));
   DatasetConfig d;
   anv1::test::TempDir scratch("anv1-locnet-acc");
   d.out = (scratch.path / "d").string();
@@ -25,9 +29,17 @@ TEST(LocNetAccuracy, ShippedModelAbove95PercentOnAFreshRenderedSet) {
   d.seed = seed;
   d.threads = 2;
   d.sheet_tiles = 0;
+  d.scene = scene;
+  d.split = split;
   render_dataset(d);
-  locnet::LocNet net(locnet::LocNetConfig{card, 1, true});
-  auto e = locnet::evaluate(net, locnet::read_labels(d.out), 64);
+  locnet::LocNet net(locnet::LocNetConfig{kCard, 1, true});
+  return locnet::evaluate(net, locnet::read_labels(d.out), 64);
+}
+
+}  // namespace
+
+TEST(LocNetAccuracy, ShippedModelAbove95PercentOnAFreshRenderedSet) {
+  const auto e = evaluate_fresh(777013, DatasetConfig{}.scene, DatasetConfig{}.split);  // the library's plain rooms
   EXPECT_EQ(e.total, 400);
   EXPECT_GE(e.accuracy, 0.95) << locnet::confusion_text(e);
   for (int k = 0; k < kNumCells; ++k) EXPECT_GE(e.per_class_accuracy[static_cast<std::size_t>(k)], 0.8) << cell_name(k);
@@ -37,23 +49,7 @@ TEST(LocNetAccuracy, ShippedModelAbove95PercentOnAFreshRenderedSet) {
 // model measured 92.85% on 2000 of them (the card); this guards against a model that has lost them.
 // Class 9 is the weak class there (57.5% recall in the card), so it gets its own, lower floor.
 TEST(LocNetAccuracy, ShippedModelHoldsOnHeldOutTexturedRooms) {
-  const fs::path card = fs::path(ANV1_SOURCE_DIR) / "models" / "locnet.json";
-  const std::uint64_t seed = 777014;
-  auto c = locnet::read_card(card);
-  ASSERT_NE(c.dataset_seed, static_cast<std::int64_t>(seed));
-  DatasetConfig d;
-  anv1::test::TempDir scratch("anv1-locnet-acc-textured");
-  d.out = (scratch.path / "d").string();
-  d.count = 400;
-  d.size = c.width;
-  d.seed = seed;
-  d.threads = 2;
-  d.sheet_tiles = 0;
-  d.scene = DatasetScene::Textured;
-  d.split = TextureSplit::Test;
-  render_dataset(d);
-  locnet::LocNet net(locnet::LocNetConfig{card, 1, true});
-  auto e = locnet::evaluate(net, locnet::read_labels(d.out), 64);
+  const auto e = evaluate_fresh(777014, DatasetScene::Textured, TextureSplit::Test);
   EXPECT_GE(e.accuracy, 0.88) << locnet::confusion_text(e);
   for (int k = 0; k < 9; ++k) EXPECT_GE(e.per_class_accuracy[static_cast<std::size_t>(k)], 0.8) << cell_name(k);
   EXPECT_GE(e.per_class_accuracy[9], 0.4) << locnet::confusion_text(e);

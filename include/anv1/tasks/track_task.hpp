@@ -23,7 +23,6 @@
 #include <array>
 #include <functional>
 #include <memory>
-#include <mutex>
 #include <vector>
 
 #include "anv1/evolve/mlp.hpp"
