@@ -2,21 +2,29 @@
 #include "osmesa_context.hpp"
 
 #include <cstddef>
+#include <cstdlib>
 #include <mutex>
-#include <shared_mutex>
 
 #include "anv1/env/head_world.hpp"
 
 namespace anv1::head_detail {
 
-std::shared_mutex& gl_lifecycle_mutex() {
-  static std::shared_mutex m;
+std::mutex& gl_mutex() {
+  static std::mutex m;
   return m;
+}
+
+const char* single_threaded_llvmpipe() {
+  static std::once_flag once;
+  // Overwritten even when the user set it: any rasterizer thread brings the race back.
+  std::call_once(once, [] { setenv("LP_NUM_THREADS", "0", 1); });
+  return std::getenv("LP_NUM_THREADS");
 }
 
 OsmesaContext::OsmesaContext(int width, int height) : width_(width), height_(height) {
   {
-    std::unique_lock<std::shared_mutex> lock(gl_lifecycle_mutex());
+    std::lock_guard<std::mutex> lock(gl_mutex());
+    single_threaded_llvmpipe();
     gl_ = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
   }
   if (!gl_) throw MujocoError("OSMesaCreateContextExt failed");
@@ -24,8 +32,8 @@ OsmesaContext::OsmesaContext(int width, int height) : width_(width), height_(hei
 }
 
 OsmesaContext::~OsmesaContext() {
+  std::lock_guard<std::mutex> lock(gl_mutex());
   release();
-  std::unique_lock<std::shared_mutex> lock(gl_lifecycle_mutex());
   OSMesaDestroyContext(gl_);
 }
 

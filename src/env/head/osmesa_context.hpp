@@ -5,22 +5,30 @@
 
 #include <GL/osmesa.h>
 
-#include <shared_mutex>
+#include <mutex>
 #include <vector>
 
 namespace anv1::head_detail {
 
-/// Every GL context's life in the process: held exclusively while a context is created, set up by
-/// MuJoCo (mjr_makeContext loads the GL function pointers, process globals, and compiles llvmpipe's
-/// shaders) or freed; shared while one draws. Worlds then draw in parallel, but never while another is
-/// being made or destroyed: two CI runs crashed early, each time a world was made on one thread while
-/// another thread's world rendered (a centering run, a dataset render), which neither MuJoCo nor Mesa
-/// documents as safe.
-std::shared_mutex& gl_lifecycle_mutex();
+/// Held by every GL call of every context in the process: creating, setting up (mjr_makeContext loads
+/// MuJoCo's GL function pointers, process globals), drawing, reading back and freeing. Mesa's
+/// llvmpipe (Debian 12: 22.3) is not safe with contexts used on several threads at once: mapping a
+/// resource (glReadPixels does) walks every context of the process and reads each one's pending
+/// scenes (llvmpipe_flush_resource -> lp_scene_is_resource_referenced) while their own threads
+/// build or reset them. That read of freed memory is the segfault (a general protection fault in
+/// libOSMesa) seen in CI runs and in one dataset render here.
+std::mutex& gl_mutex();
+
+/// Makes llvmpipe rasterize in the calling thread (LP_NUM_THREADS=0, read once, when Mesa makes its
+/// screen at the first context). Its rasterizer threads would otherwise finish a scene (reset its
+/// resource list) after the draw call returned, outside gl_mutex. At the 64 px images here a frame is
+/// one 64 x 64 tile, which those threads cannot split anyway. Returns the value in effect.
+const char* single_threaded_llvmpipe();
 
 class OsmesaContext {
  public:
   /// A context for a width x height framebuffer; throws MujocoError when OSMesa cannot make one.
+  /// The first one in the process sets LP_NUM_THREADS=0 first (see single_threaded_llvmpipe).
   OsmesaContext(int width, int height);
   /// Unbinds (so that no thread keeps a dangling current context whose address a later context
   /// could reuse and be taken for current) and destroys the context.

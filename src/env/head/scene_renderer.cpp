@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstring>
 #include <mutex>
-#include <shared_mutex>
 
 #include "mujoco_errors.hpp"
 #include "room_textures.hpp"
@@ -41,7 +40,7 @@ SceneRenderer::Scene::~Scene() {
 
 SceneRenderer::GlResources::~GlResources() {
   if (!made) return;
-  std::unique_lock<std::shared_mutex> lock(gl_lifecycle_mutex());
+  std::lock_guard<std::mutex> lock(gl_mutex());
   gl.try_make_current();
   mjr_freeContext(&con);
   OsmesaContext::release();
@@ -50,7 +49,7 @@ SceneRenderer::GlResources::~GlResources() {
 SceneRenderer::SceneRenderer(const HeadModel::Impl& model, const RenderSettings& settings)
     : model_(model), settings_(settings), gl_(settings.width, settings.height), resources_(gl_) {
   const mjModel* m = model_.m;
-  std::unique_lock<std::shared_mutex> lock(gl_lifecycle_mutex());  // no other world draws meanwhile
+  std::lock_guard<std::mutex> lock(gl_mutex());
   // Current before mjr_makeContext: MuJoCo loads the GL functions there.
   OsmesaContext::Current current(gl_);
   mjv_defaultScene(&scene_.scn);
@@ -97,14 +96,17 @@ void SceneRenderer::render(mjData* d, const ObjectSpec& object, const SceneLook&
   const int w = settings_.width, h = settings_.height;
   if (out.width != w || out.height != h || out.channels != 3 || out.data.size() != static_cast<std::size_t>(w) * h * 3)
     out = Image(w, h, 3);
-  std::shared_lock<std::shared_mutex> lock(gl_lifecycle_mutex());  // worlds draw in parallel
-  OsmesaContext::Current current(gl_);
+  // The abstract scene is plain memory of this world's: built outside the lock, in parallel.
   mjv_updateScene(model_.m, d, &vopt_, nullptr, &cam_, mjCAT_ALL, &scene_.scn);
   style(d, object, look);
-  const mjrRect viewport{0, 0, w, h};
-  mjr_setBuffer(mjFB_OFFSCREEN, &resources_.con);
-  mjr_render(viewport, &scene_.scn, &resources_.con);
-  mjr_readPixels(rgb_.data(), nullptr, viewport, &resources_.con);
+  {
+    std::lock_guard<std::mutex> lock(gl_mutex());  // one context at a time (see gl_mutex)
+    OsmesaContext::Current current(gl_);
+    const mjrRect viewport{0, 0, w, h};
+    mjr_setBuffer(mjFB_OFFSCREEN, &resources_.con);
+    mjr_render(viewport, &scene_.scn, &resources_.con);
+    mjr_readPixels(rgb_.data(), nullptr, viewport, &resources_.con);
+  }
   detail::check_mujoco_warnings("HeadWorld::render", d);
   // OpenGL rows are bottom-up; Image rows are top-down.
   const std::size_t row = static_cast<std::size_t>(w) * 3;
