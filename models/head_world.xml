@@ -3,7 +3,7 @@
      Names that the library looks up: joints HeadYaw, HeadPitch; actuators HeadYaw_pos, HeadPitch_pos;
      camera CameraTop; geoms object, table_top, backdrop_*, floor; light key; materials mat_checker,
      mat_gradient, mat_noise (object patterns) and, optionally, room_<pattern> (room surface patterns
-     of textured dataset scenes; room_wood, room_bricks and room_blobs are placeholders whose pixels
+     of textured dataset scenes; room_wood, room_bricks, room_blobs, room_stripes, room_clouds and room_patches are placeholders whose pixels
      the library generates). Nothing uses the room_ materials unless a look asks for them, so the
      plain room renders as without them. Units: metres, radians. World frame: x forward, y left, z up. -->
 <mujoco model="anv1_head_world">
@@ -41,6 +41,9 @@
     <texture name="room_wood" type="2d" builtin="flat" width="128" height="128" rgb1="1 1 1" rgb2="1 1 1"/>
     <texture name="room_bricks" type="2d" builtin="flat" width="128" height="128" rgb1="1 1 1" rgb2="1 1 1"/>
     <texture name="room_blobs" type="2d" builtin="flat" width="128" height="128" rgb1="1 1 1" rgb2="1 1 1"/>
+    <texture name="room_stripes" type="2d" builtin="flat" width="128" height="128" rgb1="1 1 1" rgb2="1 1 1"/>
+    <texture name="room_clouds" type="2d" builtin="flat" width="128" height="128" rgb1="1 1 1" rgb2="1 1 1"/>
+    <texture name="room_patches" type="2d" builtin="flat" width="128" height="128" rgb1="1 1 1" rgb2="1 1 1"/>
     <material name="room_checker" texture="room_checker" texrepeat="2 2" texuniform="true"/>
     <material name="room_gradient" texture="room_gradient" texrepeat="0.6 0.6" texuniform="true"/>
     <material name="room_noise" texture="room_noise" texrepeat="1.5 1.5" texuniform="true"/>
@@ -49,6 +52,9 @@
     <material name="room_wood" texture="room_wood" texrepeat="1 1" texuniform="true"/>
     <material name="room_bricks" texture="room_bricks" texrepeat="1.5 1.5" texuniform="true"/>
     <material name="room_blobs" texture="room_blobs" texrepeat="0.7 0.7" texuniform="true"/>
+    <material name="room_stripes" texture="room_stripes" texrepeat="0.8 0.8" texuniform="true"/>
+    <material name="room_clouds" texture="room_clouds" texrepeat="0.6 0.6" texuniform="true"/>
+    <material name="room_patches" texture="room_patches" texrepeat="0.6 0.6" texuniform="true"/>
   </asset>
   <default>
     <geom contype="0" conaffinity="0"/>

@@ -76,6 +76,15 @@ DatasetConfig dataset_config(const DatasetOptions& o) {
 }
 
 // `help` with what DatasetConfig requires of `flag` (set to a bad value by `spoil`).
+// "checker, gradient, ...; box, cylinder": a split's room patterns, then its clutter shapes.
+std::string split_contents(TextureSplit split) {
+  std::string out;
+  for (SurfaceTexture t : split_room_patterns(split)) out += (out.empty() ? "" : ", ") + std::string(surface_texture_name(t));
+  out += ";";
+  for (ClutterShape c : split_clutter_shapes(split)) out += (out.back() == ';' ? " " : ", ") + std::string(clutter_shape_name(c));
+  return out;
+}
+
 std::string dataset_help(const std::string& flag, const std::string& help,
                          const std::function<void(DatasetOptions&)>& spoil) {
   return with_requirement(help, requirement_of(kDatasetFlags, flag, [&] {
@@ -173,8 +182,9 @@ void setup_dataset(CLI::App& root) {
                                [bad](auto& o) { o.textured = bad; }))
       ->capture_default_str();
   app->add_option("--split", opts->split,
-                  "Texture families and clutter shapes of textured images: train (checker, gradient, noise, grid, "
-                  "wood, bricks; box, cylinder) or test (held out: cross, blobs; capsule, ellipsoid)")
+                  "Texture families and clutter shapes of textured images: train (" +
+                      split_contents(TextureSplit::Train) + ") or test (held out: " + split_contents(TextureSplit::Test) +
+                      ")")
       ->capture_default_str();
   app->add_option("--mjcf", opts->mjcf, "MJCF scene to use instead of the built-in one")->check(CLI::ExistingFile);
   app->callback([opts]() { naming_flags(kDatasetFlags, [&] { run_dataset(*opts); }); });

@@ -159,7 +159,8 @@ def predict(net, x_uint8, mean, std, batch=256):
 
 # The textured test set's held-out texture families and clutter shapes (anv1 dataset --split test),
 # fixed before the model was trained; training (--split train) never draws them.
-HELD_OUT = {"room_patterns_train": ["checker", "gradient", "noise", "grid", "wood", "bricks"],
+HELD_OUT = {"room_patterns_train": ["checker", "gradient", "noise", "grid", "wood", "bricks", "stripes", "clouds",
+                                    "patches"],
             "room_patterns_test_only": ["cross", "blobs"],
             "clutter_shapes_train": ["box", "cylinder", "poster (box on a wall)"],
             "clutter_shapes_test_only": ["capsule", "ellipsoid"],

@@ -31,10 +31,10 @@
 /// from the head's axis (behind any object at the default depths) or hangs flat on a wall (posters).
 /// Clutter never changes the label: class 9 images may hold clutter and no object.
 ///
-/// Texture split: training draws room patterns from {checker, gradient, noise, grid, wood, bricks}
-/// and free-standing clutter shapes from {box, cylinder}; the held-out test split draws patterns from
-/// {cross, blobs} and clutter from {capsule, ellipsoid} only, so a test score measures what training
-/// never saw.
+/// Texture split: training draws room patterns from {checker, gradient, noise, grid, wood, bricks,
+/// stripes, clouds, patches} and free-standing clutter shapes from {box, cylinder}; the held-out test
+/// split draws patterns from {cross, blobs} and clutter from {capsule, ellipsoid} only, so a test
+/// score measures what training never saw.
 ///
 /// Adversarial pairs: with probability `pair_fraction`, images 2k and 2k+1 share the same object
 /// (shape, size, colour, texture), backdrop, table and light, and (their classes being two entries
@@ -66,6 +66,10 @@ enum class TextureSplit : int { Train = 0, Test = 1 };
 const char* texture_split_name(TextureSplit s);
 /// Parses a split name; throws std::invalid_argument("unknown texture split ...") otherwise.
 TextureSplit parse_texture_split(const std::string& name);
+/// The room patterns that textured images of split `s` draw from.
+std::vector<SurfaceTexture> split_room_patterns(TextureSplit s);
+/// The free-standing clutter shapes of split `s` (posters, flat boxes on a wall, are in both).
+std::vector<ClutterShape> split_clutter_shapes(TextureSplit s);
 
 /// Settings of a dataset; validated by render_dataset.
 struct DatasetConfig {

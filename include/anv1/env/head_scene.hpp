@@ -49,12 +49,15 @@ struct ObjectSpec {
 };
 
 /// A pattern on a room surface (walls, table, floor), multiplied by the surface's colour. Checker to
-/// Cross are MuJoCo builtin textures of the MJCF; Wood, Bricks and Blobs are images the library
+/// Cross are MuJoCo builtin textures of the MJCF; Wood to Patches are images the library
 /// generates (room_textures.cpp) into the MJCF's placeholders of those names.
-enum class SurfaceTexture : int { None = 0, Checker, Gradient, Noise, Grid, Cross, Wood, Bricks, Blobs };
+enum class SurfaceTexture : int {
+  None = 0, Checker, Gradient, Noise, Grid, Cross, Wood, Bricks, Blobs, Stripes, Clouds, Patches
+};
 /// Number of surface textures (None included).
-inline constexpr int kNumSurfaceTextures = 9;
-/// "none", "checker", "gradient", "noise", "grid", "cross", "wood", "bricks", "blobs".
+inline constexpr int kNumSurfaceTextures = 12;
+/// "none", "checker", "gradient", "noise", "grid", "cross", "wood", "bricks", "blobs", "stripes",
+/// "clouds", "patches".
 const char* surface_texture_name(SurfaceTexture t);
 
 /// The shape of a clutter object.

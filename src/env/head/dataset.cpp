@@ -68,9 +68,10 @@ Appearance draw_appearance(std::uint64_t seed) {
 }
 
 // Room patterns and free-standing clutter shapes of each texture split (see head_dataset.hpp).
-constexpr std::array<SurfaceTexture, 6> kTrainPatterns = {SurfaceTexture::Checker, SurfaceTexture::Gradient,
-                                                          SurfaceTexture::Noise,   SurfaceTexture::Grid,
-                                                          SurfaceTexture::Wood,    SurfaceTexture::Bricks};
+constexpr std::array<SurfaceTexture, 9> kTrainPatterns = {
+    SurfaceTexture::Checker, SurfaceTexture::Gradient, SurfaceTexture::Noise,  SurfaceTexture::Grid,
+    SurfaceTexture::Wood,    SurfaceTexture::Bricks,   SurfaceTexture::Stripes, SurfaceTexture::Clouds,
+    SurfaceTexture::Patches};
 constexpr std::array<SurfaceTexture, 2> kTestPatterns = {SurfaceTexture::Cross, SurfaceTexture::Blobs};
 constexpr std::array<ClutterShape, 2> kTrainClutter = {ClutterShape::Box, ClutterShape::Cylinder};
 constexpr std::array<ClutterShape, 2> kTestClutter = {ClutterShape::Capsule, ClutterShape::Ellipsoid};
@@ -230,6 +231,16 @@ DatasetScene parse_dataset_scene(const std::string& name) {
   for (DatasetScene s : {DatasetScene::Plain, DatasetScene::Textured, DatasetScene::Mixed})
     if (name == dataset_scene_name(s)) return s;
   throw std::invalid_argument("unknown scene '" + name + "' (known: plain, textured, mixed)");
+}
+
+std::vector<SurfaceTexture> split_room_patterns(TextureSplit s) {
+  if (s == TextureSplit::Train) return {kTrainPatterns.begin(), kTrainPatterns.end()};
+  return {kTestPatterns.begin(), kTestPatterns.end()};
+}
+
+std::vector<ClutterShape> split_clutter_shapes(TextureSplit s) {
+  if (s == TextureSplit::Train) return {kTrainClutter.begin(), kTrainClutter.end()};
+  return {kTestClutter.begin(), kTestClutter.end()};
 }
 
 const char* texture_split_name(TextureSplit s) { return s == TextureSplit::Train ? "train" : "test"; }

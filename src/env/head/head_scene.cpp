@@ -55,7 +55,8 @@ ObjectTexture parse_object_texture(const std::string& name) {
 
 const char* surface_texture_name(SurfaceTexture t) {
   static const char* const names[kNumSurfaceTextures] = {"none", "checker", "gradient", "noise", "grid",
-                                                         "cross", "wood", "bricks", "blobs"};
+                                                         "cross", "wood", "bricks", "blobs", "stripes", "clouds",
+                                                         "patches"};
   const int i = static_cast<int>(t);
   return i >= 0 && i < kNumSurfaceTextures ? names[i] : "?";
 }
@@ -97,7 +98,7 @@ void check_look(const SceneLook& s, const std::string& prefix) {
   check_rgb(prefix + ".light_rgb", s.light_rgb);
   auto check_texture = [&](const char* name, SurfaceTexture t) {
     const int i = static_cast<int>(t);
-    require(i >= 0 && i < kNumSurfaceTextures, prefix + "." + name, "a known surface texture (0..8)",
+    require(i >= 0 && i < kNumSurfaceTextures, prefix + "." + name, "a known surface texture (0..11)",
             std::to_string(i));
   };
   check_texture("backdrop_texture", s.backdrop_texture);

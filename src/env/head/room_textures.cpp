@@ -55,18 +55,89 @@ double blobs(double x, double y) {
   return v;
 }
 
+// Diagonal stripes: the unit square crossed 3 times along (3, 1), cut into 7 bands of their own
+// widths and shades; integer frequencies keep the pattern periodic.
+double stripes(double x, double y) {
+  const double s = 3 * x + y;
+  const double t = s - std::floor(s);
+  double edge = 0.0, total = 0.0;
+  std::array<double, 7> width{};
+  for (std::uint64_t k = 0; k < width.size(); ++k) total += width[k] = 0.4 + hash01(k, 11);
+  for (std::uint64_t k = 0; k < width.size(); ++k) {
+    edge += width[k] / total;
+    if (t < edge) return 0.4 + 0.55 * hash01(k, 12);
+  }
+  return 0.4 + 0.55 * hash01(width.size() - 1, 12);
+}
+
+// Periodic value noise on an n x n lattice, smoothly interpolated.
+double value_noise(double x, double y, int n, std::uint64_t salt) {
+  const double fx = x * n, fy = y * n;
+  const int i0 = static_cast<int>(std::floor(fx)), j0 = static_cast<int>(std::floor(fy));
+  const double tx = fx - i0, ty = fy - j0;
+  auto at = [&](int i, int j) {
+    return hash01(static_cast<std::uint64_t>(((i % n) + n) % n) + salt * 1000,
+                  static_cast<std::uint64_t>(((j % n) + n) % n));
+  };
+  const double sx = tx * tx * (3 - 2 * tx), sy = ty * ty * (3 - 2 * ty);
+  const double a = at(i0, j0) + sx * (at(i0 + 1, j0) - at(i0, j0));
+  const double b = at(i0, j0 + 1) + sx * (at(i0 + 1, j0 + 1) - at(i0, j0 + 1));
+  return a + sy * (b - a);
+}
+
+// Clouds (stains, plaster): three octaves of value noise, soft dark and light regions, no edges.
+double clouds(double x, double y) {
+  const double v = 0.55 * value_noise(x, y, 3, 1) + 0.3 * value_noise(x, y, 6, 2) + 0.15 * value_noise(x, y, 12, 3);
+  return 0.3 + 0.75 * v;
+}
+
+// Patches: framed rectangles of their own shades (pictures, cabinet doors, notice boards) on a light
+// ground; a rectangle is tested at its wrapped offsets, so the pattern tiles.
+double patches(double x, double y) {
+  double v = 0.9;
+  for (std::uint64_t k = 0; k < 6; ++k) {
+    const double cx = hash01(k, 21), cy = hash01(k, 22);
+    const double hw = 0.05 + 0.15 * hash01(k, 23), hh = 0.05 + 0.15 * hash01(k, 24);
+    double dx = std::fabs(x - cx), dy = std::fabs(y - cy);
+    dx = std::min(dx, 1 - dx);
+    dy = std::min(dy, 1 - dy);
+    if (dx > hw || dy > hh) continue;
+    const bool frame = dx > hw - 0.015 || dy > hh - 0.015;
+    v = frame ? 0.35 : 0.45 + 0.5 * hash01(k, 25);
+  }
+  return v;
+}
+
 }  // namespace
 
 bool generated_room_texture(SurfaceTexture t) {
-  return t == SurfaceTexture::Wood || t == SurfaceTexture::Bricks || t == SurfaceTexture::Blobs;
+  return t == SurfaceTexture::Wood || t == SurfaceTexture::Bricks || t == SurfaceTexture::Blobs ||
+         t == SurfaceTexture::Stripes || t == SurfaceTexture::Clouds || t == SurfaceTexture::Patches;
 }
+
+namespace {
+
+double generated_level(SurfaceTexture t, double x, double y) {
+  switch (t) {
+    case SurfaceTexture::Wood: return wood(x, y);
+    case SurfaceTexture::Bricks: return bricks(x, y);
+    case SurfaceTexture::Blobs: return blobs(x, y);
+    case SurfaceTexture::Stripes: return stripes(x, y);
+    case SurfaceTexture::Clouds: return clouds(x, y);
+    case SurfaceTexture::Patches: return patches(x, y);
+    default: break;
+  }
+  throw std::invalid_argument("fill_room_texture: not a generated pattern");
+}
+
+}  // namespace
 
 void fill_room_texture(SurfaceTexture t, int width, int height, std::uint8_t* rgb) {
   if (!generated_room_texture(t)) throw std::invalid_argument("fill_room_texture: not a generated pattern");
   for (int j = 0; j < height; ++j)
     for (int i = 0; i < width; ++i) {
       const double x = (i + 0.5) / width, y = (j + 0.5) / height;
-      const double g = t == SurfaceTexture::Wood ? wood(x, y) : t == SurfaceTexture::Bricks ? bricks(x, y) : blobs(x, y);
+      const double g = generated_level(t, x, y);
       const auto b = static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(g, 0.3, 1.0)));
       std::uint8_t* p = rgb + 3 * (static_cast<std::size_t>(j) * width + i);
       p[0] = p[1] = p[2] = b;

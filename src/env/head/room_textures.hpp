@@ -1,6 +1,7 @@
 #pragma once
 // Private to src/env/head: the room patterns the library generates itself (wood grain, bricks,
-// poster-like blobs) into the MJCF's placeholder textures room_wood, room_bricks, room_blobs.
+// poster-like blobs, stripes, clouds, framed patches) into the MJCF's placeholder textures
+// room_<pattern name>.
 
 #include <cstdint>
 
@@ -8,7 +9,7 @@
 
 namespace anv1::head_detail {
 
-/// True for the patterns fill_room_texture draws (Wood, Bricks, Blobs).
+/// True for the patterns fill_room_texture draws (Wood, Bricks, Blobs, Stripes, Clouds, Patches).
 bool generated_room_texture(SurfaceTexture t);
 
 /// Writes pattern `t` (a generated one) as width x height RGB bytes into `rgb`: grey levels in
