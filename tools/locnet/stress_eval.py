@@ -3,7 +3,7 @@
 generator rarely or never produces: inverted colours, strong gamma, swapped channels, gray, heavy
 noise, darkening, blur, low contrast, a colour cast, JPEG compression. Prints one JSON object.
 
-    .venv/bin/python tools/locnet/stress_eval.py DIR [--card models/locnet.json]
+    .venv/bin/python tools/locnet/stress_eval.py DIR [--card models/locnet.json] [--limit N] [--record KEY]
 DIR: a folder of `anv1 dataset` rendered with a seed never used for training.
 """
 import argparse
@@ -14,6 +14,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import locnet_model as lm  # noqa: E402
 import pngio  # noqa: E402
 from train import read_labels  # noqa: E402
 
@@ -77,6 +78,8 @@ def main():
     ap.add_argument("dir")
     ap.add_argument("--card", default="models/locnet.json")
     ap.add_argument("--limit", type=int, default=0, help="only the first N images (0 = all)")
+    ap.add_argument("--record", metavar="KEY",
+                    help="also write the accuracies into the card as metrics.KEY (e.g. robustness_textured)")
     args = ap.parse_args()
     import onnxruntime as ort
     card_path = pathlib.Path(args.card)
@@ -115,6 +118,15 @@ def main():
         pred = np.concatenate([sess.run([card["output"]["name"]], {card["input"]["name"]: inp[i:i + 256]})[0].argmax(1)
                                for i in range(0, len(inp), 256)])
         out["accuracy"][name] = float((pred == y).mean())
+    if args.record:
+        card["metrics"][args.record] = out["accuracy"]
+        made = pathlib.Path(args.dir) / "dataset.json"
+        what = pathlib.Path(args.dir).name
+        if made.is_file():
+            d = json.loads(made.read_text())
+            what = f"anv1 dataset --scene {d['scene']} --split {d['split']} --seed {d['seed']}"
+        card["metrics"][args.record + "_note"] = f"tools/locnet/stress_eval.py on the first {len(y)} images of {what}"
+        lm.write_card(card_path, card)
     print(json.dumps(out, indent=2))
 
 

@@ -80,9 +80,9 @@ def load_folder(folder, size):
     return torch.from_numpy(x), torch.from_numpy(y)
 
 
-def render(anv1, out, count, size, seed, scene="mixed", split="train"):
+def render(anv1, out, count, size, seed, scene="mixed", split="train", textured=0.5):
     cmd = [str(anv1), "dataset", "--out", str(out), "--count", str(count), "--size", str(size), "--seed", str(seed),
-           "--scene", scene, "--split", split]
+           "--scene", scene, "--split", split, "--textured", str(textured)]
     log("render: " + " ".join(cmd))
     t = time.time()
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
@@ -167,6 +167,27 @@ HELD_OUT = {"room_patterns_train": ["checker", "gradient", "noise", "grid", "woo
             "note": "the object itself (random_object: box, cylinder, sphere, sign) is drawn alike in both"}
 
 
+@torch.no_grad()
+def calibrate_none(net, x_uint8, y, mean, std):
+    """Chooses the bias added to the none logit (a shift of the class prior: the training set holds 10%
+    none, the textured views that fool the net are mostly empty ones) that maximises accuracy on a fresh
+    textured set of the training split, over 0, 0.25, ..., 3 (ties: the smallest), and folds it into the
+    last layer, so the exported graph is unchanged in shape."""
+    net.eval()
+    logits = torch.cat([net(normalise(x_uint8[i:i + 256], mean, std)) for i in range(0, len(y), 256)])
+    grid = [0.25 * k for k in range(13)]
+    accuracy = []
+    for b in grid:
+        shifted = logits.clone()
+        shifted[:, 9] += b
+        accuracy.append((shifted.argmax(1) == y).float().mean().item())
+    best = max(range(len(grid)), key=lambda k: (accuracy[k], -k))
+    net.classifier[-1].bias[9] += grid[best]
+    return {"size": len(y), "scene": "textured", "split": "train", "none_logit_bias": grid[best],
+            "accuracy_before": accuracy[0], "accuracy_after": accuracy[best],
+            "grid": {f"{b:g}": a for b, a in zip(grid, accuracy)}}
+
+
 def test_metrics(pred, y):
     cm = confusion(pred, y)
     per_class = (cm.diag().float() / cm.sum(1).clamp_min(1).float()).tolist()
@@ -195,6 +216,11 @@ def main():
     ap.add_argument("--test-seed", type=int, default=9001, help="dataset seed of the fresh plain test set")
     ap.add_argument("--scene", default="mixed", choices=["plain", "textured", "mixed"],
                     help="rooms of the training set (anv1 dataset --scene)")
+    ap.add_argument("--textured", type=float, default=0.5,
+                    help="with --scene mixed: the share of textured rooms in the training set")
+    ap.add_argument("--calibrate-seed", type=int, default=0,
+                    help="dataset seed of a fresh textured set of the training split (0 = no calibration): the "
+                         "bias added to the none logit is chosen on it, from 0 to 3 in steps of 0.25")
     ap.add_argument("--textured-test-seed", type=int, default=9002,
                     help="dataset seed of the fresh textured test set (held-out split; 0 = none)")
     ap.add_argument("--seed", type=int, default=1, help="seed of initialisation, split, shuffling, augmentation")
@@ -223,24 +249,32 @@ def main():
 
     # --- data
     tmp = None
-    textured_dir = None
+    textured_dir = calibrate_dir = None
     if args.anv1:
         work = pathlib.Path(args.work) if args.work else pathlib.Path(tmp := tempfile.mkdtemp(prefix="locnet-"))
-        train_dir = work / f"train-{args.scene}-s{args.data_seed}-n{args.count}-{args.size}px"
+        train_dir = work / f"train-{args.scene}-t{args.textured}-s{args.data_seed}-n{args.count}-{args.size}px"
         test_dir = work / f"test-plain-s{args.test_seed}-n{args.test_count}-{args.size}px"
         if args.data_seed in (args.test_seed, args.textured_test_seed):
             ap.error("--test-seed and --textured-test-seed must differ from --data-seed")
+        seeds = {args.data_seed, args.test_seed, args.textured_test_seed, args.calibrate_seed} - {0}
+        if len(seeds) != len([s for s in (args.data_seed, args.test_seed, args.textured_test_seed,
+                                          args.calibrate_seed) if s]):
+            ap.error("--data-seed, --test-seed, --textured-test-seed and --calibrate-seed must differ")
         sets = [(train_dir, args.count, args.data_seed, args.scene, "train"),
                 (test_dir, args.test_count, args.test_seed, "plain", "train")]
+        if args.calibrate_seed:
+            calibrate_dir = work / f"calibrate-textured-s{args.calibrate_seed}-n{args.test_count}-{args.size}px"
+            sets.append((calibrate_dir, args.test_count, args.calibrate_seed, "textured", "train"))
         if args.textured_test_seed:
             textured_dir = work / f"test-textured-s{args.textured_test_seed}-n{args.test_count}-{args.size}px"
             sets.append((textured_dir, args.test_count, args.textured_test_seed, "textured", "test"))
         for d, n, s, scene, split in sets:
             if not (d / "labels.csv").is_file():
-                render(args.anv1, d, n, args.size, s, scene, split)
+                render(args.anv1, d, n, args.size, s, scene, split, args.textured)
         dataset_info = {"source": "anv1 dataset", "count": args.count, "seed": args.data_seed, "scene": args.scene,
                         "split": "train", "test_count": args.test_count, "test_seed": args.test_seed,
-                        "test_scene": "plain", "size": args.size}
+                        "test_scene": "plain", "size": args.size,
+                        "textured_fraction": args.textured if args.scene == "mixed" else None}
         if args.textured_test_seed:
             dataset_info.update(textured_test_count=args.test_count, textured_test_seed=args.textured_test_seed,
                                 textured_test_scene="textured", textured_test_split="test",
@@ -307,6 +341,13 @@ def main():
         log(f"epoch {epoch + 1}/{args.epochs}: loss {loss_sum / len(y_tr):.4f} train(aug) {correct / len(y_tr):.4f} "
             f"val {val_acc:.4f} ({time.time() - t0:.1f}s)")
 
+    calibration = None
+    if calibrate_dir is not None:
+        calibration = calibrate_none(net, *load_folder(calibrate_dir, args.size), mean, std)
+        calibration["seed"] = args.calibrate_seed
+        log(f"none-logit bias {calibration['none_logit_bias']} on the calibration set: accuracy "
+            f"{calibration['accuracy_before']:.4f} -> {calibration['accuracy_after']:.4f}")
+
     train_acc = (predict(net, x_tr, mean, std) == y_tr).float().mean().item()
     val_pred = predict(net, x_val, mean, std)
     val_acc = (val_pred == y_val).float().mean().item()
@@ -351,7 +392,7 @@ def main():
                      "torch": torch.__version__, "seconds": round(time.time() - t_start, 1),
                      "date": datetime.date.today().isoformat()},
         "metrics": {"train_accuracy": train_acc, "val_accuracy": val_acc, "fresh_test": test,
-                    "fresh_textured_test": textured_test,
+                    "fresh_textured_test": textured_test, "calibration": calibration,
                     "export_max_abs_diff": export_check},
         "history": history,
     }
