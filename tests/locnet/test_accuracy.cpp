@@ -46,11 +46,11 @@ TEST(LocNetAccuracy, ShippedModelAbove95PercentOnAFreshRenderedSet) {
 }
 
 // The held-out textured rooms (patterns and clutter training never drew, camera faults): the shipped
-// model measured 92.85% on 2000 of them (the card); this guards against a model that has lost them.
-// Class 9 is the weak class there (57.5% recall in the card), so it gets its own, lower floor.
+// model measured 95.30% on 2000 of them (the card) and 94.0% on these 400; this guards against a model
+// that has lost them. Class 9 was the weak class there (87.5% of these 40), so it gets its own floor.
 TEST(LocNetAccuracy, ShippedModelHoldsOnHeldOutTexturedRooms) {
   const auto e = evaluate_fresh(777014, DatasetScene::Textured, TextureSplit::Test);
-  EXPECT_GE(e.accuracy, 0.88) << locnet::confusion_text(e);
+  EXPECT_GE(e.accuracy, 0.91) << locnet::confusion_text(e);
   for (int k = 0; k < 9; ++k) EXPECT_GE(e.per_class_accuracy[static_cast<std::size_t>(k)], 0.8) << cell_name(k);
-  EXPECT_GE(e.per_class_accuracy[9], 0.4) << locnet::confusion_text(e);
+  EXPECT_GE(e.per_class_accuracy[9], 0.7) << locnet::confusion_text(e);
 }
