@@ -6,12 +6,16 @@
 /// Threading: a HeadModel (the parsed MJCF) is immutable and may be shared by any number of threads.
 /// A HeadWorld owns its own mjData and its own OSMesa GL context: use one HeadWorld per thread at a
 /// time (several HeadWorlds may live on one thread; each makes its context current before drawing).
+/// Worlds on different threads draw one at a time: every GL call in the process takes one lock, and
+/// the first world sets LP_NUM_THREADS=0 (llvmpipe rasterizes in the caller), because Mesa 22.3's
+/// llvmpipe reads every context's pending work when one thread maps a buffer (glReadPixels does) and
+/// crashes when another thread is changing it. Building the scene and stepping physics stay parallel.
 ///
 /// Costs (bench/render; llvmpipe on this project's shared 2-core machine, one thread):
 /// - constructing a HeadWorld: ~70 ms (llvmpipe compiles its shaders per GL context; the first in a
 ///   process ~150 ms): make one per worker and reuse it. HeadModel::load: ~4 ms.
-/// - render()/observe(): ~0.2 ms at 64x64, ~0.3 ms at 128, ~0.6 ms at 224 without shadows;
-///   shadows on: ~2.4 / 3.2 / 3.5 ms.
+/// - render()/observe(): ~0.2 ms at 64x64, ~0.3 ms at 128, ~0.65 ms at 224 without shadows;
+///   shadows on: ~2.5 / 2.9 / 4.4 ms.
 /// - apply(): ~0.15 ms wall (simulates ~0.16 s at 2 ms steps for a 10 deg move at half speed; no
 ///   rendering). reset(): ~0.1 ms. ground_truth(): ~1 us.
 
