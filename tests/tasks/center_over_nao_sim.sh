@@ -6,6 +6,8 @@ anv1=$1
 work=$(mktemp -d)
 sim=
 trap '[ -n "$sim" ] && kill "$sim" 2>/dev/null; rm -rf "$work"' EXIT
+# shellcheck source=nao_sim_helper.sh
+source "$(dirname "$0")/nao_sim_helper.sh"
 
 # Bad values: exit 2, the one line naming the user's flag (the library's check, or the command's own for
 # values only it takes), nothing written.
@@ -53,14 +55,7 @@ PY
 diff <(sed 's/,[^,]*$//' "$work/whole/generations.csv") <(sed 's/,[^,]*$//' "$work/part/generations.csv") ||
   { echo "resumed centering run differs from the uninterrupted one"; exit 1; }
 cmp -s "$work/whole/champion.genome" "$work/part/champion.genome" || { echo "resumed champion differs"; exit 1; }
-"$anv1" nao sim --listen tcp://127.0.0.1:0 --start left --time-scale 20 --duration 420 >"$work/sim.json" 2>"$work/sim.err" &
-sim=$!
-for _ in $(seq 100); do
-  grep -q listening "$work/sim.json" 2>/dev/null && break
-  sleep 0.1
-done
-url=$(sed -n 's/.*"listening":"\([^"]*\)".*/\1/p' "$work/sim.json")
-[ -n "$url" ] || { echo "nao sim did not start: $(cat "$work/sim.err")"; exit 1; }
+start_nao_sim "$anv1" "$work" left
 "$anv1" center --robot "$url" --start left --seed 1 --max-generations 15 --out "$work/run"
 grep -q '"converged": true' "$work/run/summary.json" || { echo "did not converge"; cat "$work/run/generations.csv"; exit 1; }
 head -1 "$work/run/generations.csv" | grep -q perception_accuracy  # the sim reports ground truth

@@ -7,14 +7,9 @@ anv1=$1
 work=$(mktemp -d)
 sim=
 trap '[ -n "$sim" ] && kill "$sim" 2>/dev/null; rm -rf "$work"' EXIT
-"$anv1" nao sim --listen tcp://127.0.0.1:0 --start center --time-scale 20 --duration 420 >"$work/sim.json" 2>"$work/sim.err" &
-sim=$!
-for _ in $(seq 100); do
-  grep -q listening "$work/sim.json" 2>/dev/null && break
-  sleep 0.1
-done
-url=$(sed -n 's/.*"listening":"\([^"]*\)".*/\1/p' "$work/sim.json")
-[ -n "$url" ] || { echo "nao sim did not start: $(cat "$work/sim.err")"; exit 1; }
+# shellcheck source=nao_sim_helper.sh
+source "$(dirname "$0")/nao_sim_helper.sh"
+start_nao_sim "$anv1" "$work" center
 "$anv1" track --robot "$url" --motion sweep --speed 0.5 --seed 1 --pop 4 --converge-count 4 --steps 10 \
   --generations 2 --check-episodes 4 --out "$work/run"
 python3 - "$work/run/summary.json" "$work/run/generations.csv" "$url" <<'PY'
