@@ -108,37 +108,32 @@ double patches(double x, double y) {
   return v;
 }
 
-}  // namespace
-
-bool generated_room_texture(SurfaceTexture t) {
-  return t == SurfaceTexture::Wood || t == SurfaceTexture::Bricks || t == SurfaceTexture::Blobs ||
-         t == SurfaceTexture::Stripes || t == SurfaceTexture::Clouds || t == SurfaceTexture::Patches;
-}
-
-namespace {
-
-double generated_level(SurfaceTexture t, double x, double y) {
+// The generator of each generated pattern; null for MuJoCo's builtin ones and None. The one list of
+// which patterns the library draws.
+using Pattern = double (*)(double x, double y);
+Pattern pattern_of(SurfaceTexture t) {
   switch (t) {
-    case SurfaceTexture::Wood: return wood(x, y);
-    case SurfaceTexture::Bricks: return bricks(x, y);
-    case SurfaceTexture::Blobs: return blobs(x, y);
-    case SurfaceTexture::Stripes: return stripes(x, y);
-    case SurfaceTexture::Clouds: return clouds(x, y);
-    case SurfaceTexture::Patches: return patches(x, y);
-    default: break;
+    case SurfaceTexture::Wood: return wood;
+    case SurfaceTexture::Bricks: return bricks;
+    case SurfaceTexture::Blobs: return blobs;
+    case SurfaceTexture::Stripes: return stripes;
+    case SurfaceTexture::Clouds: return clouds;
+    case SurfaceTexture::Patches: return patches;
+    default: return nullptr;
   }
-  throw std::invalid_argument("fill_room_texture: not a generated pattern");
 }
 
 }  // namespace
+
+bool generated_room_texture(SurfaceTexture t) { return pattern_of(t) != nullptr; }
 
 void fill_room_texture(SurfaceTexture t, int width, int height, std::uint8_t* rgb) {
-  if (!generated_room_texture(t)) throw std::invalid_argument("fill_room_texture: not a generated pattern");
+  const Pattern pattern = pattern_of(t);
+  if (!pattern) throw std::invalid_argument("fill_room_texture: not a generated pattern");
   for (int j = 0; j < height; ++j)
     for (int i = 0; i < width; ++i) {
       const double x = (i + 0.5) / width, y = (j + 0.5) / height;
-      const double g = generated_level(t, x, y);
-      const auto b = static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(g, 0.3, 1.0)));
+      const auto b = static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(pattern(x, y), 0.3, 1.0)));
       std::uint8_t* p = rgb + 3 * (static_cast<std::size_t>(j) * width + i);
       p[0] = p[1] = p[2] = b;
     }
