@@ -254,11 +254,8 @@ def main():
         work = pathlib.Path(args.work) if args.work else pathlib.Path(tmp := tempfile.mkdtemp(prefix="locnet-"))
         train_dir = work / f"train-{args.scene}-t{args.textured}-s{args.data_seed}-n{args.count}-{args.size}px"
         test_dir = work / f"test-plain-s{args.test_seed}-n{args.test_count}-{args.size}px"
-        if args.data_seed in (args.test_seed, args.textured_test_seed):
-            ap.error("--test-seed and --textured-test-seed must differ from --data-seed")
-        seeds = {args.data_seed, args.test_seed, args.textured_test_seed, args.calibrate_seed} - {0}
-        if len(seeds) != len([s for s in (args.data_seed, args.test_seed, args.textured_test_seed,
-                                          args.calibrate_seed) if s]):
+        given = [s for s in (args.data_seed, args.test_seed, args.textured_test_seed, args.calibrate_seed) if s]
+        if args.data_seed in (args.test_seed, args.textured_test_seed) or len(set(given)) < len(given):
             ap.error("--data-seed, --test-seed, --textured-test-seed and --calibrate-seed must differ")
         sets = [(train_dir, args.count, args.data_seed, args.scene, "train"),
                 (test_dir, args.test_count, args.test_seed, "plain", "train")]
