@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <dirent.h>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <string>
@@ -25,16 +25,12 @@ namespace {
 // The names of this process's threads (/proc/self/task/*/comm).
 std::vector<std::string> thread_names() {
   std::vector<std::string> names;
-  DIR* dir = opendir("/proc/self/task");
-  if (!dir) return names;
-  while (const dirent* e = readdir(dir)) {
-    if (e->d_name[0] == '.') continue;
-    std::ifstream comm(std::string("/proc/self/task/") + e->d_name + "/comm");
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+    std::ifstream comm(task.path() / "comm");
     std::string name;
     std::getline(comm, name);
     names.push_back(name);
   }
-  closedir(dir);
   return names;
 }
 

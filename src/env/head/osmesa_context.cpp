@@ -14,11 +14,10 @@ std::mutex& gl_mutex() {
   return m;
 }
 
-const char* single_threaded_llvmpipe() {
+void single_threaded_llvmpipe() {
   static std::once_flag once;
   // Overwritten even when the user set it: any rasterizer thread brings the race back.
   std::call_once(once, [] { setenv("LP_NUM_THREADS", "0", 1); });
-  return std::getenv("LP_NUM_THREADS");
 }
 
 OsmesaContext::OsmesaContext(int width, int height) : width_(width), height_(height) {

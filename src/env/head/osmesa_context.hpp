@@ -22,8 +22,8 @@ std::mutex& gl_mutex();
 /// Makes llvmpipe rasterize in the calling thread (LP_NUM_THREADS=0, read once, when Mesa makes its
 /// screen at the first context). Its rasterizer threads would otherwise finish a scene (reset its
 /// resource list) after the draw call returned, outside gl_mutex. At the 64 px images here a frame is
-/// one 64 x 64 tile, which those threads cannot split anyway. Returns the value in effect.
-const char* single_threaded_llvmpipe();
+/// one 64 x 64 tile, which those threads cannot split anyway.
+void single_threaded_llvmpipe();
 
 class OsmesaContext {
  public:
