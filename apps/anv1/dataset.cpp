@@ -78,11 +78,12 @@ DatasetConfig dataset_config(const DatasetOptions& o) {
 // `help` with what DatasetConfig requires of `flag` (set to a bad value by `spoil`).
 // "checker, gradient, ...; box, cylinder": a split's room patterns, then its clutter shapes.
 std::string split_contents(TextureSplit split) {
-  std::string out;
-  for (SurfaceTexture t : split_room_patterns(split)) out += (out.empty() ? "" : ", ") + std::string(surface_texture_name(t));
-  out += ";";
-  for (ClutterShape c : split_clutter_shapes(split)) out += (out.back() == ';' ? " " : ", ") + std::string(clutter_shape_name(c));
-  return out;
+  std::string patterns, shapes;
+  for (SurfaceTexture t : split_room_patterns(split))
+    patterns += (patterns.empty() ? "" : ", ") + std::string(surface_texture_name(t));
+  for (ClutterShape c : split_clutter_shapes(split))
+    shapes += (shapes.empty() ? "" : ", ") + std::string(clutter_shape_name(c));
+  return patterns + "; " + shapes;
 }
 
 std::string dataset_help(const std::string& flag, const std::string& help,
