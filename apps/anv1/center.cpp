@@ -34,6 +34,13 @@
 
 namespace anv1::cli {
 
+Anv1Config head_strategy(int pop) {
+  Anv1Config c;
+  c.population = pop;
+  c.royal_family = std::min(4, std::max(pop, 1) - 1);  // max: no overflow for a bad --pop, which validate refuses
+  return c;
+}
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -54,9 +61,7 @@ CenterConfig task_config(const CenterOptions& o) {
 }
 
 Anv1Config strategy_config(const CenterOptions& o) {
-  Anv1Config c;
-  c.population = o.pop;
-  c.royal_family = std::min(4, std::max(o.pop, 1) - 1);  // max: no overflow for a bad --pop, refused below
+  Anv1Config c = head_strategy(o.pop);
   c.magnitude.adaptation = o.adaptive_magnitude ? MagnitudeAdaptation::OneFifth : MagnitudeAdaptation::Off;
   c.magnitude.min = o.magnitude_min;
   c.magnitude.max = o.magnitude_max;

@@ -8,6 +8,7 @@
 #include <set>
 #include <string>
 
+#include "anv1/evolve/anv1_strategy.hpp"
 #include "anv1/tasks/center_task.hpp"
 #include "enums.hpp"
 
@@ -59,6 +60,11 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CenterOptions, robot, start, dof, seed, pop, 
 /// Most HeadYaw change per move, degrees: about the camera's 47.64 deg view (square sim images), so that one move
 /// cannot carry the object from one side of the view past the other.
 inline constexpr double kCenterMaxIncrementDeg = 45.0;
+
+/// ANv1's settings shared by the head commands (center, track, lifelong) at population `pop`: a Royal
+/// Family of 4 (the paper's, at population 15), fewer when the population is smaller. Not validated:
+/// the caller adds its own settings, then validates.
+Anv1Config head_strategy(int pop);
 
 /// Checks every value of `o` that needs no robot and no model (ConfigError naming the library field,
 /// or --robot, --converge-count, --increment), without writing anything; run_center does the same first.

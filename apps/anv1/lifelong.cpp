@@ -21,6 +21,7 @@
 #include "anv1/plot.hpp"
 #include "anv1/tasks/center_task.hpp"
 #include "anv1/tasks/changed_head.hpp"
+#include "center.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "lifelong_schedule.hpp"
@@ -52,9 +53,7 @@ CenterConfig phase_task_config(const LifelongOptions& o, const LifelongPhase& p)
 }
 
 Anv1Config strategy_config(const LifelongOptions& o) {
-  Anv1Config c;
-  c.population = o.pop;
-  c.royal_family = std::min(4, std::max(o.pop, 1) - 1);  // as `anv1 center`
+  Anv1Config c = head_strategy(o.pop);
   c.validate();
   return c;
 }

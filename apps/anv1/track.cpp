@@ -18,6 +18,7 @@
 #include "anv1/nao/errors.hpp"
 #include "anv1/nao/nao_head.hpp"
 #include "anv1/nao/scoped_interrupt.hpp"
+#include "center.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "models.hpp"
@@ -52,9 +53,7 @@ TrackConfig task_config(const TrackOptions& o) {
 }
 
 Anv1Config strategy_config(const TrackOptions& o) {
-  Anv1Config c;
-  c.population = o.pop;
-  c.royal_family = std::min(4, std::max(o.pop, 1) - 1);
+  Anv1Config c = head_strategy(o.pop);
   c.validate();
   return c;
 }
