@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "anv1/core/angles.hpp"
 #include "anv1/core/validate.hpp"
 #include "anv1/env/head_world.hpp"
 #include "anv1/evolve/anv1_strategy.hpp"
@@ -43,7 +44,6 @@ Anv1Config head_strategy(int pop) {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 bool is_sim(const CenterOptions& o) { return o.robot == "sim"; }
 

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <vector>
 
+#include "anv1/core/angles.hpp"
 #include "anv1/core/validate.hpp"
 #include "anv1/env/head_world.hpp"
 #include "anv1/evolve/anv1_strategy.hpp"
@@ -37,7 +38,6 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxSeeds = 1000;
 
 CenterConfig phase_task_config(const LifelongOptions& o, const LifelongPhase& p) {

@@ -11,6 +11,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "anv1/core/angles.hpp"
 #include "anv1/core/rng.hpp"
 #include "anv1/core/validate.hpp"
 #include "anv1/env/head_world.hpp"
@@ -30,16 +31,14 @@ namespace anv1::cli {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kMaxIncrementDeg = 45.0;  // as center's: one move cannot carry the object across the view
 constexpr int kMaxCheckEpisodes = 10000;
 
 bool is_sim(const TrackOptions& o) { return o.robot == "sim"; }
 
 TrackConfig task_config(const TrackOptions& o) {
   // Degrees here, radians in MotionConfig: checked as the flag first, so the message is in the user's unit.
-  require(o.increment_deg > 0.0 && o.increment_deg <= kMaxIncrementDeg, "--increment",
-          "in (0, " + format_number(kMaxIncrementDeg) + "] degrees", format_number(o.increment_deg));
+  require(o.increment_deg > 0.0 && o.increment_deg <= kCenterMaxIncrementDeg, "--increment",
+          "in (0, " + format_number(kCenterMaxIncrementDeg) + "] degrees", format_number(o.increment_deg));
   TrackConfig c;
   c.motion.motion = o.motion;
   c.motion.speed = o.speed;

@@ -4,14 +4,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "anv1/core/angles.hpp"
 #include "anv1/core/rng.hpp"
 #include "anv1/core/validate.hpp"
 
 namespace anv1 {
-
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}  // namespace
 
 Motion parse_motion(const std::string& s) {
   if (s == "sine") return Motion::Sine;

@@ -5,11 +5,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "pi.hpp"
+#include "anv1/core/angles.hpp"
 
 namespace anv1 {
 
-using head_detail::kPi;
 
 CameraLens CameraLens::from_fovy(double fovy_deg, int width, int height) {
   CameraLens lens;

@@ -19,13 +19,12 @@
 #include "anv1/core/thread_pool.hpp"
 #include "anv1/core/validate.hpp"
 #include "anv1/imageio.hpp"
-#include "pi.hpp"
+#include "anv1/core/angles.hpp"
 
 namespace anv1 {
 
 namespace {
 
-using head_detail::kPi;
 
 // Plain, muted colours for walls and tables: any hue, low to moderate saturation.
 std::array<double, 3> muted_colour(Rng& rng, double vlo, double vhi) {

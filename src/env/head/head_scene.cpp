@@ -6,14 +6,13 @@
 #include <stdexcept>
 
 #include "anv1/core/rng.hpp"
-#include "pi.hpp"
+#include "anv1/core/angles.hpp"
 #include "scene_checks.hpp"
 
 namespace anv1 {
 
 namespace {
 
-using head_detail::kPi;
 
 void check_rgb(const std::string& field, const std::array<double, 3>& c) {
   for (std::size_t i = 0; i < 3; ++i) require_in(field + "[" + std::to_string(i) + "]", c[i], 0.0, 1.0);

@@ -16,14 +16,13 @@
 #include "head_servos.hpp"
 #include "mujoco_errors.hpp"
 #include "object_placement.hpp"
-#include "pi.hpp"
+#include "anv1/core/angles.hpp"
 #include "scene_renderer.hpp"
 
 namespace anv1 {
 
 namespace {
 
-using head_detail::kPi;
 
 struct DataDeleter {
   void operator()(mjData* d) const { mj_deleteData(d); }

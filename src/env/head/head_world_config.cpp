@@ -3,14 +3,13 @@
 
 #include "anv1/core/validate.hpp"
 #include "anv1/env/head_world.hpp"
-#include "pi.hpp"
+#include "anv1/core/angles.hpp"
 #include "scene_checks.hpp"
 
 namespace anv1 {
 
 namespace {
 
-using head_detail::kPi;
 
 std::string field(const char* name) { return std::string("HeadWorldConfig.") + name; }
 

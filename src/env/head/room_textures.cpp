@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "pi.hpp"
+#include "anv1/core/angles.hpp"
 
 namespace anv1::head_detail {
 
