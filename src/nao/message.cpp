@@ -26,21 +26,6 @@ T get(const char* p) {
 
 }  // namespace
 
-const char* message_type_name(MessageType t) {
-  switch (t) {
-    case MessageType::None: return "none";
-    case MessageType::Call: return "call";
-    case MessageType::Reply: return "reply";
-    case MessageType::Error: return "error";
-    case MessageType::Post: return "post";
-    case MessageType::Event: return "event";
-    case MessageType::Capability: return "capability";
-    case MessageType::Cancel: return "cancel";
-    case MessageType::Canceled: return "canceled";
-  }
-  return "unknown";
-}
-
 std::string encode_header(const MessageHeader& h) {
   std::string out;
   out.reserve(kHeaderSize);

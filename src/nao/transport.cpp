@@ -88,22 +88,6 @@ void TcpStream::close() {
   }
 }
 
-TcpStream TcpStream::adopt(int fd) {
-  set_nonblocking(fd);
-  int one = 1;
-  ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
-  sockaddr_storage ss{};
-  socklen_t len = sizeof ss;
-  std::string peer = "?";
-  if (::getpeername(fd, reinterpret_cast<sockaddr*>(&ss), &len) == 0) {
-    char host[NI_MAXHOST], serv[NI_MAXSERV];
-    if (::getnameinfo(reinterpret_cast<sockaddr*>(&ss), len, host, sizeof host, serv, sizeof serv,
-                      NI_NUMERICHOST | NI_NUMERICSERV) == 0)
-      peer = std::string(host) + ":" + serv;
-  }
-  return TcpStream(fd, peer);
-}
-
 TcpStream TcpStream::connect(const Url& url, std::chrono::milliseconds timeout, const std::atomic<bool>* cancel) {
   const auto deadline = Clock::now() + timeout;
   addrinfo hints{};

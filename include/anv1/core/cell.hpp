@@ -35,13 +35,6 @@ inline std::string cell_name(int id) {
   return kCellNames[static_cast<std::size_t>(id)];
 }
 
-/// Class id from its name; throws std::invalid_argument for an unknown name.
-inline Cell cell_from_name(const std::string& name) {
-  for (int i = 0; i < kNumCells; ++i)
-    if (name == kCellNames[static_cast<std::size_t>(i)]) return static_cast<Cell>(i);
-  throw std::invalid_argument("unknown cell name '" + name + "'");
-}
-
 /// Cell from the column (0 left, 1 centre, 2 right) and row (0 top .. 2 bottom).
 inline Cell cell_at(int column, int row) {
   if (column < 0 || column > 2 || row < 0 || row > 2) throw std::out_of_range("cell_at: column/row outside 0..2");

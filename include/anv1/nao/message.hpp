@@ -53,9 +53,6 @@ struct Message {
   std::string body;      ///< encoded arguments or result
 };
 
-/// Name of a message type ("call", "reply", ...), for error messages.
-const char* message_type_name(MessageType t);
-
 /// The 28 header bytes of `h`.
 std::string encode_header(const MessageHeader& h);
 /// Header and body, with header.size set from the body; throws ProtocolError on a body over 4 GiB.

@@ -45,8 +45,6 @@ class TcpStream {
   /// Throws NetworkError (refused, unreachable, unknown host) or TimeoutError.
   static TcpStream connect(const Url& url, std::chrono::milliseconds timeout,
                            const std::atomic<bool>* cancel = nullptr);
-  /// Wraps an accepted socket (takes ownership; made non-blocking).
-  static TcpStream adopt(int fd);
 
   /// Writes all bytes by `deadline`; NetworkError / TimeoutError / InterruptedError.
   void write_all(std::string_view bytes, Clock::time_point deadline);

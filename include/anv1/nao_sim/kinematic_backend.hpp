@@ -41,8 +41,6 @@ class KinematicBackend : public SimBackend {
     bearing_ = rad;
     return true;
   }
-  /// Places the head immediately (tests).
-  void set_yaw(double y) { yaw_ = target_ = y; }
 
  private:
   double bearing_;
