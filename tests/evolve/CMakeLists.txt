@@ -1,3 +1,3 @@
 anv1_add_test(test_evolve
-  SOURCES test_mlp.cpp test_operators.cpp test_resistance.cpp test_magnitude.cpp test_strategies.cpp test_loop.cpp test_io.cpp
+  SOURCES mlp_test.cpp operators_test.cpp resistance_test.cpp magnitude_test.cpp strategies_test.cpp loop_test.cpp io_test.cpp
   LIBS anv1::evolve LABELS evolve)

@@ -1,12 +1,12 @@
 # LocNet: library tests (reference outputs recorded by tools/locnet/record_reference.py), the CLI, and
 # the shipped model's accuracy on a set rendered by the head world's dataset generator.
-anv1_add_test(test_locnet SOURCES test_locnet.cpp test_eval.cpp
+anv1_add_test(test_locnet SOURCES locnet_test.cpp eval_test.cpp
   LIBS anv1::locnet anv1::imageio nlohmann_json::nlohmann_json opencv_core LABELS locnet)
-anv1_add_test(test_locnet_cli SOURCES test_cli.cpp
+anv1_add_test(test_locnet_cli SOURCES cli_test.cpp
   LIBS anv1::locnet anv1::imageio nlohmann_json::nlohmann_json LABELS "locnet;cli")
 add_dependencies(test_locnet_cli anv1_cli)
-anv1_add_test(test_locnet_accuracy SOURCES test_accuracy.cpp LIBS anv1::locnet anv1::head LABELS locnet)
-anv1_add_test(test_locnet_train SOURCES test_train_export.cpp
+anv1_add_test(test_locnet_accuracy SOURCES accuracy_test.cpp LIBS anv1::locnet anv1::head LABELS locnet)
+anv1_add_test(test_locnet_train SOURCES train_export_test.cpp
   LIBS anv1::locnet anv1::imageio nlohmann_json::nlohmann_json LABELS "locnet;python;slow")
 # The LocNet benchmarks' drivers (bench_locnet, bench/locnet/sweep.py) still run and agree with
 # themselves; a smoke test, not a timing test.

@@ -1,8 +1,8 @@
-anv1_add_test(test_center_task SOURCES test_center_task.cpp test_center_task_2dof.cpp LIBS anv1::tasks anv1::head anv1::locnet LABELS tasks)
-anv1_add_test(test_track_task SOURCES test_track_task.cpp test_object_motion.cpp LIBS anv1::tasks LABELS tasks)
+anv1_add_test(test_center_task SOURCES center_task_test.cpp center_task_2dof_test.cpp LIBS anv1::tasks anv1::head anv1::locnet LABELS tasks)
+anv1_add_test(test_track_task SOURCES track_task_test.cpp object_motion_test.cpp LIBS anv1::tasks LABELS tasks)
 target_compile_definitions(test_center_task PRIVATE ANV1_MODEL_CARD="${PROJECT_SOURCE_DIR}/models/locnet.json")
-anv1_add_test(test_world_change SOURCES test_world_change.cpp LIBS anv1::tasks LABELS tasks)
-anv1_add_test(test_worker_set SOURCES test_worker_set.cpp LIBS anv1::tasks LABELS tasks)
+anv1_add_test(test_world_change SOURCES world_change_test.cpp LIBS anv1::tasks LABELS tasks)
+anv1_add_test(test_worker_set SOURCES worker_set_test.cpp LIBS anv1::tasks LABELS tasks)
 if(TARGET anv1_cli)
   add_test(NAME center_over_nao_sim COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/center_over_nao_sim.sh $<TARGET_FILE:anv1_cli>)
   set_tests_properties(center_over_nao_sim PROPERTIES LABELS "tasks;cli;slow" TIMEOUT 500)
@@ -13,7 +13,7 @@ if(TARGET anv1_cli)
 endif()
 # The lifelong schedule file (the CLI's own source file, as the compare statistics' test does).
 anv1_add_test(test_lifelong_schedule
-  SOURCES test_lifelong_schedule.cpp ${PROJECT_SOURCE_DIR}/apps/anv1/lifelong_schedule.cpp
+  SOURCES lifelong_schedule_test.cpp ${PROJECT_SOURCE_DIR}/apps/anv1/lifelong_schedule.cpp
   LIBS anv1::tasks anv1::head CLI11::CLI11 nlohmann_json::nlohmann_json
   LABELS tasks)
 target_include_directories(test_lifelong_schedule PRIVATE ${PROJECT_SOURCE_DIR}/apps/anv1)

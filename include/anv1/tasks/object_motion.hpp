@@ -1,6 +1,6 @@
 #pragma once
 /// \file How the tracking task's object moves: plain, pure functions of (config, step, seed), with no
-/// robot or simulator, so that each motion is testable on its own (tests/tasks/test_object_motion.cpp).
+/// robot or simulator, so that each motion is testable on its own (tests/tasks/object_motion_test.cpp).
 ///
 /// The object moves on an arc around the head's yaw axis: only its bearing changes, as an offset from
 /// where it started (the head starts pointed at it). The offset stays within +-range, reflecting at
