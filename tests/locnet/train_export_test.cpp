@@ -16,7 +16,10 @@ namespace fs = std::filesystem;
 using namespace anv1;
 
 TEST(LocNetTraining, ExportedModelAndCardLoadInCpp) {
-  if (std::system("/usr/bin/python3 -c 'import torch, onnx' >/dev/null 2>&1") != 0) GTEST_SKIP() << "no torch";
+  // A real missing dependency, not a failure: the training script needs PyTorch and ONNX.
+  if (std::system("/usr/bin/python3 -c 'import torch, onnx' >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "skipped: /usr/bin/python3 cannot import torch and onnx (Debian's python3-torch and "
+                    "python3-onnx; tools/setup-debian.sh installs them)";
   const fs::path src = ANV1_SOURCE_DIR, data = src / "tests" / "data" / "locnet";
   anv1::test::TempDir scratch("anv1-locnet-train");
   const fs::path& tmp = scratch.path;
