@@ -17,15 +17,17 @@ option(ANV1_PYTHON "Build the Python package's extension modules (pip install . 
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+include(${PROJECT_SOURCE_DIR}/cmake/anv1_package_components.cmake)
 
-# Each component's third-party packages; cmake/anv1Config.cmake.in asks for the same per component.
-find_package(Threads REQUIRED)                                            # core
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)                               # evolve
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio dnn)  # imageio, plot, flappy, head, locnet
-find_package(box2d 2.4.1 REQUIRED)                                        # flappy
-find_package(mujoco 2.2.2 EXACT REQUIRED)                                 # head
+# Each component's third-party packages; the package config finds those its components link, with
+# the same arguments (ANV1_FIND_<Package>, cmake/anv1_package_components.cmake).
+find_package(${ANV1_FIND_Threads} REQUIRED)                               # core
+find_package(${ANV1_FIND_Eigen3} REQUIRED)                                # evolve
+find_package(${ANV1_FIND_OpenCV} REQUIRED COMPONENTS core imgproc imgcodecs videoio dnn)  # imageio, plot, flappy, head, locnet
+find_package(${ANV1_FIND_box2d} REQUIRED)                                 # flappy
+find_package(${ANV1_FIND_mujoco} REQUIRED)                                # head
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)                 # head
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET ${ANV1_PKG_OSMESA})     # head
 find_package(CLI11 REQUIRED)                                              # the CLI
 find_package(nlohmann_json 3.11 REQUIRED)                                 # locnet (private), the CLI
 
@@ -51,6 +53,7 @@ function(anv1_install_component component target)
   install(TARGETS ${target} EXPORT anv1-${component}-targets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(EXPORT anv1-${component}-targets NAMESPACE anv1:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/anv1)
+  anv1_register_component(${component} ${target})
 endfunction()
 add_subdirectory(src/core)
 add_subdirectory(src/evolve)
@@ -61,10 +64,10 @@ add_subdirectory(src/locnet)
 add_subdirectory(src/nao)
 add_subdirectory(src/nao_sim)
 add_subdirectory(src/tasks)
-# anv1::mpi, optional: evaluation over MPI ranks (issue 14). Off, with a message, where MPI is not found.
+# anv1::mpi, optional: evaluation over MPI ranks. Off, with a message, where MPI is not found.
 option(ANV1_MPI "Build anv1::mpi and the CLI's --mpi when MPI is found" ON)
 if(ANV1_MPI)
-  find_package(MPI COMPONENTS CXX)                                        # mpi
+  find_package(${ANV1_FIND_MPI})                                          # mpi
   if(NOT MPI_CXX_FOUND)
     message(STATUS "anv1: MPI (C++) not found: building without anv1::mpi; --mpi will be refused")
     set(ANV1_MPI OFF)
@@ -93,6 +96,7 @@ endif()
 install(DIRECTORY include/anv1 DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${PROJECT_BINARY_DIR}/include/anv1/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/anv1)
 install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/anv1/models)
+anv1_package_components()  # ANV1_CONFIG_COMPONENTS, ANV1_CONFIG_FIND: what each component needs
 configure_package_config_file(cmake/anv1Config.cmake.in ${PROJECT_BINARY_DIR}/anv1Config.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/anv1)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/anv1ConfigVersion.cmake COMPATIBILITY SameMinorVersion)

@@ -31,3 +31,18 @@ if(TARGET anv1::mpi)
   set_tests_properties(consume_mpi_only PROPERTIES FIXTURES_REQUIRED anv1_installed LABELS "install;slow;mpi;nosanitize"
     TIMEOUT 300)
 endif()
+
+# The package config's generated part, on made-up components (configure only): the text it writes,
+# and its refusals of a third-party target it cannot find and of components out of order.
+foreach(case ok unknown order)
+  add_test(NAME package_components_${case}
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package_components
+            -DCBUILD=${PROJECT_BINARY_DIR}/test-package-components-${case}
+            -DANV1_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DCASE=${case} -DGENERATOR=${CMAKE_GENERATOR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/configure_only.cmake)
+  set_tests_properties(package_components_${case} PROPERTIES LABELS install TIMEOUT 120)
+endforeach()
+set_tests_properties(package_components_unknown PROPERTIES
+  PASS_REGULAR_EXPRESSION "component 'odd' links 'Unknown::Unknown', which")
+set_tests_properties(package_components_order PROPERTIES
+  PASS_REGULAR_EXPRESSION "component 'image' links 'base', which is registered after it")
