@@ -48,7 +48,7 @@ endfunction()
 
 anv1_python_module(_evolve SOURCES src/evolve_module.cpp src/evolve_shape.cpp src/evolve_operators.cpp
   src/evolve_strategies.cpp LIBS anv1::evolve)
-anv1_python_module(_flappy SOURCES src/flappy_module.cpp src/flappy_game_binding.cpp LIBS anv1::tasks anv1::flappy)
+anv1_python_module(_flappy SOURCES src/flappy_module.cpp src/flappy_game_binding.cpp LIBS anv1::flappy_task)
 add_dependencies(_flappy_stub _evolve)
 anv1_python_module(_locnet SOURCES src/locnet_module.cpp LIBS anv1::locnet)
 # _head promotes the OSMesa it loads to the global scope (head_module.cpp says why): it links it and libdl.

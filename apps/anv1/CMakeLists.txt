@@ -6,7 +6,7 @@ add_executable(anv1_cli
   dataset.cpp locnet.cpp center.cpp lifelong.cpp lifelong_schedule.cpp track.cpp worker_locnet.cpp nao.cpp reproduce.cpp mpi_run.cpp)
 set_target_properties(anv1_cli PROPERTIES OUTPUT_NAME anv1)
 target_link_libraries(anv1_cli PRIVATE anv1_warnings anv1::evolve anv1::imageio anv1::plot anv1::env anv1::locnet
-  anv1::nao anv1::nao_sim anv1::tasks CLI11::CLI11 nlohmann_json::nlohmann_json)
+  anv1::nao anv1::nao_sim anv1::nao_sim_mujoco anv1::tasks anv1::flappy_task CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(anv1_cli PRIVATE
   ANV1_MODELS_DIR_BUILD="${ANV1_MODELS_DIR_BUILD}" ANV1_MODELS_DIR_INSTALL="${ANV1_MODELS_DIR_INSTALL}")
 # --mpi where anv1::mpi is built; without it the flag is refused with a clear line (exit 2).

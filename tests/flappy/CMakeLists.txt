@@ -1,6 +1,6 @@
 anv1_add_test(anv1_flappy_tests
   SOURCES flappy_world_test.cpp flappy_task_test.cpp flappy_render_test.cpp
-  LIBS anv1::flappy anv1::tasks
+  LIBS anv1::flappy_task
   LABELS flappy)
 
 # The CLI end to end: `anv1 flappy train | play | compare` as a user runs them.

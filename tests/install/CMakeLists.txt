@@ -1,35 +1,37 @@
 # The installed package as an outside project sees it: install once (a fixture), then build and run
-# consumers against it: one that asks for everything, one that asks for the ANv1 core alone on a
-# machine where OpenCV, Box2D, MuJoCo and pkg-config cannot be found, and (where anv1 is built with MPI)
-# one that asks for anv1::mpi alone on such a machine.
+# consumers against it: one that asks for everything, and on a machine where OpenCV, Box2D, MuJoCo
+# and pkg-config cannot be found, ones that ask for the ANv1 core alone, for the head tasks alone, for
+# the kinematic simulated NAO alone and (where anv1 is built with MPI) for anv1::mpi alone.
 set(ANV1_TEST_PREFIX ${PROJECT_BINARY_DIR}/test-install)
 add_test(NAME install_package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${ANV1_TEST_PREFIX}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install.cmake)
 set_tests_properties(install_package PROPERTIES FIXTURES_SETUP anv1_installed LABELS "install;slow" TIMEOUT 300)
 
-add_test(NAME consume_all_components
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DCBUILD=${PROJECT_BINARY_DIR}/test-consumer
-          -DPREFIX=${ANV1_TEST_PREFIX} -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/consume.cmake)
-set_tests_properties(consume_all_components PROPERTIES FIXTURES_REQUIRED anv1_installed LABELS "install;slow"
-  TIMEOUT 300)
+# anv1_consumer_test(<test> <folder> [HIDE <Pkg>...] [LABELS <label>...]): builds and runs the
+# consumer project in <folder> against the installed package, with the HIDE packages unfindable.
+set(ANV1_HIDDEN OpenCV box2d mujoco PkgConfig)  # everything but Eigen and Threads
+function(anv1_consumer_test name folder)
+  cmake_parse_arguments(C "" "" "HIDE;LABELS" ${ARGN})
+  string(REPLACE ";" "," hide "${C_HIDE}")
+  string(REPLACE "_" "-" build ${folder})
+  set(labels install slow ${C_LABELS})
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/${folder}
+            -DCBUILD=${PROJECT_BINARY_DIR}/test-${build} -DPREFIX=${ANV1_TEST_PREFIX}
+            -DGENERATOR=${CMAKE_GENERATOR} -DHIDE_PACKAGES=${hide} -P ${CMAKE_CURRENT_SOURCE_DIR}/consume.cmake)
+  set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED anv1_installed LABELS "${labels}" TIMEOUT 300)
+endfunction()
 
-add_test(NAME consume_evolve_only
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer_evolve
-          -DCBUILD=${PROJECT_BINARY_DIR}/test-consumer-evolve -DPREFIX=${ANV1_TEST_PREFIX}
-          -DGENERATOR=${CMAKE_GENERATOR} -DHIDE_PACKAGES=OpenCV,box2d,mujoco,PkgConfig -P ${CMAKE_CURRENT_SOURCE_DIR}/consume.cmake)
-set_tests_properties(consume_evolve_only PROPERTIES FIXTURES_REQUIRED anv1_installed LABELS "install;slow"
-  TIMEOUT 300)
-
+anv1_consumer_test(consume_all_components consumer)
+anv1_consumer_test(consume_evolve_only consumer_evolve HIDE ${ANV1_HIDDEN})
+# anv1::tasks without Box2D: the Flappy task, which needs it, is anv1::flappy_task.
+anv1_consumer_test(consume_tasks_only consumer_tasks HIDE ${ANV1_HIDDEN})
+# anv1::nao_sim without MuJoCo: the MuJoCo backend, which needs it, is anv1::nao_sim_mujoco.
+anv1_consumer_test(consume_nao_sim_only consumer_nao_sim HIDE ${ANV1_HIDDEN})
 if(TARGET anv1::mpi)
-  add_test(NAME consume_mpi_only
-    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer_mpi
-            -DCBUILD=${PROJECT_BINARY_DIR}/test-consumer-mpi -DPREFIX=${ANV1_TEST_PREFIX}
-            -DGENERATOR=${CMAKE_GENERATOR} -DHIDE_PACKAGES=OpenCV,box2d,mujoco,PkgConfig
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/consume.cmake)
   # nosanitize: it starts MPI (left to the Release pass, like tests/mpi).
-  set_tests_properties(consume_mpi_only PROPERTIES FIXTURES_REQUIRED anv1_installed LABELS "install;slow;mpi;nosanitize"
-    TIMEOUT 300)
+  anv1_consumer_test(consume_mpi_only consumer_mpi HIDE ${ANV1_HIDDEN} LABELS mpi nosanitize)
 endif()
 
 # The package config's generated part, on made-up components (configure only): the text it writes,

@@ -1,12 +1,15 @@
 # The NAOqi client and the simulated NAO. "python" tests need .venv (tools/setup-python.sh): the
 # real libqi (PyPI qi 3.1.5) as an independent peer.
 # fuzz_replay_test feeds the libFuzzer target's entry point (fuzz/, not in the library) with any compiler.
+# anv1_nao_tests serves the kinematic backend, so it links no MuJoCo; the MuJoCo backend's cases are
+# anv1_nao_mujoco_tests.
 anv1_add_test(anv1_nao_tests
   SOURCES codec_test.cpp message_test.cpp records_test.cpp settings_test.cpp fault_test.cpp sim_test.cpp
           sim_limits_test.cpp
-          fuzz_replay_test.cpp head_world_sim_test.cpp ${PROJECT_SOURCE_DIR}/fuzz/fuzz_entry.cpp
+          fuzz_replay_test.cpp ${PROJECT_SOURCE_DIR}/fuzz/fuzz_entry.cpp
   LIBS anv1::nao anv1::nao_sim)
 target_include_directories(anv1_nao_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+anv1_add_test(anv1_nao_mujoco_tests SOURCES head_world_sim_test.cpp LIBS anv1::nao anv1::nao_sim_mujoco)
 anv1_add_test(anv1_nao_python_tests
   SOURCES python_peer_test.cpp
   LIBS anv1::nao anv1::nao_sim nlohmann_json::nlohmann_json

@@ -13,6 +13,19 @@
 
 using namespace anv1::nao;
 
+TEST(HeadWorldSim, TheDefaultConfigIsTheNaoSpec) {
+  namespace spec = anv1::nao_spec;
+  const anv1::HeadWorldConfig w = HeadWorldBackend::default_config();
+  EXPECT_EQ(w.width, spec::kTopCameraWidth);
+  EXPECT_EQ(w.height, spec::kTopCameraHeight);
+  EXPECT_EQ(w.fovy_deg, spec::kTopCameraVerticalFovDeg);
+  EXPECT_EQ(w.yaw_min, spec::kHeadYawMin);
+  EXPECT_EQ(w.yaw_max, spec::kHeadYawMax);
+  EXPECT_EQ(w.pitch_min, spec::kHeadPitchMin);
+  EXPECT_EQ(w.pitch_max, spec::kHeadPitchMax);
+  EXPECT_EQ(w.max_speed, spec::kHeadYawMaxVelocity);
+}
+
 TEST(HeadWorldSim, NaoHeadCentresTheObjectThroughTheProtocol) {
   auto cfg = HeadWorldBackend::default_config();
   cfg.width = 320;  // cheaper than VGA for a test; the geometry (4:3, the spec's vertical FOV) is the same

@@ -14,7 +14,6 @@
 #include "anv1/nao/reply.hpp"
 #include "anv1/nao/scoped_interrupt.hpp"
 #include "anv1/nao/session.hpp"
-#include "anv1/nao_sim/head_world_backend.hpp"
 #include "anv1/nao_sim/kinematic_backend.hpp"
 #include "anv1/nao_sim/sim_server.hpp"
 #include "support/loopback_sim.hpp"
@@ -420,19 +419,10 @@ TEST_F(SimFixture, TheSimulatorsDefaultsAreTheNaoSpec) {
   EXPECT_FLOAT_EQ(static_cast<float>(img.items()[9].to_double()), static_cast<float>(v));
   EXPECT_FLOAT_EQ(static_cast<float>(img.items()[10].to_double()), static_cast<float>(-h));
   EXPECT_FLOAT_EQ(static_cast<float>(img.items()[11].to_double()), static_cast<float>(-v));
-  // The backends' own defaults.
+  // The kinematic backend's own defaults (HeadWorldSim checks the MuJoCo backend's).
   KinematicBackend k;
   EXPECT_EQ(k.yaw_limits(), std::make_pair(spec::kHeadYawMin, spec::kHeadYawMax));
   EXPECT_EQ(k.max_yaw_velocity(), spec::kHeadYawMaxVelocity);
-  const anv1::HeadWorldConfig w = HeadWorldBackend::default_config();
-  EXPECT_EQ(w.width, spec::kTopCameraWidth);
-  EXPECT_EQ(w.height, spec::kTopCameraHeight);
-  EXPECT_EQ(w.fovy_deg, spec::kTopCameraVerticalFovDeg);
-  EXPECT_EQ(w.yaw_min, spec::kHeadYawMin);
-  EXPECT_EQ(w.yaw_max, spec::kHeadYawMax);
-  EXPECT_EQ(w.pitch_min, spec::kHeadPitchMin);
-  EXPECT_EQ(w.pitch_max, spec::kHeadPitchMax);
-  EXPECT_EQ(w.max_speed, spec::kHeadYawMaxVelocity);
 }
 
 TEST_F(SimFixture, TheKinematicCameraSeesThroughTheSpecsFieldOfView) {

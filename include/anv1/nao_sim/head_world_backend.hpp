@@ -1,8 +1,9 @@
 #pragma once
 /// \file The MuJoCo head world (anv1::HeadWorld) as the simulated NAO's backend: what
-/// `anv1 nao sim` serves. The world renders at the NAO top camera's VGA geometry (nao_spec: 640x480,
-/// 47.64 deg vertical); smaller NAOqi resolutions are box-filtered down from it, as the robot's ISP
-/// does.
+/// `anv1 nao sim` serves. It is anv1::nao_sim_mujoco, apart from anv1::nao_sim, so that serving the
+/// kinematic backend links no MuJoCo. The world renders at the NAO top camera's VGA geometry
+/// (nao_spec: 640x480, 47.64 deg vertical); smaller NAOqi resolutions are box-filtered down from it,
+/// as the robot's ISP does.
 
 #include <memory>
 
