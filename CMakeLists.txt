@@ -9,8 +9,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(ANV1_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(ANV1_BUILD_BENCH "Build the benchmarks in bench/" ON)
+# A project that adds anv1 with add_subdirectory or FetchContent gets the libraries, not our tests.
+option(ANV1_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
+option(ANV1_BUILD_BENCH "Build the benchmarks in bench/" ${PROJECT_IS_TOP_LEVEL})
 option(ANV1_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(ANV1_WERROR "Treat warnings as errors" OFF)
 option(ANV1_PYTHON "Build the Python package's extension modules (pip install . turns it on)" OFF)

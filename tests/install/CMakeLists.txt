@@ -1,7 +1,8 @@
 # The installed package as an outside project sees it: install once (a fixture), then build and run
 # consumers against it: one that asks for everything, and on a machine where OpenCV, Box2D, MuJoCo
 # and pkg-config cannot be found, ones that ask for the ANv1 core alone, for the head tasks alone, for
-# the kinematic simulated NAO alone and (where anv1 is built with MPI) for anv1::mpi alone.
+# the kinematic simulated NAO alone and (where anv1 is built with MPI) for anv1::mpi alone. Last, a
+# project that adds anv1's source with add_subdirectory gets no anv1 tests or benchmarks.
 set(ANV1_TEST_PREFIX ${PROJECT_BINARY_DIR}/test-install)
 add_test(NAME install_package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${ANV1_TEST_PREFIX}
@@ -48,3 +49,10 @@ set_tests_properties(package_components_unknown PROPERTIES
   PASS_REGULAR_EXPRESSION "component 'odd' links 'Unknown::Unknown', which")
 set_tests_properties(package_components_order PROPERTIES
   PASS_REGULAR_EXPRESSION "component 'image' links 'base', which is registered after it")
+
+# anv1 as another project's subproject: configured (never built) from this source tree.
+add_test(NAME subproject_has_no_tests
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/subproject -DCBUILD=${PROJECT_BINARY_DIR}/test-subproject
+          -DANV1_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DGENERATOR=${CMAKE_GENERATOR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/configure_only.cmake)
+set_tests_properties(subproject_has_no_tests PROPERTIES LABELS install TIMEOUT 300)

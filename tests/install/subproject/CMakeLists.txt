@@ -1,0 +1,30 @@
+# An outside project that builds anv1 from source with add_subdirectory (as FetchContent does): it gets
+# the libraries and neither anv1's tests nor its benchmarks, since ANV1_BUILD_TESTS and
+# ANV1_BUILD_BENCH default to whether anv1 is the top-level project. Configured only, never built.
+cmake_minimum_required(VERSION 3.22)
+project(anv1_subproject LANGUAGES CXX)
+if(NOT ANV1_SOURCE_DIR)
+  message(FATAL_ERROR "give -DANV1_SOURCE_DIR=<anv1's source tree>")
+endif()
+add_subdirectory(${ANV1_SOURCE_DIR} anv1)
+
+if(ANV1_BUILD_TESTS OR ANV1_BUILD_BENCH)
+  message(FATAL_ERROR "anv1 as a subproject has ANV1_BUILD_TESTS=${ANV1_BUILD_TESTS}, "
+    "ANV1_BUILD_BENCH=${ANV1_BUILD_BENCH}: both should default to OFF")
+endif()
+get_directory_property(anv1_dirs DIRECTORY ${ANV1_SOURCE_DIR} SUBDIRECTORIES)
+foreach(d IN LISTS anv1_dirs)
+  if(d MATCHES "/(tests|bench)$")
+    message(FATAL_ERROR "anv1 as a subproject added ${d}")
+  endif()
+endforeach()
+foreach(t anv1_nao_tests test_evolve anv1_flappy_tests bench_center_step flappy_throughput)
+  if(TARGET ${t})
+    message(FATAL_ERROR "anv1 as a subproject defined its test or benchmark target ${t}")
+  endif()
+endforeach()
+foreach(t anv1::evolve anv1::tasks anv1::nao_sim)
+  if(NOT TARGET ${t})
+    message(FATAL_ERROR "anv1 as a subproject did not define ${t}")
+  endif()
+endforeach()
