@@ -5,13 +5,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "anv1/env/head_world.hpp"
 #include "anv1/evolve/operators.hpp"
 #include "anv1/locnet/locnet.hpp"
 #include "anv1/tasks/center_task.hpp"
+#include "bench_args.hpp"
 
 using namespace anv1;
 using Clock = std::chrono::steady_clock;
@@ -25,7 +26,18 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int steps = argc > 1 ? std::atoi(argv[1]) : 2000;
+  if (bench::wants_help(argc, argv)) {
+    std::printf("usage: bench_center_step [STEPS]  (default 2000)\n");
+    return 0;
+  }
+  int steps = 2000;
+  try {
+    if (argc > 2) throw bench::UsageError("takes one argument, STEPS; got " + std::to_string(argc - 1));
+    if (argc > 1) steps = bench::int_arg("STEPS", argv[1], 1);
+  } catch (const bench::UsageError& e) {
+    std::fprintf(stderr, "bench_center_step: %s\n", e.what());
+    return 2;
+  }
   HeadWorld world;
   locnet::LocNetConfig lc;
   lc.card = ANV1_MODEL_CARD;

@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -19,6 +18,7 @@
 #include "anv1/env/flappy_game.hpp"
 #include "anv1/evolve/mlp.hpp"
 #include "anv1/evolve/population.hpp"
+#include "bench_args.hpp"
 #include "playing_genome.hpp"
 
 using namespace anv1;
@@ -72,23 +72,30 @@ long peak_rss_kb() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const char* usage = "usage: flappy_scaling [--frames F] [--rounds R] [--pops 50,1000,...]\n";
+  if (bench::wants_help(argc, argv)) {
+    std::printf("%s", usage);
+    return 0;
+  }
   int frames = 300, rounds = 3;
   std::vector<int> pops = {50, 1000, 10000, 100000};
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--frames" && i + 1 < argc) frames = std::atoi(argv[++i]);
-    else if (a == "--rounds" && i + 1 < argc) rounds = std::atoi(argv[++i]);
-    else if (a == "--pops" && i + 1 < argc) {
-      pops.clear();
-      std::stringstream ss(argv[++i]);
-      for (std::string t; std::getline(ss, t, ',');) pops.push_back(std::atoi(t.c_str()));
-    } else {
-      std::fprintf(stderr, "usage: flappy_scaling [--frames F] [--rounds R] [--pops 50,1000,...]\n");
-      return 2;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "--frames" && i + 1 < argc) frames = bench::int_arg("--frames", argv[++i], 1);
+      else if (a == "--rounds" && i + 1 < argc) rounds = bench::int_arg("--rounds", argv[++i], 1);
+      else if (a == "--pops" && i + 1 < argc) {
+        pops.clear();
+        std::stringstream ss(argv[++i]);
+        for (std::string t; std::getline(ss, t, ',');) pops.push_back(bench::int_arg("a --pops population", t, 1));
+        if (pops.empty()) throw bench::UsageError("--pops needs at least one population");
+      } else {
+        std::fprintf(stderr, "%s", usage);
+        return 2;
+      }
     }
-  }
-  if (frames < 1 || rounds < 1 || pops.empty() || pops.front() < 1) {
-    std::fprintf(stderr, "flappy_scaling: frames, rounds and populations must be >= 1\n");
+  } catch (const bench::UsageError& e) {
+    std::fprintf(stderr, "flappy_scaling: %s\n", e.what());
     return 2;
   }
   // Rounds interleave the populations, so a slow moment of a shared host hits them alike.

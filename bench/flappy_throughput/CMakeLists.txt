@@ -1,3 +1,2 @@
 add_executable(flappy_throughput flappy_throughput.cpp)
 target_link_libraries(flappy_throughput PRIVATE anv1_warnings anv1::flappy_task box2d::box2d nlohmann_json::nlohmann_json)
-target_include_directories(flappy_throughput PRIVATE ${PROJECT_SOURCE_DIR}/bench/support)

@@ -11,7 +11,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -23,6 +22,7 @@
 #include "anv1/core/rng.hpp"
 #include "anv1/core/thread_pool.hpp"
 #include "anv1/tasks/flappy_task.hpp"
+#include "bench_args.hpp"
 #include "playing_genome.hpp"
 
 using namespace anv1;
@@ -111,6 +111,10 @@ double bare_loop(const FlappyConfig& c, const Recording& rec, int birds, long lo
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (bench::wants_help(argc, argv)) {
+    std::printf("usage: flappy_throughput [MIN_SECONDS]  (default 2) | --write-population FILE\n");
+    return 0;
+  }
   FlappyConfig cfg;
   cfg.max_frames = 4000;
   const int pop = 50;
@@ -129,7 +133,14 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
-  const double min_seconds = argc > 1 ? std::stod(argv[1]) : 2.0;
+  double min_seconds = 2.0;
+  try {
+    if (argc > 2) throw bench::UsageError("takes one argument, MIN_SECONDS; got " + std::to_string(argc - 1));
+    if (argc > 1) min_seconds = bench::number_arg("MIN_SECONDS", argv[1], 0.001, 86400.0);
+  } catch (const bench::UsageError& e) {
+    std::fprintf(stderr, "flappy_throughput: %s\n", e.what());
+    return 2;
+  }
   FlappyTask task(cfg, shape);
 
   // Policy + world on 1 and 2 threads: whole generations through FlappyTask, several seeds.

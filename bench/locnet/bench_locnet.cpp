@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "anv1/locnet/locnet.hpp"
+#include "bench_args.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -64,33 +65,38 @@ int main(int argc, char** argv) {
   fs::path card = src / "models" / "locnet.json";
   fs::path python = src / ".venv" / "bin" / "python";
   fs::path script = src / "bench" / "locnet" / "ort_time.py";
+  const char* usage =
+      "usage: bench_locnet [--card F] [--threads N] [--batches 1,8] [--iters N] [--rounds N] [--python P]\n";
+  if (anv1::bench::wants_help(argc, argv)) {
+    std::printf("%s", usage);
+    return 0;
+  }
   int threads = 1, iters = 200, rounds = 5;
   std::vector<int> batches = {1, 8, 32};
-  for (int i = 1; i < argc; ++i) {
-    std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "bench_locnet: %s needs a value\n", a.c_str());
-        std::exit(2);
+  try {
+    for (int i = 1; i < argc; ++i) {
+      std::string a = argv[i];
+      auto next = [&]() -> std::string {
+        if (i + 1 >= argc) throw anv1::bench::UsageError(a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--card") card = next();
+      else if (a == "--threads") threads = anv1::bench::int_arg("--threads", next(), 1);
+      else if (a == "--iters") iters = anv1::bench::int_arg("--iters", next(), 1);
+      else if (a == "--rounds") rounds = anv1::bench::int_arg("--rounds", next(), 1);
+      else if (a == "--python") python = next();
+      else if (a == "--batches") {
+        batches.clear();
+        std::stringstream ss(next());
+        for (std::string t; std::getline(ss, t, ',');) batches.push_back(anv1::bench::int_arg("a --batches size", t, 1));
+        if (batches.empty()) throw anv1::bench::UsageError("--batches needs at least one batch size");
+      } else {
+        std::fprintf(stderr, "%s", usage);
+        return 2;
       }
-      return argv[++i];
-    };
-    if (a == "--card") card = next();
-    else if (a == "--threads") threads = std::stoi(next());
-    else if (a == "--iters") iters = std::stoi(next());
-    else if (a == "--rounds") rounds = std::stoi(next());
-    else if (a == "--python") python = next();
-    else if (a == "--batches") {
-      batches.clear();
-      std::stringstream ss(next());
-      for (std::string t; std::getline(ss, t, ',');) batches.push_back(std::stoi(t));
-    } else {
-      std::fprintf(stderr, "usage: bench_locnet [--card F] [--threads N] [--batches 1,8] [--iters N] [--rounds N] [--python P]\n");
-      return 2;
     }
-  }
-  if (threads < 1 || iters < 1 || rounds < 1 || batches.empty()) {
-    std::fprintf(stderr, "bench_locnet: threads, iters, rounds must be >= 1\n");
+  } catch (const anv1::bench::UsageError& e) {
+    std::fprintf(stderr, "bench_locnet: %s\n", e.what());
     return 2;
   }
   try {

@@ -2,5 +2,4 @@
 if(TARGET anv1::mpi)
   add_executable(mpi_bench mpi_bench.cpp)
   target_link_libraries(mpi_bench PRIVATE anv1_warnings anv1::mpi anv1::flappy_task anv1::evolve nlohmann_json::nlohmann_json)
-  target_include_directories(mpi_bench PRIVATE ${PROJECT_SOURCE_DIR}/bench/support)
 endif()

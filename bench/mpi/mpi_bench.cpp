@@ -25,6 +25,7 @@
 #include "anv1/evolve/anv1_strategy.hpp"
 #include "anv1/mpi/mpi_task.hpp"
 #include "anv1/tasks/flappy_task.hpp"
+#include "bench_args.hpp"
 
 using namespace anv1;
 using Clock = std::chrono::steady_clock;
@@ -124,21 +125,31 @@ struct Way {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const char* usage = "usage: mpirun -np 2 mpi_bench [--pop N] [--frames F] [--rounds R] [--evolve G]\n";
+  if (bench::wants_help(argc, argv)) {  // before MPI starts: every rank would print it
+    std::printf("%s", usage);
+    return 0;
+  }
   mpi::Session session(&argc, &argv);
   int pop = 2000, frames = 500, rounds = 5, evolve = 5;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--pop" && i + 1 < argc) pop = std::atoi(argv[++i]);
-    else if (a == "--frames" && i + 1 < argc) frames = std::atoi(argv[++i]);
-    else if (a == "--rounds" && i + 1 < argc) rounds = std::atoi(argv[++i]);
-    else if (a == "--evolve" && i + 1 < argc) evolve = std::atoi(argv[++i]);
-    else {
-      if (session.rank() == 0) std::fprintf(stderr, "usage: mpirun -np 2 mpi_bench [--pop N] [--frames F] [--rounds R]\n");
-      return 2;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "--pop" && i + 1 < argc) pop = bench::int_arg("--pop", argv[++i], 8);
+      else if (a == "--frames" && i + 1 < argc) frames = bench::int_arg("--frames", argv[++i], 1);
+      else if (a == "--rounds" && i + 1 < argc) rounds = bench::int_arg("--rounds", argv[++i], 1);
+      else if (a == "--evolve" && i + 1 < argc) evolve = bench::int_arg("--evolve", argv[++i], 0);
+      else {
+        if (session.rank() == 0) std::fprintf(stderr, "%s", usage);
+        return 2;
+      }
     }
+  } catch (const bench::UsageError& e) {
+    if (session.rank() == 0) std::fprintf(stderr, "mpi_bench: %s\n", e.what());
+    return 2;
   }
-  if (session.size() != 2 || pop < 8 || frames < 1 || rounds < 1 || evolve < 0) {
-    if (session.rank() == 0) std::fprintf(stderr, "mpi_bench: run with mpirun -np 2; pop >= 8, frames, rounds >= 1\n");
+  if (session.size() != 2) {
+    if (session.rank() == 0) std::fprintf(stderr, "mpi_bench: run with mpirun -np 2\n");
     return 2;
   }
   if (session.rank() != 0) {

@@ -6,13 +6,13 @@
 // Usage: bench_render [--frames N] [--quick]
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "anv1/env/head_world.hpp"
+#include "bench_args.hpp"
 
 namespace {
 
@@ -57,16 +57,25 @@ Result time_render(int size, int threads, bool shadows, bool aa, int frames,
 }  // namespace
 
 int main(int argc, char** argv) {
-  int frames = 300;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--frames") == 0 && i + 1 < argc) frames = std::atoi(argv[++i]);
-    else if (std::strcmp(argv[i], "--quick") == 0) frames = 40;
-    else {
-      std::fprintf(stderr, "usage: bench_render [--frames N] [--quick]\n");
-      return 2;
-    }
+  const char* usage = "usage: bench_render [--frames N] [--quick]\n";
+  if (anv1::bench::wants_help(argc, argv)) {
+    std::printf("%s", usage);
+    return 0;
   }
-  if (frames < 1) frames = 1;
+  int frames = 300;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      if (std::strcmp(argv[i], "--frames") == 0 && i + 1 < argc) frames = anv1::bench::int_arg("--frames", argv[++i], 1);
+      else if (std::strcmp(argv[i], "--quick") == 0) frames = 40;
+      else {
+        std::fprintf(stderr, "%s", usage);
+        return 2;
+      }
+    }
+  } catch (const anv1::bench::UsageError& e) {
+    std::fprintf(stderr, "bench_render: %s\n", e.what());
+    return 2;
+  }
   const auto model = anv1::HeadModel::load("");
   std::printf("{\n  \"benchmark\": \"head_world_render\",\n  \"renderer\": \"OSMesa (llvmpipe)\",\n");
   std::printf("  \"hardware_threads\": %u,\n  \"frames_per_config\": %d,\n  \"results\": [\n",
