@@ -144,3 +144,20 @@ TEST(AtomicWrite, TwoThreadsWritingOneFileNeverCollideOnTheTemporary) {
   EXPECT_TRUE(got == a || got == b) << "a mixed or truncated file of " << got.size() << " bytes";
   EXPECT_EQ(names_in(t.path), std::vector<std::string>{"f"});
 }
+
+TEST(StaleTemporaries, ThePidIsReadFromTheNameTempPathForGives) {
+  const std::string mine = detail::temp_path_for("dir/x.csv").filename().string();
+  EXPECT_EQ(temporary_pid(mine), static_cast<long>(::getpid()));
+  EXPECT_EQ(temporary_pid(".x.csv.tmp.123"), 123);
+  for (const char* not_one : {"x.csv", ".x.csv", ".x.tmp.", ".x.tmp.12a", ".x.tmp.1.", ".x.tmp.1.b", "x.tmp.5"})
+    EXPECT_EQ(temporary_pid(not_one), 0) << not_one;
+}
+
+TEST(StaleTemporaries, OnlyDeadWritersTemporariesAreRemoved) {
+  anv1::test::TempDir t;
+  // A pid above the kernel's limit (pid_max is at most 2^22) names no process.
+  const std::string dead = ".a.csv.tmp.999999999.0", living = detail::temp_path_for(t.path / "b.csv").filename().string();
+  for (const std::string& name : {dead, living, std::string("a.csv")}) atomic_write_file(t.path / name, "x");
+  EXPECT_EQ(remove_stale_temporaries(t.path), 1);
+  EXPECT_EQ(names_in(t.path), (std::vector<std::string>{living, "a.csv"}));
+}

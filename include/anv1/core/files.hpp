@@ -2,6 +2,7 @@
 /// \file Whole-file reads and atomic whole-file writes (POSIX). Every anv1 file goes through these two.
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -50,6 +51,44 @@ inline std::filesystem::path temp_path_for(const std::filesystem::path& path) {
                 std::to_string(temp_counter.fetch_add(1, std::memory_order_relaxed)));
 }
 }  // namespace detail
+
+/// The pid in an atomic-write temporary's name (`.<filename>.tmp.<pid>` or `.<filename>.tmp.<pid>.<n>`,
+/// as temp_path_for names it); 0 when `name` is not one.
+inline long temporary_pid(const std::string& name) {
+  if (name.empty() || name[0] != '.') return 0;
+  const std::size_t at = name.rfind(".tmp.");
+  if (at == std::string::npos || at == 0) return 0;
+  const std::string rest = name.substr(at + 5);
+  const std::size_t dot = rest.find('.');
+  const std::string pid = rest.substr(0, dot);
+  const std::string counter = dot == std::string::npos ? "" : rest.substr(dot + 1);
+  auto digits = [](const std::string& t, std::size_t most) {
+    if (t.empty() || t.size() > most) return false;
+    for (char c : t)
+      if (c < '0' || c > '9') return false;
+    return true;
+  };
+  if (!digits(pid, 9) || (dot != std::string::npos && !digits(counter, 20))) return 0;
+  return std::stol(pid);
+}
+
+/// Removes the atomic-write temporaries in `dir` whose writer no longer exists: a killed process leaves
+/// its temporary behind for good, and no writer will ever rename it. A living writer's (or another
+/// user's, EPERM) stays. Returns how many were removed.
+inline int remove_stale_temporaries(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  int removed = 0;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const long pid = temporary_pid(it->path().filename().string());
+    if (pid <= 0 || !it->is_regular_file(ec)) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+      std::error_code rm;
+      if (fs::remove(it->path(), rm)) ++removed;
+    }
+  }
+  return removed;
+}
 
 /// Replaces `path` with `bytes` atomically: writes a temporary file beside it (a name unique to this
 /// call), fsyncs it, renames it over the target and fsyncs the folder. A crash at any moment leaves

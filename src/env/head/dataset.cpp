@@ -1,7 +1,5 @@
 #include "anv1/env/head_dataset.hpp"
 
-#include <signal.h>
-
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
@@ -193,26 +191,16 @@ long sample_index(const std::string& name) {
 }
 
 // A folder without labels.csv holds, at most, an unfinished dataset (a killed run). Its rerun rewrites
-// images 0..count-1; the killed run's images past `count`, and the temporaries its writers left
-// (".<image>.tmp.<pid>[.<n>]" of a process that no longer exists), would stay mixed in: remove them.
+// images 0..count-1; the killed run's images past `count`, and the temporaries its writers left, would
+// stay mixed in: remove them.
 void remove_unfinished_dataset(const std::filesystem::path& out, long count) {
   namespace fs = std::filesystem;
   std::error_code ec;
   for (fs::directory_iterator it(out, ec), end; !ec && it != end; it.increment(ec)) {
-    const std::string name = it->path().filename().string();
     std::error_code rm;
-    if (sample_index(name) >= count) {
-      fs::remove(it->path(), rm);
-      continue;
-    }
-    const std::size_t tmp = name.find(".png.tmp.");
-    if (name[0] != '.' || tmp == std::string::npos) continue;
-    const std::string pid_text = name.substr(tmp + 9, name.find('.', tmp + 9) - (tmp + 9));
-    if (pid_text.empty() || pid_text.size() > 9 ||
-        !std::all_of(pid_text.begin(), pid_text.end(), [](char c) { return c >= '0' && c <= '9'; }))
-      continue;
-    if (::kill(static_cast<pid_t>(std::stol(pid_text)), 0) != 0 && errno == ESRCH) fs::remove(it->path(), rm);
+    if (sample_index(it->path().filename().string()) >= count) fs::remove(it->path(), rm);
   }
+  remove_stale_temporaries(out);
 }
 
 }  // namespace
