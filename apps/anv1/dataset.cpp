@@ -4,12 +4,14 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "anv1/env/head_dataset.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
+#include "option_table.hpp"
 
 namespace anv1::cli {
 
@@ -29,20 +31,8 @@ struct DatasetOptions {
   std::string scene = "mixed";
   double textured = 0.5;
   std::string split = "train";
-};
-
-// Library field -> flag.
-const FlagNames kDatasetFlags = {
-    {"DatasetConfig.out", "--out"},
-    {"DatasetConfig.count", "--count"},
-    {"DatasetConfig.size", "--size"},
-    {"DatasetConfig.threads", "--threads"},
-    {"DatasetConfig.margin", "--margin"},
-    {"DatasetConfig.pair_fraction", "--pairs"},
-    {"DatasetConfig.absent_fraction", "--absent"},
-    {"DatasetConfig.sheet_tiles", "--sheet"},
-    {"DatasetConfig.mjcf_path", "--mjcf"},
-    {"DatasetConfig.textured_fraction", "--textured"},
+  bool quiet = false;
+  std::set<std::string> given;
 };
 
 // A name flag's value through the library's parser: an unknown name is bad usage (exit 2).
@@ -75,7 +65,6 @@ DatasetConfig dataset_config(const DatasetOptions& o) {
   return c;
 }
 
-// `help` with what DatasetConfig requires of `flag` (set to a bad value by `spoil`).
 // "checker, gradient, ...; box, cylinder": a split's room patterns, then its clutter shapes.
 std::string split_contents(TextureSplit split) {
   std::string patterns, shapes;
@@ -84,16 +73,6 @@ std::string split_contents(TextureSplit split) {
   for (ClutterShape c : split_clutter_shapes(split))
     shapes += (shapes.empty() ? "" : ", ") + std::string(clutter_shape_name(c));
   return patterns + "; " + shapes;
-}
-
-std::string dataset_help(const std::string& flag, const std::string& help,
-                         const std::function<void(DatasetOptions&)>& spoil) {
-  return with_requirement(help, requirement_of(kDatasetFlags, flag, [&] {
-                            DatasetOptions o;
-                            o.out = "probe";
-                            spoil(o);
-                            (void)dataset_config(o);
-                          }));
 }
 
 void run_dataset(const DatasetOptions& o) {
@@ -106,7 +85,7 @@ void run_dataset(const DatasetOptions& o) {
   nlohmann::json j;
   j["out"] = c.out;
   j["count"] = c.count;
-  j["size"] = c.size;
+  j["image_size"] = c.size;
   j["seed"] = c.seed;
   j["threads"] = c.threads;
   j["seconds"] = s.seconds;
@@ -125,70 +104,61 @@ void run_dataset(const DatasetOptions& o) {
   }
   j["class_counts"] = counts;
   j["class_balance_min_max"] = {lo, hi};
-  std::printf("%s\n", j.dump(2).c_str());
+  print_result(o.quiet, j);
+}
+
+const OptionTable<DatasetOptions>& dataset_table() {
+  using O = DatasetOptions;
+  static const OptionTable<O> table(
+      {option<O>("--out", "", &O::out, "Output folder: new or empty (nothing in it is overwritten)")
+           .field("DatasetConfig.out")
+           .require(),
+       option<O>("--count", "", &O::count, "Number of images").field("DatasetConfig.count"),
+       option<O>("--image-size", "", &O::size, "Image side in pixels (square)").field("DatasetConfig.size").alias("--size"),
+       option<O>("--seed", "", &O::seed, "Random seed; the same seed gives the same images"),
+       threads_option<O>(&O::threads).field("DatasetConfig.threads").probe([](O& x) {
+         x.threads = std::numeric_limits<int>::max();
+       }),
+       option<O>("--margin", "", &O::margin,
+                 "Border rule: re-draw a pose whose projected centre is within this fraction of the image of a cell "
+                 "border or edge")
+           .field("DatasetConfig.margin"),
+       option<O>("--pairs", "", &O::pairs,
+                 "Probability that images 2k and 2k+1 are an adversarial pair (same object and backdrop, other cell)")
+           .field("DatasetConfig.pair_fraction"),
+       option<O>("--absent", "", &O::absent, "Share of class-9 images with no object at all (else: object out of view)")
+           .field("DatasetConfig.absent_fraction"),
+       option<O>("--sheet", "", &O::sheet, "Images on contact_sheet.png (0 = none)").field("DatasetConfig.sheet_tiles"),
+       option<O>("--scene", "", &O::scene,
+                 "Rooms: plain (one-colour walls, as the paper), textured (patterned walls, table and floor, "
+                 "coloured light, clutter, camera faults) or mixed (each image or pair either, see --textured)"),
+       option<O>("--textured", "", &O::textured, "With --scene mixed: the share of textured images")
+           .field("DatasetConfig.textured_fraction"),
+       option<O>("--split", "", &O::split,
+                 "Texture families and clutter shapes of textured images: train (" +
+                     split_contents(TextureSplit::Train) + ") or test (held out: " +
+                     split_contents(TextureSplit::Test) + ")"),
+       option<O>("--mjcf", "", &O::mjcf, "MJCF scene to use instead of the built-in one").field("DatasetConfig.mjcf_path"),
+       quiet_option<O>(&O::quiet)},
+      [](const O& o) {
+        O probe = o;
+        if (probe.out.empty()) probe.out = "probe";  // --help probes the other values
+        (void)dataset_config(probe);
+      });
+  return table;
 }
 
 }  // namespace
 
 void setup_dataset(CLI::App& root) {
-  auto opts = std::make_shared<DatasetOptions>();
-  CLI::App* app = root.add_subcommand(
-      "dataset",
+  CLI::App* app = add_table_command<DatasetOptions>(
+      root, "dataset",
       "Render LocNet training images from the simulated NAO head: PNGs + labels.csv (file, class id, "
       "class name, projected centre u v, ...), a contact sheet and dataset.json. Classes 0..8 = 3x3 cell of "
       "the object's projected centre (row-major from top-left), 9 = none. Poses whose centre lies within "
-      "--margin of a cell border are re-drawn, never labelled. Prints a JSON summary with the class balance.");
-  add_out(*app, opts->out, true, "Output folder: new or empty (nothing in it is overwritten)");
-  constexpr long kBadLong = std::numeric_limits<long>::min();
-  constexpr int kBadInt = std::numeric_limits<int>::min();
-  const double bad = std::numeric_limits<double>::quiet_NaN();
-  app->add_option("--count", opts->count, dataset_help("--count", "Number of images", [](auto& o) { o.count = kBadLong; }))
-      ->capture_default_str();
-  app->add_option("--size", opts->size,
-                  dataset_help("--size", "Image side in pixels (square)", [](auto& o) { o.size = kBadInt; }))
-      ->capture_default_str();
-  add_seed(*app, opts->seed);
-  add_threads(*app, opts->threads,
-              requirement_of(kDatasetFlags, "--threads", [] {
-                DatasetOptions o;
-                o.out = "probe";
-                o.threads = std::numeric_limits<int>::max();
-                (void)dataset_config(o);
-              }));
-  app->add_option("--margin", opts->margin,
-                  dataset_help("--margin",
-                               "Border rule: re-draw a pose whose projected centre is within this fraction of the "
-                               "image of a cell border or edge",
-                               [bad](auto& o) { o.margin = bad; }))
-      ->capture_default_str();
-  app->add_option("--pairs", opts->pairs,
-                  dataset_help("--pairs",
-                               "Probability that images 2k and 2k+1 are an adversarial pair (same object and "
-                               "backdrop, other cell)",
-                               [bad](auto& o) { o.pairs = bad; }))
-      ->capture_default_str();
-  app->add_option("--absent", opts->absent,
-                  dataset_help("--absent", "Share of class-9 images with no object at all (else: object out of view)",
-                               [bad](auto& o) { o.absent = bad; }))
-      ->capture_default_str();
-  app->add_option("--sheet", opts->sheet,
-                  dataset_help("--sheet", "Images on contact_sheet.png (0 = none)", [](auto& o) { o.sheet = kBadInt; }))
-      ->capture_default_str();
-  app->add_option("--scene", opts->scene,
-                  "Rooms: plain (one-colour walls, as the paper), textured (patterned walls, table and floor, "
-                  "coloured light, clutter, camera faults) or mixed (each image or pair either, see --textured)")
-      ->capture_default_str();
-  app->add_option("--textured", opts->textured,
-                  dataset_help("--textured", "With --scene mixed: the share of textured images",
-                               [bad](auto& o) { o.textured = bad; }))
-      ->capture_default_str();
-  app->add_option("--split", opts->split,
-                  "Texture families and clutter shapes of textured images: train (" +
-                      split_contents(TextureSplit::Train) + ") or test (held out: " + split_contents(TextureSplit::Test) +
-                      ")")
-      ->capture_default_str();
-  app->add_option("--mjcf", opts->mjcf, "MJCF scene to use instead of the built-in one")->check(CLI::ExistingFile);
-  app->callback([opts]() { naming_flags(kDatasetFlags, [&] { run_dataset(*opts); }); });
+      "--margin of a cell border are re-drawn, never labelled. Prints a JSON summary with the class balance.",
+      dataset_table(), run_dataset);
+  app->get_option("--mjcf")->check(CLI::ExistingFile);
 }
 
 }  // namespace anv1::cli

@@ -10,9 +10,9 @@
 #include "anv1/evolve/operators.hpp"
 #include "anv1/tasks/flappy_presets.hpp"
 #include "enums.hpp"
+#include "option_table.hpp"
 
 namespace anv1::cli {
-
 
 /// `anv1 flappy train`: one evolution run into a run folder.
 struct FlappyTrainOptions {
@@ -39,12 +39,14 @@ struct FlappyTrainOptions {
   bool mpi = false;    ///< --mpi: spread each generation over the MPI job's ranks (not in config.json)
   std::set<std::string> given;  ///< flags given on the command line: with --resume, a setting given is checked
 };
-/// config.json's settings of a training run (with "command", "network", "game" and "version" beside);
-/// --resume reads them back: a run continues as configured, unless --generations is given, which raises
-/// the limit (and config.json then records it). Another setting given with --resume must match.
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FlappyTrainOptions, algo, pop, hidden, generations, seed, max_frames,
-                                   mutation_magnitude, init_scale, resistance_floor, crossover, adaptive_magnitude,
-                                   magnitude_min, magnitude_max)
+/// The option table of `anv1 flappy train`.
+const OptionTable<FlappyTrainOptions>& flappy_train_table();
+/// config.json's settings of a training run (with "command", "network", "game" and "version" beside), as
+/// the table records them; --resume reads them back: a run continues as configured, unless
+/// --generations is given, which raises the limit (and config.json then records it). Another setting
+/// given with --resume must match.
+void to_json(nlohmann::json& j, const FlappyTrainOptions& o);
+void from_json(const nlohmann::json& j, FlappyTrainOptions& o);
 /// config.json keys added after the first release: a run folder written before lacks them and resumes
 /// with their defaults (which are what that build ran).
 inline const std::set<std::string> kFlappyTrainKeysAddedLater = {"adaptive_magnitude", "magnitude_min",
@@ -71,6 +73,8 @@ struct FlappyPlayOptions {
   bool quiet = false;
   std::set<std::string> given;  ///< flags given on the command line; the others may come from the run
 };
+/// The option table of `anv1 flappy play` (nothing recorded: play writes no run folder).
+const OptionTable<FlappyPlayOptions>& flappy_play_table();
 /// Checks the values of `o` (ConfigError naming FlappyConfig.max_frames, --generation or --scale;
 /// UsageError for --video with --frames) without reading or writing a file; returns the game to play.
 FlappyConfig check_flappy_play(const FlappyPlayOptions& o);
@@ -98,12 +102,12 @@ struct FlappyCompareOptions {
   bool mpi = false;    ///< --mpi: the runs one after another, each generation spread over the ranks
   std::set<std::string> given;  ///< flags given on the command line: with --resume, a setting given is checked
 };
+/// The option table of `anv1 flappy compare`.
+const OptionTable<FlappyCompareOptions>& flappy_compare_table();
 /// config.json's settings of a comparison (with "command", the two hidden sizes and "version" beside);
 /// --resume reads them back. Each run checkpoints into <algo>_seed<N>.checkpoint.bin beside its CSV.
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FlappyCompareOptions, seeds, first_seed, generations, pop, max_frames,
-                                   anv1_mutation_magnitude, anv1_init_scale, anv1_resistance_floor,
-                                   baseline_crossover, anv1_adaptive_magnitude, anv1_magnitude_min,
-                                   anv1_magnitude_max)
+void to_json(nlohmann::json& j, const FlappyCompareOptions& o);
+void from_json(const nlohmann::json& j, FlappyCompareOptions& o);
 /// As kFlappyTrainKeysAddedLater, for a comparison's config.json.
 inline const std::set<std::string> kFlappyCompareKeysAddedLater = {"anv1_adaptive_magnitude", "anv1_magnitude_min",
                                                                     "anv1_magnitude_max"};

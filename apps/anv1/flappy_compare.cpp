@@ -21,6 +21,7 @@
 #include "mpi_run.hpp"
 #include "run_folder.hpp"
 #include "statistics.hpp"
+#include "summary.hpp"
 
 namespace anv1::cli {
 
@@ -98,25 +99,12 @@ nlohmann::json learning_of(const std::vector<std::vector<GenerationRecord>>& his
 void check_flappy_compare(const FlappyCompareOptions& o) { (void)compare_runs(o); }
 
 nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
-  if (given.mpi && !mpi_lead(given.threads)) return nullptr;  // a worker rank: served rank 0, done
-  FlappyCompareOptions o = given;
-  std::optional<RunFolder> resumed = resume_folder(o.out, o.resume);
-  if (resumed) resumed = with_settings_added_later<FlappyCompareOptions>(*resumed, kFlappyCompareKeysAddedLater);
-  if (resumed) {
-    // A setting given with --resume that the comparison was not started with is refused, not ignored.
-    refuse_conflicts(*resumed, given, given.given,
-                     {{"--seeds", "seeds"}, {"--first-seed", "first_seed"}, {"--generations", "generations"},
-                      {"--pop", "pop"}, {"--max-frames", "max_frames"},
-                      {"--anv1-mutation-magnitude", "anv1_mutation_magnitude"},
-                      {"--anv1-init-scale", "anv1_init_scale"}, {"--anv1-resistance-floor", "anv1_resistance_floor"},
-                      {"--baseline-crossover", "baseline_crossover"},
-                      {"--anv1-adaptive-magnitude", "anv1_adaptive_magnitude"},
-                      {"--anv1-magnitude-min", "anv1_magnitude_min"}, {"--anv1-magnitude-max", "anv1_magnitude_max"}});
-    o = resumed_options(*resumed, "flappy compare", o);
-    o.out = o.resume;
-  }
+  const OpenedRun<FlappyCompareOptions> opened =
+      open_run(flappy_compare_table(), "flappy compare", given, {kFlappyCompareKeysAddedLater, {}});
+  const FlappyCompareOptions& o = opened.options;
+  const std::optional<RunFolder>& resumed = opened.resumed;
   const std::vector<CompareRun> runs = compare_runs(o);
-  if (o.out.empty()) throw UsageError("--out DIR is required (or --resume DIR)");
+  if (o.mpi && !mpi_lead(o.threads)) return nullptr;  // a worker rank: served rank 0, done
   // Without MPI the runs share the threads, one run per thread. With --mpi they run one after another
   // (one thread talks MPI), each generation spread over the ranks and each rank's --threads.
   const int threads = resolve_threads(o.threads);
@@ -146,13 +134,9 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
     if (o.mpi) ec.threads = threads;  // results do not depend on it
     std::unique_ptr<Task> column;
     Evolution ev(*strategy, with_magnitude_column(evaluator.task(), *strategy, column), ec);
-    // Each run checkpoints every generation, so that --resume continues an interrupted comparison
-    // where each run stopped (a finished run loads as finished).
-    const fs::path checkpoint = dir / (algo + "_seed" + seed + ".checkpoint.bin");
-    if (resumed && fs::exists(checkpoint)) ev.load_checkpoint(checkpoint);
-    ev.add_observer([&](const Evolution& e, const GenerationRecord&) { e.save_checkpoint(checkpoint); });
-    ev.run();
-    write_generations_csv(dir / (algo + "_seed" + seed + ".csv"), ev.history());
+    // Each run is a run unit of its own, so that --resume continues an interrupted comparison where
+    // each run stopped (a finished run loads as finished).
+    run_unit(ev, UnitFiles::named(dir, algo + "_seed" + seed));
     histories[static_cast<std::size_t>(i)] = ev.history();
     std::lock_guard<std::mutex> lk(progress_mutex);
     if (o.mpi) {
@@ -214,8 +198,7 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
                         {"batchu_mean_over_generations", mean_b}});
   }
   double seconds = 0;
-  for (const auto& h : histories)
-    for (const auto& r : h) seconds += r.seconds;
+  for (const auto& h : histories) seconds += evaluation_seconds(h);
   const double ratio = quantile(ratios, 0.5);
   const std::pair<double, double> boot = bootstrap_median_interval(ratios, 0.05, 0.95, 10000, 0xb007);
   const double seeds_anv1_ahead =
@@ -231,7 +214,7 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
                      std::to_string(o.generations) + " generations; the claim needs at least " +
                      std::to_string(kClaimMinSeeds) + " seeds, population " + std::to_string(kClaimMinPop) + " and " +
                      std::to_string(kClaimMinGenerations) + " generations (the paper's experiment)";
-  nlohmann::json seeds = nlohmann::json::array();
+  std::vector<std::uint64_t> seeds;
   for (int s = 0; s < o.seeds; ++s) seeds.push_back(runs[static_cast<std::size_t>(2 * s)].options.seed);
   const nlohmann::json learning = {
       {"anv1", learning_of(histories, 0)},
@@ -244,7 +227,10 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
        "such generation (0-based, as in the CSVs) or null; capable_at_last_generation: share of seeds whose last "
        "generation's best bird passed >= the threshold; final_best_pipes_median: median over seeds of the last "
        "generation's best pipes"}};
-  nlohmann::json summary = {
+  nlohmann::json mpi = nullptr;
+  if (o.mpi) mpi = {{"ranks", evaluations_per_rank.size()}, {"evaluations_per_rank", evaluations_per_rank}};
+  nlohmann::json summary = summary_header({"flappy compare", seeds, o.pop, o.mpi ? threads : pool.size(), mpi});
+  summary.update({
       {"ratio", ratio},
       {"ratio_definition", "median over seeds of (ANv1 / baseline) normalized score (mean fitness) at the final generation"},
       {"paper_claim", "ratio >= 1.7 (the paper reports 1.7x to 7.1x)"},
@@ -266,26 +252,14 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
       {"per_seed", per_seed},
       {"learning", learning},
       {"generations", o.generations},
-      {"seeds", o.seeds},
-      {"pop", o.pop},
       {"max_frames", o.max_frames},
       {"baseline_crossover", o.baseline_crossover},
-      {"evaluation_cpu_seconds", seconds},
-      {"threads", o.mpi ? threads : pool.size()},
-      {"version", version()}};
-  if (o.mpi)
-    summary["mpi"] = {{"ranks", evaluations_per_rank.size()}, {"evaluations_per_rank", evaluations_per_rank}};
+      {"evaluation_seconds", seconds}});
   write_json(dir / "summary.json", summary);
-  if (!o.quiet)
-    std::printf("%s\n", nlohmann::json{{"ratio", ratio},
-                                       {"claim_met", claim_met},
-                                       {"anv1_final_median", quantile(finals[0], 0.5)},
-                                       {"batchu_final_median", quantile(finals[1], 0.5)},
-                                       {"anv1_capable_fraction", learning["anv1"]["capable_fraction"]},
-                                       {"batchu_capable_fraction", learning["batchu"]["capable_fraction"]},
-                                       {"out", dir.string()}}
-                            .dump()
-                            .c_str());
+  std::fprintf(stderr, "ratio %.4g (claim %s); final normalized score medians ANv1 %.4g, baseline %.4g; %s\n", ratio,
+               assessed ? (ratio >= 1.7 ? "met" : "missed") : "not assessed", quantile(finals[0], 0.5),
+               quantile(finals[1], 0.5), dir.string().c_str());
+  print_result(o.quiet, summary);
   return summary;
 }
 

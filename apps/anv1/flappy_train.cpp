@@ -11,6 +11,7 @@
 #include "magnitude_column.hpp"
 #include "mpi_run.hpp"
 #include "run_folder.hpp"
+#include "summary.hpp"
 
 namespace anv1::cli {
 
@@ -38,43 +39,19 @@ nlohmann::json config_json(const FlappyTrainOptions& o, const FlappyRun& run) {
   return j;
 }
 
-// `s` as one shell word: a path with spaces or quotes pastes back as it is.
-std::string shell_quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 }  // namespace
 
 nlohmann::json run_flappy_train(const FlappyTrainOptions& given) {
-  if (given.mpi && !mpi_lead(given.threads)) return nullptr;  // a worker rank: served rank 0, done
-  FlappyTrainOptions o = given;
-  std::optional<RunFolder> resumed = resume_folder(o.out, o.resume);
-  if (resumed) resumed = with_settings_added_later<FlappyTrainOptions>(*resumed, kFlappyTrainKeysAddedLater);
-  std::optional<RunFolder> folder_to_resume = resumed;
-  if (resumed) {
-    // A setting given with --resume that the run was not started with is refused, not ignored.
-    refuse_conflicts(*resumed, given, given.given,
-                     {{"--algo", "algo"}, {"--pop", "pop"}, {"--hidden", "hidden"}, {"--seed", "seed"},
-                      {"--max-frames", "max_frames"}, {"--mutation-magnitude", "mutation_magnitude"},
-                      {"--init-scale", "init_scale"}, {"--resistance-floor", "resistance_floor"},
-                      {"--crossover", "crossover"}, {"--adaptive-magnitude", "adaptive_magnitude"},
-                      {"--magnitude-min", "magnitude_min"}, {"--magnitude-max", "magnitude_max"}});
-    o = resumed_options(*resumed, "flappy train", o);
-    // The run continues as configured; an explicit --generations raises (or sets) the limit.
-    if (given.given.count("--generations")) {
-      o.generations = given.generations;
-      folder_to_resume->config["generations"] = o.generations;
-    }
-    o.out = o.resume;
-  }
+  const OpenedRun<FlappyTrainOptions> opened =
+      open_run(flappy_train_table(), "flappy train", given, {kFlappyTrainKeysAddedLater, {}});
+  FlappyTrainOptions o = opened.options;
+  const std::optional<RunFolder>& resumed = opened.resumed;
   if (!given.init_state.empty() && resumed)
     throw UsageError("--init-state starts a new run; --resume continues the run in '" + o.resume + "' as it began");
-  if (o.out.empty()) throw UsageError("--out DIR is required (or --resume DIR)");
   if (o.hidden == 0) o.hidden = paper_hidden(o.algo);
   // Every value checked by the config it lands in, and the game and task built, before a file is written.
   const FlappyRun run = flappy_run(o, resolve_threads(o.threads));
+  if (o.mpi && !mpi_lead(o.threads)) return nullptr;  // a worker rank: served rank 0, done
   std::unique_ptr<Strategy> strategy = run.make_strategy();
   FlappyTask task(run.game, strategy->shape());
 
@@ -97,7 +74,7 @@ nlohmann::json run_flappy_train(const FlappyTrainOptions& given) {
     config["init_state"] = o.init_state;
     config["init_generation"] = strategy->generation();
   }
-  const RunFolder folder = resumed ? *folder_to_resume : RunFolder::create(o.out, config);
+  const RunFolder folder = resumed ? *resumed : RunFolder::create(o.out, config);
   const std::filesystem::path kept_state = folder.dir / "init_state.bin";
   if (!init_state.empty()) atomic_write_file(kept_state, init_state);
   // A resumed run killed in its first generation starts over from where it began: its saved state.
@@ -110,6 +87,7 @@ nlohmann::json run_flappy_train(const FlappyTrainOptions& given) {
   std::unique_ptr<Task> column;
   Evolution ev(*strategy, with_magnitude_column(evaluator.task(), *strategy, column), run.evolution);
   RunReport report;
+  report.mpi_summary = [&] { return evaluator.summary(); };
   report.title = "flappy " + name_of(o.algo) + " " + strategy->shape().describe() + " seed " + std::to_string(o.seed);
   report.fitness_label = "fitness (+1/frame, +25/pipe)";
   report.extend_summary = [&](nlohmann::json& s) {
@@ -123,10 +101,9 @@ nlohmann::json run_flappy_train(const FlappyTrainOptions& given) {
     s["replay"] = "anv1 flappy play --genome " + shell_quoted((folder.dir / "champion.genome").string()) +
                   " --seed " + std::to_string(o.seed) + " --generation " + std::to_string(ev.champion_generation()) +
                   " --max-frames " + std::to_string(o.max_frames);
-    if (o.mpi) s["mpi"] = evaluator.summary();
   };
-  nlohmann::json summary = run_in_folder(ev, folder, resumed.has_value(), report);
-  if (!o.quiet) std::printf("%s\n", summary.dump().c_str());
+  const nlohmann::json summary = run_in_folder(ev, folder, report, "flappy train");
+  print_result(o.quiet, summary);
   return summary;
 }
 

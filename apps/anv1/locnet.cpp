@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "models.hpp"
+#include "option_table.hpp"
 
 namespace anv1::cli {
 
@@ -26,26 +28,23 @@ using nlohmann::json;
 struct LocnetCommon {
   std::string model;  ///< the model card; empty = the shipped models/locnet.json
   int threads = 1;
-  bool json_out = false;
+  bool json_out = false;  ///< --json: the old switch to JSON, kept hidden for one release (the result is JSON)
+  bool quiet = false;
   int batch = 64;
+  std::set<std::string> given;
 };
 
-struct ClassifyOptions {
-  LocnetCommon common;
+struct ClassifyOptions : LocnetCommon {
   std::vector<std::string> images;
 };
 
-struct EvalOptions {
-  LocnetCommon common;
+struct EvalOptions : LocnetCommon {
   std::string dir;
   std::string png;  ///< confusion matrix image; empty = DIR/locnet_confusion.png
 };
 
 // Most images per forward pass: bounds the batch's memory (4096 x 3 x 64 x 64 floats is 200 MB).
 constexpr int kMaxBatch = 4096;
-
-// Library field -> flag.
-const FlagNames kLocnetFlags = {{"LocNetConfig.threads", "--threads"}};
 
 // The model's settings, validated (LocNetConfig.threads, and --batch, which only the command takes),
 // before any image is read; the card is looked for by open_model.
@@ -74,26 +73,27 @@ json model_json(const locnet::LocNet& net) {
   return {{"card", net.config().card.string()}, {"onnx", net.card().model_path.string()}, {"sha256", net.card().sha256}};
 }
 
-void add_common(CLI::App& app, LocnetCommon& c) {
-  // --help states what model_config requires of each value.
-  const std::string threads = requirement_of(kLocnetFlags, "--threads", [] {
-    LocnetCommon bad;
-    bad.threads = std::numeric_limits<int>::max();
-    (void)model_config(bad);
-  });
-  const std::string batch = requirement_of(kLocnetFlags, "--batch", [] {
-    LocnetCommon bad;
-    bad.batch = std::numeric_limits<int>::max();
-    (void)model_config(bad);
-  });
-  app.add_option("--model", c.model, "Model card (locnet.json; its .onnx lies beside it). Default: the shipped model");
-  app.add_option("--threads", c.threads, with_requirement("OpenCV threads (0 = all cores)", threads))->capture_default_str();
-  app.add_option("--batch", c.batch, with_requirement("Images per forward pass", batch))->capture_default_str();
-  app.add_flag("--json", c.json_out, "Print one JSON object instead of text");
+// The options both subcommands have, after their own.
+template <class O>
+std::vector<OptionSpec<O>> common_specs() {
+  return {option<O>("--model", "", &LocnetCommon::model,
+                    "Model card (locnet.json; its .onnx lies beside it). Default: the shipped model"),
+          option<O>("--threads", "", &LocnetCommon::threads, "OpenCV threads (0 = all cores)")
+              .field("LocNetConfig.threads")
+              .probe([](O& o) { o.threads = std::numeric_limits<int>::max(); }),
+          option<O>("--batch", "", &LocnetCommon::batch, "Images per forward pass")
+              .probe([](O& o) { o.batch = std::numeric_limits<int>::max(); }),
+          option<O>("--json", "", &LocnetCommon::json_out, "").hide(), quiet_option<O>(&LocnetCommon::quiet)};
+}
+
+template <class O>
+std::vector<OptionSpec<O>> with_common(std::vector<OptionSpec<O>> own) {
+  for (OptionSpec<O>& s : common_specs<O>()) own.push_back(std::move(s));
+  return own;
 }
 
 void run_locnet_classify(const ClassifyOptions& o) {
-  const locnet::LocNetConfig cfg = model_config(o.common);
+  const locnet::LocNetConfig cfg = model_config(o);
   // Read every input first: a bad image stops the run before anything is printed.
   std::vector<Image> images;
   images.reserve(o.images.size());
@@ -106,12 +106,12 @@ void run_locnet_classify(const ClassifyOptions& o) {
   }
   locnet::LocNet net = open_model(cfg);
   std::vector<locnet::Prediction> preds;
-  for (std::size_t i = 0; i < images.size(); i += static_cast<std::size_t>(o.common.batch)) {
+  for (std::size_t i = 0; i < images.size(); i += static_cast<std::size_t>(o.batch)) {
     std::vector<Image> chunk(images.begin() + static_cast<std::ptrdiff_t>(i),
-                             images.begin() + static_cast<std::ptrdiff_t>(std::min(images.size(), i + static_cast<std::size_t>(o.common.batch))));
+                             images.begin() + static_cast<std::ptrdiff_t>(std::min(images.size(), i + static_cast<std::size_t>(o.batch))));
     for (auto& p : net.classify(chunk)) preds.push_back(p);
   }
-  if (o.common.json_out) {
+  {
     json results = json::array();
     for (std::size_t i = 0; i < preds.size(); ++i)
       results.push_back({{"file", o.images[i]},
@@ -122,12 +122,10 @@ void run_locnet_classify(const ClassifyOptions& o) {
                          {"class", cell_name(static_cast<int>(preds[i].cell))},
                          {"confidence", preds[i].confidence},
                          {"probs", probs_json(preds[i])}});
-    json j = {{"model", model_json(net)}, {"results", results}};
-    std::printf("%s\n", j.dump(2).c_str());
-    return;
+    print_result(o.quiet, {{"model", model_json(net)}, {"results", results}});
   }
   for (std::size_t i = 0; i < preds.size(); ++i)
-    std::printf("%s\t%s\t%.4f\n", o.images[i].c_str(), cell_name(static_cast<int>(preds[i].cell)).c_str(),
+    std::fprintf(stderr, "%s\t%s\t%.4f\n", o.images[i].c_str(), cell_name(static_cast<int>(preds[i].cell)).c_str(),
                 preds[i].confidence);
 }
 
@@ -147,7 +145,7 @@ plot::ConfusionChart confusion_chart(const locnet::ClassificationReport& e) {
 }
 
 void run_locnet_eval(const EvalOptions& o) {
-  const locnet::LocNetConfig cfg = model_config(o.common);
+  const locnet::LocNetConfig cfg = model_config(o);
   std::vector<locnet::LabeledImage> items;
   try {
     items = locnet::read_labels(o.dir);
@@ -165,14 +163,14 @@ void run_locnet_eval(const EvalOptions& o) {
   Progress bar("locnet eval", static_cast<long>(items.size()));
   locnet::ClassificationReport e;
   try {
-    e = locnet::evaluate(net, items, o.common.batch, [&bar](long done) { bar.update(done); });
+    e = locnet::evaluate(net, items, o.batch, [&bar](long done) { bar.update(done); });
   } catch (const ImageError& err) {
     throw UsageError(err.what());  // an image the user's labels.csv lists: bad input, as in classify
   }
   bar.finish();
   plot::save(confusion_chart(e), png.string());
 
-  if (o.common.json_out) {
+  {
     json per = json::object(), support = json::object();
     for (int k = 0; k < kNumCells; ++k) {
       double a = e.per_class_accuracy[static_cast<std::size_t>(k)];
@@ -190,11 +188,29 @@ void run_locnet_eval(const EvalOptions& o) {
               {"confusion_png", png.string()},
               {"dir", o.dir},
               {"model", model_json(net)}};
-    std::printf("%s\n", j.dump(2).c_str());
-    return;
+    print_result(o.quiet, j);
   }
-  std::printf("%s", locnet::confusion_text(e).c_str());
-  std::printf("confusion matrix image: %s\n", png.string().c_str());
+  std::fprintf(stderr, "%sconfusion matrix image: %s\n", locnet::confusion_text(e).c_str(), png.string().c_str());
+}
+
+
+const OptionTable<ClassifyOptions>& classify_table() {
+  using O = ClassifyOptions;
+  static const OptionTable<O> table(
+      with_common<O>({option<O>("images", "", &O::images, "Image files").require()}),
+      [](const O& o) { (void)model_config(o); });
+  return table;
+}
+
+const OptionTable<EvalOptions>& eval_table() {
+  using O = EvalOptions;
+  static const OptionTable<O> table(
+      with_common<O>(
+          {option<O>("dir", "", &O::dir, "Folder with labels.csv").require(),
+           option<O>("--png", "", &O::png,
+                     "Confusion matrix image to write, a new .png file (default: DIR/locnet_confusion.png)")}),
+      [](const O& o) { (void)model_config(o); });
+  return table;
 }
 
 }  // namespace
@@ -205,25 +221,21 @@ void setup_locnet(CLI::App& root) {
       "LocNet: in which cell of the 3x3 grid (0 top-left .. 8 bottom-right) or nowhere (9) the object lies. "
       "Runs the ONNX model (default: the shipped models/locnet.json) through OpenCV DNN.");
   app->require_subcommand(1);
-
-  auto c = std::make_shared<ClassifyOptions>();
-  CLI::App* cl = app->add_subcommand(
-      "classify",
-      "Classify image files (any size: resized with area averaging; gray and RGBA converted to RGB). Text: "
-      "file, class, confidence per line; --json: class and the 10 probabilities per image.");
-  cl->add_option("images", c->images, "Image files")->required()->check(CLI::ExistingFile);
-  add_common(*cl, c->common);
-  cl->callback([c]() { naming_flags(kLocnetFlags, [&] { run_locnet_classify(*c); }); });
-
-  auto e = std::make_shared<EvalOptions>();
-  CLI::App* ev = app->add_subcommand(
-      "eval",
+  add_table_command<ClassifyOptions>(
+      *app, "classify",
+      "Classify image files (any size: resized with area averaging; gray and RGBA converted to RGB). Prints "
+      "one JSON line (class and the 10 probabilities per image); file, class and confidence per line on stderr.",
+      classify_table(), run_locnet_classify)
+      ->get_option("images")
+      ->check(CLI::ExistingFile);
+  add_table_command<EvalOptions>(
+      *app, "eval",
       "Evaluate on a labelled folder (PNGs + labels.csv, as `anv1 dataset` writes): accuracy, per-class "
-      "accuracy and the confusion matrix (rows true, columns predicted) as text and as a PNG.");
-  ev->add_option("dir", e->dir, "Folder with labels.csv")->required()->check(CLI::ExistingDirectory);
-  ev->add_option("--png", e->png, "Confusion matrix image to write, a new .png file (default: DIR/locnet_confusion.png)");
-  add_common(*ev, e->common);
-  ev->callback([e]() { naming_flags(kLocnetFlags, [&] { run_locnet_eval(*e); }); });
+      "accuracy and the confusion matrix (rows true, columns predicted): one JSON line on stdout, the table "
+      "on stderr, the matrix as a PNG.",
+      eval_table(), run_locnet_eval)
+      ->get_option("dir")
+      ->check(CLI::ExistingDirectory);
 }
 
 }  // namespace anv1::cli

@@ -11,6 +11,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "mpi_run.hpp"
+#include "summary.hpp"
 
 namespace {
 
@@ -27,6 +28,7 @@ std::string one_line(std::string s) {
 int main(int argc, char** argv) {
   // Errors are one line each: OpenCV's own log would add its lines before them.
   anv1::silence_opencv_log();
+  anv1::cli::set_command_line(argc, argv);
   CLI::App app{"anv1: Accelerated Neuroevolution for robot learning (Aly & Dugan), as a library and CLI"};
   app.name("anv1");
   app.set_version_flag("--version", "anv1 " + anv1::cli::version());

@@ -71,11 +71,6 @@ std::unique_ptr<PartitionedTask> worker_task(const std::string& kind, const std:
 
 }  // namespace
 
-void add_mpi_flag(CLI::App& app, bool& mpi) {
-  app.add_flag("--mpi", mpi,
-               "Spread each generation over the ranks of `mpirun -np N anv1 ... --mpi` (same numbers at any N; "
-               "rank 0 alone prints and writes)");
-}
 
 std::string mpirun_without_mpi(int argc, char** argv) {
   const char* size = std::getenv("OMPI_COMM_WORLD_SIZE");  // Open MPI's launcher; not Slurm's, set for any step

@@ -14,9 +14,6 @@
 
 namespace anv1::cli {
 
-/// Adds --mpi.
-void add_mpi_flag(CLI::App& app, bool& mpi);
-
 /// Whether this process must stay silent: an MPI rank other than 0 (read from the launcher's
 /// environment, so it holds before MPI starts, e.g. for a parse error every rank makes).
 bool silent_rank(int argc, char** argv);

@@ -2,9 +2,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
-#include <iostream>
 #include <limits>
 #include <memory>
+#include <set>
 #include <thread>
 
 #include "anv1/core/validate.hpp"
@@ -18,6 +18,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "enums.hpp"
+#include "option_table.hpp"
 
 namespace anv1::cli {
 
@@ -25,12 +26,14 @@ namespace {
 
 struct NaoProbeOptions {
   std::string url;
-  std::string out;  ///< PNG of one camera frame; empty: no frame saved
+  std::string png;  ///< PNG of one camera frame; empty: no frame saved
   std::string user, token;
+  bool quiet = false;
   int timeout_ms = 5000;
   int resolution = 1;
   int color_space = 11;
   int camera = 0;
+  std::set<std::string> given;
 };
 
 /// What `anv1 nao sim` simulates.
@@ -63,14 +66,9 @@ struct NaoSimOptions {
   int max_clients = 16;
   bool old_service_info = false;
   bool allow_remote = false;  ///< serve a non-loopback --listen without credentials
+  bool quiet = false;
   std::string auth_user, auth_token;
-};
-
-// Library field -> flag, for probe.
-const FlagNames kNaoProbeFlags = {
-    {"CameraSettings.camera", "--camera"},
-    {"CameraSettings.resolution", "--resolution"},
-    {"CameraSettings.color_space", "--color-space"},
+  std::set<std::string> given;
 };
 
 // The camera settings probe asks for, validated.
@@ -91,7 +89,7 @@ nlohmann::json run_nao_probe(const NaoProbeOptions& o) {
   // SessionOptions checks the same range, but in its own words (no ConfigError to name the flag by).
   require_in("--timeout", o.timeout_ms, 1, kMaxTimeoutMs);
   const nao::CameraSettings cam = probe_camera(o);
-  if (!o.out.empty()) check_new_file(o.out, "--out", ".png");
+  if (!o.png.empty()) check_new_file(o.png, "--png", ".png");
   nao::ScopedInterrupt ctrl_c;
   nao::SessionOptions so;
   so.connect_timeout = so.call_timeout = std::chrono::milliseconds(o.timeout_ms);
@@ -110,24 +108,17 @@ nlohmann::json run_nao_probe(const NaoProbeOptions& o) {
                   {"min", limits.min},
                   {"max", limits.max},
                   {"max_velocity", limits.max_velocity}};
-  if (!o.out.empty()) {
+  if (!o.png.empty()) {
     nao::VideoDevice video(session);
     nao::CameraSubscription sub(video, cam);  // released on every way out, Ctrl-C included
     Image frame = sub.frame();
     sub.release();
-    write_png(frame, o.out);
-    j["frame"] = {{"file", o.out}, {"width", frame.width}, {"height", frame.height}};
+    write_png(frame, o.png);
+    j["frame"] = {{"file", o.png}, {"width", frame.width}, {"height", frame.height}};
   }
-  std::cout << j.dump(2) << std::endl;
+  print_result(o.quiet, j);
   return j;
 }
-
-// Library field -> flag.
-const FlagNames kNaoSimFlags = {
-    {"SimServerConfig.listen", "--listen"},
-    {"SimServerConfig.max_clients", "--max-clients"},
-    {"SimServerConfig.time_scale", "--time-scale"},
-};
 
 // The server's settings, validated, and the values only the command takes.
 nao::SimServerConfig sim_config(const NaoSimOptions& o) {
@@ -163,8 +154,7 @@ void run_nao_sim(const NaoSimOptions& o) {
     std::fprintf(stderr, "anv1: warning: %s is reachable from other machines%s\n", server.url().c_str(),
                  sc.auth_user.empty() ? " without authentication: anyone there can move the head and read the camera"
                                       : "; clients must authenticate with the --auth-user and --auth-token given");
-  std::cout << nlohmann::json{{"listening", server.url()}, {"backend", o.backend}, {"start", o.start}, {"seed", o.seed}}.dump()
-            << std::endl;
+  print_result(o.quiet, {{"listening", server.url()}, {"backend", o.backend}, {"start", o.start}, {"seed", o.seed}});
   if (o.duration > 0.0) {
     server.start();
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.duration);
@@ -178,9 +168,57 @@ void run_nao_sim(const NaoSimOptions& o) {
     server.run(stop.flag());
   }
   auto st = server.stats();
-  std::cout << nlohmann::json{{"connections", st.connections}, {"calls", st.calls}, {"errors", st.errors},
-                              {"subscribers_left", st.subscribers}}.dump()
-            << std::endl;
+  print_result(o.quiet, {{"connections", st.connections},
+                         {"calls", st.calls},
+                         {"errors", st.errors},
+                         {"subscribers_left", st.subscribers}});
+}
+
+const OptionTable<NaoProbeOptions>& probe_table() {
+  using O = NaoProbeOptions;
+  static const OptionTable<O> table(
+      {option<O>("url", "", &O::url, "tcp://host:port of the robot, e.g. tcp://nao.local:9559").require(),
+       option<O>("--png", "", &O::png, "Save one camera frame to this new PNG file").alias("--out"),
+       option<O>("--auth-user", "", &O::user, "auth_user (NAOqi 2.9 / Pepper)").alias("--user"),
+       option<O>("--auth-token", "", &O::token, "auth_token (NAOqi 2.9 / Pepper; never recorded)").alias("--token"),
+       option<O>("--timeout", "", &O::timeout_ms, "Connect and call timeout, ms"),
+       option<O>("--resolution", "", &O::resolution, "NAOqi resolution of the saved frame").field("CameraSettings.resolution"),
+       option<O>("--color-space", "", &O::color_space, "NAOqi colour space of the saved frame")
+           .field("CameraSettings.color_space"),
+       option<O>("--camera", "", &O::camera, "Camera of the saved frame").field("CameraSettings.camera"),
+       quiet_option<O>(&O::quiet)},
+      [](const O& o) {
+        require_in("--timeout", o.timeout_ms, 1, kMaxTimeoutMs);
+        (void)probe_camera(o);
+      });
+  return table;
+}
+
+const OptionTable<NaoSimOptions>& sim_table() {
+  using O = NaoSimOptions;
+  static const OptionTable<O> table(
+      {option<O>("--listen", "", &O::listen,
+                 "tcp://host:port to listen on; port 0 picks one (printed as JSON). Loopback only, unless "
+                 "--allow-remote or --auth-user/--auth-token")
+           .field("SimServerConfig.listen")
+           .unprobed(),
+       option<O>("--backend", "", &O::backend, "mujoco (the head world) or kinematic (no physics, a red disc)"),
+       option<O>("--start", "", &O::start,
+                 "Initial scene: the object's start cell (left, center, right; the other six for 2-DOF clients)"),
+       option<O>("--seed", "", &O::seed, "Random seed of the scene"),
+       option<O>("--duration", "", &O::duration, "Stop after this many seconds (0 = until Ctrl-C)"),
+       option<O>("--max-clients", "", &O::max_clients, "Concurrent connections").field("SimServerConfig.max_clients"),
+       option<O>("--time-scale", "", &O::time_scale, "Simulated seconds per real second (> 1: a faster head)")
+           .field("SimServerConfig.time_scale"),
+       option<O>("--old-service-info", "", &O::old_service_info, "Send 6-field ServiceInfo, as NAOqi before 2.5"),
+       option<O>("--allow-remote", "", &O::allow_remote,
+                 "Allow a --listen address other than loopback without credentials (anyone on the network can "
+                 "then move the head)"),
+       option<O>("--auth-user", "", &O::auth_user, "Require this auth_user"),
+       option<O>("--auth-token", "", &O::auth_token, "Require this auth_token"),
+       option<O>("--quiet", "", &O::quiet, "Print nothing on stdout (the listening and closing lines)")},
+      [](const O& o) { (void)sim_config(o); });
+  return table;
 }
 
 }  // namespace
@@ -188,74 +226,12 @@ void run_nao_sim(const NaoSimOptions& o) {
 void setup_nao(CLI::App& root) {
   CLI::App* nao = root.add_subcommand("nao", "Talk to a NAO over NAOqi (probe), or serve a simulated one (sim)");
   nao->require_subcommand(1);
-
-  auto p = std::make_shared<NaoProbeOptions>();
-  CLI::App* probe = nao->add_subcommand(
-      "probe", "Authenticate, list services, print HeadYaw and its limits (JSON on stdout), optionally save a frame");
-  probe->add_option("url", p->url, "tcp://host:port of the robot, e.g. tcp://nao.local:9559")->required();
-  probe->add_option("--out", p->out, "Save one camera frame to this new PNG file");
-  probe->add_option("--user", p->user, "auth_user (NAOqi 2.9 / Pepper)");
-  probe->add_option("--token", p->token, "auth_token (NAOqi 2.9 / Pepper)");
-  probe->add_option("--timeout", p->timeout_ms,
-                    "Connect and call timeout, ms; must be in 1.." + std::to_string(kMaxTimeoutMs))
-      ->capture_default_str();
-  // --help states what CameraSettings requires of each value.
-  auto probe_help = [](const std::string& flag, const std::string& help, const std::function<void(NaoProbeOptions&)>& spoil) {
-    return with_requirement(help, requirement_of(kNaoProbeFlags, flag, [&] {
-                              NaoProbeOptions bad;
-                              spoil(bad);
-                              (void)probe_camera(bad);
-                            }));
-  };
-  constexpr int kBad = std::numeric_limits<int>::min();
-  probe->add_option("--resolution", p->resolution,
-                    probe_help("--resolution", "NAOqi resolution of the saved frame", [](auto& b) { b.resolution = kBad; }))
-      ->capture_default_str();
-  probe->add_option("--color-space", p->color_space,
-                    probe_help("--color-space", "NAOqi colour space of the saved frame", [](auto& b) { b.color_space = kBad; }))
-      ->capture_default_str();
-  probe->add_option("--camera", p->camera, probe_help("--camera", "Camera of the saved frame", [](auto& b) { b.camera = kBad; }))
-      ->capture_default_str();
-  probe->callback([p] { naming_flags(kNaoProbeFlags, [&] { run_nao_probe(*p); }); });
-
-  auto s = std::make_shared<NaoSimOptions>();
-  CLI::App* sim = nao->add_subcommand(
-      "sim", "Serve the simulated head as a NAO (ServiceDirectory, ALMotion, ALVideoDevice) until Ctrl-C");
-  // --help states what sim_config requires of each value.
-  auto sim_help = [](const std::string& flag, const std::string& help,
-                     const std::function<void(NaoSimOptions&)>& spoil) {
-    return with_requirement(help, requirement_of(kNaoSimFlags, flag, [&] {
-                              NaoSimOptions bad;
-                              spoil(bad);
-                              (void)sim_config(bad);
-                            }));
-  };
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  sim->add_option("--listen", s->listen,
-                  "tcp://host:port to listen on; port 0 picks one (printed as JSON). Loopback only, unless "
-                  "--allow-remote or --auth-user/--auth-token")
-      ->capture_default_str();
-  add_enum_option(*sim, "--backend", s->backend, "mujoco (the head world) or kinematic (no physics, a red disc)");
-  add_enum_option(*sim, "--start", s->start, "Initial scene: the object's start cell (left, center, right; the other six for 2-DOF clients)");
-  add_seed(*sim, s->seed);
-  sim->add_option("--duration", s->duration,
-                  sim_help("--duration", "Stop after this many seconds (0 = until Ctrl-C)", [](auto& b) { b.duration = kNaN; }))
-      ->capture_default_str();
-  sim->add_option("--max-clients", s->max_clients,
-                  sim_help("--max-clients", "Concurrent connections",
-                           [](auto& b) { b.max_clients = std::numeric_limits<int>::min(); }))
-      ->capture_default_str();
-  sim->add_option("--time-scale", s->time_scale,
-                  sim_help("--time-scale", "Simulated seconds per real second (> 1: a faster head)",
-                           [](auto& b) { b.time_scale = kNaN; }))
-      ->capture_default_str();
-  sim->add_flag("--old-service-info", s->old_service_info, "Send 6-field ServiceInfo, as NAOqi before 2.5");
-  sim->add_flag("--allow-remote", s->allow_remote,
-                "Allow a --listen address other than loopback without credentials (anyone on the network can "
-                "then move the head)");
-  sim->add_option("--auth-user", s->auth_user, "Require this auth_user");
-  sim->add_option("--auth-token", s->auth_token, "Require this auth_token");
-  sim->callback([s] { naming_flags(kNaoSimFlags, [&] { run_nao_sim(*s); }); });
+  add_table_command<NaoProbeOptions>(
+      *nao, "probe", "Authenticate, list services, print HeadYaw and its limits (JSON on stdout), optionally save a frame",
+      probe_table(), [](const NaoProbeOptions& o) { run_nao_probe(o); });
+  add_table_command<NaoSimOptions>(
+      *nao, "sim", "Serve the simulated head as a NAO (ServiceDirectory, ALMotion, ALVideoDevice) until Ctrl-C",
+      sim_table(), run_nao_sim);
 }
 
 }  // namespace anv1::cli

@@ -22,6 +22,7 @@
 #include "flappy.hpp"
 #include "mpi_run.hpp"
 #include "run_folder.hpp"
+#include "summary.hpp"
 
 namespace anv1::cli {
 
@@ -31,6 +32,7 @@ struct ReproduceOptions {
   std::string out;
   std::string resume;  ///< continue in this folder: finished experiments are kept, the others resume
   std::set<std::string> given;  ///< flags given on the command line: with --resume, a setting given is checked
+  bool quiet = false;
   std::uint64_t seed = 1;
   int threads = 0;
   int flappy_seeds = 10;
@@ -41,15 +43,31 @@ struct ReproduceOptions {
   Perception perception = Perception::LocNet;
   bool mpi = false;  ///< --mpi: every experiment's generations spread over the ranks (not in config.json)
 };
-/// config.json's settings (with "command" and "version" beside).
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ReproduceOptions, seed, flappy_seeds, flappy_generations, center_seeds, perception)
+// The checks of every experiment's settings, before the first is run or anything written.
+void check_reproduce(const ReproduceOptions& o);
 
-// Library field -> flag (the experiments' other settings are the paper's, fixed).
-const FlagNames kReproduceFlags = {
-    {"EvolutionConfig.max_generations", "--generations"},
-    {"EvolutionConfig.threads", "--threads"},
-    {"ThreadPool.threads", "--threads"},
-};
+const OptionTable<ReproduceOptions>& reproduce_table() {
+  using O = ReproduceOptions;
+  static const OptionTable<O> table(
+      {option<O>("--out", "", &O::out, "Folder for the report and every run"),
+       option<O>("--resume", "", &O::resume,
+                 "Continue in this folder: finished experiments are kept, the others continue from their checkpoints"),
+       option<O>("--seed", "seed", &O::seed, "Random seed; the same seed gives the same run"),
+       threads_option<O>(&O::threads).field("EvolutionConfig.threads").field("ThreadPool.threads"),
+       option<O>("--seeds", "flappy_seeds", &O::flappy_seeds, "Flappy comparison seeds"),
+       option<O>("--generations", "flappy_generations", &O::flappy_generations, "Flappy generations per run")
+           .field("EvolutionConfig.max_generations"),
+       option<O>("--center-seeds", "center_seeds", &O::center_seeds, "Centering seeds per start (3 starts)"),
+       option<O>("--perception", "perception", &O::perception, "Centering perception: locnet (the paper) or oracle"),
+       option<O>("--skip-flappy", "", &O::skip_flappy, "Only the centering experiments"),
+       option<O>("--skip-center", "", &O::skip_center, "Only the Flappy comparison"), quiet_option<O>(&O::quiet),
+       mpi_option<O>(&O::mpi)},
+      check_reproduce);
+  return table;
+}
+
+void to_json(nlohmann::json& j, const ReproduceOptions& o) { reproduce_table().write(j, o); }
+void from_json(const nlohmann::json& j, ReproduceOptions& o) { reproduce_table().read(j, o); }
 
 // The experiments' options; `start` and `k` pick one centering run.
 FlappyCompareOptions flappy_options(const ReproduceOptions& o, const std::filesystem::path& dir) {
@@ -203,26 +221,21 @@ nlohmann::json run_center_suite(const ReproduceOptions& o, const std::filesystem
           {"total", total},       {"distribution", distribution}};
 }
 
-void run_reproduce(const ReproduceOptions& given) {
-  namespace fs = std::filesystem;
-  if (given.mpi && !mpi_lead(given.threads)) return;  // a worker rank: served rank 0, done
-  ReproduceOptions o = given;
-  const std::optional<RunFolder> resumed = resume_folder(o.out, o.resume);
-  if (resumed) {
-    // A setting given with --resume that the run was not started with is refused, not ignored.
-    refuse_conflicts(*resumed, given, given.given,
-                     {{"--seed", "seed"}, {"--seeds", "flappy_seeds"}, {"--generations", "flappy_generations"},
-                      {"--center-seeds", "center_seeds"}, {"--perception", "perception"}});
-    o = resumed_options(*resumed, "reproduce", o);
-    o.out = o.resume;
-  }
-  if (o.out.empty()) throw UsageError("--out DIR is required (or --resume DIR)");
-  // Every experiment's settings checked before the first is run or anything written.
+void check_reproduce(const ReproduceOptions& o) {
   if (o.skip_flappy && o.skip_center)
     throw UsageError("--skip-flappy with --skip-center leaves no experiment to run; give at most one");
   check_flappy_compare(flappy_options(o, o.out));
   require_at_least("--center-seeds", o.center_seeds, 1);
   check_center(center_options(o, StartSide::Left, 0, o.out));
+}
+
+void run_reproduce(const ReproduceOptions& given) {
+  namespace fs = std::filesystem;
+  const OpenedRun<ReproduceOptions> opened = open_run(reproduce_table(), "reproduce", given);
+  const ReproduceOptions& o = opened.options;
+  const std::optional<RunFolder>& resumed = opened.resumed;
+  check_reproduce(o);
+  if (o.mpi && !mpi_lead(o.threads)) return;  // a worker rank: served rank 0, done
   nlohmann::json config = o;
   config["command"] = "reproduce";
   const RunFolder folder = resumed ? *resumed : RunFolder::create(o.out, config);
@@ -232,7 +245,7 @@ void run_reproduce(const ReproduceOptions& given) {
   md << "# anv1 reproduce: the experiments of Aly & Dugan\n\n"
      << "anv1 " << version() << "; seed " << o.seed << ". Every number below was measured by this run; "
      << "the folders beside this report hold the CSVs, checkpoints and champions.\n\n";
-  nlohmann::json summary = {{"version", version()}, {"seed", o.seed}};
+  nlohmann::json summary = summary_header({"reproduce", {o.seed}, nullptr, resolve_threads(o.threads), nullptr});
   if (!o.skip_flappy) {
     FlappyCompareOptions f = flappy_options(o, dir);
     if (resumed && fs::exists(fs::path(f.out) / "config.json")) f.resume = f.out;  // started: continue it
@@ -252,46 +265,17 @@ void run_reproduce(const ReproduceOptions& given) {
   }
   atomic_write_file(dir / "report.md", md.str());
   write_json(dir / "summary.json", summary);
-  std::printf("%s", md.str().c_str());
-  std::printf("report: %s\n", (dir / "report.md").string().c_str());
+  std::fprintf(stderr, "%sreport: %s\n", md.str().c_str(), (dir / "report.md").string().c_str());
+  print_result(o.quiet, summary);
 }
 
 }  // namespace
 
 void setup_reproduce(CLI::App& root) {
-  auto o = std::make_shared<ReproduceOptions>();
-  CLI::App* c = root.add_subcommand("reproduce", "Run the paper's experiments (Flappy comparison, 9 centering runs) "
-                                                 "and write a report");
-  add_out(*c, o->out, false, "Folder for the report and every run");
-  c->add_option("--resume", o->resume, "Continue in this folder: finished experiments are kept, the others "
-                                       "continue from their checkpoints");
-  add_seed(*c, o->seed);
-  add_threads(*c, o->threads);
-  constexpr int kBadInt = std::numeric_limits<int>::min();
-  auto range = [](const std::string& flag, const std::function<void(ReproduceOptions&)>& spoil) {
-    return requirement_of(kReproduceFlags, flag, [&] {
-      ReproduceOptions r;
-      spoil(r);
-      check_flappy_compare(flappy_options(r, "."));
-    });
-  };
-  c->add_option("--seeds", o->flappy_seeds,
-                with_requirement("Flappy comparison seeds", range("--seeds", [](auto& r) { r.flappy_seeds = kBadInt; })))
-      ->capture_default_str();
-  c->add_option("--generations", o->flappy_generations,
-                with_requirement("Flappy generations per run",
-                                 range("--generations", [](auto& r) { r.flappy_generations = kBadInt; })))
-      ->capture_default_str();
-  c->add_option("--center-seeds", o->center_seeds, "Centering seeds per start (3 starts); must be >= 1")
-      ->capture_default_str();
-  add_enum_option(*c, "--perception", o->perception, "Centering perception: locnet (the paper) or oracle");
-  c->add_flag("--skip-flappy", o->skip_flappy, "Only the centering experiments");
-  c->add_flag("--skip-center", o->skip_center, "Only the Flappy comparison");
-  add_mpi_flag(*c, o->mpi);
-  c->callback([o, c] {
-    o->given = given_flags(*c);
-    naming_flags(kReproduceFlags, [&] { run_reproduce(*o); });
-  });
+  add_table_command<ReproduceOptions>(root, "reproduce",
+                                      "Run the paper's experiments (Flappy comparison, 9 centering runs) and write a "
+                                      "report",
+                                      reproduce_table(), run_reproduce);
 }
 
 }  // namespace anv1::cli

@@ -11,9 +11,8 @@ anv1_add_test(anv1_flappy_cli_tests
 target_compile_definitions(anv1_flappy_cli_tests PRIVATE ANV1_CLI="$<TARGET_FILE:anv1_cli>")
 add_dependencies(anv1_flappy_cli_tests anv1_cli)
 
-# The statistics `anv1 flappy compare` reports, on hand-made histories (the CLI's own source file).
+# The statistics `anv1 flappy compare` reports, on hand-made histories (the command layer's).
 anv1_add_test(anv1_compare_statistics_tests
-  SOURCES compare_statistics_test.cpp ${PROJECT_SOURCE_DIR}/apps/anv1/statistics.cpp
-  LIBS anv1::evolve
+  SOURCES compare_statistics_test.cpp
+  LIBS anv1_command
   LABELS flappy)
-target_include_directories(anv1_compare_statistics_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/anv1)

@@ -440,10 +440,10 @@ TEST(FlappyCli, CompareReportsHowOftenRunsLearnedFromTheirBestPipes) {
   }
   EXPECT_TRUE(some_generation);
   EXPECT_TRUE(some_null);
-  // The printed line carries the capable fractions too.
+  // The printed line is summary.json's content.
   const nlohmann::json printed = nlohmann::json::parse(r.out);
-  EXPECT_EQ(printed["anv1_capable_fraction"], learning["anv1"]["capable_fraction"]);
-  EXPECT_EQ(printed["batchu_capable_fraction"], learning["batchu"]["capable_fraction"]);
+  EXPECT_EQ(printed["learning"], learning);
+  EXPECT_EQ(printed["ratio"], json_file(out / "summary.json")["ratio"]);
 }
 
 // The normalized_score column (the third) of a generations CSV; the seconds column is not reproducible.

@@ -74,11 +74,18 @@ TEST(LocNetCli, ClassifyJsonHasClassAndTenProbabilitiesPerImage) {
   EXPECT_EQ(j["results"][1]["width"].get<int>(), 128);
 }
 
-TEST(LocNetCli, ClassifyTextIsOneLinePerImage) {
-  auto r = run("locnet classify " + (kData / "ref_0.png").string() + " " + (kData / "ref_gray.png").string());
+// The result is one JSON line on stdout (as without --json, the old flag kept hidden); the text for a
+// person, a line per image, goes to stderr; --quiet prints nothing.
+TEST(LocNetCli, ClassifyPrintsOneJsonLineAndATextLinePerImageOnStderr) {
+  const std::string images = (kData / "ref_0.png").string() + " " + (kData / "ref_gray.png").string();
+  std::string err;
+  auto r = run("locnet classify " + images, &err);
   ASSERT_EQ(r.code, 0);
-  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 2);
-  EXPECT_NE(r.out.find("ref_gray.png\t"), std::string::npos);
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["results"].size(), 2u);
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 2);
+  EXPECT_NE(err.find("ref_gray.png\t"), std::string::npos);
+  EXPECT_EQ(run("locnet classify " + images + " --quiet").out, "");
 }
 
 TEST(LocNetCli, EvalJsonHasAccuracyConfusionAndWritesThePng) {
@@ -105,11 +112,12 @@ TEST(LocNetCli, EvalJsonHasAccuracyConfusionAndWritesThePng) {
   EXPECT_TRUE(fs::is_regular_file(t.path / "cm.png"));
   Image png = anv1::read_image(t.path / "cm.png");
   EXPECT_GT(png.width, 500);
-  // Text mode prints the table.
-  auto text = run("locnet eval " + t.path.string() + " --png " + (t.path / "cm2.png").string());
+  // The table for a person goes to stderr.
+  std::string err;
+  auto text = run("locnet eval " + t.path.string() + " --png " + (t.path / "cm2.png").string(), &err);
   ASSERT_EQ(text.code, 0);
-  EXPECT_NE(text.out.find("accuracy 1.0000"), std::string::npos) << text.out;
-  EXPECT_NE(text.out.find("bottom-right"), std::string::npos);
+  EXPECT_NE(err.find("accuracy 1.0000"), std::string::npos) << err;
+  EXPECT_NE(err.find("bottom-right"), std::string::npos);
 }
 
 TEST(LocNetCli, BadInputIsExit2WithOneLineOnStderr) {

@@ -99,7 +99,7 @@ TEST(Mpi, FlappyTrainIsTheSameWithStaticBalanceAndThreadsPerRank) {
 TEST(Mpi, CenterIsTheSameAtAnyRankCount) {
   Scratch s;
   // Oracle perception: the task's reset seeds per (run seed, generation, individual) are what is tested.
-  const std::string oracle = "center --perception oracle --seed 2 --max-generations 4 --converge-count 15 --threads 1";
+  const std::string oracle = "center --perception oracle --seed 2 --generations 4 --converge-count 15 --threads 1";
   const fs::path ref = s.path / "ref";
   ASSERT_EQ(run_job(0, oracle + " --out '" + ref.string() + "'").code, 0);
   for (int n : {1, 2, 3}) {
@@ -110,7 +110,7 @@ TEST(Mpi, CenterIsTheSameAtAnyRankCount) {
     expect_same_run(dir, ref, n, 15 * 4);
   }
   // LocNet in the loop: each rank renders with its own HeadWorld and classifies with its own LocNet.
-  const std::string locnet = "center --seed 3 --max-generations 2 --converge-count 15 --threads 1";
+  const std::string locnet = "center --seed 3 --generations 2 --converge-count 15 --threads 1";
   const fs::path lref = s.path / "lref", l3 = s.path / "l3";
   ASSERT_EQ(run_job(0, locnet + " --out '" + lref.string() + "'").code, 0);
   ASSERT_EQ(run_job(3, locnet + " --mpi --out '" + l3.string() + "'").code, 0);

@@ -151,24 +151,24 @@ TEST(AdaptiveMagnitude, CenterTakesItWithTheSameRulesAsFlappyTrain) {
   EXPECT_FALSE(fs::exists(none));
   const fs::path on = s.path / "on", half = s.path / "half", old = s.path / "old";
   const std::string flags = "--adaptive-magnitude --magnitude-min 0.1 --magnitude-max 2 ";
-  ASSERT_EQ(run_cli(small + flags + "--max-generations 4 --out '" + on.string() + "'").code, 0);
-  if (json_of(on / "summary.json")["generations"] != 4) GTEST_SKIP() << "converged before generation 4";
+  ASSERT_EQ(run_cli(small + flags + "--generations 4 --out '" + on.string() + "'").code, 0);
+  ASSERT_EQ(json_of(on / "summary.json")["generations"], 4) << "precondition: the fixed seed runs all 4 generations";
   EXPECT_NE(header(on / "generations.csv").find(",mutation_magnitude,mutation_resistance,seconds"), std::string::npos);
   EXPECT_EQ(json_of(on / "config.json")["magnitude_max"], 2.0);
-  ASSERT_EQ(run_cli(small + flags + "--max-generations 2 --out '" + half.string() + "'").code, 0);
-  ASSERT_EQ(run_cli("center --resume '" + half.string() + "' --max-generations 4").code, 0);
+  ASSERT_EQ(run_cli(small + flags + "--generations 2 --out '" + half.string() + "'").code, 0);
+  ASSERT_EQ(run_cli("center --resume '" + half.string() + "' --generations 4").code, 0);
   EXPECT_EQ(csv_without_seconds(on / "generations.csv"), csv_without_seconds(half / "generations.csv"));
   expect_one_line_error(run_cli("center --resume '" + half.string() + "' --magnitude-min 0.2"), 2,
                         "started with magnitude_min = 0.1");
 
-  ASSERT_EQ(run_cli(small + "--max-generations 1 --out '" + old.string() + "'").code, 0);
+  ASSERT_EQ(run_cli(small + "--generations 1 --out '" + old.string() + "'").code, 0);
   EXPECT_EQ(header(old / "generations.csv").find("mutation_magnitude"), std::string::npos);
   nlohmann::json c = json_of(old / "config.json");
   for (const char* key : {"adaptive_magnitude", "magnitude_min", "magnitude_max"}) c.erase(key);
   atomic_write_file(old / "config.json", c.dump(2));
   expect_one_line_error(run_cli("center --resume '" + old.string() + "' --adaptive-magnitude"), 2,
                         "started with adaptive_magnitude = false");
-  const CliResult r = run_cli("center --resume '" + old.string() + "' --max-generations 2");
+  const CliResult r = run_cli("center --resume '" + old.string() + "' --generations 2");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(json_of(old / "config.json")["adaptive_magnitude"], false);
 }

@@ -41,17 +41,17 @@ TEST(CenterDof, HelpGivesTheRangeFromTheCheck) {
 TEST(CenterDof, ConfigRecordsDofAndResumeRefusesAnother) {
   Scratch s;
   const fs::path dir = s.path / "two";
-  ASSERT_EQ(run_cli("center --dof 2 --start top " + kSmall + "--max-generations 1 --out '" + dir.string() + "'").code, 0);
+  ASSERT_EQ(run_cli("center --dof 2 --start top " + kSmall + "--generations 1 --out '" + dir.string() + "'").code, 0);
   EXPECT_EQ(json_of(dir / "config.json")["dof"], 2);
   EXPECT_EQ(json_of(dir / "config.json")["start"], "top");
   EXPECT_EQ(json_of(dir / "summary.json")["dof"], 2);
   EXPECT_EQ(json_of(dir / "summary.json")["closing_check"].size(), 9u);  // every cell with two axes
-  if (json_of(dir / "summary.json")["converged"].get<bool>()) GTEST_SKIP() << "converged in generation 0";
+  ASSERT_FALSE(json_of(dir / "summary.json")["converged"].get<bool>()) << "precondition: the fixed seed does not converge in generation 0";
   const std::string before = tree_hash(dir), resume = "center --resume '" + dir.string() + "' ";
   expect_one_line_error(run_cli(resume + "--dof 1"), 2, "--dof 1 conflicts with the run");
   expect_one_line_error(run_cli(resume + "--start bottom"), 2, "--start bottom conflicts with the run");
   EXPECT_EQ(tree_hash(dir), before);
-  const CliResult r = run_cli(resume + "--dof 2 --max-generations 2");
+  const CliResult r = run_cli(resume + "--dof 2 --generations 2");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(json_of(dir / "summary.json")["generations"], 2);
   EXPECT_EQ(json_of(dir / "config.json")["dof"], 2);
@@ -60,14 +60,14 @@ TEST(CenterDof, ConfigRecordsDofAndResumeRefusesAnother) {
 TEST(CenterDof, AFolderFromBeforeDofResumesAsOneDof) {
   Scratch s;
   const fs::path dir = s.path / "old";
-  ASSERT_EQ(run_cli("center " + kSmall + "--max-generations 1 --out '" + dir.string() + "'").code, 0);
-  if (json_of(dir / "summary.json")["converged"].get<bool>()) GTEST_SKIP() << "converged in generation 0";
+  ASSERT_EQ(run_cli("center " + kSmall + "--generations 1 --out '" + dir.string() + "'").code, 0);
+  ASSERT_FALSE(json_of(dir / "summary.json")["converged"].get<bool>()) << "precondition: the fixed seed does not converge in generation 0";
   nlohmann::json c = json_of(dir / "config.json");
   ASSERT_EQ(c["dof"], 1);
   c.erase("dof");
   atomic_write_file(dir / "config.json", c.dump(2));
   expect_one_line_error(run_cli("center --resume '" + dir.string() + "' --dof 2"), 2, "--dof 2 conflicts with the run");
-  const CliResult r = run_cli("center --resume '" + dir.string() + "' --max-generations 2");
+  const CliResult r = run_cli("center --resume '" + dir.string() + "' --generations 2");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(json_of(dir / "config.json")["dof"], 1);
   EXPECT_EQ(json_of(dir / "summary.json")["closing_check"].size(), 3u);

@@ -1,4 +1,4 @@
-// Items 19, 21, 22, 23: what the CLI says when a word or a value is wrong, in one line that names the
+// What the CLI says when a word or a value is wrong, in one line that names the
 // user's own flag or word, and the help that states the same ranges the checks enforce.
 #include <fstream>
 #include <stdexcept>

@@ -29,9 +29,9 @@ fs::path write_schedule(const fs::path& dir, const json& j) {
   return p;
 }
 
-// The summary without what a clock decides.
+// The summary without what a clock or the invocation decides (results do not depend on --threads).
 json timeless(json summary) {
-  summary.erase("evaluation_seconds");
+  for (const char* k : {"evaluation_seconds", "seconds", "command_line", "threads"}) summary.erase(k);
   return summary;
 }
 
@@ -150,7 +150,8 @@ TEST(Lifelong, EndToEndWithLocNetWritesTheSummaryTheReportAndThePicture) {
   EXPECT_NE(read_file(dir / "report.md").find("| 2. mirrored |"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "lifelong_fitness.png"));
   EXPECT_TRUE(fs::exists(dir / "seed1_scratch_2-mirrored.csv"));
-  EXPECT_NE(r.out.find("2. mirrored"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("2. mirrored"), std::string::npos) << r.err;  // the lines for a person: stderr
+  EXPECT_EQ(json::parse(r.out), summary) << "stdout is summary.json's content, one line";
 }
 
 }  // namespace anv1::robustness

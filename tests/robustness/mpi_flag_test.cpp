@@ -46,7 +46,7 @@ TEST(MpiFlag, TrainOutsideMpirunGivesTheSameNumbers) {
   const nlohmann::json m = json_of(s.path / "mpi" / "summary.json").at("mpi");
   EXPECT_EQ(m.at("ranks"), 1);
   EXPECT_EQ(m.at("evaluations_per_rank"), nlohmann::json::array({12 * 3}));
-  EXPECT_FALSE(json_of(s.path / "plain" / "summary.json").contains("mpi"));
+  EXPECT_TRUE(json_of(s.path / "plain" / "summary.json").at("mpi").is_null());
 }
 
 TEST(MpiFlag, ResumeContinuesAnMpiRunWithoutMpiAndAnotherWithIt) {
@@ -70,7 +70,7 @@ TEST(MpiFlag, ResumeContinuesAnMpiRunWithoutMpiAndAnotherWithIt) {
 TEST(MpiFlag, CenterOutsideMpirunGivesTheSameNumbers) {
   if (const std::string why = why_no_mpi_run(); !why.empty()) GTEST_SKIP() << why;
   Scratch s;
-  const std::string run = "center --perception oracle --seed 2 --max-generations 3 --converge-count 15 --threads 1";
+  const std::string run = "center --perception oracle --seed 2 --generations 3 --converge-count 15 --threads 1";
   ASSERT_EQ(run_cli(run + " --out '" + (s.path / "plain").string() + "'").code, 0);
   const CliResult r = run_cli(run + " --mpi --out '" + (s.path / "mpi").string() + "'");
   ASSERT_EQ(r.code, 0) << r.err;

@@ -1,4 +1,4 @@
-// Items 9 and 11: one rule for every path a command writes (cli::check_new_file / check_new_folder):
+// One rule for every path a command writes (cli::check_new_file / check_new_folder):
 // nothing of the user's is replaced, and a path that cannot be written is refused before any work.
 #include <unistd.h>
 
@@ -54,16 +54,19 @@ TEST(Outputs, DatasetOutMayBeAnEmptyFolder) {
   EXPECT_TRUE(fs::exists(s.path / "empty" / "labels.csv"));
 }
 
-TEST(Outputs, ProbeOutRefusesAnExistingFileBeforeConnecting) {
+TEST(Outputs, ProbePngRefusesAnExistingFileBeforeConnecting) {
   Scratch s;
   write(s.path / "frame.png", "my frame");
   const std::string before = tree_hash(s.path);
   // Port 1 would fail to connect (exit 1): the refusal comes first.
-  expect_one_line_error(run_cli("nao probe tcp://127.0.0.1:1 --timeout 100 --out " + quoted(s.path / "frame.png")), 2,
-                        "--out '" + (s.path / "frame.png").string() + "' already exists; anv1 never overwrites");
+  expect_one_line_error(run_cli("nao probe tcp://127.0.0.1:1 --timeout 100 --png " + quoted(s.path / "frame.png")), 2,
+                        "--png '" + (s.path / "frame.png").string() + "' already exists; anv1 never overwrites");
   EXPECT_EQ(tree_hash(s.path), before);
-  expect_one_line_error(run_cli("nao probe tcp://127.0.0.1:1 --timeout 100 --out " + quoted(s.path / "f.txt")), 2,
-                        "--out must name a .png file");
+  expect_one_line_error(run_cli("nao probe tcp://127.0.0.1:1 --timeout 100 --png " + quoted(s.path / "f.txt")), 2,
+                        "--png must name a .png file");
+  // --out, the old name of --png, is the same option.
+  expect_one_line_error(run_cli("nao probe tcp://127.0.0.1:1 --timeout 100 --out " + quoted(s.path / "frame.png")), 2,
+                        "--png '" + (s.path / "frame.png").string() + "' already exists; anv1 never overwrites");
 }
 
 TEST(Outputs, EvalRefusesAnExistingDefaultConfusionImage) {

@@ -54,7 +54,7 @@ std::vector<std::string> center_args(const std::string& url, const fs::path& out
                                      int max_generations = 1000) {
   const std::string n = std::to_string(pop);
   return {"center", "--robot", url, "--perception", "oracle", "--pop", n, "--converge-count", n, "--episodes",
-          "2", "--seed", "3", "--max-generations", std::to_string(max_generations), "--threads", "1",
+          "2", "--seed", "3", "--generations", std::to_string(max_generations), "--threads", "1",
           "--out", out.string()};
 }
 
@@ -62,7 +62,7 @@ int csv_rows(const fs::path& csv) { return std::max(0, line_count(text_of(csv)) 
 
 }  // namespace
 
-// Item 12: Ctrl-C releases the camera, says where the run stopped and how to resume, exits 130.
+// Ctrl-C releases the camera, says where the run stopped and how to resume, exits 130.
 TEST(RobotPath, CtrlCDuringCenterReleasesTheCameraAndSaysHowToResume) {
   Scratch s;
   NaoSim sim(s.path, {"--time-scale", "50"});
@@ -82,7 +82,7 @@ TEST(RobotPath, CtrlCDuringCenterReleasesTheCameraAndSaysHowToResume) {
   EXPECT_NE(sim.stop().find("\"subscribers_left\":0"), std::string::npos);
 }
 
-// Item 12: SIGTERM before the first generation is saved: the camera is released too, and the folder
+// SIGTERM before the first generation is saved: the camera is released too, and the folder
 // is left so that the same command starts again (no config.json of a run that never ran).
 TEST(RobotPath, SigtermBeforeAnyGenerationLeavesTheCommandToRunAgain) {
   Scratch s;
@@ -102,7 +102,7 @@ TEST(RobotPath, SigtermBeforeAnyGenerationLeavesTheCommandToRunAgain) {
   EXPECT_NE(sim.stop().find("\"subscribers_left\":0"), std::string::npos);
 }
 
-// Item 12: a signal while the robot does not answer yet (the sim is stopped) ends the connect.
+// a signal while the robot does not answer yet (the sim is stopped) ends the connect.
 TEST(RobotPath, CtrlCWhileConnectingWritesNothing) {
   Scratch s;
   NaoSim sim(s.path, {});
@@ -122,26 +122,33 @@ TEST(RobotPath, CtrlCWhileConnectingWritesNothing) {
   sim.stop();
 }
 
-// Item 13: center reaches an authenticated robot with --user/--token, and a wrong token is one line.
-TEST(RobotPath, CenterAuthenticatesWithUserAndToken) {
+// center reaches an authenticated robot with --auth-user/--auth-token (the simulator's flags), and a
+// wrong token is one line; the old --user/--token still work; no file of the run holds the token.
+TEST(RobotPath, CenterAuthenticatesWithTheSimulatorsCredentialFlags) {
   Scratch s;
   NaoSim sim(s.path, {"--time-scale", "50", "--auth-user", "nao", "--auth-token", "s3cret"});
   ASSERT_FALSE(sim.url().empty());
-  std::string args;
-  for (const auto& a : center_args(sim.url(), s.path / "refused", 4, 1)) args += " '" + a + "'";
-  CliResult bad = run_cli(args + " --user nao --token wrong");
+  auto args_for = [&](const fs::path& out) {
+    std::string args;
+    for (const auto& a : center_args(sim.url(), out, 4, 1)) args += " '" + a + "'";
+    return args;
+  };
+  CliResult bad = run_cli(args_for(s.path / "refused") + " --auth-user nao --auth-token wrong");
   expect_one_line_error(bad, 1, "authentication refused by " + sim.url());
   EXPECT_FALSE(fs::exists(s.path / "refused"));  // nothing written before the robot accepted
-  args.clear();
-  for (const auto& a : center_args(sim.url(), s.path / "run", 4, 1)) args += " '" + a + "'";
-  CliResult ok = run_cli(args + " --user nao --token s3cret");
+  CliResult ok = run_cli(args_for(s.path / "run") + " --auth-user nao --auth-token s3cret");
   EXPECT_EQ(ok.code, 0) << ok.err;
-  // The credentials are not stored with the run.
-  EXPECT_EQ(text_of(s.path / "run" / "config.json").find("s3cret"), std::string::npos);
+  CliResult old = run_cli(args_for(s.path / "old") + " --user nao --token s3cret --quiet");
+  EXPECT_EQ(old.code, 0) << old.err;
+  for (const char* file : {"config.json", "summary.json"}) {
+    EXPECT_EQ(text_of(s.path / "run" / file).find("s3cret"), std::string::npos) << file;
+    EXPECT_EQ(text_of(s.path / "old" / file).find("s3cret"), std::string::npos) << file;
+  }
+  EXPECT_EQ(ok.out.find("s3cret"), std::string::npos);
   EXPECT_NE(sim.stop().find("\"subscribers_left\":0"), std::string::npos);
 }
 
-// Item 14: a listen address other than loopback is refused without --allow-remote or credentials.
+// a listen address other than loopback is refused without --allow-remote or credentials.
 TEST(RobotPath, NaoSimRefusesToServeOtherMachinesUnasked) {
   CliResult r = run_cli("nao sim --backend kinematic --listen tcp://0.0.0.0:0 --duration 0.05");
   expect_one_line_error(r, 2,
@@ -150,7 +157,7 @@ TEST(RobotPath, NaoSimRefusesToServeOtherMachinesUnasked) {
   EXPECT_TRUE(r.out.empty()) << r.out;  // never listened
 }
 
-// Item 14: allowed (here with credentials, so the few milliseconds it listens are authenticated), it
+// allowed (here with credentials, so the few milliseconds it listens are authenticated), it
 // says so in one line.
 TEST(RobotPath, NaoSimWarnsWhenOtherMachinesCanReachIt) {
   CliResult r = run_cli(

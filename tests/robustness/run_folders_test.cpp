@@ -1,4 +1,4 @@
-// Items 5-8, 10 (temporaries), 17, 18, 24, 25 and the run-folder part of 9: run folders resume as
+// Run folders resume as
 // configured, refuse what they would ignore or overwrite, and never end in a folder nothing can continue.
 #include <fcntl.h>
 #include <signal.h>
@@ -39,7 +39,7 @@ pid_t dead_pid() {
 
 }  // namespace
 
-// Item 5: a 6-generation run killed at 2 continues to 6 (not to the default 75 nor one generation).
+// a 6-generation run killed at 2 continues to 6 (not to the default 75 nor one generation).
 TEST(RunFolders, ResumeWithoutGenerationsContinuesAsConfigured) {
   Scratch s;
   const fs::path dir = s.path / "run";
@@ -52,7 +52,7 @@ TEST(RunFolders, ResumeWithoutGenerationsContinuesAsConfigured) {
   EXPECT_EQ(json_of(dir / "config.json")["generations"], 6);
 }
 
-// Item 5: an explicit --generations extends the run and config.json records the new limit.
+// an explicit --generations extends the run and config.json records the new limit.
 TEST(RunFolders, ResumeWithGenerationsExtendsAndRecordsIt) {
   Scratch s;
   const fs::path dir = s.path / "run";
@@ -65,7 +65,7 @@ TEST(RunFolders, ResumeWithGenerationsExtendsAndRecordsIt) {
   EXPECT_EQ(csv_rows(dir / "generations.csv"), 4);
 }
 
-// Item 5: a limit below the generations already run is refused, and the folder is left as it was.
+// a limit below the generations already run is refused, and the folder is left as it was.
 TEST(RunFolders, ResumeRefusesALimitBelowTheGenerationsRun) {
   Scratch s;
   const fs::path dir = s.path / "run";
@@ -76,21 +76,21 @@ TEST(RunFolders, ResumeRefusesALimitBelowTheGenerationsRun) {
   EXPECT_EQ(tree_hash(dir), before);
 }
 
-// Item 5: `center --resume --max-generations N` sets the new limit (it used to be ignored).
-TEST(RunFolders, CenterResumeHonoursMaxGenerations) {
+// `center --resume --generations N` sets the new limit (it used to be ignored).
+TEST(RunFolders, CenterResumeHonoursTheOldMaxGenerationsAlias) {
   Scratch s;
   const fs::path dir = s.path / "center";
   const std::string common = "center --perception oracle --pop 4 --converge-count 4 --threads 1 ";
   ASSERT_EQ(run_cli(common + "--max-generations 1 --out '" + dir.string() + "'").code, 0);
-  if (json_of(dir / "summary.json")["converged"].get<bool>()) GTEST_SKIP() << "converged in generation 0";
+  ASSERT_FALSE(json_of(dir / "summary.json")["converged"].get<bool>()) << "precondition: seed 1 does not converge in generation 0";
   const CliResult r = run_cli("center --resume '" + dir.string() + "' --max-generations 2");
   ASSERT_EQ(r.code, 0) << r.err;
   const int gens = json_of(dir / "summary.json")["generations"].get<int>();
   EXPECT_EQ(gens, 2);
-  EXPECT_EQ(json_of(dir / "config.json")["max_generations"], 2);
+  EXPECT_EQ(json_of(dir / "config.json")["generations"], 2);
 }
 
-// Item 6: --seed, --pop, --algo given with --resume that differ from the run's are refused, not ignored.
+// --seed, --pop, --algo given with --resume that differ from the run's are refused, not ignored.
 TEST(RunFolders, ResumeRefusesConflictingSettings) {
   Scratch s;
   const fs::path dir = s.path / "run";
@@ -104,7 +104,7 @@ TEST(RunFolders, ResumeRefusesConflictingSettings) {
   EXPECT_EQ(run_cli(resume + "--seed 3 --pop 6 --quiet").code, 0);
 }
 
-// Item 7: a run killed in generation 0 (config.json, no checkpoint) resumes from generation 0 and gives
+// a run killed in generation 0 (config.json, no checkpoint) resumes from generation 0 and gives
 // the uninterrupted run's numbers.
 TEST(RunFolders, RunKilledInGenerationZeroResumes) {
   Scratch s;
@@ -119,7 +119,7 @@ TEST(RunFolders, RunKilledInGenerationZeroResumes) {
   EXPECT_EQ(csv_without_seconds(a / "generations.csv"), csv_without_seconds(b / "generations.csv"));
 }
 
-// Item 7: a bad value is refused before anything is created, so no dead-end folder is left.
+// a bad value is refused before anything is created, so no dead-end folder is left.
 TEST(RunFolders, BadValuesCreateNoFolder) {
   Scratch s;
   const fs::path dir = s.path / "none";
@@ -132,7 +132,7 @@ TEST(RunFolders, BadValuesCreateNoFolder) {
   EXPECT_FALSE(fs::exists(dir));
 }
 
-// Item 9 (run folders): a folder holding a run's output file, even without config.json, is not written to.
+// a folder holding a run's output file, even without config.json, is not written to.
 TEST(RunFolders, NewRunRefusesAFolderHoldingOutputs) {
   Scratch s;
   const fs::path dir = s.path / "mine";
@@ -146,7 +146,7 @@ TEST(RunFolders, NewRunRefusesAFolderHoldingOutputs) {
   EXPECT_EQ(tree_hash(dir), before);
 }
 
-// Item 10: temporaries of killed writers are removed when a run folder is resumed; a living
+// temporaries of killed writers are removed when a run folder is resumed; a living
 // process's temporary and files that only look alike are kept.
 TEST(RunFolders, ResumeRemovesDeadProcessesTemporaries) {
   Scratch s;
@@ -164,21 +164,21 @@ TEST(RunFolders, ResumeRemovesDeadProcessesTemporaries) {
   EXPECT_TRUE(fs::exists(dir / ("checkpoint.bin.tmp." + dead)));
 }
 
-// Item 17: a centering run uses min(--threads, population) workers, not one world per thread asked for.
+// a centering run uses min(--threads, population) workers, not one world per thread asked for.
 TEST(RunFolders, CenterWorkersAreAtMostThePopulation) {
   Scratch s;
   const fs::path dir = s.path / "center";
-  const CliResult r = run_cli("center --perception oracle --pop 4 --converge-count 4 --max-generations 1 "
+  const CliResult r = run_cli("center --perception oracle --pop 4 --converge-count 4 --generations 1 "
                               "--threads 1024 --out '" + dir.string() + "'");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(json_of(dir / "summary.json")["workers"], 4);
+  EXPECT_EQ(json_of(dir / "summary.json")["threads"], 4);
 }
 
 }  // namespace anv1::robustness
 
 namespace anv1::robustness {
 
-// Item 25: with both experiments skipped there is nothing to reproduce: refused, nothing created.
+// with both experiments skipped there is nothing to reproduce: refused, nothing created.
 TEST(RunFolders, ReproduceRefusesSkippingEverything) {
   Scratch s;
   const fs::path dir = s.path / "r";
@@ -187,7 +187,7 @@ TEST(RunFolders, ReproduceRefusesSkippingEverything) {
   EXPECT_FALSE(fs::exists(dir));
 }
 
-// Item 25: a comparison far smaller than the paper's neither meets nor misses its claim.
+// a comparison far smaller than the paper's neither meets nor misses its claim.
 TEST(RunFolders, SmallComparisonDoesNotAssessTheClaim) {
   Scratch s;
   const fs::path dir = s.path / "cmp";
@@ -206,7 +206,7 @@ TEST(RunFolders, SmallComparisonDoesNotAssessTheClaim) {
 
 namespace anv1::robustness {
 
-// Item 24: a run's champion.genome replays, by default, the game it scored in; summary.json's replay
+// a run's champion.genome replays, by default, the game it scored in; summary.json's replay
 // command (quoted, so a folder with a space pastes back) plays the same game.
 TEST(RunFolders, PlayReplaysTheChampionsOwnGame) {
   Scratch s;
@@ -232,7 +232,7 @@ TEST(RunFolders, PlayReplaysTheChampionsOwnGame) {
 
 namespace anv1::robustness {
 
-// Item 18: a population too large to hold is refused up front with the numbers, not a bare bad_alloc,
+// a population too large to hold is refused up front with the numbers, not a bare bad_alloc,
 // and nothing is created.
 TEST(RunFolders, TrainRefusesAPopulationTooLargeForMemory) {
   Scratch s;
@@ -250,7 +250,7 @@ TEST(RunFolders, TrainRefusesAPopulationTooLargeForMemory) {
 
 namespace anv1::robustness {
 
-// Item 8: an interrupted comparison (its runs stopped at generation 2 of 3) continues with --resume and
+// an interrupted comparison (its runs stopped at generation 2 of 3) continues with --resume and
 // gives the uninterrupted comparison's numbers; a run never started starts.
 TEST(RunFolders, CompareResumesAnInterruptedComparison) {
   Scratch s;
@@ -276,7 +276,7 @@ TEST(RunFolders, CompareResumesAnInterruptedComparison) {
   EXPECT_EQ(json_of(b / "summary.json")["learning"]["anv1"]["generations_to_capable"]["50"].size(), 2u);
 }
 
-// Item 8: `reproduce --resume DIR` keeps what finished and completes the rest.
+// `reproduce --resume DIR` keeps what finished and completes the rest.
 TEST(RunFolders, ReproduceResumesAnInterruptedRun) {
   Scratch s;
   const fs::path a = s.path / "a", b = s.path / "b";

@@ -11,9 +11,8 @@ if(TARGET anv1_cli)
   add_test(NAME track_over_nao_sim COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/track_over_nao_sim.sh $<TARGET_FILE:anv1_cli>)
   set_tests_properties(track_over_nao_sim PROPERTIES LABELS "tasks;cli;slow" TIMEOUT 500)
 endif()
-# The lifelong schedule file (the CLI's own source file, as the compare statistics' test does).
+# The lifelong schedule file (the commands' library, which the CLI links).
 anv1_add_test(test_lifelong_schedule
-  SOURCES lifelong_schedule_test.cpp ${PROJECT_SOURCE_DIR}/apps/anv1/lifelong_schedule.cpp
-  LIBS anv1::tasks anv1::head CLI11::CLI11 nlohmann_json::nlohmann_json
+  SOURCES lifelong_schedule_test.cpp
+  LIBS anv1_commands
   LABELS tasks)
-target_include_directories(test_lifelong_schedule PRIVATE ${PROJECT_SOURCE_DIR}/apps/anv1)

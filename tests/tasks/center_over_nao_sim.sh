@@ -22,7 +22,7 @@ refused() {  # refused "MESSAGE" ARGS...
 refused "--pop must be in 2..1000000, got 1" --pop 1
 refused "--hidden must be in 1..1024, got 0" --hidden 0
 refused "--episodes must be in 1..1000, got 1001" --episodes 1001
-refused "--max-generations must be >= 1, got 0" --max-generations 0
+refused "--generations must be >= 1, got 0" --generations 0
 refused "--converge-count must be in 1..15, got 16" --converge-count 16
 refused "--increment must be in (0, 45] degrees, got 50" --increment 50
 refused "--threads must be >= 0, got -1" --threads -1
@@ -38,17 +38,17 @@ refused "--reward must be one of center, left-third, got 'spin'" --reward spin
 # The enums go to config.json by name and come back on --resume: a run stopped after 2 generations
 # and continued to 4 (config.json's limit raised, as a longer run's would be) is the 4-generation run.
 common=(--start right --perception oracle --judge perceived --reward left-third --seed 4 --converge-count 15 --threads 2)
-"$anv1" center "${common[@]}" --max-generations 4 --out "$work/whole" >/dev/null
-"$anv1" center "${common[@]}" --max-generations 2 --out "$work/part" >/dev/null
+"$anv1" center "${common[@]}" --generations 4 --out "$work/whole" >/dev/null
+"$anv1" center "${common[@]}" --generations 2 --out "$work/part" >/dev/null
 python3 - "$work/part/config.json" <<'PY'
 import json, sys
 c = json.load(open(sys.argv[1]))
 want = {"dof": 1, "start": "right", "perception": "oracle", "judge": "perceived", "reward": "left-third", "robot": "sim",
-        "max_generations": 2, "converge_count": 15, "pop": 15, "seed": 4, "command": "center"}
+        "generations": 2, "converge_count": 15, "pop": 15, "seed": 4, "command": "center"}
 assert all(c[k] == v for k, v in want.items()), c
 assert set(c) == set(want) | {"episodes", "hidden", "image_size", "increment_deg", "model", "version",
                                 "adaptive_magnitude", "magnitude_min", "magnitude_max"}, sorted(c)
-c["max_generations"] = 4
+c["generations"] = 4
 json.dump(c, open(sys.argv[1], "w"), indent=2)
 PY
 "$anv1" center --resume "$work/part" >/dev/null
@@ -56,7 +56,7 @@ diff <(sed 's/,[^,]*$//' "$work/whole/generations.csv") <(sed 's/,[^,]*$//' "$wo
   { echo "resumed centering run differs from the uninterrupted one"; exit 1; }
 cmp -s "$work/whole/champion.genome" "$work/part/champion.genome" || { echo "resumed champion differs"; exit 1; }
 start_nao_sim "$anv1" "$work" left
-"$anv1" center --robot "$url" --start left --seed 1 --max-generations 15 --out "$work/run"
+"$anv1" center --robot "$url" --start left --seed 1 --generations 15 --out "$work/run"
 grep -q '"converged": true' "$work/run/summary.json" || { echo "did not converge"; cat "$work/run/generations.csv"; exit 1; }
 head -1 "$work/run/generations.csv" | grep -q perception_accuracy  # the sim reports ground truth
 python3 - "$work/run/summary.json" <<'PY'
@@ -68,7 +68,7 @@ print("converged in", s["generations"], "generations over the qi protocol")
 PY
 # Two degrees of freedom over the same server: HeadPitch goes through ALMotion to the MuJoCo head, whose
 # camera follows it; the run ends (converged or at its cap) with a closing check from all nine cells.
-"$anv1" center --robot "$url" --dof 2 --start top --seed 1 --max-generations 8 --out "$work/run2"
+"$anv1" center --robot "$url" --dof 2 --start top --seed 1 --generations 8 --out "$work/run2"
 python3 - "$work/run2/summary.json" "$work/run2/config.json" <<'PY'
 import json, sys
 s, c = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))

@@ -7,8 +7,12 @@ anv1=$1
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 "$anv1" track --motion sine --speed 0.5 --seed 2 --pop 6 --converge-count 6 --generations 3 --check-episodes 3 --threads 2 \
-  --out "$work/run" >"$work/out"
-grep -q "centred fraction: champion" "$work/out" || { echo "no result line: $(cat "$work/out")"; exit 1; }
+  --out "$work/run" >"$work/out" 2>"$work/err"
+# The outcome in words on stderr; stdout is summary.json's content on one line.
+grep -q "centred fraction: champion" "$work/err" || { echo "no result line: $(cat "$work/err")"; exit 1; }
+python3 -c 'import json, sys; assert json.load(open(sys.argv[1])) == json.load(open(sys.argv[2]))' \
+  "$work/out" "$work/run/summary.json" || { echo "stdout is not summary.json"; exit 1; }
+[ "$(wc -l <"$work/out")" -eq 1 ] || { echo "stdout is not one line"; exit 1; }
 for f in config.json generations.csv checkpoint.bin champion.genome summary.json learning_curve.png; do
   [ -s "$work/run/$f" ] || { echo "run folder lacks $f"; exit 1; }
 done

@@ -15,7 +15,7 @@ start_nao_sim "$anv1" "$work" center
 python3 - "$work/run/summary.json" "$work/run/generations.csv" "$url" <<'PY'
 import csv, json, sys
 s = json.load(open(sys.argv[1]))
-assert s["robot"] == sys.argv[3] and s["generations"] == 2 and s["workers"] == 1, s
+assert s["robot"] == sys.argv[3] and s["generations"] == 2 and s["threads"] == 1, s
 rows = list(csv.DictReader(open(sys.argv[2])))
 assert len(rows) == 2 and all(float(r["perception_accuracy"]) > 0.5 for r in rows), rows
 rule, rnd = s["reference_centred_fraction"]["rule"], s["reference_centred_fraction"]["random"]

@@ -74,14 +74,14 @@ def load_folder(folder, size):
         a = pngio.to_rgb(pngio.read_png(pathlib.Path(folder) / name))
         if a.shape[:2] != (size, size):
             raise SystemExit(f"train.py: {name} is {a.shape[1]}x{a.shape[0]}, expected {size}x{size} "
-                             f"(render with --size {size})")
+                             f"(render with --image-size {size})")
         x[i] = a.transpose(2, 0, 1)
         y[i] = cid
     return torch.from_numpy(x), torch.from_numpy(y)
 
 
 def render(anv1, out, count, size, seed, scene="mixed", split="train", textured=0.5):
-    cmd = [str(anv1), "dataset", "--out", str(out), "--count", str(count), "--size", str(size), "--seed", str(seed),
+    cmd = [str(anv1), "dataset", "--out", str(out), "--count", str(count), "--image-size", str(size), "--seed", str(seed),
            "--scene", scene, "--split", split, "--textured", str(textured)]
     log("render: " + " ".join(cmd))
     t = time.time()

@@ -19,13 +19,13 @@ cd "$root"
 if "$py" -c "import onnxruntime" 2>/dev/null; then
   # Reference inputs: a few fresh renders (seed 4242, never used for training) for the C++ test.
   ref_imgs=$(mktemp -d)
-  "$anv1" dataset --out "$ref_imgs/d" --count 40 --size 64 --seed 4242 --sheet 0 >/dev/null
+  "$anv1" dataset --out "$ref_imgs/d" --count 40 --image-size 64 --seed 4242 --sheet 0 >/dev/null
   "$py" tools/locnet/record_reference.py --images "$ref_imgs/d"
   rm -rf "$ref_imgs"
   /usr/bin/python3 tools/locnet/make_test_models.py
   # The card's robustness table: the first 600 images of the held-out textured test set (seed 9002).
   stress_imgs=$(mktemp -d)
-  "$anv1" dataset --out "$stress_imgs/d" --count 600 --size 64 --seed 9002 --scene textured --split test \
+  "$anv1" dataset --out "$stress_imgs/d" --count 600 --image-size 64 --seed 9002 --scene textured --split test \
     --sheet 0 >/dev/null
   "$py" tools/locnet/stress_eval.py "$stress_imgs/d" --record robustness_textured >/dev/null
   rm -rf "$stress_imgs"

@@ -48,7 +48,7 @@ def main():
         # our probe
         with tempfile.TemporaryDirectory() as tmp:
             png = os.path.join(tmp, "frame.png")
-            p = subprocess.run([anv1, "nao", "probe", url, "--out", png], capture_output=True, text=True, timeout=60)
+            p = subprocess.run([anv1, "nao", "probe", url, "--png", png], capture_output=True, text=True, timeout=60)
             if p.returncode != 0:
                 fail("probe rc %d: %s" % (p.returncode, p.stderr))
             j = json.loads(p.stdout)
@@ -59,11 +59,18 @@ def main():
                 fail("probe HeadYaw: %r" % j["HeadYaw"])
             with open(png, "rb") as f:
                 if f.read(8) != b"\x89PNG\r\n\x1a\n":
-                    fail("probe --out is not a PNG")
+                    fail("probe --png is not a PNG")
             if j["frame"]["width"] != 320 or j["frame"]["height"] != 240:
                 fail("probe frame: %r" % j["frame"])
+            if p.stdout.count("\n") != 1:
+                fail("probe stdout is not one JSON line: %r" % p.stdout)
+            # --out is the old name of --png, kept hidden for one release.
+            old = subprocess.run([anv1, "nao", "probe", url, "--out", png + ".old.png", "--quiet"], capture_output=True,
+                                 text=True, timeout=60)
+            if old.returncode != 0 or old.stdout != "" or not os.path.exists(png + ".old.png"):
+                fail("probe --out (alias) --quiet: rc %d stdout %r" % (old.returncode, old.stdout))
         # bad usage: exit 2, one line on stderr
-        for args in (["nao", "probe", "http://127.0.0.1:1"], ["nao", "probe", url, "--out", "/nonexistent/x.png"],
+        for args in (["nao", "probe", "http://127.0.0.1:1"], ["nao", "probe", url, "--png", "/nonexistent/x.png"],
                      ["nao", "sim", "--listen", "tcp://127.0.0.1:0", "--max-clients", "0"]):
             b = subprocess.run([anv1] + args, capture_output=True, text=True, timeout=30)
             if b.returncode != 2 or len(b.stderr.strip().splitlines()) != 1:

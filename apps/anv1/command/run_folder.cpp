@@ -1,13 +1,10 @@
 #include "run_folder.hpp"
 
-#include <signal.h>
-
-#include <cerrno>
-#include <cstdlib>
-
+#include "anv1/core/files.hpp"
 #include "anv1/evolve/genome_io.hpp"
 #include "anv1/plot.hpp"
 #include "cli.hpp"
+#include "summary.hpp"
 
 namespace anv1::cli {
 
@@ -29,43 +26,7 @@ bool is_run_output(const std::string& name) {
                               name.find(".checkpoint.bin") != std::string::npos));
 }
 
-// The pid of an atomic-write temporary ".<name>.tmp.<pid>[.<counter>]"; 0 when `name` is none.
-long temporary_pid(const std::string& name) {
-  if (name.empty() || name[0] != '.') return 0;
-  const std::size_t at = name.rfind(".tmp.");
-  if (at == std::string::npos || at == 0) return 0;
-  const std::string rest = name.substr(at + 5);
-  char* end = nullptr;
-  errno = 0;
-  const long pid = std::strtol(rest.c_str(), &end, 10);
-  if (errno != 0 || end == rest.c_str() || pid <= 0) return 0;
-  if (*end == '.') {  // the counter
-    const char* counter = end + 1;
-    if (*counter == '\0') return 0;
-    for (const char* c = counter; *c; ++c)
-      if (*c < '0' || *c > '9') return 0;
-  } else if (*end != '\0') {
-    return 0;
-  }
-  return pid;
-}
-
 }  // namespace
-
-int remove_stale_temporaries(const fs::path& dir) {
-  std::error_code ec;
-  int removed = 0;
-  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-    const long pid = temporary_pid(it->path().filename().string());
-    if (pid == 0 || !it->is_regular_file(ec)) continue;
-    // ESRCH: no such process, so no writer will ever rename it. EPERM means it lives (another user's).
-    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
-      std::error_code rm;
-      if (fs::remove(it->path(), rm)) ++removed;
-    }
-  }
-  return removed;
-}
 
 RunFolder RunFolder::create(const fs::path& dir, nlohmann::json config) {
   std::error_code ec;
@@ -97,13 +58,6 @@ bool RunFolder::has_checkpoint() const { return fs::exists(checkpoint()); }
 
 void RunFolder::save_config() const { write_json(dir / "config.json", config); }
 
-std::set<std::string> given_flags(const CLI::App& app) {
-  std::set<std::string> given;
-  for (const CLI::Option* opt : app.get_options())
-    if (opt->count() > 0) given.insert(opt->get_name());
-  return given;
-}
-
 void refuse_conflicts(const RunFolder& folder, const nlohmann::json& options, const std::set<std::string>& given,
                       const std::map<std::string, std::string>& flag_keys) {
   for (const auto& [flag, key] : flag_keys) {
@@ -123,8 +77,40 @@ std::optional<RunFolder> resume_folder(const std::string& out, const std::string
   return RunFolder::open(resume);
 }
 
+UnitFiles UnitFiles::of_folder(const fs::path& dir) { return {dir / "generations.csv", dir / "checkpoint.bin"}; }
+
+UnitFiles UnitFiles::named(const fs::path& dir, const std::string& stem) {
+  return {dir / (stem + ".csv"), dir / (stem + ".checkpoint.bin")};
+}
+
+void run_unit(Evolution& ev, const UnitFiles& files, const UnitHooks& hooks) {
+  // A checkpoint is validated whole before anything is rewritten (a FormatError otherwise: bad input,
+  // exit 2, like a bad genome).
+  const bool resumed = fs::exists(files.checkpoint);
+  if (resumed) ev.load_checkpoint(files.checkpoint);
+  const int done = ev.strategy().generation();  // a run started from a saved state counts its generations
+  if (done > ev.config().max_generations)
+    throw UsageError("--generations " + std::to_string(ev.config().max_generations) + " is below the " +
+                     std::to_string(done) + " generations the run in '" + files.checkpoint.parent_path().string() +
+                     "' has already run");
+  if (hooks.before_writing) hooks.before_writing();
+  if (resumed) write_generations_csv(files.csv, ev.history());
+  ev.add_observer([&](const Evolution& e, const GenerationRecord& r) {
+    write_generations_csv(files.csv, e.history());
+    e.save_checkpoint(files.checkpoint);
+    if (hooks.on_generation) hooks.on_generation(e, r);
+  });
+  ev.run();
+}
+
+double evaluation_seconds(const std::vector<GenerationRecord>& history) {
+  double seconds = 0;
+  for (const GenerationRecord& r : history) seconds += r.seconds;
+  return seconds;
+}
+
 void save_learning_curve(const std::vector<GenerationRecord>& history, const std::string& title,
-                         const std::string& ylabel, const std::filesystem::path& png) {
+                         const std::string& ylabel, const fs::path& png, const std::vector<CurveMarker>& markers) {
   plot::Series best{"best", {}, {}, {}, {}, plot::palette(1)};
   plot::Series mean{"normalized score", {}, {}, {}, {}, plot::palette(0)};
   for (const auto& r : history) {
@@ -140,47 +126,33 @@ void save_learning_curve(const std::vector<GenerationRecord>& history, const std
   chart.xlabel = "generation";
   chart.ylabel = ylabel;
   chart.series = {mean, best};
+  for (const CurveMarker& m : markers) chart.markers.push_back({m.generation, m.label});
   plot::save(chart, png.string());
 }
 
-nlohmann::json run_in_folder(Evolution& ev, const RunFolder& folder, bool resume, const RunReport& report) {
-  if (resume) {
-    // No checkpoint: killed in generation 0, which starts over. A checkpoint is validated whole before
-    // anything below is rewritten (a FormatError otherwise: bad input, exit 2, like a bad genome).
-    if (folder.has_checkpoint()) ev.load_checkpoint(folder.checkpoint());
-    const int done = ev.strategy().generation();  // a run started from a saved state counts its generations
-    if (done > ev.config().max_generations)
-      throw UsageError(report.generations_flag + " " + std::to_string(ev.config().max_generations) +
-                       " is below the " + std::to_string(done) + " generations the run in '" + folder.dir.string() +
-                       "' has already run");
-    folder.save_config();
-    // The CSV may hold a row the checkpoint does not (killed between the two writes): rewrite it.
-    write_generations_csv(folder.dir / "generations.csv", ev.history());
-  }
-  const int total = ev.config().max_generations;
-  Progress progress(report.title, total);
-  ev.add_observer([&](const Evolution& e, const GenerationRecord& r) {
-    write_generations_csv(folder.dir / "generations.csv", e.history());
-    e.save_checkpoint(folder.checkpoint());
+nlohmann::json run_in_folder(Evolution& ev, const RunFolder& folder, const RunReport& report,
+                             const std::string& command) {
+  Progress progress(report.title, ev.config().max_generations);
+  UnitHooks hooks;
+  hooks.before_writing = [&] { folder.save_config(); };
+  hooks.on_generation = [&](const Evolution& e, const GenerationRecord& r) {
     char status[96];
     std::snprintf(status, sizeof status, "best %.6g  mean %.6g  resistance %.2f", r.best, r.mean, r.resistance);
     progress.update(static_cast<long>(e.strategy().generation()), status);
-  });
-  ev.run();
+  };
+  run_unit(ev, UnitFiles::of_folder(folder.dir), hooks);
   progress.finish();
 
   const Strategy& s = ev.strategy();
   save_genome(folder.dir / "champion.genome", {s.shape(), ev.champion(), ev.champion_fitness()});
   save_learning_curve(ev.history(), report.title, report.fitness_label, folder.dir / "learning_curve.png");
   const GenerationRecord& last = ev.history().back();
-  double seconds = 0;
-  for (const auto& r : ev.history()) seconds += r.seconds;
-  nlohmann::json summary = {
+  nlohmann::json summary = summary_header({command, {ev.config().seed}, s.population_size(), ev.config().threads,
+                                          report.mpi_summary ? report.mpi_summary() : nlohmann::json(nullptr)});
+  summary.update({
       {"algorithm", s.name()},
       {"network", s.shape().describe()},
       {"parameters", s.shape().num_params()},
-      {"population", s.population_size()},
-      {"seed", ev.config().seed},
       {"generations", static_cast<int>(ev.history().size())},
       {"converged", ev.converged()},
       {"stop_reason", ev.stop_reason()},
@@ -188,9 +160,8 @@ nlohmann::json run_in_folder(Evolution& ev, const RunFolder& folder, bool resume
       {"champion_generation", ev.champion_generation()},
       {"final_best", last.best},
       {"final_normalized_score", last.mean},
-      {"evaluation_seconds", seconds},
-      {"version", version()},
-  };
+      {"evaluation_seconds", evaluation_seconds(ev.history())},
+  });
   if (report.extend_summary) report.extend_summary(summary);
   write_json(folder.dir / "summary.json", summary);
   return summary;

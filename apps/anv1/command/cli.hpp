@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -61,9 +62,12 @@ std::string parse_error_message(const CLI::App& root, const CLI::ParseError& e, 
 /// Adds --threads T (0 = all cores). Its help states the cap the command's library check enforces on T
 /// ("0 or in 1..1024"): `requirement` (what requirement_of finds for --threads), by default the
 /// ThreadPool's, which the evolution commands run on.
-void add_threads(CLI::App& app, int& threads, const std::string& requirement = "");
+CLI::Option* add_threads(CLI::App& app, int& threads, const std::string& requirement = "");
 /// Adds --out DIR (required when `required`).
 void add_out(CLI::App& app, std::string& out, bool required, const std::string& what = "output folder");
+
+/// The flags given on the command line (CLI11 counted them), by their long name ("--pop").
+std::set<std::string> given_flags(const CLI::App& app);
 
 /// Threads to use for --threads T: T, or all hardware threads when T is 0. A negative T is a
 /// ConfigError naming --threads; the upper bound is the library's (EvolutionConfig, ThreadPool, ...).
@@ -87,6 +91,11 @@ void check_new_file(const std::filesystem::path& path, const std::string& flag, 
 /// The same rule for an output folder that a command fills with many files: `dir` must not exist yet
 /// (it is created by the command) or be an empty folder, in a writable place.
 void check_new_folder(const std::filesystem::path& dir, const std::string& flag);
+
+/// The one stdout rule: a command's result is one line of JSON on stdout (a run's: summary.json's
+/// content), nothing else, and nothing at all with --quiet; what a person reads (progress, the outcome
+/// in words, tables) goes to stderr.
+void print_result(bool quiet, const nlohmann::json& result);
 
 /// Writes `j` (pretty, 2 spaces) to `path` atomically.
 void write_json(const std::filesystem::path& path, const nlohmann::json& j);

@@ -126,12 +126,12 @@ std::string parse_error_message(const CLI::App& root, const CLI::ParseError& e, 
   return what + " (see '" + command_path(at) + " --help')";
 }
 
-void add_threads(CLI::App& app, int& threads, const std::string& requirement) {
+CLI::Option* add_threads(CLI::App& app, int& threads, const std::string& requirement) {
   const std::string cap = !requirement.empty() ? requirement : requirement_of({{"ThreadPool.threads", "--threads"}}, "--threads", [] {
     ThreadPool refused(std::numeric_limits<int>::max());
   });
-  app.add_option("--threads", threads,
-                 with_requirement("Worker threads (0 = all cores); results do not depend on it", cap.empty() ? "" : "0 or " + cap))
+  return app.add_option("--threads", threads,
+                        with_requirement("Worker threads (0 = all cores); results do not depend on it", cap.empty() ? "" : "0 or " + cap))
       ->capture_default_str();
 }
 
@@ -139,6 +139,15 @@ void add_out(CLI::App& app, std::string& out, bool required, const std::string& 
   auto* o = app.add_option("--out", out, what);
   if (required) o->required();
 }
+
+std::set<std::string> given_flags(const CLI::App& app) {
+  std::set<std::string> given;
+  // By the long name: get_name() is empty for a hidden option (an old name kept as an alias).
+  for (const CLI::Option* opt : app.get_options())
+    if (opt->count() > 0) given.insert(opt->get_lnames().empty() ? opt->get_name() : "--" + opt->get_lnames().front());
+  return given;
+}
+
 
 int resolve_threads(int threads) {
   require_at_least("--threads", threads, 0);
@@ -217,6 +226,12 @@ void check_new_folder(const std::filesystem::path& dir, const std::string& flag)
   if (!fs::is_directory(st)) throw UsageError(flag + " '" + dir.string() + "' is a file, not a folder");
   if (!fs::is_empty(dir, ec)) refuse_existing(dir, flag);
   require_writable_folder(dir, flag, dir);
+}
+
+void print_result(bool quiet, const nlohmann::json& result) {
+  if (quiet) return;
+  std::printf("%s\n", result.dump().c_str());
+  std::fflush(stdout);
 }
 
 void write_json(const std::filesystem::path& path, const nlohmann::json& j) {
