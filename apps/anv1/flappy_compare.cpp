@@ -136,7 +136,9 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
     Evolution ev(*strategy, with_magnitude_column(evaluator.task(), *strategy, column), ec);
     // Each run is a run unit of its own, so that --resume continues an interrupted comparison where
     // each run stopped (a finished run loads as finished).
-    run_unit(ev, UnitFiles::named(dir, algo + "_seed" + seed));
+    UnitHooks hooks;
+    hooks.csv_each_generation = false;
+    run_unit(ev, UnitFiles::named(dir, algo + "_seed" + seed), hooks);
     histories[static_cast<std::size_t>(i)] = ev.history();
     std::lock_guard<std::mutex> lk(progress_mutex);
     if (o.mpi) {

@@ -96,11 +96,12 @@ void run_unit(Evolution& ev, const UnitFiles& files, const UnitHooks& hooks) {
   if (hooks.before_writing) hooks.before_writing();
   if (resumed) write_generations_csv(files.csv, ev.history());
   ev.add_observer([&](const Evolution& e, const GenerationRecord& r) {
-    write_generations_csv(files.csv, e.history());
+    if (hooks.csv_each_generation) write_generations_csv(files.csv, e.history());
     e.save_checkpoint(files.checkpoint);
     if (hooks.on_generation) hooks.on_generation(e, r);
   });
   ev.run();
+  if (!hooks.csv_each_generation) write_generations_csv(files.csv, ev.history());
 }
 
 double evaluation_seconds(const std::vector<GenerationRecord>& history) {

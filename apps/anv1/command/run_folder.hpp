@@ -131,6 +131,11 @@ struct UnitFiles {
 struct UnitHooks {
   std::function<void()> before_writing;
   std::function<void(const Evolution&, const GenerationRecord&)> on_generation;
+  /// false: the CSV is written when the unit ends (the checkpoint, which holds the same history, still
+  /// every generation). For commands of many short units, whose CSVs are read when they finish: each
+  /// atomic write is an fsync (flappy compare's 20 runs x 75 generations: 6.1 s with the CSV at the
+  /// end, 7.3 s with it every generation, 2 cores).
+  bool csv_each_generation = true;
 };
 
 /// Runs one unit to its stop, continuing from its checkpoint when there is one (a finished unit reads
