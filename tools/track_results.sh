@@ -2,7 +2,7 @@
 # Issue 15 part 2: `anv1 track` for each motion x speed (0.25, 0.5, 1.0) x seeds, LocNet in the loop
 # (the default perception), the default settings otherwise (pop 15, 30 steps, at most 30 generations,
 # 20 fresh check episodes). Runs into OUT_DIR/<motion>-<speed>-s<seed> (a folder already holding a
-# finished run is read, not rerun), then prints the README's table: per motion and speed, the mean
+# finished run is read, not rerun), then prints docs/tracking.md's table: per motion and speed, the mean
 # over the seeds of the champion's, the rule's and chance's centred fraction on the same fresh episodes.
 # Usage: tools/track_results.sh ANV1_BINARY OUT_DIR "SEEDS" [extra anv1 track flags...]
 set -euo pipefail

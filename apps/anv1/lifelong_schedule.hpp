@@ -1,6 +1,6 @@
 #pragma once
 /// \file The schedule of `anv1 lifelong`: the worlds one population lives through, phase by phase,
-/// read from a JSON file a user writes (or the built-in default, the experiment of the README).
+/// read from a JSON file a user writes (or the built-in default, the experiment of docs/lifelong.md).
 ///
 /// File format (docs/file_formats.md has the same):
 ///   {"format": "anv1 lifelong schedule", "version": 1,

@@ -175,7 +175,7 @@ TEST(CenterTask2DofSim, PerfectControllerScoresTheMaximumFromEveryStartCellInThe
 
 TEST(CenterTask2DofSim, OracleRunConvergesFromTheLeftWithFiveActions) {
   // The middle row with all five actions (two of them never right there). The corners, which need
-  // three distinct mappings, are harder for this search: README's Results report them as measured.
+  // three distinct mappings, are harder for this search: docs/center_2dof.md reports them as measured.
   const CenterConfig c = config_2dof(StartSide::Left);
   auto model = HeadModel::load("");
   CenterTask task(c, [model] { return CenterWorker{std::make_unique<HeadWorld>(HeadWorldConfig{}, model), {}}; }, 1);

@@ -32,7 +32,7 @@ inline constexpr int kFlappyRoyalFamily = 4;
 inline constexpr double kFlappyAnv1InitScale = 30.0;
 inline constexpr double kFlappyAnv1MutationMagnitude = 3.0;
 /// Bounds of the adaptive magnitude (`--adaptive-magnitude`, off by default) on Flappy, chosen on seeds
-/// 2001-2010 only, against [0.3, 30] (README, "Adaptive mutation magnitude").
+/// 2001-2010 only, against [0.3, 30] (docs/adaptive_magnitude.md).
 inline constexpr double kFlappyMagnitudeMin = 1.0;
 inline constexpr double kFlappyMagnitudeMax = 9.0;
 
