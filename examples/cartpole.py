@@ -33,12 +33,13 @@ def episodes(genomes, net, seeds):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--max-generations", type=int, default=100)
+    ap.add_argument("--generations", "--max-generations", dest="generations", type=int, default=100,
+                    help="give up after this many generations (--max-generations: the old name)")
     a = ap.parse_args()
     shape = anv1.MlpShape([4, 16, 2], hidden="tanh", output="linear")
     net, es = anv1.Mlp(shape), anv1.Anv1Strategy(shape, a.seed, population=50)
     rng, total = np.random.default_rng(a.seed), 0
-    for g in range(a.max_generations):
+    for g in range(a.generations):
         fitness, steps = episodes(es.ask(), net, rng.integers(2**31, size=1))
         es.tell(fitness)
         check, check_steps = episodes(es.best.genome[None, :], net, rng.integers(2**31, size=10))
@@ -48,7 +49,7 @@ def main():
         if check[0] >= 475:
             print(f"solved: seed {a.seed}, generations {g + 1}, env steps {total}")
             return 0
-    print(f"not solved in {a.max_generations} generations, env steps {total}")
+    print(f"not solved in {a.generations} generations, env steps {total}")
     return 1
 
 
