@@ -94,32 +94,19 @@ nlohmann::json learning_of(const std::vector<std::vector<GenerationRecord>>& his
           {"final_best_pipes_median", quantile(last, 0.5)}};
 }
 
-}  // namespace
-
-void check_flappy_compare(const FlappyCompareOptions& o) { (void)compare_runs(o); }
-
-nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
-  const OpenedRun<FlappyCompareOptions> opened =
-      open_run(flappy_compare_table(), "flappy compare", given, {kFlappyCompareKeysAddedLater, {}});
-  const FlappyCompareOptions& o = opened.options;
-  const std::optional<RunFolder>& resumed = opened.resumed;
-  const std::vector<CompareRun> runs = compare_runs(o);
-  if (o.mpi && !mpi_lead(o.threads)) return nullptr;  // a worker rank: served rank 0, done
-  // Without MPI the runs share the threads, one run per thread. With --mpi they run one after another
-  // (one thread talks MPI), each generation spread over the ranks and each rank's --threads.
-  const int threads = resolve_threads(o.threads);
-  ThreadPool pool(o.mpi ? 1 : std::min<int>(threads, static_cast<int>(runs.size())));
-  nlohmann::json config = o;
-  config["command"] = "flappy compare";
-  config["anv1_hidden"] = paper_hidden(StrategyKind::Anv1);
-  config["batchu_hidden"] = paper_hidden(StrategyKind::Batchu);
-  const RunFolder folder = resumed ? *resumed : RunFolder::create(o.out, config);
-  const fs::path& dir = folder.dir;
-  if (o.mpi) mpi_note_run_folder(dir.string());
+// Every run's history, seed-major as `runs`, and under --mpi the evaluations each rank made.
+struct CompareHistories {
+  std::vector<std::vector<GenerationRecord>> histories;
   std::vector<long long> evaluations_per_rank;
+};
 
-  // One run per work item, each on one thread (runs are independent; results do not depend on it).
-  std::vector<std::vector<GenerationRecord>> histories(runs.size());
+// Runs (or finishes, or reads back) every run in `dir`. Without MPI the runs share the pool, one run per
+// thread; with --mpi they run one after another (one thread talks MPI), each generation spread over the
+// ranks and each rank's `threads`. Results do not depend on either.
+CompareHistories run_all(const FlappyCompareOptions& o, const std::vector<CompareRun>& runs, const fs::path& dir,
+                         ThreadPool& pool, int threads) {
+  CompareHistories out;
+  out.histories.resize(runs.size());
   std::atomic<long> finished{0};
   std::mutex progress_mutex;
   Progress progress("flappy compare", static_cast<long>(runs.size()));
@@ -128,10 +115,9 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
     const std::string algo = name_of(run.options.algo), seed = std::to_string(run.options.seed);
     std::unique_ptr<Strategy> strategy = run.settings.make_strategy();
     FlappyTask task(run.settings.game, strategy->shape());
-    nlohmann::json spec = run.options;
-    CommandTask evaluator(o.mpi, task, "flappy", spec);
+    CommandTask evaluator(o.mpi, task, "flappy", nlohmann::json(run.options));
     EvolutionConfig ec = run.settings.evolution;
-    if (o.mpi) ec.threads = threads;  // results do not depend on it
+    if (o.mpi) ec.threads = threads;
     std::unique_ptr<Task> column;
     Evolution ev(*strategy, with_magnitude_column(evaluator.task(), *strategy, column), ec);
     // Each run is a run unit of its own, so that --resume continues an interrupted comparison where
@@ -139,18 +125,22 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
     UnitHooks hooks;
     hooks.csv_each_generation = false;
     run_unit(ev, UnitFiles::named(dir, algo + "_seed" + seed), hooks);
-    histories[static_cast<std::size_t>(i)] = ev.history();
+    out.histories[static_cast<std::size_t>(i)] = ev.history();
     std::lock_guard<std::mutex> lk(progress_mutex);
     if (o.mpi) {
       const auto counts = evaluator.summary()["evaluations_per_rank"].get<std::vector<long long>>();
-      evaluations_per_rank.resize(counts.size(), 0);
-      for (std::size_t r = 0; r < counts.size(); ++r) evaluations_per_rank[r] += counts[r];
+      out.evaluations_per_rank.resize(counts.size(), 0);
+      for (std::size_t r = 0; r < counts.size(); ++r) out.evaluations_per_rank[r] += counts[r];
     }
     progress.update(++finished, algo + " seed " + seed + " done");
   });
   progress.finish();
+  return out;
+}
 
-  // Normalized score (mean fitness) per generation: median and inter-quartile band across seeds.
+// compare.png: normalized score (mean fitness) per generation, median and inter-quartile band across seeds.
+void save_compare_chart(const FlappyCompareOptions& o, const std::vector<std::vector<GenerationRecord>>& histories,
+                        const fs::path& png) {
   plot::LineChart chart;
   chart.title = "Flappy Bird: normalized score, median and 25-75% over " + std::to_string(o.seeds) + " seeds";
   chart.xlabel = "generation";
@@ -162,7 +152,7 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
     s.color = plot::palette(static_cast<int>(a));
     for (int g = 0; g < o.generations; ++g) {
       std::vector<double> v;
-      for (std::size_t i = a; i < runs.size(); i += kNumAlgos) v.push_back(histories[i][static_cast<std::size_t>(g)].mean);
+      for (std::size_t i = a; i < histories.size(); i += kNumAlgos) v.push_back(histories[i][static_cast<std::size_t>(g)].mean);
       s.x.push_back(g);
       s.y.push_back(quantile(v, 0.5));
       s.lo.push_back(quantile(v, 0.25));
@@ -170,8 +160,12 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
     }
     chart.series.push_back(s);
   }
-  plot::save(chart, (dir / "compare.png").string());
+  plot::save(chart, png.string());
+}
 
+// summary.json's results: the ratio and its statistics, per seed, and how often the runs learned.
+nlohmann::json compare_results(const FlappyCompareOptions& o, const std::vector<CompareRun>& runs,
+                               const std::vector<std::vector<GenerationRecord>>& histories) {
   nlohmann::json per_seed = nlohmann::json::array();
   std::vector<double> ratios, finals[2];
   // Context for a noisy statistic (the final generation is one game on one pipe sequence per run):
@@ -229,10 +223,7 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
        "such generation (0-based, as in the CSVs) or null; capable_at_last_generation: share of seeds whose last "
        "generation's best bird passed >= the threshold; final_best_pipes_median: median over seeds of the last "
        "generation's best pipes"}};
-  nlohmann::json mpi = nullptr;
-  if (o.mpi) mpi = {{"ranks", evaluations_per_rank.size()}, {"evaluations_per_rank", evaluations_per_rank}};
-  nlohmann::json summary = summary_header({"flappy compare", seeds, o.pop, o.mpi ? threads : pool.size(), mpi});
-  summary.update({
+  return {
       {"ratio", ratio},
       {"ratio_definition", "median over seeds of (ANv1 / baseline) normalized score (mean fitness) at the final generation"},
       {"paper_claim", "ratio >= 1.7 (the paper reports 1.7x to 7.1x)"},
@@ -256,11 +247,44 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
       {"generations", o.generations},
       {"max_frames", o.max_frames},
       {"baseline_crossover", o.baseline_crossover},
-      {"evaluation_seconds", seconds}});
+      {"evaluation_seconds", seconds}};
+}
+
+}  // namespace
+
+void check_flappy_compare(const FlappyCompareOptions& o) { (void)compare_runs(o); }
+
+nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
+  const OpenedRun<FlappyCompareOptions> opened =
+      open_run(flappy_compare_table(), "flappy compare", given, {kFlappyCompareKeysAddedLater, {}});
+  const FlappyCompareOptions& o = opened.options;
+  const std::vector<CompareRun> runs = compare_runs(o);
+  if (o.mpi && !mpi_lead(o.threads)) return nullptr;  // a worker rank: served rank 0, done
+  const int threads = resolve_threads(o.threads);
+  ThreadPool pool(o.mpi ? 1 : std::min<int>(threads, static_cast<int>(runs.size())));
+  nlohmann::json config = o;
+  config["command"] = "flappy compare";
+  config["anv1_hidden"] = paper_hidden(StrategyKind::Anv1);
+  config["batchu_hidden"] = paper_hidden(StrategyKind::Batchu);
+  const RunFolder folder = opened.resumed ? *opened.resumed : RunFolder::create(o.out, config);
+  const fs::path& dir = folder.dir;
+  if (o.mpi) mpi_note_run_folder(dir.string());
+  const CompareHistories h = run_all(o, runs, dir, pool, threads);
+  save_compare_chart(o, h.histories, dir / "compare.png");
+
+  std::vector<std::uint64_t> seeds;
+  for (int s = 0; s < o.seeds; ++s) seeds.push_back(runs[static_cast<std::size_t>(2 * s)].options.seed);
+  nlohmann::json mpi = nullptr;
+  if (o.mpi) mpi = {{"ranks", h.evaluations_per_rank.size()}, {"evaluations_per_rank", h.evaluations_per_rank}};
+  nlohmann::json summary = summary_header({"flappy compare", seeds, o.pop, o.mpi ? threads : pool.size(), mpi});
+  summary.update(compare_results(o, runs, h.histories));
   write_json(dir / "summary.json", summary);
-  std::fprintf(stderr, "ratio %.4g (claim %s); final normalized score medians ANv1 %.4g, baseline %.4g; %s\n", ratio,
-               assessed ? (ratio >= 1.7 ? "met" : "missed") : "not assessed", quantile(finals[0], 0.5),
-               quantile(finals[1], 0.5), dir.string().c_str());
+  const char* claim = !summary["claim_assessed"].get<bool>() ? "not assessed"
+                      : summary["claim_met"].get<bool>()      ? "met"
+                                                              : "missed";
+  std::fprintf(stderr, "ratio %.4g (claim %s); final normalized score medians ANv1 %.4g, baseline %.4g; %s\n",
+               summary["ratio"].get<double>(), claim, summary["anv1_final_normalized_score_median"].get<double>(),
+               summary["batchu_final_normalized_score_median"].get<double>(), dir.string().c_str());
   print_result(o.quiet, summary);
   return summary;
 }
