@@ -57,6 +57,8 @@ TEST(CenterDof, ConfigRecordsDofAndResumeRefusesAnother) {
   EXPECT_EQ(json_of(dir / "config.json")["dof"], 2);
 }
 
+// A folder written before --dof (no "dof") and before --generations (its limit as "max_generations")
+// resumes as the 1-DOF run it was, under the limit it recorded or a new one.
 TEST(CenterDof, AFolderFromBeforeDofResumesAsOneDof) {
   Scratch s;
   const fs::path dir = s.path / "old";
@@ -65,11 +67,21 @@ TEST(CenterDof, AFolderFromBeforeDofResumesAsOneDof) {
   nlohmann::json c = json_of(dir / "config.json");
   ASSERT_EQ(c["dof"], 1);
   c.erase("dof");
+  c["max_generations"] = c["generations"];
+  c.erase("generations");
   atomic_write_file(dir / "config.json", c.dump(2));
   expect_one_line_error(run_cli("center --resume '" + dir.string() + "' --dof 2"), 2, "--dof 2 conflicts with the run");
+  expect_one_line_error(run_cli("center --resume '" + dir.string() + "' --pop 5"), 2, "--pop 5 conflicts with the run");
+  const CliResult same = run_cli("center --resume '" + dir.string() + "' --quiet");
+  ASSERT_EQ(same.code, 0) << same.err;
+  EXPECT_EQ(json_of(dir / "summary.json")["generations"], 1);  // the recorded limit, read back
   const CliResult r = run_cli("center --resume '" + dir.string() + "' --generations 2");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(json_of(dir / "config.json")["dof"], 1);
+  const nlohmann::json config = json_of(dir / "config.json");
+  EXPECT_EQ(config["dof"], 1);
+  EXPECT_EQ(config["generations"], 2);
+  EXPECT_FALSE(config.contains("max_generations"));
+  EXPECT_EQ(json_of(dir / "summary.json")["generations"], 2);
   EXPECT_EQ(json_of(dir / "summary.json")["closing_check"].size(), 3u);
 }
 
