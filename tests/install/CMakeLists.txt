@@ -20,7 +20,8 @@ function(anv1_consumer_test name folder)
   add_test(NAME ${name}
     COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/${folder}
             -DCBUILD=${PROJECT_BINARY_DIR}/test-${build} -DPREFIX=${ANV1_TEST_PREFIX}
-            -DGENERATOR=${CMAKE_GENERATOR} -DHIDE_PACKAGES=${hide} -P ${CMAKE_CURRENT_SOURCE_DIR}/consume.cmake)
+            -DGENERATOR=${CMAKE_GENERATOR} -DHIDE_PACKAGES=${hide} -DSANITIZE=${ANV1_SANITIZE}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/consume.cmake)
   set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED anv1_installed LABELS "${labels}" TIMEOUT 300)
 endfunction()
 
