@@ -42,10 +42,6 @@ std::string with_requirement(const std::string& help, const std::string& require
   return requirement.empty() ? help : help + "; must be " + requirement;
 }
 
-void add_seed(CLI::App& app, std::uint64_t& seed) {
-  add_u64_option(app, "--seed", seed, "Random seed; the same seed gives the same run");
-}
-
 CLI::Option* add_u64_option(CLI::App& app, const std::string& flag, std::uint64_t& value, const std::string& help) {
   // CLI11 reads "-5" as 2^64-5 and clamps 2^64 and above to 2^64-1: two runs the user told apart would
   // be the same run. So the text is checked before CLI11 converts it.
@@ -133,11 +129,6 @@ CLI::Option* add_threads(CLI::App& app, int& threads, const std::string& require
   return app.add_option("--threads", threads,
                         with_requirement("Worker threads (0 = all cores); results do not depend on it", cap.empty() ? "" : "0 or " + cap))
       ->capture_default_str();
-}
-
-void add_out(CLI::App& app, std::string& out, bool required, const std::string& what) {
-  auto* o = app.add_option("--out", out, what);
-  if (required) o->required();
 }
 
 std::set<std::string> given_flags(const CLI::App& app) {

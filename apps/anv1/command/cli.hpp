@@ -48,8 +48,6 @@ std::string requirement_of(const FlagNames& flags, const std::string& flag, cons
 /// `help` followed by "; must be <requirement>" (nothing when the requirement is empty).
 std::string with_requirement(const std::string& help, const std::string& requirement);
 
-/// Adds --seed S.
-void add_seed(CLI::App& app, std::uint64_t& seed);
 /// Adds option `flag` bound to the unsigned 64-bit `value`. Only decimal digits in 0..2^64-1 are taken:
 /// "-5" (which CLI11 would wrap to 2^64-5) and values >= 2^64 (which it would clamp to 2^64-1) are a
 /// ConfigError, "--seed must be a whole number in 0..18446744073709551615, got '-5'" (exit 2).
@@ -63,8 +61,6 @@ std::string parse_error_message(const CLI::App& root, const CLI::ParseError& e, 
 /// ("0 or in 1..1024"): `requirement` (what requirement_of finds for --threads), by default the
 /// ThreadPool's, which the evolution commands run on.
 CLI::Option* add_threads(CLI::App& app, int& threads, const std::string& requirement = "");
-/// Adds --out DIR (required when `required`).
-void add_out(CLI::App& app, std::string& out, bool required, const std::string& what = "output folder");
 
 /// The flags given on the command line (CLI11 counted them), by their long name ("--pop").
 std::set<std::string> given_flags(const CLI::App& app);
