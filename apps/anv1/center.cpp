@@ -138,7 +138,7 @@ const OptionTable<CenterOptions>& center_table() {
                  "Degrees of freedom: 1 HeadYaw (the paper, 10 -> hidden -> 3), 2 HeadYaw and HeadPitch "
                  "(10 -> hidden -> 5: left, no movement, right, up, down)")
            .field("CenterConfig.dof"),
-       head_option<O>("--seed"), head_option<O>("--pop"),
+       head_option<O>("--algo"), head_option<O>("--seed"), head_option<O>("--pop"),
        head_option<O>("--hidden", "Control net hidden units (10 -> hidden -> 3, or 5 with --dof 2)").field("CenterConfig.hidden"),
        option<O>("--episodes", "episodes", &O::episodes, "Perceive-act steps per individual").field("CenterConfig.episodes"),
        head_option<O>("--generations"),
@@ -160,7 +160,7 @@ const OptionTable<CenterOptions>& center_table() {
        option<O>("--magnitude-max", "magnitude_max", &O::magnitude_max, "With --adaptive-magnitude: highest magnitude")
            .field("Anv1Config.magnitude.max")
            .probe([](O& x) { x.adaptive_magnitude = true, x.magnitude_max = 1e9; }),
-       head_option<O>("--threads"),
+       head_option<O>("--anv2-without"), head_option<O>("--anv2-elite"), head_option<O>("--threads"),
        head_option<O>("--out", "Run folder (config.json, generations.csv, champion, summary.json, PNG)"),
        head_option<O>("--resume", "Continue the run in this folder from its checkpoint"),
        head_option<O>("--auth-user"), head_option<O>("--auth-token"), head_option<O>("--quiet"), head_option<O>("--mpi")},
@@ -191,7 +191,8 @@ nlohmann::json run_center(const CenterOptions& given) {
   // constant magnitude; one from before --generations records max_generations.
   const OpenedRun<CenterOptions> opened =
       open_run(center_table(), "center", given,
-               {{"dof", "adaptive_magnitude", "magnitude_min", "magnitude_max"}, {{"max_generations", "generations"}}});
+               {{"dof", "adaptive_magnitude", "magnitude_min", "magnitude_max", "algo", "anv2_without", "anv2_elite"},
+                {{"max_generations", "generations"}}, {}});
   const CenterOptions& o = opened.options;
   check_center(o);
   if (o.mpi && !mpi_lead(o.threads)) return nullptr;  // a worker rank: served rank 0, done
@@ -209,17 +210,19 @@ nlohmann::json run_center(const CenterOptions& given) {
   nlohmann::json config = o;
   config["command"] = "center";
   const RunFolder folder = opened.resumed ? *opened.resumed : RunFolder::create(o.out, config);
-  Anv1Strategy strategy(strategy_config(o), tc.shape(), o.seed);
+  // The probes ANv2 compares behaviours on: the one-hot of each cell, LocNet when it is sure.
+  const std::unique_ptr<Strategy> strategy = make_head_strategy(o, strategy_config(o), tc.shape(), one_hot_probes(kNumCells), o.seed);
   CommandTask evaluator(o.mpi, task, "center", nlohmann::json(o));
   if (o.mpi) mpi_note_run_folder(folder.dir.string());
   std::unique_ptr<Task> column;
-  Evolution ev(strategy, with_magnitude_column(evaluator.task(), strategy, column), ec);
+  Evolution ev(*strategy, with_magnitude_column(evaluator.task(), *strategy, column), ec);
 
   RunReport report;
   report.mpi_summary = [&] { return evaluator.summary(); };
   report.title = "center (" + name_of(o.start) + " start, " + (o.dof == 2 ? "2-DOF, " : "") + name_of(o.perception) + ")";
   report.fitness_label = "reward (max " + std::to_string(static_cast<int>(tc.max_fitness())) + ")";
   report.extend_summary = [&](nlohmann::json& s) {
+    s["algo"] = o.algo;
     s["start"] = o.start;  // by name, as in config.json
     s["dof"] = o.dof;
     s["perception"] = o.perception;

@@ -14,7 +14,8 @@ namespace anv1::cli {
 const OptionTable<FlappyTrainOptions>& flappy_train_table() {
   using O = FlappyTrainOptions;
   static const OptionTable<O> table(
-      {option<O>("--algo", "algo", &O::algo, "anv1 or batchu (the Batchu 2017 baseline)"),
+      {option<O>("--algo", "algo", &O::algo,
+                 "anv1 (the paper's), anv2 (keeps searching; docs/anv2.md) or batchu (the Batchu 2017 baseline)"),
        option<O>("--pop", "pop", &O::pop, "Population size").field("Anv1Config.population").field("BatchuConfig.population"),
        option<O>("--hidden", "hidden", &O::hidden, "Hidden neurons (default or 0: the paper's, 50 for anv1, 7 for batchu)")
            .field("MlpShape.sizes[1]"),
@@ -39,6 +40,8 @@ const OptionTable<FlappyTrainOptions>& flappy_train_table() {
            .field("Anv1Config.magnitude.min"),
        option<O>("--magnitude-max", "magnitude_max", &O::magnitude_max, "anv1 with --adaptive-magnitude: highest magnitude")
            .field("Anv1Config.magnitude.max"),
+       anv2_option<O>("--anv2-without", [](O& o) { o.algo = StrategyKind::Anv2; }),
+       anv2_option<O>("--anv2-elite", [](O& o) { o.algo = StrategyKind::Anv2; }),
        option<O>("--crossover", "crossover", &O::crossover,
                  "batchu: aliased (the original code as written, the baseline the paper ran: child 2 = a copy of "
                  "parent 2) or intended (swap W0 both ways)"),
@@ -74,7 +77,10 @@ const OptionTable<FlappyPlayOptions>& flappy_play_table() {
 const OptionTable<FlappyCompareOptions>& flappy_compare_table() {
   using O = FlappyCompareOptions;
   static const OptionTable<O> table(
-      {option<O>("--seeds", "seeds", &O::seeds, "Seeds (runs per algorithm)"),
+      {option<O>("--algo", "algo", &O::algo,
+                 "The ANv side: anv1 (the paper's) or anv2 (keeps searching; docs/anv2.md), on the --anv1-* "
+                 "settings"),
+       option<O>("--seeds", "seeds", &O::seeds, "Seeds (runs per algorithm)"),
        option<O>("--first-seed", "first_seed", &O::first_seed, "Seeds are first-seed, first-seed + 1, ..."),
        option<O>("--generations", "generations", &O::generations, "Generations per run")
            .field("EvolutionConfig.max_generations"),
@@ -97,6 +103,8 @@ const OptionTable<FlappyCompareOptions>& flappy_compare_table() {
        option<O>("--anv1-magnitude-max", "anv1_magnitude_max", &O::anv1_magnitude_max,
                  "ANv1 with --anv1-adaptive-magnitude: highest magnitude")
            .field("Anv1Config.magnitude.max"),
+       anv2_option<O>("--anv2-without", [](O& o) { o.algo = AnvKind::Anv2; }),
+       anv2_option<O>("--anv2-elite", [](O& o) { o.algo = AnvKind::Anv2; }),
        option<O>("--baseline-crossover", "baseline_crossover", &O::baseline_crossover,
                  "Baseline crossover: aliased (the original code as written: child 2 = a copy of parent 2; the "
                  "baseline the paper ran) or intended (swap W0 both ways)"),

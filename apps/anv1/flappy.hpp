@@ -9,13 +9,14 @@
 #include "anv1/env/flappy_game.hpp"
 #include "anv1/evolve/operators.hpp"
 #include "anv1/tasks/flappy_presets.hpp"
+#include "anv2_options.hpp"
 #include "enums.hpp"
 #include "option_table.hpp"
 
 namespace anv1::cli {
 
 /// `anv1 flappy train`: one evolution run into a run folder.
-struct FlappyTrainOptions {
+struct FlappyTrainOptions : Anv2Settings {
   StrategyKind algo = StrategyKind::Anv1;
   int pop = 50;
   int hidden = 0;             ///< 0 = the paper's: 50 for anv1, 7 for batchu
@@ -50,7 +51,7 @@ void from_json(const nlohmann::json& j, FlappyTrainOptions& o);
 /// config.json keys added after the first release: a run folder written before lacks them and resumes
 /// with their defaults (which are what that build ran).
 inline const std::set<std::string> kFlappyTrainKeysAddedLater = {"adaptive_magnitude", "magnitude_min",
-                                                                  "magnitude_max"};
+                                                                  "magnitude_max", "anv2_without", "anv2_elite"};
 /// Runs (or resumes) a training run; returns summary.json's content. Bad input: ConfigError (a value out of
 /// range, naming the library field) or UsageError, before any write.
 nlohmann::json run_flappy_train(const FlappyTrainOptions& o);
@@ -82,7 +83,9 @@ FlappyConfig check_flappy_play(const FlappyPlayOptions& o);
 nlohmann::json run_flappy_play(const FlappyPlayOptions& o);
 
 /// `anv1 flappy compare`: ANv1 (3-50-1) and the baseline (3-7-1) over seeds first_seed, first_seed+1, ...
-struct FlappyCompareOptions {
+/// With --algo anv2 the ANv side is ANv2 on the same settings (its summary keys are named anv2_...).
+struct FlappyCompareOptions : Anv2Settings {
+  AnvKind algo = AnvKind::Anv1;  ///< the ANv side
   int seeds = 10;
   std::uint64_t first_seed = 1;
   int generations = 75;
@@ -110,7 +113,8 @@ void to_json(nlohmann::json& j, const FlappyCompareOptions& o);
 void from_json(const nlohmann::json& j, FlappyCompareOptions& o);
 /// As kFlappyTrainKeysAddedLater, for a comparison's config.json.
 inline const std::set<std::string> kFlappyCompareKeysAddedLater = {"anv1_adaptive_magnitude", "anv1_magnitude_min",
-                                                                    "anv1_magnitude_max"};
+                                                                    "anv1_magnitude_max", "algo", "anv2_without",
+                                                                    "anv2_elite"};
 /// The smallest comparison whose summary judges the paper's claim (ratio >= 1.7): the paper's population
 /// and generations over at least 10 seeds. Below it summary.json's claim_met is null ("not assessed").
 inline constexpr int kClaimMinSeeds = 10;

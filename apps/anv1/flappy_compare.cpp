@@ -29,10 +29,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr StrategyKind kAlgos[] = {StrategyKind::Anv1, StrategyKind::Batchu};
-constexpr std::size_t kNumAlgos = std::size(kAlgos);
+constexpr std::size_t kNumAlgos = 2;  // the ANv side, then the baseline
 
-// One training run per (seed, algorithm), seed-major: runs[2 s] is ANv1, runs[2 s + 1] the baseline.
+// The ANv side's strategy (--algo), and its name: the prefix of its summary keys, files and labels.
+StrategyKind anv_side(const FlappyCompareOptions& o) {
+  return o.algo == AnvKind::Anv2 ? StrategyKind::Anv2 : StrategyKind::Anv1;
+}
+
+// One training run per (seed, algorithm), seed-major: runs[2 s] is the ANv side, runs[2 s + 1] the baseline.
 struct CompareRun {
   FlappyTrainOptions options;
   FlappyRun settings;
@@ -43,9 +47,11 @@ std::vector<CompareRun> compare_runs(const FlappyCompareOptions& o) {
   require_in("--seeds", o.seeds, 1, kFlappyMaxSeeds);  // only the CLI has a number of seeds
   std::vector<CompareRun> runs;
   for (int s = 0; s < o.seeds; ++s)
-    for (StrategyKind a : kAlgos) {
+    for (StrategyKind a : {anv_side(o), StrategyKind::Batchu}) {
       FlappyTrainOptions t;
       t.algo = a;
+      t.anv2_without = o.anv2_without;
+      t.anv2_elite = o.anv2_elite;
       t.pop = o.pop;
       t.hidden = paper_hidden(a);
       t.generations = o.generations;
@@ -148,7 +154,7 @@ void save_compare_chart(const FlappyCompareOptions& o, const std::vector<std::ve
   chart.log_y = true;
   for (std::size_t a = 0; a < kNumAlgos; ++a) {
     plot::Series s;
-    s.label = kAlgos[a] == StrategyKind::Anv1 ? "ANv1 3-50-1" : "Batchu 3-7-1";
+    s.label = a == 0 ? (o.algo == AnvKind::Anv2 ? "ANv2 3-50-1" : "ANv1 3-50-1") : "Batchu 3-7-1";
     s.color = plot::palette(static_cast<int>(a));
     for (int g = 0; g < o.generations; ++g) {
       std::vector<double> v;
@@ -171,6 +177,8 @@ nlohmann::json compare_results(const FlappyCompareOptions& o, const std::vector<
   // Context for a noisy statistic (the final generation is one game on one pipe sequence per run):
   // the ratio of each seed's normalized scores averaged over all generations.
   std::vector<double> ratios_all_generations;
+  const std::string ours = name_of(o.algo);  // "anv1" or "anv2": the ANv side's keys
+  const std::string ours_title = o.algo == AnvKind::Anv2 ? "ANv2" : "ANv1";
   const auto last = static_cast<std::size_t>(o.generations - 1);
   for (int s = 0; s < o.seeds; ++s) {
     const auto& h_anv1 = histories[static_cast<std::size_t>(2 * s)];
@@ -185,12 +193,12 @@ nlohmann::json compare_results(const FlappyCompareOptions& o, const std::vector<
     for (const auto& r2 : h_base) mean_b += r2.mean / static_cast<double>(h_base.size());
     ratios_all_generations.push_back(mean_a / mean_b);
     per_seed.push_back({{"seed", runs[static_cast<std::size_t>(2 * s)].options.seed},
-                        {"anv1_final_normalized_score", fa},
+                        {ours + "_final_normalized_score", fa},
                         {"batchu_final_normalized_score", fb},
                         {"ratio", r},
-                        {"anv1_final_best_pipes", metric(h_anv1[last], "best_pipes")},
+                        {ours + "_final_best_pipes", metric(h_anv1[last], "best_pipes")},
                         {"batchu_final_best_pipes", metric(h_base[last], "best_pipes")},
-                        {"anv1_mean_over_generations", mean_a},
+                        {ours + "_mean_over_generations", mean_a},
                         {"batchu_mean_over_generations", mean_b}});
   }
   double seconds = 0;
@@ -213,7 +221,7 @@ nlohmann::json compare_results(const FlappyCompareOptions& o, const std::vector<
   std::vector<std::uint64_t> seeds;
   for (int s = 0; s < o.seeds; ++s) seeds.push_back(runs[static_cast<std::size_t>(2 * s)].options.seed);
   const nlohmann::json learning = {
-      {"anv1", learning_of(histories, 0)},
+      {ours, learning_of(histories, 0)},
       {"batchu", learning_of(histories, 1)},
       {"seeds", seeds},
       {"definition",
@@ -225,7 +233,8 @@ nlohmann::json compare_results(const FlappyCompareOptions& o, const std::vector<
        "generation's best pipes"}};
   return {
       {"ratio", ratio},
-      {"ratio_definition", "median over seeds of (ANv1 / baseline) normalized score (mean fitness) at the final generation"},
+      {"ratio_definition",
+       "median over seeds of (" + ours_title + " / baseline) normalized score (mean fitness) at the final generation"},
       {"paper_claim", "ratio >= 1.7 (the paper reports 1.7x to 7.1x)"},
       {"claim_met", claim_met},
       {"claim_assessed", assessed},
@@ -234,13 +243,13 @@ nlohmann::json compare_results(const FlappyCompareOptions& o, const std::vector<
       {"ratio_max", *std::max_element(ratios.begin(), ratios.end())},
       {"ratio_over_all_generations", quantile(ratios_all_generations, 0.5)},
       {"ratio_over_all_generations_definition",
-       "median over seeds of (ANv1 / baseline) normalized score averaged over all generations"},
-      {"fraction_of_seeds_anv1_ahead", seeds_anv1_ahead},
+       "median over seeds of (" + ours_title + " / baseline) normalized score averaged over all generations"},
+      {"fraction_of_seeds_" + ours + "_ahead", seeds_anv1_ahead},
       {"ratio_bootstrap_5_95", {boot.first, boot.second}},
       {"ratio_bootstrap_definition",
        "5th and 95th percentiles of the median ratio over 10000 resamples (with replacement) of the per-seed "
        "ratios: how far the statistic could move with another draw of as many seeds"},
-      {"anv1_final_normalized_score_median", quantile(finals[0], 0.5)},
+      {ours + "_final_normalized_score_median", quantile(finals[0], 0.5)},
       {"batchu_final_normalized_score_median", quantile(finals[1], 0.5)},
       {"per_seed", per_seed},
       {"learning", learning},
@@ -256,7 +265,7 @@ void check_flappy_compare(const FlappyCompareOptions& o) { (void)compare_runs(o)
 
 nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
   const OpenedRun<FlappyCompareOptions> opened =
-      open_run(flappy_compare_table(), "flappy compare", given, {kFlappyCompareKeysAddedLater, {}});
+      open_run(flappy_compare_table(), "flappy compare", given, {kFlappyCompareKeysAddedLater, {}, {}});
   const FlappyCompareOptions& o = opened.options;
   const std::vector<CompareRun> runs = compare_runs(o);
   if (o.mpi && !mpi_lead(o.threads)) return nullptr;  // a worker rank: served rank 0, done
@@ -264,7 +273,7 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
   ThreadPool pool(o.mpi ? 1 : std::min<int>(threads, static_cast<int>(runs.size())));
   nlohmann::json config = o;
   config["command"] = "flappy compare";
-  config["anv1_hidden"] = paper_hidden(StrategyKind::Anv1);
+  config["anv1_hidden"] = paper_hidden(anv_side(o));
   config["batchu_hidden"] = paper_hidden(StrategyKind::Batchu);
   const RunFolder folder = opened.resumed ? *opened.resumed : RunFolder::create(o.out, config);
   const fs::path& dir = folder.dir;
@@ -282,8 +291,9 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
   const char* claim = !summary["claim_assessed"].get<bool>() ? "not assessed"
                       : summary["claim_met"].get<bool>()      ? "met"
                                                               : "missed";
-  std::fprintf(stderr, "ratio %.4g (claim %s); final normalized score medians ANv1 %.4g, baseline %.4g; %s\n",
-               summary["ratio"].get<double>(), claim, summary["anv1_final_normalized_score_median"].get<double>(),
+  std::fprintf(stderr, "ratio %.4g (claim %s); final normalized score medians %s %.4g, baseline %.4g; %s\n",
+               summary["ratio"].get<double>(), claim, o.algo == AnvKind::Anv2 ? "ANv2" : "ANv1",
+               summary[name_of(o.algo) + "_final_normalized_score_median"].get<double>(),
                summary["batchu_final_normalized_score_median"].get<double>(), dir.string().c_str());
   print_result(o.quiet, summary);
   return summary;

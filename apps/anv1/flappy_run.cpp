@@ -8,7 +8,7 @@
 
 namespace anv1::cli {
 
-int paper_hidden(StrategyKind algo) { return algo == StrategyKind::Anv1 ? kFlappyAnv1Hidden : kFlappyBatchuHidden; }
+int paper_hidden(StrategyKind algo) { return algo == StrategyKind::Batchu ? kFlappyBatchuHidden : kFlappyAnv1Hidden; }
 
 FlappyConfig flappy_game_config(int max_frames) {
   FlappyConfig c;
@@ -53,6 +53,7 @@ FlappyRun flappy_run(const FlappyTrainOptions& o, int threads) {
   r.anv1 = flappy_anv1_config(o.pop, o.mutation_magnitude, o.init_scale, o.resistance_floor,
                               flappy_magnitude_config(o.adaptive_magnitude, o.magnitude_min, o.magnitude_max));
   r.batchu = flappy_batchu_config(o.pop, o.crossover);
+  if (o.algo == StrategyKind::Anv2) r.anv2 = anv2_config(r.anv1, o, flappy_probes(r.shape));
 
   r.evolution.seed = o.seed;
   r.evolution.threads = threads;
@@ -64,6 +65,7 @@ FlappyRun flappy_run(const FlappyTrainOptions& o, int threads) {
 
 std::unique_ptr<Strategy> FlappyRun::make_strategy() const {
   if (algo == StrategyKind::Anv1) return std::make_unique<Anv1Strategy>(anv1, shape, seed);
+  if (algo == StrategyKind::Anv2) return std::make_unique<Anv2Strategy>(anv2, shape, seed);
   return std::make_unique<BatchuStrategy>(batchu, shape, seed);
 }
 

@@ -7,6 +7,7 @@
 
 #include "anv1/env/flappy_game.hpp"
 #include "anv1/evolve/anv1_strategy.hpp"
+#include "anv1/evolve/anv2_strategy.hpp"
 #include "anv1/evolve/batchu_strategy.hpp"
 #include "anv1/evolve/loop.hpp"
 #include "anv1/evolve/mlp.hpp"
@@ -27,6 +28,7 @@ struct FlappyRun {
   FlappyConfig game;
   MlpShape shape;
   Anv1Config anv1;      ///< validated whatever the algorithm: config.json records these settings
+  Anv2Config anv2;      ///< ANv2 on `anv1`'s settings; validated when the algorithm is anv2
   BatchuConfig batchu;
   EvolutionConfig evolution;
 

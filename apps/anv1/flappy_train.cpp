@@ -43,7 +43,7 @@ nlohmann::json config_json(const FlappyTrainOptions& o, const FlappyRun& run) {
 
 nlohmann::json run_flappy_train(const FlappyTrainOptions& given) {
   const OpenedRun<FlappyTrainOptions> opened =
-      open_run(flappy_train_table(), "flappy train", given, {kFlappyTrainKeysAddedLater, {}});
+      open_run(flappy_train_table(), "flappy train", given, {kFlappyTrainKeysAddedLater, {}, {}});
   FlappyTrainOptions o = opened.options;
   const std::optional<RunFolder>& resumed = opened.resumed;
   if (!given.init_state.empty() && resumed)

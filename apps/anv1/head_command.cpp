@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "anv1/core/angles.hpp"
+#include "anv1/core/cell.hpp"
 #include "anv1/core/validate.hpp"
 #include "anv1/nao/errors.hpp"
 #include "cli.hpp"
@@ -32,6 +33,7 @@ void check_head_values(const HeadOptions& o) {
           "in (0, " + format_number(kHeadMaxIncrementDeg) + "] degrees", format_number(o.increment_deg));
   if (o.mpi && !is_sim(o))
     throw UsageError("--mpi with --robot " + o.robot + ": one robot cannot be shared by ranks; run it without --mpi");
+  if (o.algo == AnvKind::Anv2) (void)anv2_config(head_strategy(o.pop), o, one_hot_probes(kNumCells));
 }
 
 Anv1Config head_strategy(int pop) {
@@ -39,6 +41,12 @@ Anv1Config head_strategy(int pop) {
   c.population = pop;
   c.royal_family = std::min(4, std::max(pop, 1) - 1);  // max: no overflow for a bad --pop, which validate refuses
   return c;
+}
+
+std::unique_ptr<Strategy> make_head_strategy(const HeadOptions& o, const Anv1Config& base, const MlpShape& shape,
+                                             const Eigen::MatrixXf& probes, std::uint64_t seed) {
+  if (o.algo == AnvKind::Anv1) return std::make_unique<Anv1Strategy>(base, shape, seed);
+  return std::make_unique<Anv2Strategy>(anv2_config(base, o, probes), shape, seed);
 }
 
 int head_threads(const HeadOptions& o) {

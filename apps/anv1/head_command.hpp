@@ -17,10 +17,12 @@
 
 #include "anv1/env/head_world.hpp"
 #include "anv1/evolve/anv1_strategy.hpp"
+#include "anv1/evolve/anv2_strategy.hpp"
 #include "anv1/evolve/loop.hpp"
 #include "anv1/nao/errors.hpp"
 #include "anv1/nao/nao_head.hpp"
 #include "anv1/nao/scoped_interrupt.hpp"
+#include "anv2_options.hpp"
 #include "enums.hpp"
 #include "option_table.hpp"
 #include "run_folder.hpp"
@@ -32,8 +34,9 @@ namespace anv1::cli {
 inline constexpr double kHeadMaxIncrementDeg = 45.0;
 
 /// The options every head command has (a command's struct derives from it and sets its defaults).
-struct HeadOptions {
+struct HeadOptions : Anv2Settings {
   std::string robot = "sim";       ///< "sim" or tcp://host:port (a NAO, or `anv1 nao sim`)
+  AnvKind algo = AnvKind::Anv1;    ///< --algo; a command past the paper sets its own default
   std::uint64_t seed = 1;
   int pop = 15;
   int hidden = 10;
@@ -93,6 +96,11 @@ OptionSpec<O> head_option(const std::string& flag, const std::string& help = "")
   if (flag == "--resume") return option<O>(flag, "", &HeadOptions::resume, help);
   if (flag == "--quiet") return quiet_option<O>(&HeadOptions::quiet);
   if (flag == "--mpi") return mpi_option<O>(&HeadOptions::mpi);
+  if (flag == "--algo")
+    return option<O>(flag, "algo", &HeadOptions::algo,
+                     help.empty() ? "anv1 (the paper's) or anv2 (keeps searching; docs/anv2.md)" : help);
+  if (flag == "--anv2-without" || flag == "--anv2-elite")
+    return anv2_option<O>(flag, [](O& o) { o.algo = AnvKind::Anv2; });
   if (flag == "--auth-user")
     return option<O>(flag, "", &HeadOptions::auth_user,
                      "auth_user for --robot tcp://... (NAOqi 2.9 / Pepper, `anv1 nao sim --auth-user`)")
@@ -109,13 +117,18 @@ inline bool is_sim(const HeadOptions& o) { return o.robot == "sim"; }
 /// The checks of the values only the CLI has, in the library's words: --pop (Anv1Config.population)
 /// first, then --robot's form, --converge-count
 /// in 1..pop, --increment in (0, kHeadMaxIncrementDeg] degrees, --mpi with a robot (refused: one robot
-/// cannot be shared by ranks).
+/// cannot be shared by ranks), and with --algo anv2 the ANv2 flags.
 void check_head_values(const HeadOptions& o);
 
 /// ANv1's settings shared by the head commands at population `pop`: a Royal Family of 4 (the paper's, at
 /// population 15), fewer when the population is smaller. Not validated: the caller adds its own
 /// settings, then validates.
 Anv1Config head_strategy(int pop);
+
+/// The strategy --algo names, on ANv1's settings `base` (validated by the caller): Anv1Strategy, or
+/// Anv2Strategy with the ANv2 flags, comparing behaviours on `probes` (inputs x P); seeded with `seed`.
+std::unique_ptr<Strategy> make_head_strategy(const HeadOptions& o, const Anv1Config& base, const MlpShape& shape,
+                                             const Eigen::MatrixXf& probes, std::uint64_t seed);
 
 /// Evaluation threads: on the simulated head min(--threads, pop) (more would only cost a MuJoCo world
 /// and a LocNet each), after checking --threads as given; one robot evaluates one individual at a time.

@@ -106,7 +106,7 @@ const OptionTable<LifelongOptions>& lifelong_table() {
                  "written to DIR/schedule.json either way"),
        option<O>("--seeds", "seeds", &O::seeds, "Runs, one per seed"),
        option<O>("--first-seed", "first_seed", &O::first_seed, "Seed of the first run (the others follow it)"),
-       head_option<O>("--pop"),
+       head_option<O>("--algo"), head_option<O>("--pop"),
        head_option<O>("--hidden", "Control net hidden units (10 -> hidden -> 3)").field("CenterConfig.hidden"),
        option<O>("--episodes", "episodes", &O::episodes, "Perceive-act steps from each of a phase's starts")
            .field("CenterConfig.episodes"),
@@ -114,7 +114,7 @@ const OptionTable<LifelongOptions>& lifelong_table() {
        head_option<O>("--increment", "HeadYaw change per move, degrees"),
        head_option<O>("--perception"), head_option<O>("--model"), head_option<O>("--image-size"),
        negative_flag<O>("--no-scratch", "scratch", &O::scratch, "Skip the from-scratch runs (the carried population only)"),
-       head_option<O>("--threads"),
+       head_option<O>("--anv2-without"), head_option<O>("--anv2-elite"), head_option<O>("--threads"),
        head_option<O>("--out", "Run folder (config.json, schedule.json, per-unit CSVs and checkpoints, summary.json, "
                                "report.md, lifelong_fitness.png)"),
        head_option<O>("--resume", "Continue the run in this folder from its checkpoints"), head_option<O>("--quiet")},
@@ -126,7 +126,7 @@ void to_json(json& j, const LifelongOptions& o) { lifelong_table().write(j, o); 
 void from_json(const json& j, LifelongOptions& o) { lifelong_table().read(j, o); }
 
 json run_lifelong(const LifelongOptions& given) {
-  const OpenedRun<LifelongOptions> opened = open_run(lifelong_table(), "lifelong", given);
+  const OpenedRun<LifelongOptions> opened = open_run(lifelong_table(), "lifelong", given, {{"anv2_without", "anv2_elite"}, {}, {{"algo", "anv1"}}});
   const LifelongOptions& o = opened.options;
   const std::optional<RunFolder>& resumed = opened.resumed;
   check_lifelong(o);
@@ -182,7 +182,8 @@ json run_lifelong(const LifelongOptions& given) {
   Progress progress("lifelong", units_per_seed * o.seeds);
   long done = 0;
   for (std::uint64_t seed : seeds) {
-    Anv1Strategy carried(ac, shape, seed);
+    const std::unique_ptr<Strategy> carried_strategy = make_head_strategy(o, ac, shape, one_hot_probes(kNumCells), seed);
+    Strategy& carried = *carried_strategy;
     fs::path previous;
     for (std::size_t k = 0; k < phases.size(); ++k) {
       const int cap = phases[k].max_generations;
@@ -203,21 +204,24 @@ json run_lifelong(const LifelongOptions& given) {
                        outcome[k].carried_perception.back());
         continue;
       }
-      Anv1Strategy fresh(ac, shape, seed);
+      const std::unique_ptr<Strategy> fresh = make_head_strategy(o, ac, shape, one_hot_probes(kNumCells), seed);
       const UnitFiles scratch_unit = UnitFiles::named(dir, unit_stem(seed, k, true, phases[k].name));
       seconds += evaluation_seconds(
-          run_phase(fresh, *tasks[k], scratch_unit, seed, cap, o.converge_count, threads, outcome[k], true));
+          run_phase(*fresh, *tasks[k], scratch_unit, seed, cap, o.converge_count, threads, outcome[k], true));
       progress.update(++done, unit_status(seed, phases[k], true, outcome[k]));
     }
   }
   progress.finish();
 
   json summary = summary_header({"lifelong", seeds, o.pop, threads, nullptr});
-  summary.update({{"network", shape.describe()},
+  summary.update({{"algo", o.algo},
+                  {"anv2_without", o.anv2_without},
+                  {"anv2_elite", o.anv2_elite},
+                  {"network", shape.describe()},
                   {"max_fitness_per_start", o.episodes * kFullStepReward},
                   {"perception", o.perception},
                   {"judge", "effect"},
-                  {"phases", phase_entries(phases, outcome, o.scratch)},
+                  {"phases", phase_entries(phases, outcome, o.scratch, static_cast<long long>(o.pop) * o.episodes)},
                   {"medians_count_unconverged_at_cap", true},
                   {"evaluation_seconds", seconds}});
   if (!locnet.card.empty()) summary["model"] = locnet.card;

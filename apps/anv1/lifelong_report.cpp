@@ -131,21 +131,26 @@ void PhaseOutcome::add(bool scratch_run, int generations, bool converged, int ca
   (scratch_run ? scratch_perception : carried_perception).push_back(perception);
 }
 
-json phase_entries(const std::vector<LifelongPhase>& phases, const std::vector<PhaseOutcome>& outcome, bool scratch) {
+json phase_entries(const std::vector<LifelongPhase>& phases, const std::vector<PhaseOutcome>& outcome, bool scratch,
+                   long long steps_per_start) {
   json list = json::array();
   for (std::size_t k = 0; k < phases.size(); ++k) {
     const PhaseOutcome& p = outcome[k];
     json e = schedule_json({phases[k]})["phases"][0];
+    const double steps = static_cast<double>(steps_per_start) * static_cast<double>(phases[k].starts.size());
+    e["perceive_act_steps_per_generation"] = steps;
     e["generations_to_recover"] = optional_list(p.carried);
     e["converged"] = converged_list(p.carried);
     e["converged_count"] = count_converged(p.carried);
     e["median_generations_to_recover"] = median_of(p.carried_used);
+    e["median_steps_to_recover"] = median_of(p.carried_used) * steps;
     e["perception_accuracy"] = mean_or_null(p.carried_perception);
     if (scratch) {
       e["scratch_generations"] = optional_list(p.scratch);
       e["scratch_converged"] = converged_list(p.scratch);
       e["scratch_converged_count"] = count_converged(p.scratch);
       e["median_scratch_generations"] = median_of(p.scratch_used);
+      e["median_scratch_steps"] = median_of(p.scratch_used) * steps;
       e["scratch_perception_accuracy"] = mean_or_null(p.scratch_perception);
     } else {
       e["scratch_generations"] = nullptr;

@@ -24,9 +24,11 @@ struct PhaseOutcome {
   void add(bool scratch_run, int generations, bool converged, int cap, double perception);
 };
 
-/// summary.json's "phases": the schedule's phase with its numbers.
+/// summary.json's "phases": the schedule's phase with its numbers, the medians also in perceive-act
+/// steps (a generation of a phase takes `steps_per_start` steps from each of its starts: population x
+/// episodes).
 nlohmann::json phase_entries(const std::vector<LifelongPhase>& phases, const std::vector<PhaseOutcome>& out,
-                             bool scratch);
+                             bool scratch, long long steps_per_start);
 
 /// report.md: the table of phases and the per-seed generations.
 void write_report(const std::filesystem::path& path, const LifelongOptions& o, const std::vector<LifelongPhase>& phases,

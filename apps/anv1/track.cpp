@@ -90,6 +90,18 @@ double centred_fraction(TrackTask& task, const std::function<TrackPolicy(std::ui
   return static_cast<double>(centred) / (static_cast<double>(episodes) * task.config().steps);
 }
 
+// The probes ANv2 compares trackers on: each cell LocNet can report (one-hot) with each previous action.
+Eigen::MatrixXf track_probes() {
+  const int actions = kTrackInputs - kNumCells;
+  Eigen::MatrixXf p = Eigen::MatrixXf::Zero(kTrackInputs, kNumCells * actions);
+  for (int c = 0; c < kNumCells; ++c)
+    for (int a = 0; a < actions; ++a) {
+      p(c, c * actions + a) = 1;
+      p(kNumCells + a, c * actions + a) = 1;
+    }
+  return p;
+}
+
 }  // namespace
 
 const OptionTable<TrackOptions>& track_table() {
@@ -101,7 +113,7 @@ const OptionTable<TrackOptions>& track_table() {
                  "(seeded random walk), sweep (constant speed, reflecting at the ends)"),
        option<O>("--speed", "speed", &O::speed, "Object bearing speed in head increments per perceive-act step")
            .field("MotionConfig.speed"),
-       head_option<O>("--seed"), head_option<O>("--pop"),
+       head_option<O>("--algo"), head_option<O>("--seed"), head_option<O>("--pop"),
        head_option<O>("--hidden", "Control net hidden units (13 -> hidden -> 3)").field("TrackConfig.hidden"),
        option<O>("--steps", "steps", &O::steps, "Perceive-act steps per episode").field("TrackConfig.steps"),
        option<O>("--trials", "trials", &O::trials,
@@ -113,7 +125,7 @@ const OptionTable<TrackOptions>& track_table() {
                  "Fresh episodes for summary.json's centred fractions (champion, rule, random)"),
        head_option<O>("--increment", "HeadYaw change per move, degrees (the unit of --speed)"),
        head_option<O>("--perception"), head_option<O>("--model"), head_option<O>("--image-size"),
-       head_option<O>("--threads"),
+       head_option<O>("--anv2-without"), head_option<O>("--anv2-elite"), head_option<O>("--threads"),
        head_option<O>("--out", "Run folder (config.json, generations.csv, checkpoint, champion, summary.json, PNG)"),
        head_option<O>("--resume", "Continue the run in this folder from its checkpoint"),
        head_option<O>("--auth-user"), head_option<O>("--auth-token"), head_option<O>("--quiet"), head_option<O>("--mpi")},
@@ -142,7 +154,7 @@ std::unique_ptr<TrackTask> make_track_task(const TrackOptions& o, int threads) {
 
 nlohmann::json run_track(const TrackOptions& given) {
   const OpenedRun<TrackOptions> opened =
-      open_run(track_table(), "track", given, {{}, {{"max_generations", "generations"}}});
+      open_run(track_table(), "track", given, {{"anv2_without", "anv2_elite"}, {{"max_generations", "generations"}}, {{"algo", "anv1"}}});
   const TrackOptions& o = opened.options;
   check_track(o);
   if (o.mpi && !mpi_lead(o.threads)) return nullptr;  // a worker rank: served rank 0, done
@@ -156,16 +168,17 @@ nlohmann::json run_track(const TrackOptions& given) {
   nlohmann::json config = o;
   config["command"] = "track";
   const RunFolder folder = opened.resumed ? *opened.resumed : RunFolder::create(o.out, config);
-  Anv1Strategy strategy(head_strategy(o.pop), tc.shape(), o.seed);
+  const std::unique_ptr<Strategy> strategy = make_head_strategy(o, head_strategy(o.pop), tc.shape(), track_probes(), o.seed);
   CommandTask evaluator(o.mpi, task, "track", nlohmann::json(o));
   if (o.mpi) mpi_note_run_folder(folder.dir.string());
-  Evolution ev(strategy, evaluator.task(), ec);
+  Evolution ev(*strategy, evaluator.task(), ec);
 
   RunReport report;
   report.mpi_summary = [&] { return evaluator.summary(); };
   report.title = "track (" + name_of(o.motion) + ", speed " + format_number(o.speed) + ", " + name_of(o.perception) + ")";
   report.fitness_label = "steps centred (of " + std::to_string(tc.steps * tc.trials) + ")";
   report.extend_summary = [&](nlohmann::json& s) {
+    s["algo"] = o.algo;
     s["motion"] = o.motion;
     s["speed"] = o.speed;
     s["steps"] = tc.steps;

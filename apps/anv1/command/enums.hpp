@@ -50,9 +50,19 @@ namespace anv1::cli {
 /// Which evolution strategy a Flappy run uses.
 enum class StrategyKind {
   Anv1,   ///< Anv1Strategy (the paper's algorithm)
+  Anv2,   ///< Anv2Strategy (ANv1 that keeps searching)
   Batchu  ///< BatchuStrategy (the Batchu 2017 baseline)
 };
-NLOHMANN_JSON_SERIALIZE_ENUM(StrategyKind, {{StrategyKind::Anv1, "anv1"}, {StrategyKind::Batchu, "batchu"}})
+NLOHMANN_JSON_SERIALIZE_ENUM(StrategyKind, {{StrategyKind::Anv1, "anv1"},
+                                            {StrategyKind::Anv2, "anv2"},
+                                            {StrategyKind::Batchu, "batchu"}})
+
+/// Which ANv a command runs where the baseline is no choice (the head commands, compare's ANv side).
+enum class AnvKind {
+  Anv1,  ///< the paper's
+  Anv2   ///< ANv1 that keeps searching
+};
+NLOHMANN_JSON_SERIALIZE_ENUM(AnvKind, {{AnvKind::Anv1, "anv1"}, {AnvKind::Anv2, "anv2"}})
 
 /// Every enumerator of E, in the order --help lists them; specialised for each enum an option holds.
 template <class E>
@@ -86,7 +96,11 @@ struct EnumNames<LayerSwapMode> {
 };
 template <>
 struct EnumNames<StrategyKind> {
-  static constexpr StrategyKind values[] = {StrategyKind::Anv1, StrategyKind::Batchu};
+  static constexpr StrategyKind values[] = {StrategyKind::Anv1, StrategyKind::Anv2, StrategyKind::Batchu};
+};
+template <>
+struct EnumNames<AnvKind> {
+  static constexpr AnvKind values[] = {AnvKind::Anv1, AnvKind::Anv2};
 };
 
 /// The name of `value`, as config.json records it ("left", "locnet", ...).

@@ -82,10 +82,12 @@ struct OpenedRun {
 };
 
 /// How a config.json written by an older build reads: settings added since (absent: O{}'s value, the
-/// behaviour of the build that wrote it) and keys renamed since (old -> new).
+/// behaviour of the build that wrote it), keys renamed since (old -> new), and settings added since
+/// whose default changed with them (absent: the value given here, what the older build ran).
 struct OlderConfigs {
   std::set<std::string> added_later;
   std::map<std::string, std::string> renamed;
+  std::map<std::string, nlohmann::json> added_later_as;
 };
 
 /// The one resume preamble. Without --resume: `given` as it is (--out required). With --resume DIR:
@@ -106,6 +108,8 @@ OpenedRun<O> open_run(const OptionTable<O>& table, const std::string& command, c
     const nlohmann::json defaults = O{};
     for (const std::string& key : older.added_later)
       if (!f.config.contains(key)) f.config[key] = defaults.at(key);
+    for (const auto& [key, value] : older.added_later_as)
+      if (!f.config.contains(key)) f.config[key] = value;
     const nlohmann::json wanted = given;
     refuse_conflicts(f, wanted, given.given, table.kept_on_resume());
     for (const auto& [flag, key] : table.set_on_resume())

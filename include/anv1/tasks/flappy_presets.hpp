@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "anv1/evolve/anv1_strategy.hpp"
+#include "anv1/evolve/behaviour.hpp"
 #include "anv1/evolve/batchu_strategy.hpp"
 #include "anv1/evolve/mlp.hpp"
 
@@ -65,6 +66,10 @@ inline Anv1Config flappy_anv1_config(int population, double mutation_magnitude =
   c.validate();
   return c;
 }
+
+/// The probe inputs ANv2 compares Flappy policies on: 64 points of the baseline's input box (each input
+/// in [-0.5, 0.5]), the same for every run.
+inline Eigen::MatrixXf flappy_probes(const MlpShape& shape) { return random_probes(shape, 64, -0.5, 0.5, 0xf1a9); }
 
 /// The baseline as the paper ran it (`anv1 flappy train --algo batchu`): the original code as written,
 /// whose crossover aliases its second child (LayerSwapMode::Aliased). Validated.
