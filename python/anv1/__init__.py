@@ -13,6 +13,7 @@ Populations are numpy arrays of shape (N, P), one row per individual::
 """
 from ._evolve import (
     Anv1Strategy,
+    Anv2Strategy,
     BatchuStrategy,
     FormatError,
     Mlp,
@@ -34,9 +35,9 @@ from . import flappy
 from . import envs  # registers anv1/FlappyBird-v0 and anv1/HeadCentering-v0 (nothing heavy loads)
 
 __all__ = [
-    "Anv1Strategy", "BatchuStrategy", "FormatError", "LocNet", "Mlp", "MlpShape", "Rng", "Winner", "__version__",
-    "checkered_crossover", "derive_seed", "flappy", "layer_swap_crossover", "mutate", "mutate_rows", "random_genome",
-    "random_population", "roulette_select", "winner_index",
+    "Anv1Strategy", "Anv2Strategy", "BatchuStrategy", "FormatError", "LocNet", "Mlp", "MlpShape", "Rng", "Winner",
+    "__version__", "checkered_crossover", "derive_seed", "flappy", "layer_swap_crossover", "mutate", "mutate_rows",
+    "random_genome", "random_population", "roulette_select", "winner_index",
 ]
 
 

@@ -4,10 +4,14 @@
 // Shared by anv1._evolve (the strategies) and anv1._flappy (the CLI presets).
 #include <nanobind/nanobind.h>
 
+#include <cstddef>
+#include <cstring>
 #include <string>
 
 #include "anv1/evolve/anv1_strategy.hpp"
+#include "anv1/evolve/anv2_strategy.hpp"
 #include "anv1/evolve/batchu_strategy.hpp"
+#include "arrays.hpp"
 #include "errors.hpp"
 
 namespace anv1::python {
@@ -73,6 +77,20 @@ inline const KwargNames& anv1_kwargs() {
                                    {"ResistanceConfig.stagnation_high", "resistance_stagnation_high"}};
   return names;
 }
+/// Anv2Strategy's: ANv1's keyword arguments for `base` (the same names as Anv1Strategy's), the C++ field
+/// names for the rest.
+inline const KwargNames& anv2_kwargs() {
+  static const KwargNames names = [] {
+    KwargNames n = anv1_kwargs();
+    for (const char* field :
+         {"elite", "confidence", "change_drop", "change_noise", "stagnation_generations", "hyper_generations",
+          "hyper_resistance", "hyper_magnitude", "random_immigrants", "elite_immigrants", "immigrant_share",
+          "immigrant_resistance", "immigrant_magnitude", "probes", "random_probe_count", "memory_size"})
+      n[std::string("Anv2Config.") + field] = field;
+    return n;
+  }();
+  return names;
+}
 inline const KwargNames& batchu_kwargs() {
   static const KwargNames names = {{"BatchuConfig.population", "population"},
                                    {"BatchuConfig.mutation_probability", "mutation_probability"},
@@ -102,6 +120,43 @@ inline nb::dict to_dict(const Anv1Config& c) {
   d["magnitude_max"] = c.magnitude.max;
   d["magnitude_increase"] = c.magnitude.increase;
   d["magnitude_target"] = c.magnitude.target;
+  return d;
+}
+
+/// The keyword arguments of Anv2Strategy that make `c`: Anv1Strategy's for `c.base`, then ANv2's own;
+/// `probes` as a (P, inputs) float32 array, row j = probe j (column j of `c.probes`).
+inline nb::dict to_dict(const Anv2Config& c) {
+  nb::dict d = to_dict(c.base);
+  d["reevaluation"] = c.reevaluation;
+  d["elite"] = c.elite;
+  d["confidence"] = c.confidence;
+  d["hypermutation"] = c.hypermutation;
+  d["change_drop"] = c.change_drop;
+  d["change_noise"] = c.change_noise;
+  d["stagnation_generations"] = c.stagnation_generations;
+  d["hyper_generations"] = c.hyper_generations;
+  d["hyper_resistance"] = c.hyper_resistance;
+  d["hyper_magnitude"] = c.hyper_magnitude;
+  d["immigrants"] = c.immigrants;
+  d["random_immigrants"] = c.random_immigrants;
+  d["elite_immigrants"] = c.elite_immigrants;
+  d["immigrant_share"] = c.immigrant_share;
+  d["immigrant_resistance"] = c.immigrant_resistance;
+  d["immigrant_magnitude"] = c.immigrant_magnitude;
+  d["diversity"] = c.diversity;
+  if (c.probes.size() == 0) {
+    d["probes"] = nb::none();
+  } else {
+    float* p = nullptr;
+    Array2<float> a = new_array2<float>(static_cast<std::size_t>(c.probes.cols()),
+                                        static_cast<std::size_t>(c.probes.rows()), &p);
+    // Column-major (inputs x P) is row-major (P x inputs): the same bytes.
+    std::memcpy(p, c.probes.data(), sizeof(float) * static_cast<std::size_t>(c.probes.size()));
+    d["probes"] = nb::cast(std::move(a));
+  }
+  d["random_probe_count"] = c.random_probe_count;
+  d["memory"] = c.memory;
+  d["memory_size"] = c.memory_size;
   return d;
 }
 
