@@ -160,7 +160,8 @@ const OptionTable<CenterOptions>& center_table() {
        option<O>("--magnitude-max", "magnitude_max", &O::magnitude_max, "With --adaptive-magnitude: highest magnitude")
            .field("Anv1Config.magnitude.max")
            .probe([](O& x) { x.adaptive_magnitude = true, x.magnitude_max = 1e9; }),
-       head_option<O>("--anv2-without"), head_option<O>("--anv2-elite"), head_option<O>("--threads"),
+       head_option<O>("--anv2-without"), head_option<O>("--anv2-elite"), head_option<O>("--anv2-immigrants"),
+       head_option<O>("--anv2-change-immigrants"), head_option<O>("--anv2-stagnation"), head_option<O>("--threads"),
        head_option<O>("--out", "Run folder (config.json, generations.csv, champion, summary.json, PNG)"),
        head_option<O>("--resume", "Continue the run in this folder from its checkpoint"),
        head_option<O>("--auth-user"), head_option<O>("--auth-token"), head_option<O>("--quiet"), head_option<O>("--mpi")},
@@ -191,7 +192,8 @@ nlohmann::json run_center(const CenterOptions& given) {
   // constant magnitude; one from before --generations records max_generations.
   const OpenedRun<CenterOptions> opened =
       open_run(center_table(), "center", given,
-               {{"dof", "adaptive_magnitude", "magnitude_min", "magnitude_max", "algo", "anv2_without", "anv2_elite"},
+               {{"dof", "adaptive_magnitude", "magnitude_min", "magnitude_max", "algo", "anv2_without", "anv2_elite", "anv2_immigrants", "anv2_change_immigrants",
+                "anv2_stagnation"},
                 {{"max_generations", "generations"}}, {}});
   const CenterOptions& o = opened.options;
   check_center(o);

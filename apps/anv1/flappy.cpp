@@ -42,6 +42,9 @@ const OptionTable<FlappyTrainOptions>& flappy_train_table() {
            .field("Anv1Config.magnitude.max"),
        anv2_option<O>("--anv2-without", [](O& o) { o.algo = StrategyKind::Anv2; }),
        anv2_option<O>("--anv2-elite", [](O& o) { o.algo = StrategyKind::Anv2; }),
+       anv2_option<O>("--anv2-immigrants", [](O& o) { o.algo = StrategyKind::Anv2; }),
+       anv2_option<O>("--anv2-change-immigrants", [](O& o) { o.algo = StrategyKind::Anv2; }),
+       anv2_option<O>("--anv2-stagnation", [](O& o) { o.algo = StrategyKind::Anv2; }),
        option<O>("--crossover", "crossover", &O::crossover,
                  "batchu: aliased (the original code as written, the baseline the paper ran: child 2 = a copy of "
                  "parent 2) or intended (swap W0 both ways)"),
@@ -105,6 +108,9 @@ const OptionTable<FlappyCompareOptions>& flappy_compare_table() {
            .field("Anv1Config.magnitude.max"),
        anv2_option<O>("--anv2-without", [](O& o) { o.algo = AnvKind::Anv2; }),
        anv2_option<O>("--anv2-elite", [](O& o) { o.algo = AnvKind::Anv2; }),
+       anv2_option<O>("--anv2-immigrants", [](O& o) { o.algo = AnvKind::Anv2; }),
+       anv2_option<O>("--anv2-change-immigrants", [](O& o) { o.algo = AnvKind::Anv2; }),
+       anv2_option<O>("--anv2-stagnation", [](O& o) { o.algo = AnvKind::Anv2; }),
        option<O>("--baseline-crossover", "baseline_crossover", &O::baseline_crossover,
                  "Baseline crossover: aliased (the original code as written: child 2 = a copy of parent 2; the "
                  "baseline the paper ran) or intended (swap W0 both ways)"),

@@ -51,7 +51,9 @@ void from_json(const nlohmann::json& j, FlappyTrainOptions& o);
 /// config.json keys added after the first release: a run folder written before lacks them and resumes
 /// with their defaults (which are what that build ran).
 inline const std::set<std::string> kFlappyTrainKeysAddedLater = {"adaptive_magnitude", "magnitude_min",
-                                                                  "magnitude_max", "anv2_without", "anv2_elite"};
+                                                                  "magnitude_max", "anv2_without", "anv2_elite",
+                                                                  "anv2_immigrants", "anv2_change_immigrants",
+                                                                  "anv2_stagnation"};
 /// Runs (or resumes) a training run; returns summary.json's content. Bad input: ConfigError (a value out of
 /// range, naming the library field) or UsageError, before any write.
 nlohmann::json run_flappy_train(const FlappyTrainOptions& o);
@@ -114,7 +116,8 @@ void from_json(const nlohmann::json& j, FlappyCompareOptions& o);
 /// As kFlappyTrainKeysAddedLater, for a comparison's config.json.
 inline const std::set<std::string> kFlappyCompareKeysAddedLater = {"anv1_adaptive_magnitude", "anv1_magnitude_min",
                                                                     "anv1_magnitude_max", "algo", "anv2_without",
-                                                                    "anv2_elite"};
+                                                                    "anv2_elite", "anv2_immigrants",
+                                                                    "anv2_change_immigrants", "anv2_stagnation"};
 /// The smallest comparison whose summary judges the paper's claim (ratio >= 1.7): the paper's population
 /// and generations over at least 10 seeds. Below it summary.json's claim_met is null ("not assessed").
 inline constexpr int kClaimMinSeeds = 10;

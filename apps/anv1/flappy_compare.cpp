@@ -52,6 +52,9 @@ std::vector<CompareRun> compare_runs(const FlappyCompareOptions& o) {
       t.algo = a;
       t.anv2_without = o.anv2_without;
       t.anv2_elite = o.anv2_elite;
+      t.anv2_immigrants = o.anv2_immigrants;
+      t.anv2_change_immigrants = o.anv2_change_immigrants;
+      t.anv2_stagnation = o.anv2_stagnation;
       t.pop = o.pop;
       t.hidden = paper_hidden(a);
       t.generations = o.generations;

@@ -99,7 +99,7 @@ OptionSpec<O> head_option(const std::string& flag, const std::string& help = "")
   if (flag == "--algo")
     return option<O>(flag, "algo", &HeadOptions::algo,
                      help.empty() ? "anv1 (the paper's) or anv2 (keeps searching; docs/anv2.md)" : help);
-  if (flag == "--anv2-without" || flag == "--anv2-elite")
+  if (flag.rfind("--anv2-", 0) == 0)
     return anv2_option<O>(flag, [](O& o) { o.algo = AnvKind::Anv2; });
   if (flag == "--auth-user")
     return option<O>(flag, "", &HeadOptions::auth_user,

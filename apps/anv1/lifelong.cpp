@@ -114,7 +114,8 @@ const OptionTable<LifelongOptions>& lifelong_table() {
        head_option<O>("--increment", "HeadYaw change per move, degrees"),
        head_option<O>("--perception"), head_option<O>("--model"), head_option<O>("--image-size"),
        negative_flag<O>("--no-scratch", "scratch", &O::scratch, "Skip the from-scratch runs (the carried population only)"),
-       head_option<O>("--anv2-without"), head_option<O>("--anv2-elite"), head_option<O>("--threads"),
+       head_option<O>("--anv2-without"), head_option<O>("--anv2-elite"), head_option<O>("--anv2-immigrants"),
+       head_option<O>("--anv2-change-immigrants"), head_option<O>("--anv2-stagnation"), head_option<O>("--threads"),
        head_option<O>("--out", "Run folder (config.json, schedule.json, per-unit CSVs and checkpoints, summary.json, "
                                "report.md, lifelong_fitness.png)"),
        head_option<O>("--resume", "Continue the run in this folder from its checkpoints"), head_option<O>("--quiet")},
@@ -126,7 +127,8 @@ void to_json(json& j, const LifelongOptions& o) { lifelong_table().write(j, o); 
 void from_json(const json& j, LifelongOptions& o) { lifelong_table().read(j, o); }
 
 json run_lifelong(const LifelongOptions& given) {
-  const OpenedRun<LifelongOptions> opened = open_run(lifelong_table(), "lifelong", given, {{"anv2_without", "anv2_elite"}, {}, {{"algo", "anv1"}}});
+  const OpenedRun<LifelongOptions> opened = open_run(lifelong_table(), "lifelong", given, {{"anv2_without", "anv2_elite", "anv2_immigrants", "anv2_change_immigrants",
+                "anv2_stagnation"}, {}, {{"algo", "anv1"}}});
   const LifelongOptions& o = opened.options;
   const std::optional<RunFolder>& resumed = opened.resumed;
   check_lifelong(o);
@@ -216,7 +218,6 @@ json run_lifelong(const LifelongOptions& given) {
   json summary = summary_header({"lifelong", seeds, o.pop, threads, nullptr});
   summary.update({{"algo", o.algo},
                   {"anv2_without", o.anv2_without},
-                  {"anv2_elite", o.anv2_elite},
                   {"network", shape.describe()},
                   {"max_fitness_per_start", o.episodes * kFullStepReward},
                   {"perception", o.perception},

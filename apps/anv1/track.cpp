@@ -125,7 +125,8 @@ const OptionTable<TrackOptions>& track_table() {
                  "Fresh episodes for summary.json's centred fractions (champion, rule, random)"),
        head_option<O>("--increment", "HeadYaw change per move, degrees (the unit of --speed)"),
        head_option<O>("--perception"), head_option<O>("--model"), head_option<O>("--image-size"),
-       head_option<O>("--anv2-without"), head_option<O>("--anv2-elite"), head_option<O>("--threads"),
+       head_option<O>("--anv2-without"), head_option<O>("--anv2-elite"), head_option<O>("--anv2-immigrants"),
+       head_option<O>("--anv2-change-immigrants"), head_option<O>("--anv2-stagnation"), head_option<O>("--threads"),
        head_option<O>("--out", "Run folder (config.json, generations.csv, checkpoint, champion, summary.json, PNG)"),
        head_option<O>("--resume", "Continue the run in this folder from its checkpoint"),
        head_option<O>("--auth-user"), head_option<O>("--auth-token"), head_option<O>("--quiet"), head_option<O>("--mpi")},
@@ -154,7 +155,8 @@ std::unique_ptr<TrackTask> make_track_task(const TrackOptions& o, int threads) {
 
 nlohmann::json run_track(const TrackOptions& given) {
   const OpenedRun<TrackOptions> opened =
-      open_run(track_table(), "track", given, {{"anv2_without", "anv2_elite"}, {{"max_generations", "generations"}}, {{"algo", "anv1"}}});
+      open_run(track_table(), "track", given, {{"anv2_without", "anv2_elite", "anv2_immigrants", "anv2_change_immigrants",
+                "anv2_stagnation"}, {{"max_generations", "generations"}}, {{"algo", "anv1"}}});
   const TrackOptions& o = opened.options;
   check_track(o);
   if (o.mpi && !mpi_lead(o.threads)) return nullptr;  // a worker rank: served rank 0, done

@@ -132,6 +132,7 @@ TEST(ChangeRule, ADropBeyondTheLevelAndTheNoiseIsAChange) {
 TEST(Anv2Strategy, AChangeTriggersHypermutationAndForgetsTheOldMeasurements) {
   Anv2Config c = plain(10, 2);
   c.hypermutation = true;
+  c.hyper_on_change = true;
   c.hyper_generations = 2;
   c.hyper_resistance = 0.3;
   c.stagnation_generations = 0;
@@ -154,6 +155,20 @@ TEST(Anv2Strategy, AChangeTriggersHypermutationAndForgetsTheOldMeasurements) {
   s.tell(f);
   EXPECT_EQ(s.hyper_left(), 0);
   EXPECT_GT(s.mutation_resistance(), 0.3);
+}
+
+TEST(Anv2Strategy, ByDefaultAChangeGetsImmigrantsNotHypermutation) {
+  Anv2Config c = plain(10, 2);
+  c.hypermutation = true;  // hyper_on_change stays false: stagnation alone hypermutates
+  c.stagnation_generations = 0;
+  Anv2Strategy s(c, MlpShape({3, 4, 1}), 7);
+  std::vector<double> f(10, 1.0);
+  f[0] = 100;
+  f[1] = 90;
+  for (int g = 0; g < 3; ++g) s.tell(f);
+  s.tell(std::vector<double>(10, 1.0));
+  ASSERT_EQ(s.last_event(), Anv2Event::Change);
+  EXPECT_EQ(s.hyper_left(), 0);
 }
 
 TEST(Anv2Strategy, GenerationsWithoutABetterWinnerAreStagnation) {

@@ -117,6 +117,22 @@ TEST(Mpi, CenterIsTheSameAtAnyRankCount) {
   expect_same_run(l3, lref, 3, 15 * 2);
 }
 
+TEST(Mpi, CenterWithAnv2IsTheSameAtAnyRankCount) {
+  Scratch s;
+  // ANv2 breeds from re-measured elites and immigrants: its numbers, too, must not depend on the ranks.
+  const std::string oracle =
+      "center --algo anv2 --dof 2 --start top-left --perception oracle --seed 4 --generations 5 --converge-count 15 "
+      "--threads 1";
+  const fs::path ref = s.path / "ref";
+  ASSERT_EQ(run_job(0, oracle + " --out '" + ref.string() + "'").code, 0);
+  for (int n : {2, 3}) {
+    const fs::path dir = s.path / ("np" + std::to_string(n));
+    const CliResult r = run_job(n, oracle + " --mpi --out '" + dir.string() + "'");
+    ASSERT_EQ(r.code, 0) << r.err;
+    expect_same_run(dir, ref, n, 15 * 5);
+  }
+}
+
 TEST(Mpi, TrackIsTheSameAtAnyRankCount) {
   // The tracking task's episode seeds (start and object path) per (run seed, generation, individual).
   Scratch s;

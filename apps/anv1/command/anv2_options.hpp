@@ -1,7 +1,8 @@
 #pragma once
 /// \file The flags every command that runs ANv2 has, written once: --anv2-without (mechanisms switched
-/// off, for ablations) and --anv2-elite, their table rows, and the one function that turns them and a
-/// command's ANv1 settings into an Anv2Config. docs/anv2.md describes each mechanism.
+/// off, for ablations), --anv2-elite, --anv2-immigrants, --anv2-change-immigrants and
+/// --anv2-stagnation, their table rows, and the one function that turns them and a command's ANv1
+/// settings into an Anv2Config. docs/anv2.md describes each mechanism.
 
 #include <limits>
 #include <memory>
@@ -23,10 +24,14 @@ inline const std::vector<std::string> kAnv2Mechanisms = {"reevaluation", "hyperm
 struct Anv2Settings {
   std::vector<std::string> anv2_without;  ///< mechanisms switched off (kAnv2Mechanisms' names)
   int anv2_elite = Anv2Config{}.elite;    ///< individuals kept and measured again
+  int anv2_immigrants = Anv2Config{}.random_immigrants;        ///< random immigrants every generation
+  double anv2_change_immigrants = Anv2Config{}.immigrant_share;  ///< share of crossovers replaced after a change
+  int anv2_stagnation = Anv2Config{}.stagnation_generations;   ///< generations without progress that respond
 };
 
-/// The table row of `flag`, --anv2-without or --anv2-elite. `select_anv2` sets O's --algo to anv2: a
-/// command checks the ANv2 flags only when it runs ANv2, so --help's probe selects it first.
+/// The table row of `flag` (--anv2-without, --anv2-elite, --anv2-immigrants, --anv2-change-immigrants,
+/// --anv2-stagnation). `select_anv2` sets O's --algo to anv2: a command checks the ANv2 flags only when
+/// it runs ANv2, so --help's probe selects it first.
 template <class O, class F>
 OptionSpec<O> anv2_option(const std::string& flag, F select_anv2) {
   if (flag == "--anv2-without") {
@@ -47,6 +52,30 @@ OptionSpec<O> anv2_option(const std::string& flag, F select_anv2) {
           select_anv2(o);
           o.anv2_elite = std::numeric_limits<int>::min();
         });
+  if (flag == "--anv2-immigrants")
+    return option<O>(flag, "anv2_immigrants", &Anv2Settings::anv2_immigrants,
+                     "anv2: random genomes added every generation (and one large-step mutant of the Winner)")
+        .field("Anv2Config.random_immigrants")
+        .probe([select_anv2](O& o) {
+          select_anv2(o);
+          o.anv2_immigrants = std::numeric_limits<int>::min();
+        });
+  if (flag == "--anv2-change-immigrants")
+    return option<O>(flag, "anv2_change_immigrants", &Anv2Settings::anv2_change_immigrants,
+                     "anv2: share of the crossovers that become immigrants after a change or stagnation")
+        .field("Anv2Config.immigrant_share")
+        .probe([select_anv2](O& o) {
+          select_anv2(o);
+          o.anv2_change_immigrants = std::numeric_limits<double>::quiet_NaN();
+        });
+  if (flag == "--anv2-stagnation")
+    return option<O>(flag, "anv2_stagnation", &Anv2Settings::anv2_stagnation,
+                     "anv2: generations without a better Winner that count as stagnation (0: never)")
+        .field("Anv2Config.stagnation_generations")
+        .probe([select_anv2](O& o) {
+          select_anv2(o);
+          o.anv2_stagnation = std::numeric_limits<int>::min();
+        });
   throw std::logic_error("anv2_option: no ANv2 option " + flag);
 }
 
@@ -57,6 +86,9 @@ inline Anv2Config anv2_config(const Anv1Config& base, const Anv2Settings& s, Eig
   Anv2Config c;
   c.base = base;
   c.elite = s.anv2_elite;
+  c.random_immigrants = s.anv2_immigrants;
+  c.immigrant_share = s.anv2_change_immigrants;
+  c.stagnation_generations = s.anv2_stagnation;
   c.probes = std::move(probes);
   for (const std::string& m : s.anv2_without) {
     if (m == "reevaluation") c.reevaluation = false;

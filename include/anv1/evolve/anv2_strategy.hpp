@@ -14,10 +14,16 @@
 /// 2. Change and stagnation detection with triggered hypermutation (Cobb 1990): a change is a drop
 ///    of the elites' re-measured fitness below their means by more than `change_drop` of their level
 ///    and more than `change_noise` standard errors of the noise; stagnation is `stagnation_generations`
-///    generations without a better Winner. Either makes mutation jump (resistance `hyper_resistance`,
-///    magnitude x `hyper_magnitude`) for `hyper_generations` generations. A change also forgets the
-///    elites' old measurements (they describe the old world). ANv1's resistance does the opposite on a
-///    change: it resets to its start, the lowest mutation rate.
+///    generations without a better Winner. Stagnation (and, with `hyper_on_change`, a change) makes the
+///    crossovers' mutation jump (resistance `hyper_resistance`, magnitude x `hyper_magnitude`) for
+///    `hyper_generations` generations; the Royal Family keeps ANv1's rate, so that the Winner's own line
+///    is not lost while the rest searches. Measured (docs/anv2.md): after a change hypermutation slows
+///    re-learning, the immigrants do better, so it is off there by default; on a stagnant 2-DOF run it
+///    is what leaves the trap. A change also forgets the elites' old measurements (they describe the
+///    old world). A change that the generation itself already answers (its best score within
+///    `change_drop` of the old level: an immigrant or a stored Winner that fits the new world) gets no
+///    hypermutation and no extra immigrants. ANv1's resistance does the opposite on a change: it resets
+///    to its start, the lowest mutation rate.
 /// 3. Immigrants: every generation `random_immigrants` random genomes (Grefenstette 1992) and
 ///    `elite_immigrants` large-step mutants of the Winner (Yang 2007); after a change or stagnation
 ///    `immigrant_share` of the crossover slots as well, half of each kind.
@@ -59,6 +65,7 @@ struct Anv2Config {
   double confidence = 1.0;     ///< the Winner's lower confidence bound, in standard errors (>= 0)
 
   bool hypermutation = true;   ///< mechanism 2's response (detection runs whenever 2, 3 or 5 is on)
+  bool hyper_on_change = false;  ///< hypermutate after a change too, not only after stagnation
   double change_drop = 0.3;    ///< relative drop of the elites' fitness that is a change, [0, 1]
   double change_noise = 3.0;   ///< ... and in standard errors of the measured noise, >= 0
   int stagnation_generations = 8;  ///< generations without a better Winner that count as stagnation; 0: never
@@ -67,7 +74,7 @@ struct Anv2Config {
   double hyper_magnitude = 2.0;   ///< factor on the mutation magnitude while it lasts, > 0
 
   bool immigrants = true;      ///< mechanism 3
-  int random_immigrants = 1;   ///< random genomes (base.init) every generation
+  int random_immigrants = 6;   ///< random genomes (base.init) every generation
   int elite_immigrants = 1;    ///< large-step mutants of the Winner every generation
   double immigrant_share = 0.3;     ///< share of the crossover slots that become immigrants after a change, [0, 1]
   double immigrant_resistance = 0.5;  ///< an elite immigrant's mutation resistance, [0, 1]
@@ -164,11 +171,13 @@ class Anv2Strategy : public Strategy {
   }
 
   std::string name() const override { return "anv2"; }
+  /// The resistance that bred the crossovers ask() now returns (the Royal Family's is ANv1's schedule's,
+  /// the same but during hypermutation).
   double mutation_resistance() const override {
     return hyper_left_ > 0 ? std::min(resistance_.value(), cfg_.hyper_resistance) : resistance_.value();
   }
   const Anv2Config& config() const { return cfg_; }
-  /// The mutation magnitude that bred the Royal Family and crossovers ask() now returns.
+  /// The mutation magnitude that bred the crossovers ask() now returns.
   double mutation_magnitude() const { return magnitude_.value() * (hyper_left_ > 0 ? cfg_.hyper_magnitude : 1.0); }
   /// The measurements of the elites in slots 0..elites().size() - 1 of ask()'s population.
   const std::vector<EliteRecord>& elites() const { return elites_; }
@@ -195,6 +204,12 @@ class Anv2Strategy : public Strategy {
     const bool detect = cfg_.hypermutation || cfg_.immigrants || cfg_.memory;
     const bool change =
         detect && is_change(elites_, measured, cfg_.change_drop, cfg_.change_noise, pooled_noise(elites_));
+    bool answered = false;  // the generation already holds someone as good as the old world's Winner
+    if (change) {
+      double old = elites_.front().mean;
+      for (const auto& e : elites_) old = std::max(old, e.mean);
+      answered = *std::max_element(fitness.begin(), fitness.end()) >= old - cfg_.change_drop * std::abs(old);
+    }
     if (change && cfg_.memory) remember(best_elite_genome());
     for (std::size_t i = 0; i < elites_.size(); ++i) {
       if (change) elites_[i] = EliteRecord{};
@@ -237,7 +252,7 @@ class Anv2Strategy : public Strategy {
       ++stagnations_;
       last_event_ = Anv2Event::Stagnation;
     }
-    const bool respond = change || stagnation;
+    const bool respond = (change && !answered) || stagnation;
 
     // 4. ANv1's schedules, on the Winner's mean; hypermutation over them.
     resistance_.update(record[static_cast<std::size_t>(w)].mean);
@@ -246,8 +261,10 @@ class Anv2Strategy : public Strategy {
       magnitude_.update(static_cast<double>(beat) / (n - 1));
     }
     if (hyper_left_ > 0) --hyper_left_;
-    if (respond && cfg_.hypermutation) hyper_left_ = cfg_.hyper_generations;
-    const double p = 1.0 - mutation_resistance();
+    if (cfg_.hypermutation && (stagnation || (change && !answered && cfg_.hyper_on_change)))
+      hyper_left_ = cfg_.hyper_generations;
+    const double p_royal = resistance_.mutation_probability(), m_royal = magnitude_.value();
+    const double p = 1.0 - mutation_resistance();  // the crossovers': hypermutation's when it lasts
     const double m = mutation_magnitude();
 
     // 5. The next generation, slot by slot.
@@ -274,7 +291,7 @@ class Anv2Strategy : public Strategy {
     const Genome winner = population_.col(w);
     for (int r = 0; r < cfg_.base.royal_family && slot < n; ++r) {
       Genome child = winner;
-      mutate(child, p, m, rng_, cfg_.base.mutation_kind);
+      mutate(child, p_royal, m_royal, rng_, cfg_.base.mutation_kind);
       next.col(slot++) = child;
     }
     int random_count = 0, elite_count = 0;
