@@ -1,4 +1,4 @@
-"""The five methods, each run on a Task until its step budget has no room for another generation.
+"""The six methods, each run on a Task until its step budget has no room for another generation.
 
 Every method returns the same record: the best return of each generation (the method's own view of its
 population), the steps used after each generation, and the genome it would deploy, from the last
@@ -8,6 +8,13 @@ libraries' defaults unless a line below says otherwise and why; nothing was tune
 - anv1, anv1_adaptive: anv1.Anv1Strategy with the library's defaults (population 50, royal family 4,
   uniform mutation of magnitude 0.5, U(-1, 1) start); _adaptive adds magnitude_adaptation='one_fifth'
   with the library's default bounds. Deploys the Winner of the last generation.
+- anv2: anv1.Anv2Strategy with the library's defaults (population 50 and ANv1's operators as above;
+  ANv2's own: 3 re-evaluated elites judged by a lower confidence bound, change and stagnation detection
+  with hypermutation, random and elite immigrants, behavioural diversity, memory of past Winners). Its
+  probes are None: the strategy draws 32 probe inputs from U(-1, 1) from the run's seed. task.py does not
+  keep the observation bounds, and they are no usable box here: Hopper-v5's are (-inf, inf), Acrobot-v1's
+  are [-1, 1] for its cosines and sines and +-4 pi, +-9 pi for its angular velocities. Deploys the Winner
+  of the last generation, as anv1 (the told generation's best, not the next ask()'s row 0).
 - batchu: anv1.BatchuStrategy with its defaults (population 50, layer-swap crossover of the
   input->hidden matrix, per-site mutation, Glorot start): the baseline's GA operators on the same policy.
   Deploys the Winner of the last generation.
@@ -27,7 +34,7 @@ import anv1
 from task import BudgetSpent, StepBudget, Task, generation_seed
 
 POPULATION = 50  # ANv1's, the baseline's and PyGAD's; pycma keeps its own default
-NAMES = ("anv1", "anv1_adaptive", "batchu", "cma", "pygad")
+NAMES = ("anv1", "anv1_adaptive", "anv2", "batchu", "cma", "pygad")
 
 
 def _record(best: list[float], steps: list[int], genome, population: int) -> dict:
@@ -61,6 +68,19 @@ def run_anv1(task: Task, budget: StepBudget, seed: int, adaptive: bool) -> dict:
     best, steps = _ask_tell(task, budget, seed, es.ask, lambda pop, f: es.tell(f), POPULATION)
     rec = _record(best, steps, es.best.genome if es.best else None, POPULATION)
     rec["final_magnitude"] = float(es.magnitude)
+    return rec
+
+
+def run_anv2(task: Task, budget: StepBudget, seed: int) -> dict:
+    es = anv1.Anv2Strategy(task.shape, seed, population=POPULATION, probes=None)
+    best, steps = _ask_tell(task, budget, seed, es.ask, lambda pop, f: es.tell(f), POPULATION)
+    rec = _record(best, steps, es.best.genome if es.best else None, POPULATION)
+    # What ANv2 did, and the settings it ran with: the defaults are the built extension's, which the
+    # version hash names; the probes are recorded by their shape only (drawn from the seed).
+    config = {k: v for k, v in es.config.items() if k != "probes"}
+    config["probes_shape"] = list(np.shape(es.config["probes"]))
+    rec.update({"final_magnitude": float(es.magnitude), "changes": int(es.changes),
+                "stagnations": int(es.stagnations), "noise": float(es.noise), "anv2_config": config})
     return rec
 
 
@@ -127,6 +147,8 @@ def run(name: str, task: Task, budget: StepBudget, seed: int) -> dict:
         return run_anv1(task, budget, seed, adaptive=False)
     if name == "anv1_adaptive":
         return run_anv1(task, budget, seed, adaptive=True)
+    if name == "anv2":
+        return run_anv2(task, budget, seed)
     if name == "batchu":
         return run_batchu(task, budget, seed)
     if name == "cma":

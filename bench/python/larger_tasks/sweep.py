@@ -3,8 +3,11 @@
 results.json (one record per run) into --out.
 
     nice -n 10 python bench/python/larger_tasks/sweep.py --out OUT [--jobs 2] [--seeds 1 2 3]
-        [--methods anv1 anv1_adaptive batchu cma pygad] [--envs Acrobot-v1 Hopper-v5]
+        [--methods anv1 anv1_adaptive anv2 batchu cma pygad] [--envs Acrobot-v1 Hopper-v5]
         [--budget Acrobot-v1=STEPS Hopper-v5=STEPS] [--episodes Acrobot-v1=100 Hopper-v5=20]
+
+--methods and --envs (alias --tasks) pick a part of the grid (default: all of it); --budget overrides
+the default budget of the environments it names.
 
 A run's record: the best return per generation, the steps used after each, the final policy's mean
 return over fresh episodes, the steps used in all, its wall and CPU seconds, and the versions. Runs go
@@ -25,8 +28,9 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
-# The sweep's default budgets (environment steps per training run) and final-score episodes; chosen so
-# that 5 methods x 2 environments x 3 seeds take about an hour on 2 cores (README.md says how).
+# The sweep's default budgets (environment steps per training run) and final-score episodes; chosen,
+# before anv2 was added, so that 5 methods x 2 environments x 3 seeds take about an hour on 2 cores
+# (README.md says how).
 DEFAULT_BUDGET = {"Acrobot-v1": 400_000, "Hopper-v5": 800_000}
 DEFAULT_EPISODES = {"Acrobot-v1": 100, "Hopper-v5": 20}
 
@@ -67,7 +71,8 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", type=Path, required=True)
     p.add_argument("--methods", nargs="+", default=list(methods.NAMES), choices=methods.NAMES)
-    p.add_argument("--envs", nargs="+", default=list(DEFAULT_BUDGET))
+    p.add_argument("--envs", "--tasks", nargs="+", default=list(DEFAULT_BUDGET), dest="envs",
+                   help="gymnasium ids (default: %(default)s); another id needs --budget and --episodes")
     p.add_argument("--seeds", nargs="+", type=int, default=[1, 2, 3])
     p.add_argument("--budget", nargs="+", default=[], help="ENV=STEPS, overriding the default budget")
     p.add_argument("--episodes", nargs="+", default=[], help="ENV=N, fresh episodes for the final score")
