@@ -14,6 +14,9 @@ namespace anv1::cli {
 /// Every option of `anv1 lifelong`: the head commands' it takes (no robot: the worlds change in the
 /// simulator; no --generations: each phase has its cap) and its own.
 struct LifelongOptions : HeadOptions {
+  // ANv2 by default: carried through the default schedule it converges in 56 of 60 phase runs, ANv1 in
+  // 39 (docs/lifelong.md); a folder from before --algo resumes as ANv1 (run_lifelong's OlderConfigs).
+  LifelongOptions() { algo = AnvKind::Anv2; }
   std::string schedule;          ///< schedule file; empty: the built-in default (default_schedule)
   int seeds = 10;                ///< runs, seeds first_seed .. first_seed + seeds - 1
   std::uint64_t first_seed = 1;

@@ -14,6 +14,10 @@ namespace anv1::cli {
 /// Every option of `anv1 track`: the head commands' (HeadOptions) and its own.
 struct TrackOptions : HeadOptions {
   TrackOptions() {
+    // ANv2 by default: on tuning seeds 11-12 (sweep 0.25, walk 0.5, sweep 0.5) its champions centred
+    // 0.597 of fresh steps on average against ANv1's 0.556 (docs/tracking.md); a folder from before
+    // --algo resumes as ANv1 (run_track's OlderConfigs).
+    algo = AnvKind::Anv2;
     generations = 30;
     increment_deg = 10.0;  // HeadYaw change per move, and the unit of --speed
   }

@@ -1,7 +1,9 @@
 #pragma once
 /// \file Everything of the evolution core (header-only; Eigen and the standard library).
 #include "anv1/evolve/anv1_strategy.hpp"
+#include "anv1/evolve/anv2_strategy.hpp"
 #include "anv1/evolve/batchu_strategy.hpp"
+#include "anv1/evolve/behaviour.hpp"
 #include "anv1/evolve/genome_io.hpp"
 #include "anv1/evolve/loop.hpp"
 #include "anv1/evolve/mlp.hpp"

@@ -131,6 +131,7 @@ inline nb::dict to_dict(const Anv2Config& c) {
   d["elite"] = c.elite;
   d["confidence"] = c.confidence;
   d["hypermutation"] = c.hypermutation;
+  d["hyper_on_change"] = c.hyper_on_change;
   d["change_drop"] = c.change_drop;
   d["change_noise"] = c.change_noise;
   d["stagnation_generations"] = c.stagnation_generations;

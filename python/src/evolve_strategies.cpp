@@ -327,8 +327,8 @@ void bind_strategies(nb::module_& m) {
            double resistance_stagnation_high, const std::string& resistance_metric, const std::string& init,
            double init_scale, const std::string& magnitude_adaptation, double magnitude_min, double magnitude_max,
            double magnitude_increase, double magnitude_target, bool reevaluation, int elite, double confidence,
-           bool hypermutation, double change_drop, double change_noise, int stagnation_generations,
-           int hyper_generations, double hyper_resistance, double hyper_magnitude, bool immigrants,
+           bool hypermutation, bool hyper_on_change, double change_drop, double change_noise,
+           int stagnation_generations, int hyper_generations, double hyper_resistance, double hyper_magnitude, bool immigrants,
            int random_immigrants, int elite_immigrants, double immigrant_share, double immigrant_resistance,
            double immigrant_magnitude, bool diversity, const std::optional<ArrayLike>& probes,
            int random_probe_count, bool memory, int memory_size) {
@@ -344,6 +344,7 @@ void bind_strategies(nb::module_& m) {
             c.elite = elite;
             c.confidence = confidence;
             c.hypermutation = hypermutation;
+            c.hyper_on_change = hyper_on_change;
             c.change_drop = change_drop;
             c.change_noise = change_noise;
             c.stagnation_generations = stagnation_generations;
@@ -364,7 +365,8 @@ void bind_strategies(nb::module_& m) {
           });
         },
         "shape"_a, "seed"_a, nb::kw_only(), base..., "reevaluation"_a = v.reevaluation, "elite"_a = v.elite,
-        "confidence"_a = v.confidence, "hypermutation"_a = v.hypermutation, "change_drop"_a = v.change_drop,
+        "confidence"_a = v.confidence, "hypermutation"_a = v.hypermutation,
+        "hyper_on_change"_a = v.hyper_on_change, "change_drop"_a = v.change_drop,
         "change_noise"_a = v.change_noise, "stagnation_generations"_a = v.stagnation_generations,
         "hyper_generations"_a = v.hyper_generations, "hyper_resistance"_a = v.hyper_resistance,
         "hyper_magnitude"_a = v.hyper_magnitude, "immigrants"_a = v.immigrants,
@@ -377,9 +379,10 @@ void bind_strategies(nb::module_& m) {
          anv1_args_help +
          "ANv2's (anv1::Anv2Config's fields, by the same names):\n"
          "reevaluation: keep the elites and rank them on the mean of all their measurements (off: on this\n"
-         "  generation's score alone); elite: individuals kept unchanged (1..N-1); confidence: the Winner has\n"
+         "  generation's score alone); elite: individuals kept unchanged (>= 1, at most N-1); confidence: the Winner has\n"
          "  the highest mean - confidence * noise / sqrt(measurements) (>= 0).\n"
-         "hypermutation: respond to a change or stagnation; change_drop ([0, 1]) and change_noise (>= 0): a\n"
+         "hypermutation: the crossovers' mutation jumps after stagnation (and with hyper_on_change after a\n"
+         "  change, not by default: measured slower there); change_drop ([0, 1]) and change_noise (>= 0): a\n"
          "  change is a drop of the elites' re-measured fitness by more than change_drop of their level and\n"
          "  more than change_noise standard errors of the noise; stagnation_generations: generations without\n"
          "  a better Winner that are stagnation (0: never); hyper_generations: how long the response lasts,\n"
@@ -389,7 +392,7 @@ void bind_strategies(nb::module_& m) {
          "  ([0, 1]) of the crossover slots after a change or stagnation.\n"
          "diversity: elites that act alike on every probe are skipped; probes: None (random_probe_count\n"
          "  inputs ~ U(-1, 1) drawn from the seed) or a (P, inputs) array-like, one probe input per row.\n"
-         "memory: store the old world's Winner on a change (up to memory_size, 1..N-1) and try the stored\n"
+         "memory: store the old world's Winner on a change (up to memory_size, >= 1) and try the stored\n"
          "  ones again after the next.\n"
          "A value out of range raises ValueError naming the keyword argument.")
             .c_str());

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "anv1/evolve/anv2_strategy.hpp"
 
@@ -42,6 +43,23 @@ struct Crafted : Anv2Strategy {
 };
 
 }  // namespace
+
+TEST(Anv2Strategy, WithOneEliteAndEveryMechanismOffItIsAnv1) {
+  Anv2Config c = plain(12, 1);
+  c.reevaluation = false;
+  c.base.royal_family = 3;
+  Anv1Strategy anv1(c.base, MlpShape({3, 5, 2}), 17);
+  Anv2Strategy anv2(c, MlpShape({3, 5, 2}), 17);
+  Rng rng(2);
+  for (int g = 0; g < 10; ++g) {
+    ASSERT_EQ(anv2.ask(), anv1.ask()) << "generation " << g;
+    std::vector<double> f(12);
+    for (auto& x : f) x = std::floor(rng.uniform() * 4);  // ties too
+    anv1.tell(f);
+    anv2.tell(f);
+    EXPECT_EQ(anv2.mutation_resistance(), anv1.mutation_resistance());
+  }
+}
 
 TEST(Anv2Strategy, ElitesPassUnchangedBestFirstAndCarryTheirMeasurement) {
   Anv2Strategy s(plain(10, 3), MlpShape({3, 4, 1}), 7);
@@ -115,7 +133,11 @@ TEST(Anv2Strategy, WithoutReevaluationTheWinnerIsThisGenerationsBestScore) {
   const Genome three = s.ask().col(3);
   s.tell(f);
   EXPECT_EQ(s.ask().col(0), three);
-  EXPECT_EQ(s.elites()[0].count, 0u);
+  EXPECT_EQ(s.elites()[0].count, 1u);  // its one score
+  // Its state restores (an elite always holds a measurement).
+  Anv2Strategy t(c, MlpShape({3, 4, 1}), 8);
+  t.restore(s.state());
+  EXPECT_EQ(t.state(), s.state());
 }
 
 TEST(ChangeRule, ADropBeyondTheLevelAndTheNoiseIsAChange) {
@@ -327,14 +349,13 @@ TEST(Anv2Config, ValidationNamesTheField) {
   c.hyper_resistance = 1.5;
   EXPECT_THROW(c.validate(), ConfigError);
   c = {};
-  c.base.population = 3;  // 3 elites leave no offspring
+  c.base.population = 3;  // the defaults fit any population: 2 elites (N - 1) are kept, no offspring
   c.base.royal_family = 1;
-  try {
-    c.validate();
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(e.field(), "Anv2Config.elite");
-  }
+  EXPECT_NO_THROW(c.validate());
+  Anv2Strategy small(c, MlpShape({3, 2, 1}), 1);
+  small.tell({1, 2, 3});
+  small.tell({1, 2, 3});
+  EXPECT_EQ(small.elites().size(), 2u);
   c = {};
   c.probes = Eigen::MatrixXf::Zero(4, 3);
   EXPECT_THROW(Anv2Strategy(c, MlpShape({3, 5, 1}), 1), ConfigError);

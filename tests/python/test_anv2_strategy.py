@@ -58,9 +58,9 @@ def test_defaults_are_the_library_s():
     assert {k: c[k] for k in base} == base
     # ... then ANv2's (anv1::Anv2Config's fields); probes as the strategy drew them, (P, inputs).
     assert {k: v for k, v in c.items() if k not in base and k != "probes"} == {
-        "reevaluation": True, "elite": 3, "confidence": 1.0, "hypermutation": True, "change_drop": 0.3,
+        "reevaluation": True, "elite": 3, "confidence": 1.0, "hypermutation": True, "hyper_on_change": False, "change_drop": 0.3,
         "change_noise": 3.0, "stagnation_generations": 8, "hyper_generations": 3, "hyper_resistance": 0.5,
-        "hyper_magnitude": 2.0, "immigrants": True, "random_immigrants": 1, "elite_immigrants": 1,
+        "hyper_magnitude": 2.0, "immigrants": True, "random_immigrants": 6, "elite_immigrants": 1,
         "immigrant_share": 0.3, "immigrant_resistance": 0.5, "immigrant_magnitude": 4.0, "diversity": True,
         "random_probe_count": 32, "memory": True, "memory_size": 5}
     assert c["probes"].shape == (32, 3) and c["probes"].dtype == np.float32
@@ -118,8 +118,7 @@ def test_config_rebuilds_the_same_strategy():
 
 
 @pytest.mark.parametrize("kwargs, needle", [
-    ({"elite": 0}, "elite must be in 1..9, got 0"),
-    ({"elite": N}, "elite must be in 1..9, got 10"),
+    ({"elite": 0}, "elite must be in 1..1000000, got 0"),
     ({"confidence": -1}, "confidence must be finite and >= 0, got -1"),
     ({"change_drop": 1.5}, "change_drop must be in [0, 1], got 1.5"),
     ({"change_noise": float("nan")}, "change_noise must be"),
@@ -127,13 +126,13 @@ def test_config_rebuilds_the_same_strategy():
     ({"hyper_generations": -1}, "hyper_generations must be"),
     ({"hyper_resistance": 2}, "hyper_resistance must be in [0, 1], got 2"),
     ({"hyper_magnitude": 0}, "hyper_magnitude must be finite and > 0, got 0"),
-    ({"random_immigrants": N + 1}, "random_immigrants must be in 0..10, got 11"),
+    ({"random_immigrants": -1}, "random_immigrants must be in 0..1000000, got -1"),
     ({"elite_immigrants": -1}, "elite_immigrants must be"),
     ({"immigrant_share": -0.1}, "immigrant_share must be"),
     ({"immigrant_resistance": 1.1}, "immigrant_resistance must be"),
     ({"immigrant_magnitude": 0}, "immigrant_magnitude must be"),
     ({"random_probe_count": 0}, "random_probe_count must be in 1..100000, got 0"),
-    ({"memory_size": N}, "memory_size must be in 1..9, got 10"),
+    ({"memory_size": 0}, "memory_size must be in 1..1000000, got 0"),
     # ANv1's, named as Anv1Strategy names them
     ({"population": 1}, "population must be in 2..1000000, got 1"),
     ({"royal_family": N}, "royal_family must be in 0..9, got 10"),
@@ -163,6 +162,15 @@ def test_bad_probes_name_probes(probes, error, needle):
     assert needle in str(e.value)
 
 
+def test_a_change_hypermutates_with_hyper_on_change():
+    s = make(hyper_on_change=True)
+    for _ in range(3):
+        s.tell(1000.0 + fitness_of(s.ask()))
+    s.tell(np.zeros(N))
+    assert s.last_event == "change"
+    assert s.hyper_left == 3 and s.magnitude == 0.5 * 2.0 and s.resistance == 0.5
+
+
 def test_a_change_is_detected():
     s = make()
     for _ in range(3):  # a world where every genome scores about 1000
@@ -172,7 +180,7 @@ def test_a_change_is_detected():
     winner = s.ask()[0].copy()
     s.tell(np.zeros(N))  # the world changes: the elites, measured again, score 0
     assert s.last_event == "change" and s.changes == 1 and s.stagnations == 0
-    assert s.hyper_left == 3 and s.magnitude == 0.5 * 2.0 and s.resistance == 0.5  # hypermutation
+    assert s.hyper_left == 0 and s.magnitude == 0.5  # by default a change brings immigrants, not hypermutation
     np.testing.assert_array_equal(s.memory, winner[None, :])  # the old world's Winner, remembered
     s.tell(np.zeros(N))
     assert s.last_event == "none" and s.changes == 1

@@ -18,24 +18,27 @@ TEST(Anv2Flags, BadValuesNameTheFlagAndCreateNothing) {
   Scratch s;
   const fs::path dir = s.path / "none";
   const std::string out = " --out '" + dir.string() + "'";
-  expect_one_line_error(run_cli(kCenter + "--anv2-elite 0" + out), 2, "--anv2-elite must be in 1..14, got 0");
+  expect_one_line_error(run_cli(kCenter + "--anv2-elite 0" + out), 2, "--anv2-elite must be in 1..1000000, got 0");
   expect_one_line_error(run_cli(kCenter + "--anv2-without memory,luck" + out), 2,
                         "--anv2-without: no mechanism 'luck' (one of reevaluation, hypermutation, immigrants, "
                         "diversity, memory)");
   expect_one_line_error(run_cli(kCenter + "--anv2-change-immigrants 2" + out), 2,
                         "--anv2-change-immigrants must be in [0, 1], got 2");
   expect_one_line_error(run_cli(kCenter + "--anv2-stagnation -1" + out), 2, "--anv2-stagnation must be in 0..1000000");
-  expect_one_line_error(run_cli("track --algo anv2 --anv2-immigrants -1" + out), 2, "--anv2-immigrants must be in 0..15");
+  expect_one_line_error(run_cli("track --anv2-immigrants -1" + out), 2, "--anv2-immigrants must be in 0..1000000");
   expect_one_line_error(run_cli("lifelong --algo anv3" + out), 2, "--algo must be one of anv1, anv2, got 'anv3'");
-  expect_one_line_error(run_cli("flappy train --algo anv2 --pop 8 --anv2-elite 8" + out), 2,
-                        "--anv2-elite must be in 1..7, got 8");
+  expect_one_line_error(run_cli("flappy train --algo anv2 --pop 8 --anv2-stagnation -2" + out), 2,
+                        "--anv2-stagnation must be in 0..1000000, got -2");
   expect_one_line_error(run_cli("flappy compare --algo batchu" + out), 2, "--algo must be one of anv1, anv2");
   EXPECT_FALSE(fs::exists(dir));
-  // ANv1 runs do not check the ANv2 settings (a population too small for ANv2's elites still runs ANv1).
-  EXPECT_EQ(run_cli("center --perception oracle --pop 3 --converge-count 1 --generations 1 --quiet --out '" +
+  // ANv1 runs do not check the ANv2 settings; ANv2's defaults fit the smallest population (2).
+  EXPECT_EQ(run_cli("center --perception oracle --anv2-elite 0 --generations 1 --quiet --out '" +
                     (s.path / "anv1").string() + "'")
                 .code,
             0);
+  const CliResult small = run_cli("center --algo anv2 --perception oracle --pop 2 --converge-count 2 --generations 2 "
+                                  "--quiet --out '" + (s.path / "small").string() + "'");
+  EXPECT_EQ(small.code, 0) << small.err;
 }
 
 TEST(Anv2Flags, HelpStatesTheRangesAndTheMechanisms) {
@@ -48,7 +51,7 @@ TEST(Anv2Flags, HelpStatesTheRangesAndTheMechanisms) {
   const std::string help = run_cli("center --help").out;
   const std::size_t line = help.find("  --anv2-elite ");
   ASSERT_NE(line, std::string::npos);
-  EXPECT_NE(help.substr(line, help.find("\n  -", line + 1) - line).find("must be in 1..14"), std::string::npos)
+  EXPECT_NE(help.substr(line, help.find("\n  -", line + 1) - line).find("must be in 1..1000000"), std::string::npos)
       << help.substr(line, 300);
 }
 

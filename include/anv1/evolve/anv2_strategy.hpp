@@ -17,8 +17,8 @@
 ///    generations without a better Winner. Stagnation (and, with `hyper_on_change`, a change) makes the
 ///    crossovers' mutation jump (resistance `hyper_resistance`, magnitude x `hyper_magnitude`) for
 ///    `hyper_generations` generations; the Royal Family keeps ANv1's rate, so that the Winner's own line
-///    is not lost while the rest searches. Measured (docs/anv2.md): after a change hypermutation slows
-///    re-learning, the immigrants do better, so it is off there by default; on a stagnant 2-DOF run it
+///    is not lost while the rest searches. Measured (docs/anv2.md): after a change hypermutation did not help
+///    re-learning (the immigrants do that), so it is off there by default; on a stagnant 2-DOF run it
 ///    is what leaves the trap. A change also forgets the elites' old measurements (they describe the
 ///    old world). A change that the generation itself already answers (its best score within
 ///    `change_drop` of the old level: an immigrant or a stored Winner that fits the new world) gets no
@@ -38,8 +38,8 @@
 /// entries tried after a change, the Royal Family (mutated Winner clones), the immigrants, then
 /// checkered crossovers (the Winner's, or another elite's, with the others by this generation's
 /// fitness, best first), each mutated. Slots are filled in that order until the population is full, so
-/// a small population may have no crossovers. ANv1 with elite 1 and every mechanism off is ANv1 but for
-/// its resistance metric (here the Winner's mean, not its single score).
+/// a small population may have no crossovers. With elite 1 and every mechanism off, ANv2 is ANv1,
+/// generation for generation (a test holds it to that).
 
 #include <algorithm>
 #include <cmath>
@@ -61,7 +61,7 @@ struct Anv2Config {
   Anv1Config base{};
 
   bool reevaluation = true;    ///< mechanism 1; off: elites and Winner ranked on this generation's score
-  int elite = 3;               ///< individuals kept unchanged and measured again, 1..population - 1
+  int elite = 3;               ///< individuals kept unchanged and measured again (>= 1; at most population - 1)
   double confidence = 1.0;     ///< the Winner's lower confidence bound, in standard errors (>= 0)
 
   bool hypermutation = true;   ///< mechanism 2's response (detection runs whenever 2, 3 or 5 is on)
@@ -86,13 +86,14 @@ struct Anv2Config {
   int random_probe_count = 32;
 
   bool memory = true;          ///< mechanism 5
-  int memory_size = 5;         ///< stored Winners of past worlds, 1..population - 1
+  int memory_size = 5;         ///< stored Winners of past worlds (>= 1; at most the free slots are tried)
 
   /// Throws ConfigError naming the field (Anv2Config.<field>, Anv1Config.<field> for `base`).
   void validate() const {
     base.validate();
-    const int n = base.population;
-    require_in("Anv2Config.elite", elite, 1, n - 1);
+    // Counts of slots are "up to": a small population keeps what fits (elites first), so the defaults
+    // hold for any population a command accepts.
+    require_in("Anv2Config.elite", elite, 1, 1000000);
     require_at_least("Anv2Config.confidence", confidence, 0.0);
     require_in("Anv2Config.change_drop", change_drop, 0.0, 1.0);
     require_at_least("Anv2Config.change_noise", change_noise, 0.0);
@@ -100,13 +101,13 @@ struct Anv2Config {
     require_in("Anv2Config.hyper_generations", hyper_generations, 0, 1000000);
     require_in("Anv2Config.hyper_resistance", hyper_resistance, 0.0, 1.0);
     require_above("Anv2Config.hyper_magnitude", hyper_magnitude, 0.0);
-    require_in("Anv2Config.random_immigrants", random_immigrants, 0, n);
-    require_in("Anv2Config.elite_immigrants", elite_immigrants, 0, n);
+    require_in("Anv2Config.random_immigrants", random_immigrants, 0, 1000000);
+    require_in("Anv2Config.elite_immigrants", elite_immigrants, 0, 1000000);
     require_in("Anv2Config.immigrant_share", immigrant_share, 0.0, 1.0);
     require_in("Anv2Config.immigrant_resistance", immigrant_resistance, 0.0, 1.0);
     require_above("Anv2Config.immigrant_magnitude", immigrant_magnitude, 0.0);
     require_in("Anv2Config.random_probe_count", random_probe_count, 1, 100000);
-    require_in("Anv2Config.memory_size", memory_size, 1, std::max(1, n - 1));
+    require_in("Anv2Config.memory_size", memory_size, 1, 1000000);
   }
 };
 
@@ -275,8 +276,8 @@ class Anv2Strategy : public Strategy {
       next.col(slot++) = population_.col(e);
       next_elites.push_back(record[static_cast<std::size_t>(e)]);
     }
-    if (!cfg_.reevaluation)  // ranked on one score: an elite carries no history forward
-      for (auto& r : next_elites) r = EliteRecord{};
+    // Without re-evaluation `record` holds this generation's score alone: an elite carries that one
+    // measurement forward (what the change rule compares the next one with), no longer history.
     if (change && cfg_.memory) {
       std::vector<Behaviour> elite_behaviour;
       for (int e : chosen) elite_behaviour.push_back(behaviour_of(shape_, population_.col(e), cfg_.probes));
@@ -424,7 +425,7 @@ class Anv2Strategy : public Strategy {
   // The elites, in `order` (best first): with diversity, one per behaviour until `elite` are found,
   // then the skipped ones best first if too few behaviours differ.
   std::vector<int> choose_elites(const std::vector<int>& order) const {
-    const std::size_t want = static_cast<std::size_t>(cfg_.elite);
+    const std::size_t want = static_cast<std::size_t>(std::min(cfg_.elite, cfg_.base.population - 1));
     std::vector<int> chosen;
     if (!cfg_.diversity) return std::vector<int>(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(want));
     std::vector<Behaviour> seen;
