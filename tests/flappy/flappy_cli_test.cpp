@@ -164,7 +164,7 @@ TEST(FlappyCli, OutOfRangeValuesNameTheFlagAndWriteNothing) {
 // A name outside an enum's table fails the parse: exit 2, one line naming the flag and the names.
 TEST(FlappyCli, UnknownNamesAreRefusedWithTheNamesThatExist) {
   const fs::path out = scratch("bad_enum");
-  expect_refused("flappy train --algo neat", out, "--algo must be one of anv1, batchu, got 'neat'");
+  expect_refused("flappy train --algo neat", out, "--algo must be one of anv1, anv2, batchu, got 'neat'");
   expect_refused("flappy train --crossover swapped", out, "--crossover must be one of intended, aliased, got 'swapped'");
   expect_refused("flappy compare --baseline-crossover 1", out,
                  "--baseline-crossover must be one of intended, aliased, got '1'");  // not the enum's integer
@@ -230,10 +230,11 @@ TEST(FlappyCli, TrainWritesTheRunFolderAndResumesToTheSameNumbers) {
   const nlohmann::json config = json_file(a / "config.json");
   std::vector<std::string> keys;
   for (const auto& item : config.items()) keys.push_back(item.key());
-  EXPECT_EQ(keys, (std::vector<std::string>{"adaptive_magnitude", "algo", "command", "crossover", "game",
-                                            "generations", "hidden", "init_scale", "magnitude_max", "magnitude_min",
-                                            "max_frames", "mutation_magnitude", "network", "pop", "resistance_floor",
-                                            "seed", "version"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{"adaptive_magnitude", "algo", "anv2_change_immigrants", "anv2_elite",
+                                            "anv2_immigrants", "anv2_stagnation", "anv2_without", "command",
+                                            "crossover", "game", "generations", "hidden", "init_scale",
+                                            "magnitude_max", "magnitude_min", "max_frames", "mutation_magnitude",
+                                            "network", "pop", "resistance_floor", "seed", "version"}));
   EXPECT_EQ(config["algo"], "anv1");
   EXPECT_EQ(config["crossover"], "aliased");
   EXPECT_EQ(config["hidden"], 50);

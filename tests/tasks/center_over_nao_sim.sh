@@ -47,7 +47,8 @@ want = {"dof": 1, "start": "right", "perception": "oracle", "judge": "perceived"
         "generations": 2, "converge_count": 15, "pop": 15, "seed": 4, "command": "center"}
 assert all(c[k] == v for k, v in want.items()), c
 assert set(c) == set(want) | {"episodes", "hidden", "image_size", "increment_deg", "model", "version",
-                                "adaptive_magnitude", "magnitude_min", "magnitude_max"}, sorted(c)
+                                "adaptive_magnitude", "magnitude_min", "magnitude_max", "algo", "anv2_without",
+                                "anv2_elite", "anv2_immigrants", "anv2_change_immigrants", "anv2_stagnation"}, sorted(c)
 c["generations"] = 4
 json.dump(c, open(sys.argv[1], "w"), indent=2)
 PY
