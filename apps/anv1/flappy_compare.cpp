@@ -50,11 +50,7 @@ std::vector<CompareRun> compare_runs(const FlappyCompareOptions& o) {
     for (StrategyKind a : {anv_side(o), StrategyKind::Batchu}) {
       FlappyTrainOptions t;
       t.algo = a;
-      t.anv2_without = o.anv2_without;
-      t.anv2_elite = o.anv2_elite;
-      t.anv2_immigrants = o.anv2_immigrants;
-      t.anv2_change_immigrants = o.anv2_change_immigrants;
-      t.anv2_stagnation = o.anv2_stagnation;
+      static_cast<Anv2Settings&>(t) = o;  // every ANv2 setting, whatever joins Anv2Settings later
       t.pop = o.pop;
       t.hidden = paper_hidden(a);
       t.generations = o.generations;

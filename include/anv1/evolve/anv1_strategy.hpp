@@ -37,6 +37,48 @@ struct Anv1Config {
   }
 };
 
+/// ANv1's two schedules as a strategy state holds them: Anv1Strategy's own fields, and the first of
+/// Anv2Strategy's. f64 resistance, u8 has-previous, f64 previous metric, and from state version 2 on
+/// f64 mutation magnitude. One writer and one reader, so that both states read alike.
+struct ScheduleState {
+  double resistance = 0.0;
+  std::optional<double> previous;
+  double magnitude = 0.0;
+
+  static void write(BinaryWriter& w, const MutationResistance& resistance, const AdaptiveMagnitude& magnitude) {
+    w.f64(resistance.value());
+    w.u8(resistance.previous().has_value());
+    w.f64(resistance.previous().value_or(0.0));
+    w.f64(magnitude.value());
+  }
+  /// Reads and validates a state of format `version` for a strategy configured as `cfg`; fails through
+  /// `r`. Nothing is adopted here (restore does that once the whole state is valid).
+  static ScheduleState read(BinaryReader& r, std::uint32_t version, const Anv1Config& cfg) {
+    ScheduleState s;
+    s.resistance = r.f64();
+    const bool has_prev = r.u8() != 0;
+    const double prev = r.f64();
+    if (!(s.resistance >= 0.0 && s.resistance <= 1.0))
+      r.fail("mutation resistance " + std::to_string(s.resistance) + " outside [0, 1]");
+    if (has_prev && !std::isfinite(prev)) r.fail("previous resistance metric is not finite");
+    if (has_prev) s.previous = prev;
+    // A version-1 state predates the adaptive magnitude: it continues from the configured one.
+    s.magnitude = version >= 2 ? r.f64() : cfg.mutation_magnitude;
+    const MagnitudeConfig& mc = cfg.magnitude;
+    if (mc.adaptation == MagnitudeAdaptation::Off) {
+      s.magnitude = cfg.mutation_magnitude;  // a constant magnitude is the config's, whatever the state adapted
+    } else if (!(s.magnitude >= mc.min && s.magnitude <= mc.max)) {
+      r.fail("mutation magnitude " + format_number(s.magnitude) + " outside this strategy's [" +
+             format_number(mc.min) + ", " + format_number(mc.max) + "]");
+    }
+    return s;
+  }
+  void restore(MutationResistance& resistance_schedule, AdaptiveMagnitude& magnitude_schedule) const {
+    resistance_schedule.restore(resistance, previous);
+    magnitude_schedule.restore(magnitude);
+  }
+};
+
 /// The ANv1 strategy. Next generation from the told one (N individuals, Winner w = highest fitness):
 ///   slot 0            the Winner, unchanged
 ///   slots 1..k        Royal Family: copies of w, mutated
@@ -103,43 +145,16 @@ class Anv1Strategy : public Strategy {
     }
     population_.swap(next);
   }
-  // Anv1 state after the common part: f64 resistance, u8 has-previous, f64 previous metric, and from
-  // state version 2 on f64 mutation magnitude.
-  void save_extra(BinaryWriter& w) const override {
-    w.f64(resistance_.value());
-    w.u8(resistance_.previous().has_value());
-    w.f64(resistance_.previous().value_or(0.0));
-    w.f64(magnitude_.value());
-  }
-  void load_extra(BinaryReader& r, std::uint32_t version) override {
-    const double v = r.f64();
-    const bool has_prev = r.u8() != 0;
-    const double prev = r.f64();
-    if (!(v >= 0.0 && v <= 1.0)) r.fail("mutation resistance " + std::to_string(v) + " outside [0, 1]");
-    if (has_prev && !std::isfinite(prev)) r.fail("previous resistance metric is not finite");
-    loaded_resistance_ = {v, has_prev ? std::optional<double>(prev) : std::nullopt};
-    // A version-1 state predates the adaptive magnitude: it continues from the configured one.
-    double m = version >= 2 ? r.f64() : cfg_.mutation_magnitude;
-    const MagnitudeConfig& mc = cfg_.magnitude;
-    if (mc.adaptation == MagnitudeAdaptation::Off) {
-      m = cfg_.mutation_magnitude;  // a constant magnitude is the config's, whatever the state adapted
-    } else if (!(m >= mc.min && m <= mc.max)) {
-      r.fail("mutation magnitude " + format_number(m) + " outside this strategy's [" + format_number(mc.min) + ", " +
-             format_number(mc.max) + "]");
-    }
-    loaded_magnitude_ = m;
-  }
-  void commit_extra() override {
-    resistance_.restore(loaded_resistance_.first, loaded_resistance_.second);
-    magnitude_.restore(loaded_magnitude_);
-  }
+  // Anv1 state after the common part: the schedules (ScheduleState).
+  void save_extra(BinaryWriter& w) const override { ScheduleState::write(w, resistance_, magnitude_); }
+  void load_extra(BinaryReader& r, std::uint32_t version) override { loaded_ = ScheduleState::read(r, version, cfg_); }
+  void commit_extra() override { loaded_.restore(resistance_, magnitude_); }
 
  private:
   Anv1Config cfg_;
   MutationResistance resistance_;
   AdaptiveMagnitude magnitude_;
-  std::pair<double, std::optional<double>> loaded_resistance_;  // read by load_extra, adopted by commit_extra
-  double loaded_magnitude_ = 0.0;                                // likewise
+  ScheduleState loaded_;  // read by load_extra, adopted by commit_extra
 };
 
 }  // namespace anv1

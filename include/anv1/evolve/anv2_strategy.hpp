@@ -283,10 +283,7 @@ class Anv2Strategy : public Strategy {
       for (int e : chosen) elite_behaviour.push_back(behaviour_of(shape_, population_.col(e), cfg_.probes));
       for (const Genome& g : memory_) {
         if (slot >= n) break;
-        const Behaviour b = behaviour_of(shape_, g, cfg_.probes);
-        const bool known = std::any_of(elite_behaviour.begin(), elite_behaviour.end(),
-                                       [&](const Behaviour& o) { return behaviour_distance(b, o) == 0; });
-        if (!known) next.col(slot++) = g;
+        if (!acts_like_any(behaviour_of(shape_, g, cfg_.probes), elite_behaviour)) next.col(slot++) = g;
       }
     }
     const Genome winner = population_.col(w);
@@ -335,15 +332,11 @@ class Anv2Strategy : public Strategy {
     elites_ = std::move(next_elites);
   }
 
-  // Anv2 state after the common part: ANv1's (f64 resistance, u8 has-previous, f64 previous metric,
-  // f64 magnitude), u64 elite count and per elite u64 count, f64 mean, f64 m2; u32 hypermutation
+  // Anv2 state after the common part: ANv1's schedules (ScheduleState), u64 elite count and per elite u64 count, f64 mean, f64 m2; u32 hypermutation
   // generations left, u32 stagnant generations, u8 has-best, f64 best score, u32 changes, u32
   // stagnations, u8 last event; u64 memory count and a genome record per entry.
   void save_extra(BinaryWriter& w) const override {
-    w.f64(resistance_.value());
-    w.u8(resistance_.previous().has_value());
-    w.f64(resistance_.previous().value_or(0.0));
-    w.f64(magnitude_.value());
+    ScheduleState::write(w, resistance_, magnitude_);
     w.u64(elites_.size());
     for (const auto& e : elites_) {
       w.u64(e.count);
@@ -360,21 +353,9 @@ class Anv2Strategy : public Strategy {
     w.u64(memory_.size());
     for (const auto& g : memory_) write_genome(w, g);
   }
-  void load_extra(BinaryReader& r, std::uint32_t /*version*/) override {
+  void load_extra(BinaryReader& r, std::uint32_t version) override {
     Loaded l;
-    const double v = r.f64();
-    const bool has_prev = r.u8() != 0;
-    const double prev = r.f64();
-    if (!(v >= 0.0 && v <= 1.0)) r.fail("mutation resistance " + format_number(v) + " outside [0, 1]");
-    if (has_prev && !std::isfinite(prev)) r.fail("previous resistance metric is not finite");
-    l.resistance = {v, has_prev ? std::optional<double>(prev) : std::nullopt};
-    double m = r.f64();
-    const MagnitudeConfig& mc = cfg_.base.magnitude;
-    if (mc.adaptation == MagnitudeAdaptation::Off) m = cfg_.base.mutation_magnitude;
-    else if (!(m >= mc.min && m <= mc.max))
-      r.fail("mutation magnitude " + format_number(m) + " outside this strategy's [" + format_number(mc.min) + ", " +
-             format_number(mc.max) + "]");
-    l.magnitude = m;
+    l.schedules = ScheduleState::read(r, version, cfg_.base);
     const std::uint64_t ne = r.u64();
     if (ne > static_cast<std::uint64_t>(cfg_.elite)) r.fail(std::to_string(ne) + " elites, this strategy keeps " + std::to_string(cfg_.elite));
     for (std::uint64_t i = 0; i < ne; ++i) {
@@ -409,8 +390,7 @@ class Anv2Strategy : public Strategy {
     loaded_ = std::move(l);
   }
   void commit_extra() override {
-    resistance_.restore(loaded_.resistance.first, loaded_.resistance.second);
-    magnitude_.restore(loaded_.magnitude);
+    loaded_.schedules.restore(resistance_, magnitude_);
     elites_ = std::move(loaded_.elites);
     hyper_left_ = loaded_.hyper_left;
     stagnant_ = loaded_.stagnant;
@@ -433,7 +413,7 @@ class Anv2Strategy : public Strategy {
     for (int i : order) {
       if (chosen.size() == want) break;
       Behaviour b = behaviour_of(shape_, population_.col(i), cfg_.probes);
-      if (std::any_of(seen.begin(), seen.end(), [&](const Behaviour& o) { return behaviour_distance(b, o) == 0; })) {
+      if (acts_like_any(b, seen)) {
         skipped.push_back(i);
         continue;
       }
@@ -463,8 +443,7 @@ class Anv2Strategy : public Strategy {
   }
 
   struct Loaded {
-    std::pair<double, std::optional<double>> resistance;
-    double magnitude = 0.0;
+    ScheduleState schedules;
     std::vector<EliteRecord> elites;
     int hyper_left = 0, stagnant = 0, changes = 0, stagnations = 0;
     std::optional<double> best;

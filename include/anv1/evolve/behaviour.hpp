@@ -57,4 +57,11 @@ inline int behaviour_distance(const Behaviour& a, const Behaviour& b) {
   return d;
 }
 
+/// Whether `b` acts like one of `others` on every probe.
+inline bool acts_like_any(const Behaviour& b, const std::vector<Behaviour>& others) {
+  for (const Behaviour& o : others)
+    if (behaviour_distance(b, o) == 0) return true;
+  return false;
+}
+
 }  // namespace anv1
