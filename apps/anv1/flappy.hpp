@@ -10,13 +10,14 @@
 #include "anv1/evolve/operators.hpp"
 #include "anv1/tasks/flappy_presets.hpp"
 #include "anv2_options.hpp"
+#include "policy_options.hpp"
 #include "enums.hpp"
 #include "option_table.hpp"
 
 namespace anv1::cli {
 
 /// `anv1 flappy train`: one evolution run into a run folder.
-struct FlappyTrainOptions : Anv2Settings {
+struct FlappyTrainOptions : Anv2Settings, PolicySettings {
   StrategyKind algo = StrategyKind::Anv1;
   int pop = 50;
   int hidden = 0;             ///< 0 = the paper's: 50 for anv1, 7 for batchu
@@ -53,7 +54,7 @@ void from_json(const nlohmann::json& j, FlappyTrainOptions& o);
 inline const std::set<std::string> kFlappyTrainKeysAddedLater = {"adaptive_magnitude", "magnitude_min",
                                                                   "magnitude_max", "anv2_without", "anv2_elite",
                                                                   "anv2_immigrants", "anv2_change_immigrants",
-                                                                  "anv2_stagnation"};
+                                                                  "anv2_stagnation", "policy", "history"};
 /// Runs (or resumes) a training run; returns summary.json's content. Bad input: ConfigError (a value out of
 /// range, naming the library field) or UsageError, before any write.
 nlohmann::json run_flappy_train(const FlappyTrainOptions& o);

@@ -49,7 +49,7 @@ FlappyRun flappy_run(const FlappyTrainOptions& o, int threads) {
   r.algo = o.algo;
   r.seed = o.seed;
   r.game = flappy_game_config(o.max_frames);
-  r.shape = flappy_policy_shape(o.hidden == 0 ? paper_hidden(o.algo) : o.hidden);
+  r.shape = flappy_policy_shape(o.hidden == 0 ? paper_hidden(o.algo) : o.hidden, policy_memory(o));
   r.anv1 = flappy_anv1_config(o.pop, o.mutation_magnitude, o.init_scale, o.resistance_floor,
                               flappy_magnitude_config(o.adaptive_magnitude, o.magnitude_min, o.magnitude_max));
   r.batchu = flappy_batchu_config(o.pop, o.crossover);

@@ -27,6 +27,7 @@ TrackConfig task_config(const TrackOptions& o) {
   c.steps = o.steps;
   c.trials = o.trials;
   c.hidden = o.hidden;
+  c.memory = policy_memory(o);
   c.perception = o.perception;
   c.validate();
   return c;
@@ -115,6 +116,7 @@ const OptionTable<TrackOptions>& track_table() {
            .field("MotionConfig.speed"),
        head_option<O>("--algo"), head_option<O>("--seed"), head_option<O>("--pop"),
        head_option<O>("--hidden", "Control net hidden units (13 -> hidden -> 3)").field("TrackConfig.hidden"),
+       policy_option<O>("--policy"), policy_option<O>("--history"),
        option<O>("--steps", "steps", &O::steps, "Perceive-act steps per episode").field("TrackConfig.steps"),
        option<O>("--trials", "trials", &O::trials,
                  "Episodes per individual, each its own start and path (fitness: centred steps summed)")
@@ -156,7 +158,8 @@ std::unique_ptr<TrackTask> make_track_task(const TrackOptions& o, int threads) {
 nlohmann::json run_track(const TrackOptions& given) {
   const OpenedRun<TrackOptions> opened =
       open_run(track_table(), "track", given, {{"anv2_without", "anv2_elite", "anv2_immigrants", "anv2_change_immigrants",
-                "anv2_stagnation"}, {{"max_generations", "generations"}}, {{"algo", "anv1"}}});
+                "anv2_stagnation"}, {{"max_generations", "generations"}},
+                {{"algo", "anv1"}, {"policy", "feedforward"}, {"history", 0}}});
   const TrackOptions& o = opened.options;
   check_track(o);
   if (o.mpi && !mpi_lead(o.threads)) return nullptr;  // a worker rank: served rank 0, done
@@ -189,6 +192,8 @@ nlohmann::json run_track(const TrackOptions& given) {
     s["perception"] = o.perception;
     s["robot"] = o.robot;
     s["at_goal_final"] = metric(ev.history().back(), "at_goal");
+    s["policy"] = o.policy;
+    s["history"] = o.history;
     s["control_net_inputs"] = "LocNet's 10 probabilities + the previous action one-hot (3)";
     if (!workers.model_card.empty()) s["model"] = workers.model_card;
     // The champion, the rule and chance on the same fresh episodes (seeds no generation used).

@@ -11,6 +11,7 @@
 #include "anv1/evolve/partitioned_task.hpp"
 #include "anv1/evolve/population.hpp"
 #include "anv1/evolve/records.hpp"
+#include "anv1/evolve/recurrent.hpp"
 #include "anv1/evolve/magnitude.hpp"
 #include "anv1/evolve/resistance.hpp"
 #include "anv1/evolve/strategy.hpp"

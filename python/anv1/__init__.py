@@ -18,6 +18,7 @@ from ._evolve import (
     FormatError,
     Mlp,
     MlpShape,
+    RecurrentMlp,
     Rng,
     Winner,
     __version__,
@@ -35,8 +36,8 @@ from . import flappy
 from . import envs  # registers anv1/FlappyBird-v0 and anv1/HeadCentering-v0 (nothing heavy loads)
 
 __all__ = [
-    "Anv1Strategy", "Anv2Strategy", "BatchuStrategy", "FormatError", "LocNet", "Mlp", "MlpShape", "Rng", "Winner",
-    "__version__", "checkered_crossover", "derive_seed", "flappy", "layer_swap_crossover", "mutate", "mutate_rows",
+    "Anv1Strategy", "Anv2Strategy", "BatchuStrategy", "FormatError", "LocNet", "Mlp", "MlpShape", "RecurrentMlp",
+    "Rng", "Winner", "__version__", "checkered_crossover", "derive_seed", "flappy", "layer_swap_crossover", "mutate", "mutate_rows",
     "random_genome", "random_population", "roulette_select", "winner_index",
 ]
 

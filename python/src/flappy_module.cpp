@@ -134,10 +134,16 @@ NB_MODULE(_flappy, m) {
 
   m.def(
       "policy_shape",
-      [](int hidden) {
-        return naming_kwargs({{"MlpShape.sizes[1]", "hidden"}}, [&] { return flappy_policy_shape(hidden); });
+      [](int hidden, bool recurrent, int history) {
+        return naming_kwargs({{"MlpShape.sizes[1]", "hidden"},
+                              {"MlpShape.memory.recurrent", "recurrent"},
+                              {"MlpShape.memory.history", "history"}},
+                             [&] { return flappy_policy_shape(hidden, MlpMemory{recurrent, history}); });
       },
-      "hidden"_a, "The Flappy policy: 3 inputs, `hidden` sigmoid units, one sigmoid output (flap at <= 0.5).");
+      "hidden"_a, nb::kw_only(), "recurrent"_a = false, "history"_a = 0,
+      "The Flappy policy: 3 inputs, `hidden` sigmoid units, one sigmoid output (flap at <= 0.5);\n"
+      "recurrent / history give it memory within a game (`anv1 flappy train --policy/--history`), which\n"
+      "evaluate() steps per bird from an empty state.");
   m.def(
       "anv1_config",
       [](int population, double mutation_magnitude, double init_scale, double resistance_floor) {

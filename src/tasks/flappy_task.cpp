@@ -1,4 +1,5 @@
-// The Flappy Bird task: MLP policies in shared Box2D games, chunked over the thread pool.
+// The Flappy Bird task: MLP policies (with or without memory) in shared Box2D games, chunked over the
+// thread pool.
 #include "anv1/tasks/flappy_task.hpp"
 
 #include <algorithm>
@@ -7,6 +8,7 @@
 #include <string>
 
 #include "anv1/core/rng.hpp"
+#include "anv1/evolve/recurrent.hpp"
 
 namespace anv1 {
 
@@ -23,7 +25,8 @@ FlappyOutcome play_flappy(const FlappyConfig& cfg, const MlpShape& shape, const 
   check_policy(shape);
   const int n = static_cast<int>(genomes.size());
   FlappyGame game(cfg, n, pipe_seed);
-  Mlp mlp(shape);
+  // One lane per bird: a policy with memory remembers its own game only, from an empty state.
+  RecurrentMlp net(shape, std::max(n, 1));
   std::vector<std::uint8_t> flap(static_cast<std::size_t>(n), 0);
   FlappyOutcome out;
   out.lifetimes.assign(static_cast<std::size_t>(n), 0);
@@ -36,7 +39,7 @@ FlappyOutcome play_flappy(const FlappyConfig& cfg, const MlpShape& shape, const 
       if (!game.bird(i).alive) continue;
       ++out.lifetimes[static_cast<std::size_t>(i)];
       game.observe(i, obs);
-      mlp.forward_unchecked(genomes[static_cast<std::size_t>(i)], obs, &y);
+      net.step_unchecked(i, genomes[static_cast<std::size_t>(i)], obs, &y);
       flap[static_cast<std::size_t>(i)] = y <= 0.5f;  // the baseline flaps on <= 0.5
     }
     game.step(flap);

@@ -8,6 +8,7 @@
 
 #include "anv1/core/rng.hpp"
 #include "anv1/core/validate.hpp"
+#include "anv1/evolve/recurrent.hpp"
 
 namespace anv1 {
 
@@ -16,6 +17,7 @@ void TrackConfig::validate() const {
   require_in("TrackConfig.steps", steps, 1, 1000);
   require_in("TrackConfig.hidden", hidden, 1, 1024);
   require_in("TrackConfig.trials", trials, 1, 100);
+  require_in("TrackConfig.memory.history", memory.history, 0, kMaxMlpHistory);
   require(perception == Perception::LocNet || perception == Perception::Oracle, "TrackConfig.perception",
           "locnet or oracle", std::to_string(static_cast<int>(perception)));
   require(goal_fraction > 0.0 && goal_fraction <= 1.0, "TrackConfig.goal_fraction", "in (0, 1]",
@@ -23,7 +25,7 @@ void TrackConfig::validate() const {
 }
 
 MlpShape TrackConfig::shape() const {
-  return MlpShape({kTrackInputs, hidden, 3}, hidden_activation, Activation::Linear);
+  return MlpShape({kTrackInputs, hidden, 3}, hidden_activation, Activation::Linear, memory);
 }
 
 int TrackConfig::goal_steps() const {
@@ -39,12 +41,12 @@ HeadCommand track_rule(Cell perceived) {
 }
 
 TrackPolicy rule_policy() {
-  return [](const Eigen::VectorXf& p, HeadCommand) { return track_rule(static_cast<Cell>(argmax(p))); };
+  return {[](const Eigen::VectorXf& p, HeadCommand) { return track_rule(static_cast<Cell>(argmax(p))); }};
 }
 
 TrackPolicy random_policy(std::uint64_t seed) {
   auto rng = std::make_shared<Rng>(seed);
-  return [rng](const Eigen::VectorXf&, HeadCommand) { return static_cast<HeadCommand>(rng->next() % 3); };
+  return {[rng](const Eigen::VectorXf&, HeadCommand) { return static_cast<HeadCommand>(rng->next() % 3); }};
 }
 
 std::function<bool(const Evaluation&)> stop_when_at_goal(int count) {
@@ -77,18 +79,21 @@ TrackPolicy TrackTask::genome_policy(const Genome& genome) const {
     throw std::invalid_argument("track: genome has " + std::to_string(genome.size()) + " parameters, the " +
                                 shape.describe() + " control net needs " + std::to_string(shape.num_params()));
   struct State {
-    Mlp net;
+    RecurrentMlp net;
     Genome genome;
     Eigen::VectorXf input = Eigen::VectorXf(kTrackInputs), out = Eigen::VectorXf(3);
   };
-  auto st = std::make_shared<State>(State{Mlp(shape), genome});
-  return [st](const Eigen::VectorXf& p, HeadCommand previous) {
+  auto st = std::make_shared<State>(State{RecurrentMlp(shape), genome});
+  TrackPolicy policy;
+  policy.act = [st](const Eigen::VectorXf& p, HeadCommand previous) {
     st->input.head(kNumCells) = p;
     st->input.tail(3).setZero();
     st->input[kNumCells + static_cast<int>(previous)] = 1.0f;
-    st->net.forward(st->genome, st->input, st->out);
+    st->net.step_unchecked(0, st->genome.data(), st->input.data(), st->out.data());
     return static_cast<HeadCommand>(argmax(st->out));
   };
+  policy.reset = [st] { st->net.reset(); };
+  return policy;
 }
 
 TrackTrace TrackTask::run(TrackWorker& w, const TrackPolicy& policy, std::uint64_t seed) const {
@@ -99,11 +104,12 @@ TrackTrace TrackTask::run(TrackWorker& w, const TrackPolicy& policy, std::uint64
   t.offsets = object_path(config_.motion, config_.steps, derive_seed(seed, {2}));
   Eigen::VectorXf perception(kNumCells);
   HeadCommand previous = HeadCommand::NoMovement;
+  policy.reset();
   for (int k = 0; k < config_.steps; ++k) {
     const auto truth = robot.ground_truth();
     if (!truth) throw std::runtime_error("tracking needs a simulator's ground truth; this robot has none");
     perceive(w.head, config_.perception, truth, perception.data());
-    const HeadCommand action = policy(perception, previous);
+    const HeadCommand action = policy.act(perception, previous);
     if (static_cast<int>(action) < 0 || static_cast<int>(action) > 2)
       throw std::logic_error("track: a policy returned a command outside the three yaw actions");
     robot.apply(action);

@@ -57,7 +57,7 @@ TEST(GenomeFile, AFileOfTheFirstFormatVersionIsNamedAsSuch) {
     load_genome(scratch.path / "old.genome");
     FAIL();
   } catch (const FormatError& e) {
-    EXPECT_NE(std::string(e.what()).find("format version 1, this build of anv1 reads version 2"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("format version 1, this build of anv1 reads version 2 to 3"), std::string::npos)
         << e.what();
   }
 }
@@ -70,6 +70,8 @@ TEST(GenomeFile, AShapeAboveTheParameterCapIsRefusedBeforeAnythingIsAllocated) {
   for (std::uint32_t n : {3u, 65536u, 65536u, 1u}) w.u32(n);
   w.u8(0);
   w.u8(0);
+  w.u8(0);   // no memory
+  w.u32(0);
   w.u64(0);
   w.f64(0);
   write_container_file(scratch.path / "huge.genome", kGenomeFileKind, w.bytes());

@@ -65,9 +65,12 @@ class NoisyBowl : public Task {
   }
 };
 
-// A strategy state re-encoded at format version 1: the same bytes without version 2's trailing f64.
-std::string as_version_1(const std::string& state_v2) {
-  std::string payload = decode_container(kStrategyStateKind, state_v2, "state");
+// A strategy state of an anv1 strategy of a 3-layer feedforward net re-encoded at format version 1:
+// the same bytes without version 3's memory fields in the shape record (u8, u32 after the str kind
+// "anv1", the u64 layer count, 3 x u32 sizes and 2 x u8 activations) and without version 2's trailing f64.
+std::string as_version_1(const std::string& state) {
+  std::string payload = decode_container(kStrategyStateKind, state, "state");
+  payload.erase(8 + 4 + 8 + 3 * 4 + 2, 5);
   payload.resize(payload.size() - 8);
   ContainerKind v1 = kStrategyStateKind;
   v1.version = 1;
@@ -200,14 +203,14 @@ TEST(Anv1AdaptiveMagnitude, OffIsTheConstantMagnitudeWhateverTheBounds) {
   EXPECT_EQ(a.ask(), b.ask());
 }
 
-TEST(Anv1AdaptiveMagnitude, StateCarriesTheMagnitudeAtVersion2) {
+TEST(Anv1AdaptiveMagnitude, StateCarriesTheMagnitudeSinceVersion2) {
   Anv1Strategy s(small_adaptive(1.0, 1.0 / 64, 64), MlpShape({2, 3, 1}), 5);
   s.tell(winner_at(0));
   s.tell({0.0, 1.0, 1.0, 1.0});  // every offspring beat the kept Winner: 16
   const std::string state = s.state();
   std::uint32_t version = 0;
   (void)decode_container(kStrategyStateKind, state, "state", &version);
-  EXPECT_EQ(version, 2u);
+  EXPECT_EQ(version, 3u);
   Anv1Strategy t(small_adaptive(1.0, 1.0 / 64, 64), MlpShape({2, 3, 1}), 99);
   t.restore(state);
   EXPECT_EQ(t.mutation_magnitude(), 16.0);
@@ -232,7 +235,7 @@ TEST(Anv1AdaptiveMagnitude, AVersion1StateLoadsWithTheConfiguredMagnitude) {
   const std::string v1 = as_version_1(plain.state());
   Anv1Strategy again(Anv1Config{}, MlpShape({2, 3, 1}), 7);
   again.restore(v1);
-  EXPECT_EQ(again.state(), plain.state());  // the same strategy, now written at version 2
+  EXPECT_EQ(again.state(), plain.state());  // the same strategy, now written at version 3
   Anv1Config adaptive = small_adaptive(2.0, 1.0 / 64, 64);
   adaptive.population = 50;
   adaptive.royal_family = 4;
@@ -241,13 +244,13 @@ TEST(Anv1AdaptiveMagnitude, AVersion1StateLoadsWithTheConfiguredMagnitude) {
   EXPECT_EQ(on.mutation_magnitude(), 2.0);
   EXPECT_EQ(on.generation(), 1);
   // A version from the future is refused by its number.
-  ContainerKind v3 = kStrategyStateKind;
-  v3.version = 3;
+  ContainerKind v4 = kStrategyStateKind;
+  v4.version = 4;
   try {
-    on.restore(encode_container(v3, decode_container(kStrategyStateKind, plain.state(), "state")));
+    on.restore(encode_container(v4, decode_container(kStrategyStateKind, plain.state(), "state")));
     FAIL();
   } catch (const FormatError& e) {
-    EXPECT_NE(std::string(e.what()).find("format version 3, this build of anv1 reads version 1 to 2"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("format version 4, this build of anv1 reads version 1 to 3"), std::string::npos)
         << e.what();
   }
 }

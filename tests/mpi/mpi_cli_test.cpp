@@ -134,10 +134,12 @@ TEST(Mpi, CenterWithAnv2IsTheSameAtAnyRankCount) {
 }
 
 TEST(Mpi, TrackIsTheSameAtAnyRankCount) {
-  // The tracking task's episode seeds (start and object path) per (run seed, generation, individual).
+  // The tracking task's episode seeds (start and object path) per (run seed, generation, individual),
+  // with a control net whose memory every episode starts empty.
   Scratch s;
   const std::string oracle =
-      "track --perception oracle --motion walk --seed 2 --generations 3 --converge-count 15 --check-episodes 2 --threads 1";
+      "track --perception oracle --motion walk --seed 2 --generations 3 --converge-count 15 --check-episodes 2 "
+      "--threads 1 --policy recurrent --history 1";
   const fs::path ref = s.path / "ref";
   ASSERT_EQ(run_job(0, oracle + " --out '" + ref.string() + "'").code, 0);
   for (int n : {2, 3}) {

@@ -66,7 +66,7 @@ TrackConfig sweep(double speed, int steps) {
 }
 
 TrackPolicy always(HeadCommand a) {
-  return [a](const Eigen::VectorXf&, HeadCommand) { return a; };
+  return {[a](const Eigen::VectorXf&, HeadCommand) { return a; }};
 }
 
 }  // namespace
@@ -141,9 +141,9 @@ TEST(TrackTask, TheControlNetSeesItsPreviousAction) {
   const TrackPolicy p = task.genome_policy(g);
   Eigen::VectorXf centre = Eigen::VectorXf::Zero(kNumCells);
   centre[static_cast<int>(Cell::Center)] = 1.0f;
-  EXPECT_EQ(p(centre, HeadCommand::MoveLeft), HeadCommand::NoMovement);
-  EXPECT_EQ(p(centre, HeadCommand::NoMovement), HeadCommand::MoveRight);
-  EXPECT_EQ(p(centre, HeadCommand::MoveRight), HeadCommand::MoveLeft);
+  EXPECT_EQ(p.act(centre, HeadCommand::MoveLeft), HeadCommand::NoMovement);
+  EXPECT_EQ(p.act(centre, HeadCommand::NoMovement), HeadCommand::MoveRight);
+  EXPECT_EQ(p.act(centre, HeadCommand::MoveRight), HeadCommand::MoveLeft);
   EXPECT_THROW(task.genome_policy(Genome::Zero(5)), std::invalid_argument);
 }
 
@@ -156,6 +156,50 @@ TEST(TrackTask, FitnessIsTheSameWhateverTheThreadCount) {
   const Evaluation a = one.evaluate(pop, {9, 3, &p1}), b = two.evaluate(pop, {9, 3, &p2});
   EXPECT_EQ(a.fitness, b.fitness);
   EXPECT_EQ(a.metrics, b.metrics);
+}
+
+TEST(TrackTask, ARecurrentControlNetRemembersWithinAnEpisodeAndForgetsBetween) {
+  // 13 -> 1 -> 3, recurrent: the hidden unit counts the steps (its own last value + 1, linear), and
+  // output 0 (Move Left) reads it against a bias: No Movement for the first 2 steps, then Move Left.
+  TrackConfig c = sweep(0.5, 6);
+  c.hidden = 1;
+  c.hidden_activation = Activation::Linear;
+  c.memory = {true, 0};
+  TrackTask task = fake_task(c);
+  const MlpShape s = c.shape();
+  ASSERT_EQ(s.layer_inputs(0), kTrackInputs + 1);
+  Genome g = Genome::Zero(s.num_params());
+  g[s.weight_offset(0) + kTrackInputs] = 1.0f;  // h_t = h_{t-1} + 1
+  g[s.bias_offset(0)] = 1.0f;
+  g[s.weight_offset(1) + 0] = 1.0f;              // out 0 = h - 2.5, out 1 = 0, out 2 = -1
+  g[s.bias_offset(1) + 0] = -2.5f;
+  g[s.bias_offset(1) + 2] = -1.0f;
+  const TrackPolicy p = task.genome_policy(g);
+  const auto actions = [&] {
+    const TrackTrace t = task.run_episode(p, 3);
+    return t.actions;
+  };
+  const std::vector<HeadCommand> want = {HeadCommand::NoMovement, HeadCommand::NoMovement, HeadCommand::MoveLeft,
+                                         HeadCommand::MoveLeft,   HeadCommand::MoveLeft,   HeadCommand::MoveLeft};
+  EXPECT_EQ(actions(), want);
+  EXPECT_EQ(actions(), want);  // the next episode starts from an empty memory again
+}
+
+TEST(TrackTask, ARecurrentPolicyGivesTheSameFitnessAtOneTwoAndThreeThreads) {
+  TrackConfig c = sweep(0.5, 30);
+  c.motion.motion = Motion::Walk;
+  c.memory = {true, 1};
+  c.trials = 2;
+  TrackTask one = fake_task(c, 1), two = fake_task(c, 2), three = fake_task(c, 3);
+  Rng rng(6);
+  Population pop(c.shape().num_params(), 7);
+  for (Eigen::Index i = 0; i < pop.size(); ++i) pop.data()[i] = static_cast<float>(rng.uniform() * 2 - 1);
+  ThreadPool p1(1), p2(2), p3(3);
+  const Evaluation a = one.evaluate(pop, {9, 3, &p1}), b = two.evaluate(pop, {9, 3, &p2}),
+                   d = three.evaluate(pop, {9, 3, &p3});
+  EXPECT_EQ(a.fitness, b.fitness);
+  EXPECT_EQ(a.fitness, d.fitness);
+  EXPECT_EQ(a.metrics, d.metrics);
 }
 
 TEST(TrackTask, TrialsSumTheCentredStepsOfEpisodesOfTheirOwnSeeds) {
@@ -196,8 +240,8 @@ TEST(TrackTask, RandomPolicyIsSeededAndUsesAllThreeActions) {
   TrackPolicy a = random_policy(5), b = random_policy(5);
   int seen[3] = {0, 0, 0};
   for (int k = 0; k < 60; ++k) {
-    const HeadCommand x = a(p, HeadCommand::NoMovement);
-    EXPECT_EQ(x, b(p, HeadCommand::NoMovement));
+    const HeadCommand x = a.act(p, HeadCommand::NoMovement);
+    EXPECT_EQ(x, b.act(p, HeadCommand::NoMovement));
     ++seen[static_cast<int>(x)];
   }
   for (int n : seen) EXPECT_GT(n, 0);

@@ -64,6 +64,13 @@ enum class AnvKind {
 };
 NLOHMANN_JSON_SERIALIZE_ENUM(AnvKind, {{AnvKind::Anv1, "anv1"}, {AnvKind::Anv2, "anv2"}})
 
+/// Which control net a command evolves (policy_options.hpp).
+enum class PolicyKind {
+  Feedforward,  ///< answers each step from that step's input alone
+  Recurrent     ///< an Elman net: its first hidden layer's last values feed back
+};
+NLOHMANN_JSON_SERIALIZE_ENUM(PolicyKind, {{PolicyKind::Feedforward, "feedforward"}, {PolicyKind::Recurrent, "recurrent"}})
+
 /// Every enumerator of E, in the order --help lists them; specialised for each enum an option holds.
 template <class E>
 struct EnumNames;
@@ -101,6 +108,10 @@ struct EnumNames<StrategyKind> {
 template <>
 struct EnumNames<AnvKind> {
   static constexpr AnvKind values[] = {AnvKind::Anv1, AnvKind::Anv2};
+};
+template <>
+struct EnumNames<PolicyKind> {
+  static constexpr PolicyKind values[] = {PolicyKind::Feedforward, PolicyKind::Recurrent};
 };
 
 /// The name of `value`, as config.json records it ("left", "locnet", ...).

@@ -18,6 +18,7 @@
 #include "anv1/core/rng.hpp"
 #include "anv1/evolve/mlp.hpp"
 #include "anv1/evolve/population.hpp"
+#include "anv1/evolve/recurrent.hpp"
 
 namespace anv1 {
 
@@ -37,10 +38,16 @@ inline Eigen::MatrixXf random_probes(const MlpShape& shape, int count, double lo
 /// The one-hot probes of a net with `inputs` inputs: column k is input k at 1, the rest 0.
 inline Eigen::MatrixXf one_hot_probes(int inputs) { return Eigen::MatrixXf::Identity(inputs, inputs); }
 
-/// The actions of `genome` (a net of `shape`) on each column of `probes` (inputs x P).
+/// The actions of `genome` (a net of `shape`) on each column of `probes` (inputs x P). A net with
+/// memory answers each probe as the first step of an episode (from a reset state): the same question
+/// for every genome, which is what a distance needs.
 inline Behaviour behaviour_of(const MlpShape& shape, const Eigen::Ref<const Genome>& genome,
                               const Eigen::MatrixXf& probes) {
-  const Eigen::MatrixXf out = Mlp(shape).forward_batch(genome, probes);
+  const Eigen::MatrixXf out =
+      shape.memory.any()
+          ? RecurrentMlp(shape, static_cast<int>(probes.cols()))
+                .step_batch(Eigen::Map<const Population>(genome.data(), genome.size(), 1), probes)
+          : Mlp(shape).forward_batch(genome, probes);
   Behaviour b(static_cast<std::size_t>(out.cols()));
   for (Eigen::Index j = 0; j < out.cols(); ++j)
     b[static_cast<std::size_t>(j)] = out.rows() == 1 ? (out(0, j) > 0.5f ? 1 : 0) : argmax(out.col(j));

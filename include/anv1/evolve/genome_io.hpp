@@ -17,8 +17,9 @@ struct GenomeFile {
   double fitness = 0.0;  ///< the fitness it scored when saved (informational)
 };
 
-/// Genome files. Version 2 is the anv1 container; version 1 (anv1 0.1) checksummed another layout.
-inline constexpr ContainerKind kGenomeFileKind{"ANV1GENO", 2, "genome file"};
+/// Genome files. Version 3 holds the net's memory (shape record 2); version 2 files (feedforward nets)
+/// still load; version 1 (anv1 0.1) checksummed another layout and is refused.
+inline constexpr ContainerKind kGenomeFileKind{"ANV1GENO", 3, "genome file", 2};
 
 /// Writes `g` atomically. Throws std::invalid_argument when the genome does not fit the shape.
 inline void save_genome(const std::filesystem::path& path, const GenomeFile& g) {
@@ -35,9 +36,10 @@ inline void save_genome(const std::filesystem::path& path, const GenomeFile& g) 
 
 /// Reads a genome file; throws FormatError naming the file when it is not one, is truncated or corrupted.
 inline GenomeFile load_genome(const std::filesystem::path& path) {
-  BinaryReader r(read_container_file(path, kGenomeFileKind), "genome file '" + path.string() + "'");
+  std::uint32_t version = 0;
+  BinaryReader r(read_container_file(path, kGenomeFileKind, &version), "genome file '" + path.string() + "'");
   GenomeFile g;
-  g.shape = read_shape(r);
+  g.shape = read_shape(r, version >= 3 ? 2 : 1);
   g.genome = read_genome(r, g.shape.num_params());
   g.fitness = r.f64();
   r.expect_end();

@@ -87,7 +87,7 @@ inline int mutate(Genome& g, double probability, double magnitude, Rng& rng,
 }
 
 /// The baseline's mutation: per "row" of every weight array (a column of W_l in our layout: the weights
-/// leaving one input, = a row of a Keras kernel) and per bias element, with `probability` add ONE value
+/// leaving one input, = a row of a Keras kernel; a net with memory's fed-back inputs too) and per bias element, with `probability` add ONE value
 /// from U(-magnitude, magnitude) to every weight of that row. Sites are visited layer by layer: W_l's
 /// rows in input order, then b_l's elements. A 3-7-1 net has 3+7+7+1 = 18 sites. Returns sites mutated.
 inline int mutate_rows(const MlpShape& shape, Genome& g, double probability, double magnitude, Rng& rng) {
@@ -98,7 +98,7 @@ inline int mutate_rows(const MlpShape& shape, Genome& g, double probability, dou
     throw std::invalid_argument("mutate_rows: magnitude must be finite and >= 0, got " + std::to_string(magnitude));
   int sites = 0;
   for (int l = 0; l < shape.num_layers(); ++l) {
-    const int n_in = shape.sizes[l], n_out = shape.sizes[l + 1];
+    const int n_in = shape.layer_inputs(l), n_out = shape.sizes[l + 1];
     for (int j = 0; j < n_in; ++j) {
       if (!rng.bernoulli(probability)) continue;
       auto d = static_cast<float>(rng.uniform(-magnitude, magnitude));
@@ -133,7 +133,7 @@ inline Genome random_genome(const MlpShape& shape, const InitConfig& init, Rng& 
   init.validate();
   Genome g = Genome::Zero(shape.num_params());
   for (int l = 0; l < shape.num_layers(); ++l) {
-    const int n_in = shape.sizes[l], n_out = shape.sizes[l + 1];
+    const int n_in = shape.layer_inputs(l), n_out = shape.sizes[l + 1];
     const double limit = init.kind == InitKind::GlorotUniform ? std::sqrt(6.0 / (n_in + n_out)) : init.scale;
     const Eigen::Index w0 = shape.weight_offset(l), nw = shape.weight_count(l), b0 = shape.bias_offset(l);
     for (Eigen::Index i = 0; i < nw; ++i) g[w0 + i] = static_cast<float>(rng.uniform(-limit, limit));

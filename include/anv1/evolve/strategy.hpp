@@ -27,8 +27,9 @@ namespace anv1 {
 /// Strategy states, alone (Strategy::save) or embedded in a checkpoint. Payload: str kind, shape
 /// record, u64 generation, 4 x u64 RNG state, u64 population size, genome record of the population
 /// (column after column), then the strategy's own fields (docs/file_formats.md). Version 2 added anv1's
-/// mutation magnitude; version 1 states still load (their magnitude is the configured one).
-inline constexpr ContainerKind kStrategyStateKind{"ANV1STAT", 2, "strategy state", 1};
+/// mutation magnitude; version 1 states still load (their magnitude is the configured one). Version 3
+/// writes the net's memory in the shape (shape record 2); older states are of feedforward nets.
+inline constexpr ContainerKind kStrategyStateKind{"ANV1STAT", 3, "strategy state", 1};
 
 /// What is wrong with `fitness` as the result of a population of `n`: "" when it is one finite value
 /// per individual, else the first problem ("3 fitness values for a population of 5", "the fitness of
@@ -121,7 +122,7 @@ class Strategy {
     BinaryReader r(payload, what);
     std::string kind = r.str();
     if (kind != name()) r.fail("state is for strategy '" + kind + "', not '" + name() + "'");
-    MlpShape s = read_shape(r);
+    MlpShape s = read_shape(r, version >= 3 ? 2 : 1);
     if (!(s == shape_)) r.fail("state is for a " + s.describe() + " net, this run uses " + shape_.describe());
     const std::uint64_t gen = r.u64();
     if (gen > static_cast<std::uint64_t>(std::numeric_limits<int>::max()))

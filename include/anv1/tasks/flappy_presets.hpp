@@ -47,9 +47,10 @@ inline MagnitudeConfig flappy_magnitude_config(bool adaptive, double min = kFlap
   return m;
 }
 
-/// The Flappy policy: the baseline's 3 inputs, `hidden` sigmoid units, one sigmoid output (flap at <= 0.5).
-inline MlpShape flappy_policy_shape(int hidden) {
-  return MlpShape({3, hidden, 1}, Activation::Sigmoid, Activation::Sigmoid);
+/// The Flappy policy: the baseline's 3 inputs, `hidden` sigmoid units, one sigmoid output (flap at <= 0.5);
+/// `memory` (none: the paper's) makes it remember within a game.
+inline MlpShape flappy_policy_shape(int hidden, MlpMemory memory = {}) {
+  return MlpShape({3, hidden, 1}, Activation::Sigmoid, Activation::Sigmoid, memory);
 }
 
 /// ANv1 as `anv1 flappy train --algo anv1` runs it. Validated (ConfigError naming Anv1Config.<field>).

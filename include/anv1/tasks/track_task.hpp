@@ -17,6 +17,11 @@
 /// the net's own, exact, 3 numbers; the previous LocNet output would add 10 noisy ones that carry the
 /// same information only through a difference the net would have to learn.
 ///
+/// That input says which way the object went in the last step, not for how long: at a slow speed the
+/// object crosses a cell in several steps, and when to move next depends on how long ago the last move
+/// was. TrackConfig::memory gives the net a past: an Elman hidden layer fed back (recurrent), or the
+/// last inputs besides the current one (history); its state starts empty in each episode.
+///
 /// Needs a robot with ground truth and an object it can move: HeadWorld, or `anv1 nao sim` over its
 /// ANV1Simulation service (a person cannot move an object along a seeded path).
 
@@ -54,11 +59,13 @@ struct TrackConfig {
   int trials = 1;
   int hidden = 10;          ///< control net hidden units, 1..1024
   Activation hidden_activation = Activation::Tanh;
+  MlpMemory memory;         ///< what the control net carries between steps (none: feedforward)
   Perception perception = Perception::LocNet;
   double goal_fraction = 0.9;  ///< at_goal: centred in at least this fraction of the steps, (0, 1]
 
   void validate() const;
-  /// 13 -> hidden -> 3: LocNet's 10 probabilities and the previous action one-hot; linear outputs.
+  /// 13 -> hidden -> 3: LocNet's 10 probabilities and the previous action one-hot; linear outputs;
+  /// `memory`'s past besides.
   MlpShape shape() const;
   /// Centred steps (over all its trials) an individual needs to count as at the goal:
   /// ceil(goal_fraction * steps * trials).
@@ -69,8 +76,12 @@ struct TrackConfig {
 inline constexpr int kTrackInputs = kNumCells + 3;
 
 /// A controller: the perception (kNumCells values in Cell order) and its previous action (NoMovement
-/// before the first step) -> the action.
-using TrackPolicy = std::function<HeadCommand(const Eigen::VectorXf& perception, HeadCommand previous)>;
+/// before the first step) -> the action; `reset` runs before each episode (a controller with memory
+/// forgets the last one there).
+struct TrackPolicy {
+  std::function<HeadCommand(const Eigen::VectorXf& perception, HeadCommand previous)> act;
+  std::function<void()> reset = [] {};
+};
 
 /// The obvious rule: the perceived cell's column decides, as the centering reward: left column Move
 /// Left, centre column No Movement, right column Move Right; None: No Movement.
@@ -114,7 +125,8 @@ class TrackTask : public PartitionedTask {
   /// ground truth (std::runtime_error otherwise), so that a bad robot fails before a run writes anything.
   void prepare(int count);
 
-  /// The control net of `genome` as a policy (std::invalid_argument for a genome of another shape).
+  /// The control net of `genome` as a policy (std::invalid_argument for a genome of another shape); its
+  /// memory, if any, resets at each episode's start.
   TrackPolicy genome_policy(const Genome& genome) const;
   /// One episode of `policy` from the start and object path `seed` fixes, on worker 0. The same seed
   /// gives every policy the same start and the same path.
