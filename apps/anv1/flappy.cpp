@@ -19,7 +19,7 @@ const OptionTable<FlappyTrainOptions>& flappy_train_table() {
        option<O>("--pop", "pop", &O::pop, "Population size").field("Anv1Config.population").field("BatchuConfig.population"),
        option<O>("--hidden", "hidden", &O::hidden, "Hidden neurons (default or 0: the paper's, 50 for anv1, 7 for batchu)")
            .field("MlpShape.sizes[1]"),
-       policy_option<O>("--policy"), policy_option<O>("--history"),
+       policy_option<O>("--policy"), policy_option<O>("--history"), policy_option<O>("--memory-init"),
        option<O>("--generations", "generations", &O::generations,
                  "Generations to run (with --resume: the new limit; without, the run's own)")
            .field("EvolutionConfig.max_generations")

@@ -54,7 +54,8 @@ void from_json(const nlohmann::json& j, FlappyTrainOptions& o);
 inline const std::set<std::string> kFlappyTrainKeysAddedLater = {"adaptive_magnitude", "magnitude_min",
                                                                   "magnitude_max", "anv2_without", "anv2_elite",
                                                                   "anv2_immigrants", "anv2_change_immigrants",
-                                                                  "anv2_stagnation", "policy", "history"};
+                                                                  "anv2_stagnation", "policy", "history",
+                                                                  "memory_init"};
 /// Runs (or resumes) a training run; returns summary.json's content. Bad input: ConfigError (a value out of
 /// range, naming the library field) or UsageError, before any write.
 nlohmann::json run_flappy_train(const FlappyTrainOptions& o);

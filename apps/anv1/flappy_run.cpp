@@ -52,7 +52,9 @@ FlappyRun flappy_run(const FlappyTrainOptions& o, int threads) {
   r.shape = flappy_policy_shape(o.hidden == 0 ? paper_hidden(o.algo) : o.hidden, policy_memory(o));
   r.anv1 = flappy_anv1_config(o.pop, o.mutation_magnitude, o.init_scale, o.resistance_floor,
                               flappy_magnitude_config(o.adaptive_magnitude, o.magnitude_min, o.magnitude_max));
+  r.anv1.init = policy_init(r.anv1.init, o);
   r.batchu = flappy_batchu_config(o.pop, o.crossover);
+  r.batchu.init = policy_init(r.batchu.init, o);
   if (o.algo == StrategyKind::Anv2) r.anv2 = anv2_config(r.anv1, o, flappy_probes(r.shape));
 
   r.evolution.seed = o.seed;

@@ -91,6 +91,13 @@ double centred_fraction(TrackTask& task, const std::function<TrackPolicy(std::ui
   return static_cast<double>(centred) / (static_cast<double>(episodes) * task.config().steps);
 }
 
+// ANv1's settings (ANv2's base) of a tracking run: the head commands' with the control net's init.
+Anv1Config strategy_base(const TrackOptions& o) {
+  Anv1Config c = head_strategy(o.pop);
+  c.init = policy_init(c.init, o);
+  return c;
+}
+
 // The probes ANv2 compares trackers on: each cell LocNet can report (one-hot) with each previous action.
 Eigen::MatrixXf track_probes() {
   const int actions = kTrackInputs - kNumCells;
@@ -116,7 +123,7 @@ const OptionTable<TrackOptions>& track_table() {
            .field("MotionConfig.speed"),
        head_option<O>("--algo"), head_option<O>("--seed"), head_option<O>("--pop"),
        head_option<O>("--hidden", "Control net hidden units (13 -> hidden -> 3)").field("TrackConfig.hidden"),
-       policy_option<O>("--policy"), policy_option<O>("--history"),
+       policy_option<O>("--policy"), policy_option<O>("--history"), policy_option<O>("--memory-init"),
        option<O>("--steps", "steps", &O::steps, "Perceive-act steps per episode").field("TrackConfig.steps"),
        option<O>("--trials", "trials", &O::trials,
                  "Episodes per individual, each its own start and path (fitness: centred steps summed)")
@@ -142,7 +149,7 @@ void from_json(const nlohmann::json& j, TrackOptions& o) { track_table().read(j,
 void check_track(const TrackOptions& o) {
   check_head_values(o);  // --increment first: the motion's increment is in radians, the flag in degrees
   (void)task_config(o);
-  head_strategy(o.pop).validate();
+  strategy_base(o).validate();
   require_in("--check-episodes", o.check_episodes, 1, kMaxCheckEpisodes);
   (void)evolution_config(o, head_threads(o));
   if (is_sim(o)) (void)head_world_config(o, false);
@@ -159,7 +166,7 @@ nlohmann::json run_track(const TrackOptions& given) {
   const OpenedRun<TrackOptions> opened =
       open_run(track_table(), "track", given, {{"anv2_without", "anv2_elite", "anv2_immigrants", "anv2_change_immigrants",
                 "anv2_stagnation"}, {{"max_generations", "generations"}},
-                {{"algo", "anv1"}, {"policy", "feedforward"}, {"history", 0}}});
+                {{"algo", "anv1"}, {"policy", "feedforward"}, {"history", 0}, {"memory_init", 0.0}}});
   const TrackOptions& o = opened.options;
   check_track(o);
   if (o.mpi && !mpi_lead(o.threads)) return nullptr;  // a worker rank: served rank 0, done
@@ -173,7 +180,7 @@ nlohmann::json run_track(const TrackOptions& given) {
   nlohmann::json config = o;
   config["command"] = "track";
   const RunFolder folder = opened.resumed ? *opened.resumed : RunFolder::create(o.out, config);
-  const std::unique_ptr<Strategy> strategy = make_head_strategy(o, head_strategy(o.pop), tc.shape(), track_probes(), o.seed);
+  const std::unique_ptr<Strategy> strategy = make_head_strategy(o, strategy_base(o), tc.shape(), track_probes(), o.seed);
   CommandTask evaluator(o.mpi, task, "track", nlohmann::json(o));
   if (o.mpi) mpi_note_run_folder(folder.dir.string());
   Evolution ev(*strategy, evaluator.task(), ec);

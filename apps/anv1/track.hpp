@@ -26,7 +26,10 @@ struct TrackOptions : HeadOptions, PolicySettings {
   Motion motion = Motion::Sweep;
   double speed = 0.5;              ///< head increments per perceive-act step
   int steps = 30;                  ///< perceive-act steps per episode
-  int trials = 1;                  ///< episodes per individual (fitness: centred steps summed)
+  /// Episodes per individual (fitness: centred steps summed). Three: on tuning seeds 11-12 the champions
+  /// centred 0.691 of fresh steps with three, 0.599 with one, 0.556 as recurrent nets with three
+  /// (docs/tracking.md). config.json records it, so an older folder resumes as it ran.
+  int trials = 3;
   int check_episodes = 20;         ///< fresh episodes for summary.json's centred fractions
 };
 

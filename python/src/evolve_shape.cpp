@@ -241,7 +241,7 @@ void bind_shape(nb::module_& m) {
             std::memcpy(out, net.state().data(), sizeof(float) * n * static_cast<std::size_t>(net.lanes()));
             return a;
           },
-          nb::sig("def state(self) -> numpy.typing.NDArray[numpy.float32]"),
+          nb::rv_policy::move, nb::sig("def state(self) -> numpy.typing.NDArray[numpy.float32]"),
           "A copy of every lane's state, (lanes, state_size): the last `history` inputs, newest first,\n"
           "then the fed-back hidden values.")
       .def(

@@ -163,6 +163,24 @@ TEST(RecurrentOperators, MutationAndInitialisationCoverTheFedBackWeights) {
   EXPECT_EQ(c1.sum(), s.num_params() / 2);
 }
 
+TEST(RecurrentOperators, TheWeightsReadingMemoryStartAtZeroUnlessAScaleIsGiven) {
+  const MlpShape s = golden_shape();
+  const Eigen::Index current = 2 * 3, memory = s.weight_count(0) - current;  // W_0's columns, 3 rows each
+  Rng a(5), b(5);
+  const Genome quiet = random_genome(s, InitConfig{}, a);
+  const Genome loud = random_genome(s, InitConfig{InitKind::Uniform, 1.0, 1.0}, b);
+  EXPECT_EQ(quiet.segment(current, memory).cwiseAbs().maxCoeff(), 0.0f);
+  EXPECT_GT(loud.segment(current, memory).cwiseAbs().maxCoeff(), 0.0f);
+  // Everything else is drawn alike (one draw per weight whatever its range).
+  EXPECT_EQ(quiet.head(current), loud.head(current));
+  EXPECT_EQ(quiet.tail(s.num_params() - s.weight_count(0)), loud.tail(s.num_params() - s.weight_count(0)));
+  // A net without memory draws the same genome whatever the memory scale.
+  const MlpShape ff({2, 3, 1});
+  Rng c(5), d(5);
+  EXPECT_EQ(random_genome(ff, InitConfig{}, c), random_genome(ff, InitConfig{InitKind::Uniform, 1.0, 2.0}, d));
+  EXPECT_THROW(InitConfig({InitKind::Uniform, 1.0, -1.0}).validate(), ConfigError);
+}
+
 TEST(RecurrentFiles, AGenomeOfANetWithMemoryRoundTrips) {
   anv1::test::TempDir scratch;
   const GenomeFile out{golden_shape(), golden_genome(), 4.5};

@@ -232,9 +232,10 @@ TEST(FlappyCli, TrainWritesTheRunFolderAndResumesToTheSameNumbers) {
   for (const auto& item : config.items()) keys.push_back(item.key());
   EXPECT_EQ(keys, (std::vector<std::string>{"adaptive_magnitude", "algo", "anv2_change_immigrants", "anv2_elite",
                                             "anv2_immigrants", "anv2_stagnation", "anv2_without", "command",
-                                            "crossover", "game", "generations", "hidden", "init_scale",
-                                            "magnitude_max", "magnitude_min", "max_frames", "mutation_magnitude",
-                                            "network", "pop", "resistance_floor", "seed", "version"}));
+                                            "crossover", "game", "generations", "hidden", "history", "init_scale",
+                                            "magnitude_max", "magnitude_min", "max_frames", "memory_init",
+                                            "mutation_magnitude", "network", "policy", "pop", "resistance_floor",
+                                            "seed", "version"}));
   EXPECT_EQ(config["algo"], "anv1");
   EXPECT_EQ(config["crossover"], "aliased");
   EXPECT_EQ(config["hidden"], 50);

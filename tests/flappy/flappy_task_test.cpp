@@ -99,6 +99,25 @@ TEST(FlappyTask, ResultsAreIdenticalForAnyThreadCount) {
   }
 }
 
+TEST(FlappyTask, ARecurrentPolicyGivesTheSameResultsAtAnyThreadCountAndRemembersPerBird) {
+  FlappyConfig c;
+  c.max_frames = 1500;
+  const MlpShape s({3, 6, 1}, Activation::Sigmoid, Activation::Sigmoid, MlpMemory{true, 1});
+  FlappyTask t(c, s);
+  Rng rng(4);
+  Population p(s.num_params(), 12);
+  for (Eigen::Index i = 0; i < p.size(); ++i) p.data()[i] = static_cast<float>(rng.uniform(-1.0, 1.0));
+  ThreadPool one(1), two(2), three(3);
+  const Evaluation a = t.evaluate(p, EvalContext{5, 0, &one});
+  EXPECT_EQ(a.fitness, t.evaluate(p, EvalContext{5, 0, &two}).fitness);
+  EXPECT_EQ(a.fitness, t.evaluate(p, EvalContext{5, 0, &three}).fitness);
+  // A bird's memory is its own: flown alone it scores what it scored beside the others.
+  for (int i : {0, 5, 11}) {
+    const FlappyOutcome alone = play_flappy(c, s, {p.col(i).data()}, FlappyTask::pipe_seed(5, 0));
+    EXPECT_EQ(alone.fitness[0], a.fitness[static_cast<std::size_t>(i)]) << i;
+  }
+}
+
 // What anv1::mpi relies on: individuals evaluated in any subsets, in any order, give the records that
 // combine into the whole generation's Evaluation, and the metrics are the one game's own totals.
 TEST(FlappyTask, AnySplitOfAGenerationCombinesToItsEvaluation) {

@@ -51,7 +51,11 @@ def test_the_sweep_s_json_on_a_tiny_budget(tmp_path):
         assert len(r["final_genome"]) == r["num_params"], what
         if r["env"] == "Acrobot-v1":
             assert -500 <= r["final_return"] <= 0, what  # -1 per step, 500 steps at most
-        if r["method"] == "anv2":
+        if r["method"] == "anv2_recurrent":
+            # The Elman net: W_0 reads the 16 fed-back hidden values too.
+            obs, outs = OBSERVATIONS[r["env"]], {"Acrobot-v1": 3, "Hopper-v5": 3}[r["env"]]
+            assert r["num_params"] == 16 * (obs + 16 + 1) + outs * 17, what
+        if r["method"] in ("anv2", "anv2_recurrent"):
             # The library's defaults at population 50, with probes drawn from the seed (32 x observations).
             assert r["population"] == 50 and r["anv2_config"]["population"] == 50, what
             assert r["anv2_config"]["probes_shape"] == [32, OBSERVATIONS[r["env"]]], what

@@ -1,4 +1,4 @@
-// --policy and --history (flappy train, track): bad values are refused in one line before anything is
+// --policy, --history and --memory-init (flappy train, track): bad values are refused in one line before anything is
 // written; a recurrent run resumes exactly, refuses another policy, and its champion plays; a folder
 // from before the flags resumes as the feedforward run it was.
 #include "anv1/evolve/genome_io.hpp"
@@ -25,12 +25,14 @@ TEST(PolicyFlags, AnUnknownPolicyIsRefusedBeforeAnyWrite) {
   EXPECT_FALSE(fs::exists(dir));
 }
 
-TEST(PolicyFlags, AHistoryOutOfRangeIsRefusedBeforeAnyWrite) {
+TEST(PolicyFlags, AHistoryOrMemoryInitOutOfRangeIsRefusedBeforeAnyWrite) {
   Scratch s;
   const fs::path dir = s.path / "none";
   expect_one_line_error(run_cli("track --history 17" + out_flag(dir)), 2, "--history must be in 0..16, got 17");
   expect_one_line_error(run_cli("flappy train --history -1" + out_flag(dir)), 2, "--history must be in 0..16, got -1");
   expect_one_line_error(run_cli("track --history two" + out_flag(dir)), 2, "--history");
+  for (const std::string cmd : {"track", "flappy train"})
+    expect_one_line_error(run_cli(cmd + " --memory-init -1" + out_flag(dir)), 2, "--memory-init must be finite and >= 0, got -1");
   EXPECT_FALSE(fs::exists(dir));
 }
 
@@ -59,6 +61,7 @@ TEST(PolicyFlags, AFolderFromBeforeThePolicyFlagsResumesAsFeedforward) {
   nlohmann::json c = json_of(dir / "config.json");
   c.erase("policy");
   c.erase("history");
+  c.erase("memory_init");
   atomic_write_file(dir / "config.json", c.dump(2));
   const CliResult r = run_cli("track --quiet --resume '" + dir.string() + "' --generations 2");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -77,6 +80,11 @@ TEST(PolicyFlags, ARecurrentFlappyChampionRecordsItsMemoryAndPlays) {
   const CliResult play =
       run_cli("flappy play --quiet --genome '" + (dir / "champion.genome").string() + "' --seed 3 --max-frames 150");
   EXPECT_EQ(play.code, 0) << play.err;
+  // --memory-init draws the weights that read the memory: another initial population, another run.
+  const fs::path loud = s.path / "loud";
+  ASSERT_EQ(run_cli(kFlappy + "--policy recurrent --generations 2 --memory-init 1" + out_flag(loud)).code, 0);
+  EXPECT_NE(read_file(loud / "champion.genome"), read_file(dir / "champion.genome"));
+  EXPECT_EQ(json_of(loud / "config.json")["memory_init"], 1.0);
   // The resumed run of a recurrent policy is the uninterrupted one.
   const fs::path half = s.path / "half";
   ASSERT_EQ(run_cli(kFlappy + "--policy recurrent --generations 1" + out_flag(half)).code, 0);

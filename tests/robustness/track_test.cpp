@@ -13,7 +13,7 @@ namespace anv1::robustness {
 
 namespace {
 
-const std::string kSmall = "track --perception oracle --pop 6 --converge-count 6 --check-episodes 2 --threads 1 ";
+const std::string kSmall = "track --perception oracle --pop 6 --converge-count 6 --check-episodes 2 --trials 1 --threads 1 ";
 
 std::string out_flag(const fs::path& dir) { return " --out '" + dir.string() + "'"; }
 

@@ -6,7 +6,7 @@ set -euo pipefail
 anv1=$1
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-"$anv1" track --motion sine --speed 0.5 --seed 2 --pop 6 --converge-count 6 --generations 3 --check-episodes 3 --threads 2 \
+"$anv1" track --motion sine --speed 0.5 --seed 2 --pop 6 --converge-count 6 --generations 3 --check-episodes 3 --trials 1 --threads 2 \
   --out "$work/run" >"$work/out" 2>"$work/err"
 # The outcome in words on stderr; stdout is summary.json's content on one line.
 grep -q "centred fraction: champion" "$work/err" || { echo "no result line: $(cat "$work/err")"; exit 1; }

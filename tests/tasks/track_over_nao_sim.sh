@@ -11,7 +11,7 @@ trap '[ -n "$sim" ] && kill "$sim" 2>/dev/null; rm -rf "$work"' EXIT
 source "$(dirname "$0")/nao_sim_helper.sh"
 start_nao_sim "$anv1" "$work" center
 "$anv1" track --robot "$url" --motion sweep --speed 0.5 --seed 1 --pop 4 --converge-count 4 --steps 10 \
-  --generations 2 --check-episodes 4 --out "$work/run"
+  --generations 2 --check-episodes 4 --trials 1 --out "$work/run"
 python3 - "$work/run/summary.json" "$work/run/generations.csv" "$url" <<'PY'
 import csv, json, sys
 s = json.load(open(sys.argv[1]))

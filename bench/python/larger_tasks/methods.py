@@ -15,6 +15,10 @@ libraries' defaults unless a line below says otherwise and why; nothing was tune
   keep the observation bounds, and they are no usable box here: Hopper-v5's are (-inf, inf), Acrobot-v1's
   are [-1, 1] for its cosines and sines and +-4 pi, +-9 pi for its angular velocities. Deploys the Winner
   of the last generation, as anv1 (the told generation's best, not the next ask()'s row 0).
+- anv2_recurrent: anv2 as above on the Elman version of the policy (the hidden layer's last values fed
+  back, 16 x 16 more weights, starting at 0 by the library's default: the initial nets act
+  feedforward). Measured, not expected to win: Acrobot-v1 and Hopper-v5 observe their velocities, so a
+  memory has little to add.
 - batchu: anv1.BatchuStrategy with its defaults (population 50, layer-swap crossover of the
   input->hidden matrix, per-site mutation, Glorot start): the baseline's GA operators on the same policy.
   Deploys the Winner of the last generation.
@@ -34,7 +38,12 @@ import anv1
 from task import BudgetSpent, StepBudget, Task, generation_seed
 
 POPULATION = 50  # ANv1's, the baseline's and PyGAD's; pycma keeps its own default
-NAMES = ("anv1", "anv1_adaptive", "anv2", "batchu", "cma", "pygad")
+NAMES = ("anv1", "anv1_adaptive", "anv2", "anv2_recurrent", "batchu", "cma", "pygad")
+
+
+def is_recurrent(name: str) -> bool:
+    """Whether method `name` trains the Elman version of the policy (task.py)."""
+    return name.endswith("_recurrent")
 
 
 def _record(best: list[float], steps: list[int], genome, population: int) -> dict:
@@ -147,7 +156,9 @@ def run(name: str, task: Task, budget: StepBudget, seed: int) -> dict:
         return run_anv1(task, budget, seed, adaptive=False)
     if name == "anv1_adaptive":
         return run_anv1(task, budget, seed, adaptive=True)
-    if name == "anv2":
+    if name in ("anv2", "anv2_recurrent"):
+        if task.recurrent != is_recurrent(name):
+            raise ValueError(f"method {name!r} needs a Task with recurrent={is_recurrent(name)}")
         return run_anv2(task, budget, seed)
     if name == "batchu":
         return run_batchu(task, budget, seed)

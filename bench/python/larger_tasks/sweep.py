@@ -41,7 +41,7 @@ def run_one(method: str, env_id: str, seed: int, budget: int, episodes: int) -> 
     from task import StepBudget, Task
 
     wall0, cpu0 = time.perf_counter(), time.process_time()
-    task = Task(env_id)
+    task = Task(env_id, recurrent=methods.is_recurrent(method))
     steps = StepBudget(budget)
     rec = methods.run(method, task, steps, seed)
     train_wall = time.perf_counter() - wall0

@@ -1,12 +1,14 @@
 """The one policy every method trains, and the environment steps it spends.
 
-The policy is a 16-hidden tanh MLP (anv1.Mlp, tanh outputs). A discrete action is the argmax of the
+The policy is a 16-hidden tanh MLP (anv1.Mlp, tanh outputs), or for the methods named *_recurrent the
+same net as an Elman net (MlpShape(..., recurrent=True), stepped by anv1.RecurrentMlp: the hidden layer's
+last values feed back, the memory starts empty in every episode). A discrete action is the argmax of the
 outputs; a continuous one maps each tanh output from [-1, 1] onto its action bounds. Every method's
 genome is a flat vector in anv1's MlpShape layout, so pycma's and PyGAD's solutions run through the very
 same forward pass as ANv1's.
 
 A population is evaluated in lockstep, one gymnasium environment per individual, so that one
-forward_population call per time step serves all of them. All the individuals of one generation start
+forward_population (or RecurrentMlp.step) call per time step serves all of them. All the individuals of one generation start
 from the same seeded state (common random numbers, as Flappy's one pipe sequence per generation): the
 ranking then compares policies, not start states. The final policy is scored on fresh seeds that no
 generation used, outside the budget.
@@ -52,8 +54,9 @@ def fresh_seeds(run_seed: int, count: int) -> list[int]:
 class Task:
     """One gymnasium environment id, its policy shape, and lockstep evaluation of genomes on it."""
 
-    def __init__(self, env_id: str):
+    def __init__(self, env_id: str, recurrent: bool = False):
         self.env_id = env_id
+        self.recurrent = recurrent
         self._envs: list[gym.Env] = []
         probe = self._grow(1)[0]
         obs, act = probe.observation_space, probe.action_space
@@ -62,8 +65,9 @@ class Task:
         if not self.discrete:
             self._low = np.asarray(act.low, dtype=np.float64)
             self._high = np.asarray(act.high, dtype=np.float64)
-        self.shape = anv1.MlpShape([int(np.prod(obs.shape)), HIDDEN, outputs], hidden="tanh", output="tanh")
-        self.mlp = anv1.Mlp(self.shape)
+        self.shape = anv1.MlpShape([int(np.prod(obs.shape)), HIDDEN, outputs], hidden="tanh", output="tanh",
+                                   recurrent=recurrent)
+        self.mlp = None if recurrent else anv1.Mlp(self.shape)
 
     @property
     def num_params(self) -> int:
@@ -89,10 +93,14 @@ class Task:
         obs = np.stack([np.asarray(env.reset(seed=s)[0], dtype=np.float32) for env, s in zip(envs, seeds)])
         returns = np.zeros(n)
         active = np.arange(n)
+        # One lane per episode, each from an empty memory; ended episodes keep stepping on their last
+        # observation (their outputs are not used), so that the lanes stay aligned with the rows.
+        net = anv1.RecurrentMlp(self.shape, lanes=n) if self.recurrent else None
         while active.size:
             if budget is not None:
                 budget.charge(active.size)
-            acts = self.actions(self.mlp.forward_population(genomes[active], obs[active]))
+            outputs = net.step(genomes, obs)[active] if net else self.mlp.forward_population(genomes[active], obs[active])
+            acts = self.actions(outputs)
             still = []
             for k, i in enumerate(active):
                 o, r, terminated, truncated, _ = envs[i].step(acts[k])

@@ -124,8 +124,18 @@ enum class InitKind {
 struct InitConfig {
   InitKind kind = InitKind::Uniform;
   double scale = 1.0;  ///< for InitKind::Uniform
-  /// Throws ConfigError naming `prefix`.scale.
-  void validate(const std::string& prefix = "InitConfig") const { require_above(prefix + ".scale", scale, 0.0); }
+  /// The range of the weights that read a net's memory (the first layer's columns for the past inputs
+  /// and the fed-back hidden values, mlp.hpp), as a multiple of the other weights' range. At 0 (the
+  /// default) they start at 0: every initial net acts as a feedforward one, and mutation brings memory
+  /// in where it pays. Why not the other weights' range: ten tanh units fed back through U(-1, 1)
+  /// weights make a loop of gain about 1.8, whose state swings with every step whatever the inputs
+  /// (docs/tracking.md measures both starts). No effect on a net without memory.
+  double memory_scale = 0.0;
+  /// Throws ConfigError naming `prefix`.scale or `prefix`.memory_scale.
+  void validate(const std::string& prefix = "InitConfig") const {
+    require_above(prefix + ".scale", scale, 0.0);
+    require_at_least(prefix + ".memory_scale", memory_scale, 0.0);
+  }
 };
 
 /// Draws one genome of `shape`.
@@ -136,7 +146,14 @@ inline Genome random_genome(const MlpShape& shape, const InitConfig& init, Rng& 
     const int n_in = shape.layer_inputs(l), n_out = shape.sizes[l + 1];
     const double limit = init.kind == InitKind::GlorotUniform ? std::sqrt(6.0 / (n_in + n_out)) : init.scale;
     const Eigen::Index w0 = shape.weight_offset(l), nw = shape.weight_count(l), b0 = shape.bias_offset(l);
-    for (Eigen::Index i = 0; i < nw; ++i) g[w0 + i] = static_cast<float>(rng.uniform(-limit, limit));
+    // Column-major: weights [0, sizes[0] * n_out) read the current input, the rest of layer 0 the memory.
+    const Eigen::Index current = l == 0 ? Eigen::Index{shape.sizes[0]} * n_out : nw;
+    const double memory_limit = limit * init.memory_scale;
+    // One draw per weight whatever its range, so that a net without memory draws what it always drew.
+    for (Eigen::Index i = 0; i < nw; ++i) {
+      const double r = i < current ? limit : memory_limit;
+      g[w0 + i] = static_cast<float>(rng.uniform(-r, r));
+    }
     if (init.kind == InitKind::Uniform)
       for (int k = 0; k < n_out; ++k) g[b0 + k] = static_cast<float>(rng.uniform(-limit, limit));
   }
