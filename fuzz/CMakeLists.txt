@@ -19,3 +19,17 @@ add_executable(anv1_fuzz_decoders fuzz_decoders.cpp fuzz_entry.cpp
 target_compile_options(anv1_fuzz_decoders PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -g)
 target_link_options(anv1_fuzz_decoders PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_libraries(anv1_fuzz_decoders PRIVATE anv1::core anv1_warnings)
+
+# The JSON readers: their sources compiled in as above (each needs only the core, nlohmann and CLI11's
+# headers): the schedule reader with the scene's and the rewards' names, the model card, the CLI's
+# JSON files.
+add_executable(anv1_fuzz_json fuzz_json.cpp fuzz_json_entry.cpp
+  ${PROJECT_SOURCE_DIR}/apps/anv1/lifelong_schedule.cpp ${PROJECT_SOURCE_DIR}/apps/anv1/command/json_file.cpp
+  ${PROJECT_SOURCE_DIR}/src/env/head/head_scene.cpp ${PROJECT_SOURCE_DIR}/src/tasks/reward_names.cpp
+  ${PROJECT_SOURCE_DIR}/src/locnet/model_card.cpp)
+target_include_directories(anv1_fuzz_json PRIVATE ${PROJECT_SOURCE_DIR}/apps/anv1 ${PROJECT_SOURCE_DIR}/apps/anv1/command
+  ${PROJECT_SOURCE_DIR}/src/env/head)
+target_compile_options(anv1_fuzz_json PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -g)
+target_link_options(anv1_fuzz_json PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(anv1_fuzz_json PRIVATE anv1::core anv1_warnings nlohmann_json::nlohmann_json CLI11::CLI11
+  Eigen3::Eigen)

@@ -4,7 +4,7 @@
 #   anv1_commands  the commands (one file per subcommand, see commands.hpp) on that layer; the tests
 #                  link it instead of compiling app sources
 #   anv1           main.cpp: parsing and the exit codes
-add_library(anv1_command STATIC command/cli.cpp command/run_folder.cpp command/summary.cpp command/statistics.cpp)
+add_library(anv1_command STATIC command/cli.cpp command/folder_lock.cpp command/json_file.cpp command/run_folder.cpp command/summary.cpp command/statistics.cpp)
 target_include_directories(anv1_command PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/command)
 target_link_libraries(anv1_command PUBLIC anv1::evolve anv1::plot anv1::nao CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE anv1_warnings)

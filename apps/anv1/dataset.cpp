@@ -9,7 +9,9 @@
 #include <string>
 
 #include "anv1/env/head_dataset.hpp"
+#include "anv1/env/head_world.hpp"
 #include "cli.hpp"
+#include "folder_lock.hpp"
 #include "commands.hpp"
 #include "option_table.hpp"
 
@@ -61,6 +63,12 @@ DatasetConfig dataset_config(const DatasetOptions& o) {
   c.scene = parse_name("--scene", o.scene, parse_dataset_scene);
   c.textured_fraction = o.textured;
   c.split = parse_name("--split", o.split, parse_texture_split);
+  // A flag the scene ignores would be a dataset other than the one asked for: refused, not dropped.
+  if (o.given.count("--textured") && c.scene != DatasetScene::Mixed)
+    throw UsageError("--textured sets the share of textured images of --scene mixed; --scene " + o.scene +
+                     " has no share to set");
+  if (o.given.count("--split") && c.scene == DatasetScene::Plain)
+    throw UsageError("--split picks the textures of textured rooms; --scene plain has none");
   c.validate();
   return c;
 }
@@ -78,7 +86,15 @@ std::string split_contents(TextureSplit split) {
 void run_dataset(const DatasetOptions& o) {
   const DatasetConfig c = dataset_config(o);
   // The images, labels.csv, the contact sheet and dataset.json: none may replace a file of the user's.
-  check_new_folder(c.out, "--out");
+  // The user's scene first: a malformed one is bad input (exit 2), refused before the folder is made.
+  if (!c.mjcf_path.empty()) {
+    try {
+      (void)HeadModel::load("", c.mjcf_path);
+    } catch (const MujocoError& e) {
+      throw UsageError("--mjcf: " + std::string(e.what()));
+    }
+  }
+  const auto lock = lock_new_folder(c.out, "--out");
   Progress bar("dataset", c.count);
   const DatasetSummary s = render_dataset(c, [&](long done) { bar.update(done); });
   bar.finish();

@@ -45,6 +45,7 @@ struct CompareRun {
 // Every run's settings, validated: nothing is run or written before all of them pass.
 std::vector<CompareRun> compare_runs(const FlappyCompareOptions& o) {
   require_in("--seeds", o.seeds, 1, kFlappyMaxSeeds);  // only the CLI has a number of seeds
+  require_seed_range(o.first_seed, o.seeds);
   std::vector<CompareRun> runs;
   for (int s = 0; s < o.seeds; ++s)
     for (StrategyKind a : {anv_side(o), StrategyKind::Batchu}) {

@@ -9,6 +9,7 @@
 #include "anv1/evolve/genome_io.hpp"
 #include "anv1/tasks/flappy_task.hpp"
 #include "cli.hpp"
+#include "folder_lock.hpp"
 #include "flappy.hpp"
 #include "flappy_run.hpp"
 
@@ -64,7 +65,8 @@ nlohmann::json run_flappy_play(const FlappyPlayOptions& given) {
     throw UsageError("genome '" + o.genome + "' is a " + g.shape.describe() +
                      " net; a Flappy policy has 3 inputs and 1 output");
   if (!o.video.empty()) check_new_file(o.video, "--video", ".avi");  // the one container the recorder writes
-  if (!o.frames.empty()) check_new_folder(o.frames, "--frames");
+  std::shared_ptr<FolderLock> frames_lock;
+  if (!o.frames.empty()) frames_lock = lock_new_folder(o.frames, "--frames");
 
   std::unique_ptr<FlappyRecorder> rec;
   if (!o.video.empty()) rec = std::make_unique<FlappyRecorder>(o.video, FlappyRecorder::Kind::Video);

@@ -47,15 +47,32 @@ HeadWorldConfig world_config(const LifelongOptions& o, const LifelongPhase& p) {
   return hc;
 }
 
+// Every phase that gives its object is built and the object placed at each of the phase's starts
+// before anything is written: an object that fits nowhere (too big for the view) is the schedule's
+// fault, exit 2, found before phase 1 runs rather than when its phase comes.
+void check_placements(const LifelongOptions& o, const std::vector<LifelongPhase>& phases, const std::string& where,
+                      const std::shared_ptr<const HeadModel>& head_model) {
+  for (std::size_t k = 0; k < phases.size(); ++k) {
+    if (!phases[k].object) continue;  // drawn per episode by the world's own draws, which fit
+    HeadWorld world(world_config(o, phases[k]), head_model);
+    for (StartSide start : phases[k].starts) {
+      try {
+        world.reset(start, 0);
+      } catch (const std::exception& e) {
+        throw UsageError("schedule '" + where + "': phases[" + std::to_string(k) + "].object cannot be placed for the " +
+                         start_side_name(start) + " start: " + e.what());
+      }
+    }
+  }
+}
+
 void check_lifelong(const LifelongOptions& o) {
   require_in("--seeds", o.seeds, 1, kMaxSeeds);
   check_head_values(o);
   (void)phase_task_config(o, LifelongPhase{});
   (void)world_config(o, LifelongPhase{});
   (void)head_threads(o);
-  if (static_cast<double>(o.first_seed) + o.seeds - 1 > static_cast<double>(std::numeric_limits<std::uint64_t>::max()))
-    throw UsageError("--first-seed " + std::to_string(o.first_seed) + " with --seeds " + std::to_string(o.seeds) +
-                     " runs past the largest seed");
+  require_seed_range(o.first_seed, o.seeds);
 }
 
 double mean_metric(const std::vector<GenerationRecord>& h, const std::string& name) {
@@ -146,6 +163,7 @@ json run_lifelong(const LifelongOptions& given) {
   // The models load before anything is written: a bad --model fails here.
   const WorkerLocNet locnet = load_worker_locnet(o.perception, o.model);
   auto head_model = HeadModel::load("");
+  check_placements(o, phases, resumed ? (resumed->dir / "schedule.json").string() : o.schedule, head_model);
   // One task per phase, shared by every seed and by the carried and scratch runs: a task keeps only
   // its workers (a simulated head, changed as the phase says, and a LocNet each).
   std::vector<std::unique_ptr<CenterTask>> tasks;

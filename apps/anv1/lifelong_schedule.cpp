@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "anv1/core/files.hpp"
+#include "anv1/core/json_text.hpp"
 #include "cli.hpp"
 
 namespace anv1::cli {
@@ -18,6 +19,9 @@ using json = nlohmann::json;
 constexpr const char* kFormat = "anv1 lifelong schedule";
 constexpr int kVersion = 1;
 
+// A value quoted in a message: one short line, whatever the file holds.
+std::string shown(const json& j) { return clip_for_message(j.dump()); }
+
 // Reading one schedule: every failure is one line naming the file and the field.
 struct Reader {
   std::string where;
@@ -28,7 +32,7 @@ struct Reader {
 
   void only_keys(const json& j, const std::string& field, const std::set<std::string>& allowed) const {
     for (const auto& item : j.items())
-      if (!allowed.count(item.key())) fail(field, "has an unknown key '" + item.key() + "'");
+      if (!allowed.count(item.key())) fail(field, "has an unknown key '" + clip_for_message(item.key()) + "'");
   }
 
   const json& need(const json& j, const std::string& field, const std::string& key) const {
@@ -37,34 +41,34 @@ struct Reader {
   }
 
   bool boolean(const json& j, const std::string& field) const {
-    if (!j.is_boolean()) fail(field, "must be true or false, got " + j.dump());
+    if (!j.is_boolean()) fail(field, "must be true or false, got " + shown(j));
     return j.get<bool>();
   }
 
   std::string text(const json& j, const std::string& field) const {
-    if (!j.is_string()) fail(field, "must be a string, got " + j.dump());
+    if (!j.is_string()) fail(field, "must be a string, got " + shown(j));
     return j.get<std::string>();
   }
 
   int integer(const json& j, const std::string& field, int lo, int hi) const {
     if (!j.is_number_integer() || j.get<long long>() < lo || j.get<long long>() > hi)
-      fail(field, "must be a whole number in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + j.dump());
+      fail(field, "must be a whole number in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + shown(j));
     return static_cast<int>(j.get<long long>());
   }
 
   std::array<double, 3> triple(const json& j, const std::string& field) const {
-    if (!j.is_array() || j.size() != 3) fail(field, "must be a list of 3 numbers, got " + j.dump());
+    if (!j.is_array() || j.size() != 3) fail(field, "must be a list of 3 numbers, got " + shown(j));
     std::array<double, 3> v{};
     for (std::size_t i = 0; i < 3; ++i) {
       if (!j[i].is_number() || !std::isfinite(j[i].get<double>()))
-        fail(field, "must be a list of 3 numbers, got " + j.dump());
+        fail(field, "must be a list of 3 numbers, got " + shown(j));
       v[i] = j[i].get<double>();
     }
     return v;
   }
 
   ObjectSpec object(const json& j, const std::string& field) const {
-    if (!j.is_object()) fail(field, "must be an object {shape, half_size, rgb, texture} or null, got " + j.dump());
+    if (!j.is_object()) fail(field, "must be an object {shape, half_size, rgb, texture} or null, got " + shown(j));
     only_keys(j, field, {"shape", "half_size", "rgb", "texture"});
     ObjectSpec o;
     try {
@@ -84,20 +88,20 @@ struct Reader {
   }
 
   LifelongPhase phase(const json& j, const std::string& field) const {
-    if (!j.is_object()) fail(field, "must be an object, got " + j.dump());
+    if (!j.is_object()) fail(field, "must be an object, got " + shown(j));
     only_keys(j, field, {"name", "mirror", "reverse_yaw", "goal", "object", "starts", "max_generations", "measures"});
     LifelongPhase p;
     p.name = text(need(j, field, "name"), field + ".name");
     bool ok = !p.name.empty() && p.name.size() <= 40;
     for (char c : p.name) ok = ok && ((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-');
-    if (!ok) fail(field + ".name", "must be 1..40 of a-z, 0-9 and '-', got '" + p.name + "'");
+    if (!ok) fail(field + ".name", "must be 1..40 of a-z, 0-9 and '-', got '" + clip_for_message(p.name) + "'");
     p.change.mirror = boolean(need(j, field, "mirror"), field + ".mirror");
     p.change.reverse_yaw = boolean(need(j, field, "reverse_yaw"), field + ".reverse_yaw");
     const std::string goal = text(need(j, field, "goal"), field + ".goal");
     try {
       p.goal = parse_reward(goal);
     } catch (const std::invalid_argument&) {
-      fail(field + ".goal", "must be center or left-third, got '" + goal + "'");
+      fail(field + ".goal", "must be center or left-third, got '" + clip_for_message(goal) + "'");
     }
     const json& obj = need(j, field, "object");
     if (!obj.is_null()) p.object = object(obj, field + ".object");
@@ -114,7 +118,7 @@ struct Reader {
         } catch (const std::invalid_argument&) {
           side = StartSide::TopLeft;  // refused below
         }
-        if (!is_middle_row(side)) fail(f, "must hold left, center or right (a 1-DOF head), got '" + name + "'");
+        if (!is_middle_row(side)) fail(f, "must hold left, center or right (a 1-DOF head), got '" + clip_for_message(name) + "'");
         if (std::find(p.starts.begin(), p.starts.end(), side) != p.starts.end()) fail(f, "repeats '" + name + "'");
         p.starts.push_back(side);
       }
@@ -124,7 +128,7 @@ struct Reader {
       const std::string m = text(j.at("measures"), field + ".measures");
       if (m == "adaptation") p.measures = PhaseMeasure::Adaptation;
       else if (m == "perception") p.measures = PhaseMeasure::Perception;
-      else fail(field + ".measures", "must be adaptation or perception, got '" + m + "'");
+      else fail(field + ".measures", "must be adaptation or perception, got '" + clip_for_message(m) + "'");
     }
     return p;
   }
@@ -178,6 +182,8 @@ std::vector<LifelongPhase> default_schedule() {
 
 std::vector<LifelongPhase> parse_schedule(const std::string& text, const std::string& where) {
   const Reader r{where};
+  const std::string too_deep = json_depth_problem(text);
+  if (!too_deep.empty()) throw UsageError("schedule '" + where + "': " + too_deep);
   json j;
   try {
     j = json::parse(text);
@@ -187,7 +193,7 @@ std::vector<LifelongPhase> parse_schedule(const std::string& text, const std::st
   if (!j.is_object()) r.fail("the file", "must hold a JSON object");
   r.only_keys(j, "the file", {"format", "version", "phases"});
   if (r.text(r.need(j, "the file", "format"), "format") != kFormat)
-    r.fail("format", std::string("must be '") + kFormat + "', got " + j.at("format").dump());
+    r.fail("format", std::string("must be '") + kFormat + "', got " + shown(j.at("format")));
   r.integer(r.need(j, "the file", "version"), "version", kVersion, kVersion);
   const json& phases = r.need(j, "the file", "phases");
   if (!phases.is_array() || phases.empty() || phases.size() > kMaxPhases)

@@ -94,30 +94,34 @@ std::vector<OptionSpec<O>> with_common(std::vector<OptionSpec<O>> own) {
 
 void run_locnet_classify(const ClassifyOptions& o) {
   const locnet::LocNetConfig cfg = model_config(o);
-  // Read every input first: a bad image stops the run before anything is printed.
-  std::vector<Image> images;
-  images.reserve(o.images.size());
-  for (const auto& f : o.images) {
-    try {
-      images.push_back(read_image(f));
-    } catch (const ImageError& e) {
-      throw UsageError(e.what());
-    }
-  }
   locnet::LocNet net = open_model(cfg);
+  // One batch of decoded images at a time (400 1080p photos would be 3 GB at once); a bad image stops
+  // the run before anything is printed, since the results are printed together at the end.
+  struct Seen {
+    int width, height, channels;
+  };
+  std::vector<Seen> seen;
   std::vector<locnet::Prediction> preds;
-  for (std::size_t i = 0; i < images.size(); i += static_cast<std::size_t>(o.batch)) {
-    std::vector<Image> chunk(images.begin() + static_cast<std::ptrdiff_t>(i),
-                             images.begin() + static_cast<std::ptrdiff_t>(std::min(images.size(), i + static_cast<std::size_t>(o.batch))));
+  std::vector<Image> chunk;
+  for (std::size_t i = 0; i < o.images.size(); i += static_cast<std::size_t>(o.batch)) {
+    chunk.clear();
+    for (std::size_t k = i; k < std::min(o.images.size(), i + static_cast<std::size_t>(o.batch)); ++k) {
+      try {
+        chunk.push_back(read_image(o.images[k]));
+      } catch (const ImageError& e) {
+        throw UsageError(e.what());
+      }
+      seen.push_back({chunk.back().width, chunk.back().height, chunk.back().channels});
+    }
     for (auto& p : net.classify(chunk)) preds.push_back(p);
   }
   {
     json results = json::array();
     for (std::size_t i = 0; i < preds.size(); ++i)
       results.push_back({{"file", o.images[i]},
-                         {"width", images[i].width},
-                         {"height", images[i].height},
-                         {"channels", images[i].channels},
+                         {"width", seen[i].width},
+                         {"height", seen[i].height},
+                         {"channels", seen[i].channels},
                          {"class_id", static_cast<int>(preds[i].cell)},
                          {"class", cell_name(static_cast<int>(preds[i].cell))},
                          {"confidence", preds[i].confidence},

@@ -8,6 +8,7 @@
 #include "anv1/core/binary.hpp"
 #include "anv1/core/validate.hpp"
 #include "anv1/imageio.hpp"
+#include "anv1/locnet/locnet.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "mpi_run.hpp"
@@ -68,6 +69,9 @@ int main(int argc, char** argv) {
   } catch (const anv1::ConfigError& e) {
     // A value out of range (under the user's flag: see naming_flags) is bad usage too. Any other
     // std::invalid_argument is a broken invariant inside anv1: a failure at run time (1).
+    return fail(2, e.what());
+  } catch (const anv1::locnet::ModelCardError& e) {
+    // A model card that is not one (malformed, a field wrong) is bad input; a model that cannot run is not.
     return fail(2, e.what());
   } catch (const anv1::FormatError& e) {
     // A genome, checkpoint or state file that is missing, corrupted, foreign or inconsistent is bad

@@ -2,16 +2,31 @@
 /// \file Image files and resizing for anv1::Image: the one place that reads and writes pictures (PNG
 /// out; PNG, JPEG and the other formats OpenCV decodes in). OpenCV stays inside the implementation.
 
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 
 #include "anv1/core/image.hpp"
 
 namespace anv1 {
 
+/// The most pixels (width x height) an image read here may have: 8192 x 8192. A small file can
+/// declare far more (an 875 KB PNG of 30000 x 30000 grey decodes to 900 MB), so the bound is checked
+/// from the file's header before anything is decoded.
+constexpr std::uint64_t kMaxImagePixels = 8192ULL * 8192ULL;
+
+/// Width and height as an image file's header states them (PNG, JPEG, BMP, PNM, WebP), without
+/// decoding; empty for another format or a header cut short.
+std::optional<std::pair<std::uint64_t, std::uint64_t>> image_header_size(std::string_view bytes);
+
 /// Reads an image file as 8-bit RGB (3 channels), gray (1) or RGBA (4), as stored; gray + alpha keeps
 /// the gray, 16-bit files are scaled to 8 bits. Throws ImageError naming the file when it is missing,
-/// not a regular file, larger than 256 MiB, or not a decodable image.
+/// not a regular file, larger than 256 MiB, more than kMaxImagePixels (from the header, or for a format
+/// image_header_size does not read, after decoding), cut short (a truncated PNG or JPEG), or not a
+/// decodable image.
 Image read_image(const std::filesystem::path& path);
 
 /// Decodes image file bytes (see read_image); `what` names them in errors.

@@ -155,15 +155,23 @@ void bind_common(nb::class_<H>& c, const char* cls) {
              // Built as the constructor builds it (the same checks), then the state on top.
              nb::object cls = nb::borrow(nb::type<H>());
              nb::object fresh = cls(t[0], t[1], **nb::borrow<nb::dict>(t[2]));
-             new (&self) H(nb::cast<H&>(fresh));
+             H& built = nb::cast<H&>(fresh);
              nb::bytes b = nb::borrow<nb::bytes>(t[3]);
-             self.strategy.restore(std::string(b.c_str(), b.size()));
+             built.strategy.restore(std::string(b.c_str(), b.size()));
              if (!t[4].is_none()) {
                nb::tuple w = nb::borrow<nb::tuple>(t[4]);
                InArray<float> g = nb::cast<InArray<float>>(w[0]);
-               self.best = Winner{Eigen::Map<const Genome>(g.data(), static_cast<Eigen::Index>(g.shape(0))),
-                                  nb::cast<double>(w[1]), nb::cast<int>(w[2]), nb::cast<int>(w[3])};
+               // The pickled best genome is the user's bytes too: one of another length is refused.
+               const MlpShape& shape = built.strategy.shape();
+               if (static_cast<Eigen::Index>(g.shape(0)) != shape.num_params())
+                 throw nb::value_error(("the pickled best genome has " + std::to_string(g.shape(0)) + " parameters; a " +
+                                        shape.describe() + " needs " + std::to_string(shape.num_params()))
+                                           .c_str());
+               built.best = Winner{Eigen::Map<const Genome>(g.data(), static_cast<Eigen::Index>(g.shape(0))),
+                                   nb::cast<double>(w[1]), nb::cast<int>(w[2]), nb::cast<int>(w[3])};
              }
+             // Only what passed every check becomes `self`.
+             new (&self) H(built);
            })
       .def("__repr__", [cls](const H& h) { return repr(h, cls); });
 }

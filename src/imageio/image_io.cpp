@@ -85,10 +85,28 @@ std::string quiet_stderr(F&& decode) {
   return text;
 }
 
+// A JPEG whose main scan has no end: entropy-coded data never holds an unstuffed marker, so the last
+// start-of-scan (FF DA) must be followed by an end-of-image (FF D9). libjpeg decodes a truncated file
+// anyway, grey below the cut, and OpenCV passes on no warning.
+bool jpeg_cut_short(const std::string& b) {
+  if (b.size() < 3 || static_cast<unsigned char>(b[0]) != 0xFF || static_cast<unsigned char>(b[1]) != 0xD8) return false;
+  const std::size_t scan = b.rfind("\xFF\xDA"), end = b.rfind("\xFF\xD9");
+  return scan != std::string::npos && (end == std::string::npos || end < scan);
+}
+
+// "is 30000x30000 pixels, more than the 67108864 (8192 x 8192) an image may have"
+void check_pixels(std::uint64_t width, std::uint64_t height, const std::string& what) {
+  if (width > 0 && height > kMaxImagePixels / width)
+    throw ImageError(what + " is " + std::to_string(width) + "x" + std::to_string(height) + " pixels, more than the " +
+                     std::to_string(kMaxImagePixels) + " (8192 x 8192) an image may have");
+}
+
 }  // namespace
 
 Image decode_image(const std::string& bytes, const std::string& what) {
   if (bytes.empty()) throw ImageError(what + " is empty");
+  const auto declared = image_header_size(bytes);
+  if (declared) check_pixels(declared->first, declared->second, what);
   cv::Mat m;
   std::string said;
   try {
@@ -101,6 +119,8 @@ Image decode_image(const std::string& bytes, const std::string& what) {
   }
   if (m.empty())
     throw ImageError(what + " cannot be decoded (not an image, or damaged)" + (said.empty() ? "" : ": " + said));
+  if (jpeg_cut_short(bytes)) throw ImageError(what + " is cut short (a JPEG without its end-of-image marker)");
+  if (!declared) check_pixels(static_cast<std::uint64_t>(m.cols), static_cast<std::uint64_t>(m.rows), what);
   if (m.depth() == CV_16U) {
     cv::Mat m8;
     m.convertTo(m8, CV_8U, 1.0 / 257.0);

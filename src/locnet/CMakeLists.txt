@@ -1,6 +1,6 @@
 # anv1::locnet: an ONNX CNN run through OpenCV's DNN module. OpenCV stays out of the public headers
 # (pimpl), so consumers link it only transitively.
-add_library(anv1_locnet STATIC locnet.cpp eval.cpp sha256.cpp)
+add_library(anv1_locnet STATIC locnet.cpp model_card.cpp eval.cpp sha256.cpp)
 add_library(anv1::locnet ALIAS anv1_locnet)
 set_target_properties(anv1_locnet PROPERTIES EXPORT_NAME locnet POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(anv1_locnet

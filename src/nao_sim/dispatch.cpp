@@ -66,6 +66,7 @@ Dispatched dispatch(const ServiceTable& services, const Credentials& required, b
   try {
     if (m.header.service == kServiceServer && m.header.action == kActionAuthenticate) {
       d.reply = authenticate(required, authenticated, m);
+      d.auth_failed = !authenticated;
     } else if (!authenticated) {
       throw std::runtime_error("Not authenticated: the first call must be authenticate (service 0, action 8)");
     } else {

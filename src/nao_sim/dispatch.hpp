@@ -20,6 +20,7 @@ struct Dispatched {
   bool answer = false;  ///< `reply` is to be sent (Calls are answered; Posts and stray messages not)
   bool call = false;    ///< the message was a Call
   bool error = false;   ///< `reply` is an Error (also made, though not sent, for a failed Post)
+  bool auth_failed = false;  ///< an authenticate call with wrong or missing credentials (the server closes)
   Message reply;        ///< the Reply or Error
 };
 

@@ -32,6 +32,7 @@ struct Subscriber {
   Resolution resolution = Resolution::QVGA;   ///< the frames' size
   ColorSpace color_space = ColorSpace::RGB;   ///< the frames' encoding
   int fps = 5;                                ///< as asked (frames are rendered on request)
+  std::uint64_t owner = 0;                    ///< the connection that subscribed (VideoState::caller)
 };
 
 /// ALVideoDevice's subscriptions.
@@ -40,7 +41,14 @@ struct VideoState {
   std::uint64_t next_handle = 0;                  ///< makes each handle unique
   int max_subscribers = 8;                        ///< subscribeCamera refuses more
   std::function<void(int)> on_count;              ///< told the count after every change; may be empty
+  /// The connection whose call is being served (the server sets it before each dispatch): a
+  /// subscription belongs to the connection that made it and ends with it.
+  std::uint64_t caller = 0;
 };
+
+/// Ends every subscription of connection `owner` (it closed or was dropped), so that killed clients do
+/// not use up max_subscribers.
+void end_subscriptions_of(VideoState& state, std::uint64_t owner);
 
 /// The ServiceDirectory (service 1) with libqi's method ids, which libqi clients expect for the
 /// directory itself: service (100), services (101), machineId (108); every service is described

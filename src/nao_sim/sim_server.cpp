@@ -1,7 +1,12 @@
 // The simulated NAO's socket loop: one poll() loop serving every client, so the backend is touched
-// from one thread only and stop() is prompt (a pipe wakes the loop). Each client has deadlines (a
-// message must finish, a full server evicts the longest idle), so stalled peers cannot lock others
-// out. What a message means is dispatch.cpp's; the services are in their own files.
+// from one thread only and stop() is prompt (a pipe wakes the loop). Nothing in the loop blocks on one
+// peer: a reply goes to the client's queue, sent as the socket takes it, and the client's next request
+// is answered only once that reply is out, so a peer that does not read holds at most one reply (and
+// costs one rendering) and is dropped when its reply makes no progress for write_timeout. Each client
+// has read deadlines too (a message must finish, a full server evicts the
+// longest idle), so stalled peers cannot lock others out. A failed authentication closes the
+// connection, and an address that keeps failing waits longer before each new connection is served.
+// What a message means is dispatch.cpp's; the services are in their own files.
 #include "anv1/nao_sim/sim_server.hpp"
 
 #include <arpa/inet.h>
@@ -17,6 +22,7 @@
 #include <cerrno>
 #include <cstring>
 #include <exception>
+#include <map>
 #include <mutex>
 #include <stdexcept>
 #include <vector>
@@ -110,13 +116,29 @@ struct SimServer::Impl {
   struct Client {
     Fd fd;
     MessageStreamReader reader;
+    std::uint64_t id = 0;                ///< owns the camera subscriptions it made
+    std::string address;                 ///< the peer's numeric address (authentication backoff)
     bool authenticated = false;
     bool spoke = false;                  ///< a whole message has arrived
+    bool closing = false;                ///< closed once `out` is sent (refused, or failed authentication)
     Clock::time_point last_message;      ///< connected, or the last whole message arrived
     Clock::time_point message_started;   ///< first byte of the message under way
+    Clock::time_point held_until;        ///< nothing is read before this (its address failed to log in)
+    std::string out;                     ///< the reply not yet sent, from out_sent on (at most one)
+    std::size_t out_sent = 0;
+    Clock::time_point out_progress;      ///< the last time `out` shrank, or was started
     Client(Fd f, std::uint32_t max, Clock::time_point now)
-        : fd(std::move(f)), reader(max), last_message(now), message_started(now) {}
+        : fd(std::move(f)), reader(max), last_message(now), message_started(now), held_until(now), out_progress(now) {}
+    std::size_t pending() const { return out.size() - out_sent; }
   };
+
+  /// An address's recent failed authentications: each new connection from it waits longer.
+  struct AuthFailures {
+    int count = 0;
+    Clock::time_point last;
+  };
+  static constexpr auto kAuthMemory = std::chrono::seconds(60);  ///< failures older than this are forgotten
+  static constexpr std::size_t kMaxRememberedAddresses = 4096;
 
   Impl(SimBackend& b, SimServerConfig c) : backend(b), cfg(std::move(c)) {
     cfg.validate();
@@ -153,6 +175,8 @@ struct SimServer::Impl {
   SimServerStats stats;
   std::exception_ptr failure;  ///< what ended start()'s loop; under stats_mutex
   Clock::time_point last_advance = Clock::now();
+  std::uint64_t next_client_id = 1;
+  std::map<std::string, AuthFailures> auth_failures;  ///< by address
 
   void bind_listen() {
     Url u = parse_url(cfg.listen);
@@ -200,65 +224,112 @@ struct SimServer::Impl {
 
   // ---- the loop ------------------------------------------------------------------------------
 
-  bool send_all(int fd, const std::string& bytes) {
-    const auto deadline = Clock::now() + cfg.write_timeout;
-    std::size_t done = 0;
-    while (done < bytes.size()) {
-      ssize_t n = ::send(fd, bytes.data() + done, bytes.size() - done, MSG_NOSIGNAL);
+  // Sends what the socket takes now of c's queue; false when the peer is gone.
+  bool flush(Client& c, Clock::time_point now) {
+    while (c.pending() > 0) {
+      const ssize_t n = ::send(c.fd.get(), c.out.data() + c.out_sent, c.pending(), MSG_NOSIGNAL | MSG_DONTWAIT);
       if (n > 0) {
-        done += static_cast<std::size_t>(n);
+        c.out_sent += static_cast<std::size_t>(n);
+        c.out_progress = now;
         continue;
       }
       if (n < 0 && errno == EINTR) continue;
-      if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
-        auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
-        if (left <= 0) return false;
-        pollfd p{fd, POLLOUT, 0};
-        ::poll(&p, 1, static_cast<int>(std::min<long long>(left, 50)));
-        continue;
-      }
-      return false;
+      return n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK);
+    }
+    if (!c.out.empty()) {
+      c.out.clear();
+      c.out_sent = 0;
+      // Its requests were not read while it waited: the message under way starts its clock now.
+      c.message_started = now;
     }
     return true;
   }
 
-  // Reads what is there and answers it (a refused client: its first call gets the refusal); returns
-  // false when the client must be dropped.
-  bool serve_client(Client& c, bool refuse) {
-    char buf[65536];
-    for (int rounds = 0; rounds < 64; ++rounds) {  // bounded: other clients get their turn
-      ssize_t n = ::recv(c.fd.get(), buf, sizeof buf, 0);
-      if (n == 0) return false;
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        return errno == EAGAIN || errno == EWOULDBLOCK;
-      }
-      const auto now = Clock::now();
-      if (!c.reader.in_message()) c.message_started = now;
-      try {
-        c.reader.feed(std::string_view(buf, static_cast<std::size_t>(n)));
-      } catch (const ProtocolError&) {
-        return false;  // not a qi peer, or a message over the limit: the stream cannot be resynchronised
-      }
-      while (c.reader.has_message()) {
-        c.spoke = true;
-        c.last_message = c.message_started = now;  // the rest of this read begins the next message
-        const Message m = c.reader.pop();
-        if (refuse) {
-          if (m.header.type != MessageType::Call) continue;
-          send_all(c.fd.get(), encode_message(reply_to(m, MessageType::Error, encode_error_text(refusal()))));
+  // Queues c's reply (its queue is empty: a request is answered only once the last reply is out) and
+  // sends what the socket takes; false when the peer is gone.
+  bool reply(Client& c, const std::string& bytes, Clock::time_point now) {
+    c.out = bytes;
+    c.out_sent = 0;
+    c.out_progress = now;
+    return flush(c, now);
+  }
+
+  // Seconds an address that failed `failures` times waits before a new connection is served: 50 ms
+  // doubling to 2 s, so that guessing from one address goes at a few tries a second, not thousands.
+  static Clock::duration auth_backoff(int failures) {
+    const int doublings = std::min(failures - 1, 6);
+    return std::min<Clock::duration>(std::chrono::milliseconds(50) * (1 << doublings), std::chrono::seconds(2));
+  }
+
+  void remember_auth_failure(const std::string& address, Clock::time_point now) {
+    if (auth_failures.size() >= kMaxRememberedAddresses && !auth_failures.count(address)) {
+      auto oldest = auth_failures.begin();
+      for (auto it = auth_failures.begin(); it != auth_failures.end(); ++it)
+        if (it->second.last < oldest->second.last) oldest = it;
+      auth_failures.erase(oldest);
+    }
+    AuthFailures& f = auth_failures[address];
+    f.count = now - f.last > kAuthMemory ? 1 : f.count + 1;
+    f.last = now;
+    std::lock_guard<std::mutex> l(stats_mutex);
+    ++stats.auth_failures;
+  }
+
+  // Reads what is there (only while nothing waits to be sent) and answers the whole messages read (a
+  // refused client: its first call gets the refusal); returns false when the client must be dropped.
+  bool serve_client(Client& c, bool readable, bool refuse) {
+    auto now = Clock::now();
+    if (!flush(c, now)) return false;
+    if (c.closing) return c.pending() > 0;  // a last reply under way; nothing more is read
+    if (readable && c.pending() == 0 && now >= c.held_until) {
+      char buf[65536];
+      for (int rounds = 0; rounds < 64; ++rounds) {  // bounded: other clients get their turn
+        ssize_t n = ::recv(c.fd.get(), buf, sizeof buf, 0);
+        if (n == 0) return false;
+        if (n < 0) {
+          if (errno == EINTR) continue;
+          if (errno == EAGAIN || errno == EWOULDBLOCK) break;
           return false;
         }
-        const sim::Dispatched d = sim::dispatch(services, credentials, c.authenticated, m);
-        if (d.call || d.error) {
-          std::lock_guard<std::mutex> l(stats_mutex);
-          if (d.call) ++stats.calls;
-          if (d.error) ++stats.errors;
+        now = Clock::now();
+        if (!c.reader.in_message()) c.message_started = now;
+        try {
+          c.reader.feed(std::string_view(buf, static_cast<std::size_t>(n)));
+        } catch (const ProtocolError&) {
+          return false;  // not a qi peer, or a message over the limit: the stream cannot be resynchronised
         }
-        if (d.answer && !send_all(c.fd.get(), encode_message(d.reply))) return false;
+        if (c.reader.has_message()) break;  // answer before reading on
       }
     }
-    return true;
+    // The messages read, while their replies go out at once (a peer that reads keeps the queue empty).
+    while (c.pending() == 0 && !c.closing && c.reader.has_message()) {
+      c.spoke = true;
+      c.last_message = c.message_started = now;  // the rest of this read begins the next message
+      const Message m = c.reader.pop();
+      if (refuse) {
+        if (m.header.type != MessageType::Call) continue;
+        c.closing = true;
+        if (!reply(c, encode_message(reply_to(m, MessageType::Error, encode_error_text(refusal()))), now)) return false;
+        break;
+      }
+      video.caller = c.id;
+      const sim::Dispatched d = sim::dispatch(services, credentials, c.authenticated, m);
+      if (d.call || d.error) {
+        std::lock_guard<std::mutex> l(stats_mutex);
+        if (d.call) ++stats.calls;
+        if (d.error) ++stats.errors;
+      }
+      if (d.auth_failed) {
+        // As libqi's server: the verdict, then the connection ends.
+        remember_auth_failure(c.address, now);
+        c.closing = true;
+      } else if (m.header.service == kServiceServer && m.header.action == kActionAuthenticate) {
+        auth_failures.erase(c.address);
+      }
+      if (d.answer && !reply(c, encode_message(d.reply), now)) return false;
+      now = Clock::now();
+    }
+    return !c.closing || c.pending() > 0;
   }
 
   std::string refusal() const {
@@ -268,10 +339,16 @@ struct SimServer::Impl {
 
   // A client past its deadlines: a message (or, for a newcomer, the first one) that takes longer
   // than read_timeout. Refused clients get the same time to send the call their refusal answers.
+  // A client that does not read: its queue made no progress for write_timeout.
   bool stalled(const Client& c, Clock::time_point now) const {
+    if (c.pending() > 0) return now - c.out_progress > cfg.write_timeout;
+    if (now < c.held_until) return false;
     if (c.reader.in_message()) return now - c.message_started > cfg.read_timeout;
-    return !c.spoke && now - c.last_message > cfg.read_timeout;
+    return !c.spoke && now - std::max(c.last_message, c.held_until) > cfg.read_timeout;
   }
+
+  // A connection ends: its camera subscriptions end with it.
+  void forget(const Client& c) { sim::end_subscriptions_of(video, c.id); }
 
   void drop_where(std::vector<Client>& list, const std::vector<bool>& drop, bool count) {
     // Counted before the sockets close, so that a peer that sees its end also sees it counted.
@@ -281,7 +358,10 @@ struct SimServer::Impl {
     }
     std::size_t kept = 0;
     for (std::size_t k = 0; k < list.size(); ++k) {
-      if (drop[k]) continue;
+      if (drop[k]) {
+        forget(list[k]);
+        continue;
+      }
       if (kept != k) list[kept] = std::move(list[k]);
       ++kept;
     }
@@ -299,26 +379,47 @@ struct SimServer::Impl {
       std::lock_guard<std::mutex> l(stats_mutex);
       ++stats.dropped;
     }
+    forget(*idlest);
     clients.erase(idlest);
     return true;
   }
 
+  // The numeric address of a connected peer ("127.0.0.1"), "" when the kernel cannot say.
+  static std::string peer_address(const sockaddr_storage& ss, socklen_t len) {
+    char host[NI_MAXHOST];
+    if (::getnameinfo(reinterpret_cast<const sockaddr*>(&ss), len, host, sizeof host, nullptr, 0, NI_NUMERICHOST) != 0)
+      return "";
+    return host;
+  }
+
+  Client admitted(Fd fd, const std::string& address, Clock::time_point now) {
+    Client c(std::move(fd), cfg.max_message_bytes, now);
+    c.id = next_client_id++;
+    c.address = address;
+    const auto f = auth_failures.find(address);
+    if (f != auth_failures.end() && now - f->second.last <= kAuthMemory) c.held_until = now + auth_backoff(f->second.count);
+    return c;
+  }
+
   void accept_clients() {
     for (int k = 0; k < 16; ++k) {
-      Fd fd(::accept4(listen_fd.get(), nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC));
+      sockaddr_storage ss{};
+      socklen_t len = sizeof ss;
+      Fd fd(::accept4(listen_fd.get(), reinterpret_cast<sockaddr*>(&ss), &len, SOCK_NONBLOCK | SOCK_CLOEXEC));
       if (fd.get() < 0) break;
       int one = 1;
       ::setsockopt(fd.get(), IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
       const auto now = Clock::now();
+      const std::string address = peer_address(ss, len);
       if (static_cast<int>(clients.size()) >= cfg.max_clients && !evict_idle(now)) {
         std::lock_guard<std::mutex> l(stats_mutex);
         ++stats.refused;
-        // Kept until its first call is answered with the refusal (bounded: as many as clients).
-        if (static_cast<int>(refusing.size()) < cfg.max_clients)
-          refusing.emplace_back(std::move(fd), cfg.max_message_bytes, now);
+        // Kept until its first call is answered with the refusal (bounded: as many as clients; past
+        // that the connection closes at once).
+        if (static_cast<int>(refusing.size()) < cfg.max_clients) refusing.push_back(admitted(std::move(fd), address, now));
         continue;
       }
-      clients.emplace_back(std::move(fd), cfg.max_message_bytes, now);
+      clients.push_back(admitted(std::move(fd), address, now));
       std::lock_guard<std::mutex> l(stats_mutex);
       ++stats.connections;
     }
@@ -326,6 +427,7 @@ struct SimServer::Impl {
 
   // After a failure: every peer sees its connection end now instead of waiting on a dead loop.
   void close_sockets() {
+    for (const Client& c : clients) forget(c);
     clients.clear();
     refusing.clear();
     listen_fd.reset();
@@ -353,8 +455,15 @@ struct SimServer::Impl {
       std::vector<pollfd> fds;
       fds.push_back({listen_fd.get(), POLLIN, 0});
       fds.push_back({wake_read.get(), POLLIN, 0});
-      for (const Client& c : clients) fds.push_back({c.fd.get(), POLLIN, 0});
-      for (const Client& c : refusing) fds.push_back({c.fd.get(), POLLIN, 0});
+      // A client with replies to send is polled for room to send them, never for more requests.
+      // A held client (its address failed to authenticate) is not polled at all until the hold ends.
+      const auto now_polled = Clock::now();
+      const auto wanted = [now_polled](const Client& c) -> short {
+        if (c.pending() > 0) return POLLOUT;
+        return now_polled < c.held_until ? 0 : POLLIN;
+      };
+      for (const Client& c : clients) fds.push_back({c.fd.get(), wanted(c), 0});
+      for (const Client& c : refusing) fds.push_back({c.fd.get(), wanted(c), 0});
       int rc = ::poll(fds.data(), fds.size(), 20);
       advance_backend();
       if (rc < 0) {
@@ -371,7 +480,11 @@ struct SimServer::Impl {
         std::vector<bool> drop(list.size(), false);
         const auto now = Clock::now();
         for (std::size_t k = 0; k < list.size(); ++k) {
-          if (fds[first + k].revents != 0 && !serve_client(list[k], refuse)) drop[k] = true;
+          const short ev = fds[first + k].revents;
+          // Served on any event, and when messages already read wait for a queue that has emptied.
+          const bool due = ev != 0 || (list[k].pending() == 0 && list[k].reader.has_message());
+          if (now < list[k].held_until && (ev & (POLLHUP | POLLERR))) drop[k] = true;
+          else if (due && !serve_client(list[k], (ev & (POLLIN | POLLHUP | POLLERR)) != 0, refuse)) drop[k] = true;
           else if (stalled(list[k], now)) drop[k] = true;
         }
         return drop;

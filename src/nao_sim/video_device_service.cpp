@@ -1,6 +1,7 @@
 // The simulated NAO's ALVideoDevice: bounded subscriptions, frames rendered on request.
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 
 #include "anv1/core/nao_spec.hpp"
@@ -39,7 +40,7 @@ void add_video_device(ServiceTable& table, SimBackend& backend, VideoState& stat
       throw std::runtime_error("ALVideoDevice::subscribeCamera: " + std::to_string(st->subscribers.size()) +
                                " subscribers already; unsubscribe some first");
     std::string handle = c.name + "_" + std::to_string(st->next_handle++);
-    st->subscribers[handle] = Subscriber{c.camera, c.resolution, c.color_space, c.fps};
+    st->subscribers[handle] = Subscriber{c.camera, c.resolution, c.color_space, c.fps, st->caller};
     report(*st);
     return Value(handle);
   });
@@ -69,6 +70,13 @@ void add_video_device(ServiceTable& table, SimBackend& backend, VideoState& stat
     for (const auto& kv : st->subscribers) names.push_back(kv.first);
     return Value::strings(names);
   });
+}
+
+void end_subscriptions_of(VideoState& state, std::uint64_t owner) {
+  std::size_t before = state.subscribers.size();
+  for (auto it = state.subscribers.begin(); it != state.subscribers.end();)
+    it = it->second.owner == owner ? state.subscribers.erase(it) : std::next(it);
+  if (state.subscribers.size() != before) report(state);
 }
 
 }  // namespace anv1::nao::sim

@@ -2,7 +2,7 @@
 # anv1::tasks: the head tasks (centering, tracking, the changed head, the object's motion). They see
 # the robot through anv1::HeadRobot (core) and perception through a callback, so they link no robot,
 # simulator, LocNet or Box2D.
-add_library(anv1_tasks STATIC center_task.cpp changed_head.cpp object_motion.cpp track_task.cpp)
+add_library(anv1_tasks STATIC center_task.cpp reward_names.cpp changed_head.cpp object_motion.cpp track_task.cpp)
 add_library(anv1::tasks ALIAS anv1_tasks)
 set_target_properties(anv1_tasks PROPERTIES EXPORT_NAME tasks POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(anv1_tasks PUBLIC anv1::evolve PRIVATE $<BUILD_INTERFACE:anv1_warnings>)

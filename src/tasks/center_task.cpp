@@ -60,18 +60,6 @@ double reward_left_third(Cell cell, HeadCommand action) {
   return action == correct ? kFullStepReward : 0.0;
 }
 
-Reward parse_reward(const std::string& s) {
-  if (s == "center") return Reward::Center;
-  if (s == "left-third") return Reward::LeftThird;
-  throw std::invalid_argument("reward must be center or left-third, got '" + s + "'");
-}
-const char* reward_name(Reward r) {
-  switch (r) {
-    case Reward::Center: return "center";
-    case Reward::LeftThird: return "left-third";
-  }
-  return "?";
-}
 
 RewardFn reward_function(Reward r) {
   switch (r) {

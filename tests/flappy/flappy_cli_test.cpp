@@ -120,11 +120,11 @@ TEST(FlappyCli, OutOfRangeValuesNameTheFlagAndWriteNothing) {
   expect_refused(train + "--hidden 65537", out, "--hidden must be in 1..65536, got 65537");
   expect_refused(train + "--generations 0", out, "--generations must be >= 1, got 0");
   expect_refused(train + "--max-frames 0", out, "--max-frames must be in 1..100000000, got 0");
-  expect_refused(train + "--mutation-magnitude -1", out, "--mutation-magnitude must be finite and >= 0, got -1");
-  expect_refused(train + "--init-scale 0", out, "--init-scale must be finite and > 0, got 0");
+  expect_refused(train + "--mutation-magnitude -1", out, "--mutation-magnitude must be in [0, 1000000], got -1");
+  expect_refused(train + "--init-scale 0", out, "--init-scale must be in (0, 1000000], got 0");
   expect_refused(train + "--resistance-floor 0.99", out, "--resistance-floor must be in [0, 0.95], got 0.99");
   // The anv1 settings are recorded in config.json whatever the algorithm, so they are checked too.
-  expect_refused(train + "--algo batchu --init-scale -2", out, "--init-scale must be finite and > 0, got -2");
+  expect_refused(train + "--algo batchu --init-scale -2", out, "--init-scale must be in (0, 1000000], got -2");
   expect_refused(train + "--threads -1", out, "--threads must be >= 0, got -1");
   expect_refused(train + "--threads 5000", out, "--threads must be in 1..1024, got 5000");
 
@@ -133,8 +133,8 @@ TEST(FlappyCli, OutOfRangeValuesNameTheFlagAndWriteNothing) {
   expect_refused(compare + "--pop 1", out, "--pop must be in 2..1000000, got 1");
   expect_refused(compare + "--generations 0", out, "--generations must be >= 1, got 0");
   expect_refused(compare + "--max-frames 0", out, "--max-frames must be in 1..100000000, got 0");
-  expect_refused(compare + "--anv1-mutation-magnitude -1", out, "--anv1-mutation-magnitude must be finite and >= 0, got -1");
-  expect_refused(compare + "--anv1-init-scale 0", out, "--anv1-init-scale must be finite and > 0, got 0");
+  expect_refused(compare + "--anv1-mutation-magnitude -1", out, "--anv1-mutation-magnitude must be in [0, 1000000], got -1");
+  expect_refused(compare + "--anv1-init-scale 0", out, "--anv1-init-scale must be in (0, 1000000], got 0");
   expect_refused(compare + "--anv1-resistance-floor 1", out, "--anv1-resistance-floor must be in [0, 0.95], got 1");
 
   // play writes a video or frames: refused before either.

@@ -5,7 +5,7 @@
 # anv1_nao_mujoco_tests.
 anv1_add_test(anv1_nao_tests
   SOURCES codec_test.cpp message_test.cpp records_test.cpp settings_test.cpp fault_test.cpp sim_test.cpp
-          sim_limits_test.cpp
+          sim_limits_test.cpp sim_load_test.cpp
           fuzz_replay_test.cpp ${PROJECT_SOURCE_DIR}/fuzz/fuzz_entry.cpp
   LIBS anv1::nao anv1::nao_sim)
 target_include_directories(anv1_nao_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)

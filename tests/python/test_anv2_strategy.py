@@ -125,7 +125,7 @@ def test_config_rebuilds_the_same_strategy():
     ({"stagnation_generations": -1}, "stagnation_generations must be in 0..1000000, got -1"),
     ({"hyper_generations": -1}, "hyper_generations must be"),
     ({"hyper_resistance": 2}, "hyper_resistance must be in [0, 1], got 2"),
-    ({"hyper_magnitude": 0}, "hyper_magnitude must be finite and > 0, got 0"),
+    ({"hyper_magnitude": 0}, "hyper_magnitude must be in (0, 1000000], got 0"),
     ({"random_immigrants": -1}, "random_immigrants must be in 0..1000000, got -1"),
     ({"elite_immigrants": -1}, "elite_immigrants must be"),
     ({"immigrant_share": -0.1}, "immigrant_share must be"),

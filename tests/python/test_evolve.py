@@ -222,6 +222,10 @@ def test_tell_takes_lists_ints_and_float32(make):
     (anv1.Anv1Strategy, {"resistance_metric": "median"}, "resistance_metric must be"),
     (anv1.Anv1Strategy, {"init": "zeros"}, "init must be"),
     (anv1.Anv1Strategy, {"init_scale": 0}, "init_scale must be"),
+    # Finite, yet past what a float genome holds: the weights would be inf.
+    (anv1.Anv1Strategy, {"init_scale": 1e308}, "init_scale must be in (0, 1000000], got 1e+308"),
+    (anv1.Anv1Strategy, {"mutation_magnitude": 1e308}, "mutation_magnitude must be in [0, 1000000], got 1e+308"),
+    (anv1.BatchuStrategy, {"mutation_magnitude": 1e308}, "mutation_magnitude must be in [0, 1000000], got 1e+308"),
     (anv1.BatchuStrategy, {"population": 0}, "population must be in 2..1000000, got 0"),
     (anv1.BatchuStrategy, {"mutation_probability": 2}, "mutation_probability must be"),
     (anv1.BatchuStrategy, {"swap_layer": 2}, "swap_layer must be in 0..1, got 2"),
@@ -260,6 +264,16 @@ def test_pickle_and_copy_continue_identically(make):
         run(t, 4)
         np.testing.assert_array_equal(t.ask(), s.ask())
         assert t.state() == s.state()
+
+
+@pytest.mark.parametrize("make", STRATEGIES)
+def test_unpickling_a_best_genome_of_another_length_raises(make):
+    s = run(make(seed=2), 3)
+    shape, seed, config, raw, best = s.__getstate__()
+    bad = (shape, seed, config, raw, (best[0][:-1], best[1], best[2], best[3]))
+    t = type(s).__new__(type(s))  # as pickle makes it: not yet initialised
+    with pytest.raises(ValueError, match="the pickled best genome has"):
+        t.__setstate__(bad)
 
 
 def test_copies_are_independent():

@@ -124,3 +124,14 @@ def test_stub_types_the_numpy_arguments():
     assert "def classify(self, image: numpy.typing.NDArray[numpy.uint8]) -> Prediction:" in stub
     assert "def probs(self) -> Annotated[NDArray[numpy.float32]" in stub
     assert "Loads the model card" in stub  # docstrings travel into the stub
+
+
+def test_a_card_nested_past_the_bound_raises_instead_of_crashing(tmp_path):
+    """A model card whose classes[0] nests 100,000 lists: a RuntimeError naming the depth (it used to take
+    the interpreter down while the message printed the value)."""
+    shipped = os.path.join(os.path.dirname(anv1.__file__), "models", "locnet.json")
+    text = open(shipped).read()
+    card = tmp_path / "locnet.json"
+    card.write_text(text.replace('"top-left"', "[" * 100000 + "]" * 100000, 1))
+    with pytest.raises(RuntimeError, match="nests arrays or objects 100002 levels deep"):
+        anv1.LocNet(str(card), verify_sha256=False)

@@ -60,7 +60,7 @@ TEST(CliMessages, NonNumberSaysWhatTheFlagTakes) {
                         "--generations must be an integer >= 1, got 'abc'");
   expect_one_line_error(run_cli("flappy train --pop 99999999999 --out x"), 2,
                         "--pop must be an integer in 2..1000000, got '99999999999'");
-  expect_one_line_error(run_cli("flappy train --init-scale x --out x"), 2, "--init-scale must be a number > 0, got 'x'");
+  expect_one_line_error(run_cli("flappy train --init-scale x --out x"), 2, "--init-scale must be a number in (0, 1000000], got 'x'");
 }
 
 TEST(CliMessages, NegativeThreadsIsTheUsersValue) {

@@ -76,11 +76,30 @@ TEST(Lifelong, BadScheduleFilesAreRefusedWithTheFieldAndNothingIsWritten) {
   EXPECT_FALSE(fs::exists(dir));
 }
 
+TEST(Lifelong, AnObjectThatCannotBePlacedIsRefusedBeforeAnyWrite) {
+  Scratch s;
+  json bad = two_phases(3);
+  // A 1.6 m box half a metre from the camera fills more than the view: no start can hold it.
+  bad["phases"][1]["object"] = {{"shape", "box"}, {"half_size", {0.8, 0.8, 0.8}}, {"rgb", {0.8, 0.1, 0.1}},
+                                {"texture", "none"}};
+  const fs::path file = write_schedule(s.path, bad), dir = s.path / "run";
+  const std::string before = tree_hash(s.path);
+  expect_one_line_error(run_cli("lifelong --schedule '" + file.string() + "' " + kOracle + "--out '" + dir.string() + "'"), 2,
+                        "schedule '" + file.string() + "': phases[1].object cannot be placed for the right start");
+  EXPECT_FALSE(fs::exists(dir));
+  EXPECT_EQ(tree_hash(s.path), before);
+}
+
 TEST(Lifelong, HelpNamesTheScheduleAndTheScratchRuns) {
   const CliResult r = run_cli("lifelong --help");
   ASSERT_EQ(r.code, 0);
   for (const char* flag : {"--schedule", "--seeds", "--no-scratch", "--resume", "--threads", "--out"})
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
+  // The checked ranges are stated, and the negative flag reads as its name.
+  for (const char* range : {"Population size; must be in 2..1000000", "(10 -> hidden -> 3); must be in 1..1024",
+                            "starts; must be in 1..1000", "pixels; must be in 8..1024"})
+    EXPECT_NE(r.out.find(range), std::string::npos) << range;
+  EXPECT_EQ(r.out.find("{false}"), std::string::npos) << r.out;
 }
 
 TEST(Lifelong, AKilledRunResumesToTheResultOfOneNeverStopped) {

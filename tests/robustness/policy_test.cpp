@@ -32,7 +32,7 @@ TEST(PolicyFlags, AHistoryOrMemoryInitOutOfRangeIsRefusedBeforeAnyWrite) {
   expect_one_line_error(run_cli("flappy train --history -1" + out_flag(dir)), 2, "--history must be in 0..16, got -1");
   expect_one_line_error(run_cli("track --history two" + out_flag(dir)), 2, "--history");
   for (const std::string cmd : {"track", "flappy train"})
-    expect_one_line_error(run_cli(cmd + " --memory-init -1" + out_flag(dir)), 2, "--memory-init must be finite and >= 0, got -1");
+    expect_one_line_error(run_cli(cmd + " --memory-init -1" + out_flag(dir)), 2, "--memory-init must be in [0, 1000000], got -1");
   EXPECT_FALSE(fs::exists(dir));
 }
 

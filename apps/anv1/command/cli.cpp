@@ -119,6 +119,11 @@ std::string parse_error_message(const CLI::App& root, const CLI::ParseError& e, 
     else if (value.find_first_not_of("-0123456789") == std::string::npos) requirement += " of a size it can hold";
     return flag + " must be " + requirement + ", got '" + value + "'";
   }
+  // A flag given twice: CLI11 says "--seed: At Most 1 required but received 2".
+  const std::string at_most = ": At Most 1 required but received ";
+  const std::size_t am = what.find(at_most);
+  if (dynamic_cast<const CLI::ArgumentMismatch*>(&e) != nullptr && am != std::string::npos)
+    return what.substr(0, am) + " is given " + what.substr(am + at_most.size()) + " times; give it once";
   return what + " (see '" + command_path(at) + " --help')";
 }
 
@@ -147,26 +152,19 @@ int resolve_threads(int threads) {
   return hw == 0 ? 1 : static_cast<int>(hw);
 }
 
+void require_seed_range(std::uint64_t first, int count) {
+  // In integers: a double rounds 2^64 - 1 + 1 back to 2^64 - 1 and lets the wrap through.
+  if (count >= 1 && static_cast<std::uint64_t>(count - 1) > std::numeric_limits<std::uint64_t>::max() - first)
+    throw UsageError("--first-seed " + std::to_string(first) + " with --seeds " + std::to_string(count) +
+                     " runs past the largest seed (2^64 - 1)");
+}
+
 void check_robot_url(const std::string& flag, const std::string& url) {
   try {
     (void)nao::parse_url(url);
   } catch (const std::invalid_argument& e) {
     throw UsageError(flag + ": " + e.what());
   }
-}
-
-void prepare_new_run_dir(const std::filesystem::path& dir) {
-  namespace fs = std::filesystem;
-  std::error_code st;
-  // The user's --out names a file: bad usage (2), as in every command, not a failure at run time.
-  if (fs::exists(dir, st) && !fs::is_directory(dir, st))
-    throw UsageError("--out '" + dir.string() + "' is a file, not a folder");
-  if (fs::exists(dir / "config.json"))
-    throw UsageError("'" + dir.string() + "' already holds a run; use --resume " + dir.string() +
-                     " or another --out");
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create '" + dir.string() + "': " + ec.message());
 }
 
 namespace {
@@ -223,20 +221,6 @@ void print_result(bool quiet, const nlohmann::json& result) {
   if (quiet) return;
   std::printf("%s\n", result.dump().c_str());
   std::fflush(stdout);
-}
-
-void write_json(const std::filesystem::path& path, const nlohmann::json& j) {
-  anv1::atomic_write_file(path, j.dump(2) + "\n");
-}
-
-nlohmann::json read_json(const std::filesystem::path& path) {
-  // Run folders' JSON files are small; 64 MiB bounds a file that is not one.
-  const std::string text = anv1::read_file(path, 64ULL << 20);
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error("'" + path.string() + "' is not valid JSON: " + e.what());
-  }
 }
 
 std::string version() { return ANV1_VERSION_STRING; }

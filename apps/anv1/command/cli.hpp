@@ -74,9 +74,10 @@ int resolve_threads(int threads);
 /// library's std::invalid_argument (an internal invariant) exits 1.
 void check_robot_url(const std::string& flag, const std::string& url);
 
-/// Makes `dir` ready for a new run: creates it, or refuses (UsageError) when it already holds a run
-/// (a config.json) so that nothing of an earlier run is overwritten, or when it names a file.
-void prepare_new_run_dir(const std::filesystem::path& dir);
+/// Requires the seeds first, first + 1, ..., first + count - 1 (count >= 1) to be distinct: a UsageError
+/// "--first-seed F with --seeds N runs past the largest seed (2^64 - 1)" where they would wrap to 0.
+void require_seed_range(std::uint64_t first, int count);
+
 
 /// The one rule for every file a command writes at a path the user gives (or a default one beside the
 /// user's data): anv1 never replaces what is there. Refuses (UsageError, exit 2) a `path` that already
@@ -95,8 +96,11 @@ void print_result(bool quiet, const nlohmann::json& result);
 
 /// Writes `j` (pretty, 2 spaces) to `path` atomically.
 void write_json(const std::filesystem::path& path, const nlohmann::json& j);
-/// Reads a JSON file; throws std::runtime_error naming the file on a missing or malformed file.
+/// Reads a JSON file of the user's: anv1::FileError when it cannot be read, UsageError (bad input) when
+/// it nests deeper than anv1::kMaxJsonDepth or is not JSON, each naming the file.
 nlohmann::json read_json(const std::filesystem::path& path);
+/// read_json's check and parse of text already read; `what` names it ("'DIR/config.json'").
+nlohmann::json parse_json_text(const std::string& text, const std::string& what);
 
 /// Version string of this build.
 std::string version();

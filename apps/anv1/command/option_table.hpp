@@ -103,8 +103,9 @@ OptionSpec<O> option(std::string flag, std::string key, T B::*m, std::string hel
 template <class O, class B>
 OptionSpec<O> negative_flag(std::string flag, std::string key, bool B::*m, std::string help) {
   OptionSpec<O> s = option<O>(std::move(flag), std::move(key), m, std::move(help));
+  // A callback rather than CLI11's "--flag{false}" default syntax, which --help prints as the name.
   s.bind = [m](CLI::App& app, const std::string& name, O& o, const std::string& h) -> CLI::Option* {
-    return app.add_flag(name + "{false}", o.*m, h);
+    return app.add_flag_callback(name, [&o, m] { o.*m = false; }, h);
   };
   return s;
 }

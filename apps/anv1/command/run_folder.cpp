@@ -1,6 +1,9 @@
 #include "run_folder.hpp"
 
+#include <unistd.h>
+
 #include "anv1/core/files.hpp"
+#include "anv1/core/json_text.hpp"
 #include "anv1/evolve/genome_io.hpp"
 #include "anv1/plot.hpp"
 #include "cli.hpp"
@@ -30,18 +33,23 @@ bool is_run_output(const std::string& name) {
 
 RunFolder RunFolder::create(const fs::path& dir, nlohmann::json config) {
   std::error_code ec;
+  // The user's --out naming a file, a folder that cannot be made or written: bad usage (2).
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     throw UsageError("--out '" + dir.string() + "' is a file, not a folder");
-  if (fs::is_directory(dir, ec) && !fs::exists(dir / "config.json")) {
-    remove_stale_temporaries(dir);
-    for (const auto& e : fs::directory_iterator(dir))
-      if (is_run_output(e.path().filename().string()))
-        throw UsageError("'" + dir.string() + "' already holds " + e.path().filename().string() +
-                         "; choose another --out (nothing there is overwritten)");
-  }
-  prepare_new_run_dir(dir);
-  config["version"] = version();
-  RunFolder f{dir, std::move(config)};
+  fs::create_directories(dir, ec);
+  if (ec) throw UsageError("--out '" + dir.string() + "' cannot be created: " + ec.message());
+  RunFolder f{dir, std::move(config), FolderLock::acquire(dir, "--out")};
+  // Holding the lock: what the folder holds now is what this run starts on.
+  if (fs::exists(dir / "config.json"))
+    throw UsageError("'" + dir.string() + "' already holds a run; use --resume " + dir.string() + " or another --out");
+  // access() also reports a read-only file system, for root too.
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) throw UsageError("--out '" + dir.string() + "' is not writable");
+  remove_stale_temporaries(dir);
+  for (const auto& e : fs::directory_iterator(dir))
+    if (is_run_output(e.path().filename().string()))
+      throw UsageError("'" + dir.string() + "' already holds " + e.path().filename().string() +
+                       "; choose another --out (nothing there is overwritten)");
+  f.config["version"] = version();
   f.save_config();
   return f;
 }
@@ -49,7 +57,8 @@ RunFolder RunFolder::create(const fs::path& dir, nlohmann::json config) {
 RunFolder RunFolder::open(const fs::path& dir) {
   if (!fs::exists(dir / "config.json"))
     throw UsageError("'" + dir.string() + "' holds no run to resume (no config.json)");
-  RunFolder f{dir, read_json(dir / "config.json")};
+  std::shared_ptr<FolderLock> lock = FolderLock::acquire(dir, "--resume");
+  RunFolder f{dir, read_json(dir / "config.json"), std::move(lock)};
   remove_stale_temporaries(dir);
   return f;
 }
@@ -65,7 +74,7 @@ void refuse_conflicts(const RunFolder& folder, const nlohmann::json& options, co
     const nlohmann::json& want = options.at(key);
     const nlohmann::json& had = folder.config.at(key);
     if (want == had) continue;
-    auto word = [](const nlohmann::json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); };
+    auto word = [](const nlohmann::json& v) { return clip_for_message(v.is_string() ? v.get<std::string>() : v.dump()); };
     throw UsageError(flag + " " + word(want) + " conflicts with the run in '" + folder.dir.string() +
                      "', started with " + key + " = " + word(had) + "; --resume continues a run as it was started");
   }

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
@@ -20,6 +21,7 @@
 
 #include "anv1/evolve/loop.hpp"
 #include "cli.hpp"
+#include "folder_lock.hpp"
 #include "option_table.hpp"
 
 namespace anv1::cli {
@@ -28,12 +30,15 @@ namespace anv1::cli {
 struct RunFolder {
   std::filesystem::path dir;
   nlohmann::json config;  ///< as written to config.json: every resolved value, plus "command" and "version"
+  /// Held from before the folder is checked until the last copy of this RunFolder goes (folder_lock.hpp).
+  std::shared_ptr<FolderLock> lock;
 
-  /// A new run: refuses a folder that already holds one or any file a run writes (UsageError), so that
-  /// nothing is overwritten; removes dead processes' temporaries; creates it, writes config.json.
+  /// A new run: creates and locks the folder, then refuses one that already holds a run or any file a
+  /// run writes, or that is not writable (UsageError), so that nothing is overwritten; removes dead
+  /// processes' temporaries; writes config.json.
   static RunFolder create(const std::filesystem::path& dir, nlohmann::json config);
-  /// An existing run, for --resume: needs config.json (UsageError otherwise). Removes temporaries that
-  /// killed processes left behind.
+  /// An existing run, for --resume: locks the folder, needs config.json (UsageError otherwise). Removes
+  /// temporaries that killed processes left behind.
   static RunFolder open(const std::filesystem::path& dir);
 
   std::filesystem::path checkpoint() const { return dir / "checkpoint.bin"; }

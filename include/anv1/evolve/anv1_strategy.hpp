@@ -30,7 +30,7 @@ struct Anv1Config {
   void validate() const {
     require_in("Anv1Config.population", population, 2, 1000000);
     require_in("Anv1Config.royal_family", royal_family, 0, population - 1);
-    require_at_least("Anv1Config.mutation_magnitude", mutation_magnitude, 0.0);
+    require_in("Anv1Config.mutation_magnitude", mutation_magnitude, 0.0, kMaxMagnitude);
     resistance.validate("Anv1Config.resistance");
     magnitude.validate("Anv1Config.magnitude", mutation_magnitude, "Anv1Config.mutation_magnitude");
     init.validate("Anv1Config.init");

@@ -100,12 +100,12 @@ struct Anv2Config {
     require_in("Anv2Config.stagnation_generations", stagnation_generations, 0, 1000000);
     require_in("Anv2Config.hyper_generations", hyper_generations, 0, 1000000);
     require_in("Anv2Config.hyper_resistance", hyper_resistance, 0.0, 1.0);
-    require_above("Anv2Config.hyper_magnitude", hyper_magnitude, 0.0);
+    require_in_left_open("Anv2Config.hyper_magnitude", hyper_magnitude, 0.0, kMaxMagnitude);
     require_in("Anv2Config.random_immigrants", random_immigrants, 0, 1000000);
     require_in("Anv2Config.elite_immigrants", elite_immigrants, 0, 1000000);
     require_in("Anv2Config.immigrant_share", immigrant_share, 0.0, 1.0);
     require_in("Anv2Config.immigrant_resistance", immigrant_resistance, 0.0, 1.0);
-    require_above("Anv2Config.immigrant_magnitude", immigrant_magnitude, 0.0);
+    require_in_left_open("Anv2Config.immigrant_magnitude", immigrant_magnitude, 0.0, kMaxMagnitude);
     require_in("Anv2Config.random_probe_count", random_probe_count, 1, 100000);
     require_in("Anv2Config.memory_size", memory_size, 1, 1000000);
   }

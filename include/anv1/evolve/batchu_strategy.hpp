@@ -23,7 +23,7 @@ struct BatchuConfig {
   void validate() const {
     require_in("BatchuConfig.population", population, 2, 1000000);
     require_in("BatchuConfig.mutation_probability", mutation_probability, 0.0, 1.0);
-    require_at_least("BatchuConfig.mutation_magnitude", mutation_magnitude, 0.0);
+    require_in("BatchuConfig.mutation_magnitude", mutation_magnitude, 0.0, kMaxMagnitude);
     require_at_least("BatchuConfig.swap_layer", swap_layer, 0);
     init.validate("BatchuConfig.init");
   }

@@ -26,7 +26,8 @@
 
 namespace anv1 {
 
-/// The largest magnitude bound accepted (far beyond any useful weight perturbation).
+/// The largest magnitude bound, initial weight range and mutation size accepted: far beyond any useful
+/// weight, and far below what a float genome holds (1e308 made infinite weights).
 inline constexpr double kMaxMagnitude = 1e6;
 
 /// Whether and how ANv1's mutation magnitude adapts.

@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "anv1/evolve/magnitude.hpp"
 #include "anv1/evolve/mlp.hpp"
 #include "anv1/evolve/population.hpp"
 #include "anv1/core/rng.hpp"
@@ -133,8 +134,8 @@ struct InitConfig {
   double memory_scale = 0.0;
   /// Throws ConfigError naming `prefix`.scale or `prefix`.memory_scale.
   void validate(const std::string& prefix = "InitConfig") const {
-    require_above(prefix + ".scale", scale, 0.0);
-    require_at_least(prefix + ".memory_scale", memory_scale, 0.0);
+    require_in_left_open(prefix + ".scale", scale, 0.0, kMaxMagnitude);
+    require_in(prefix + ".memory_scale", memory_scale, 0.0, kMaxMagnitude);
   }
 };
 

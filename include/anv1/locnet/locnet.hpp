@@ -27,6 +27,12 @@ struct ModelError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The card itself is wrong: not JSON, nested too deep, a field missing, of the wrong type or out of
+/// range (the user's file: the CLI exits 2 for it, as for any bad input).
+struct ModelCardError : ModelError {
+  using ModelError::ModelError;
+};
+
 /// Images LocNet cannot use are anv1::ImageError (core/image.hpp).
 using anv1::ImageError;
 
@@ -51,8 +57,12 @@ struct ModelCard {
   std::int64_t test_seed = -1;           ///< the fresh test set's seed (-1: none)
 };
 
-/// Reads and validates a card; throws ModelError naming the file and the field.
+/// Reads and validates a card; throws ModelError when the file cannot be read, ModelCardError naming the
+/// file and the field when it is not a valid card.
 ModelCard read_card(const std::filesystem::path& card_path);
+/// Validates a card's text (`card_path` names it in errors and anchors a relative "model"); throws
+/// ModelCardError. Nothing is read from disk.
+ModelCard parse_card(const std::string& text, const std::filesystem::path& card_path);
 
 /// Lower-case hex SHA-256 of a byte string (FIPS 180-4).
 std::string sha256_hex(const void* data, std::size_t size);

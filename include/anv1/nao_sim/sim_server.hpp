@@ -20,7 +20,9 @@ struct SimServerConfig {
   std::string listen = "tcp://127.0.0.1:9559";  ///< tcp://host:port; port 0 picks a free port
   int max_clients = 16;                          ///< concurrent connections, 1 .. 1024
   std::uint32_t max_message_bytes = 1u << 20;    ///< largest request body, 1 KiB .. 1 GiB
-  std::chrono::milliseconds write_timeout{5000}; ///< a client that does not read is dropped, 1 ms .. 60 s
+  /// A client whose reply makes no progress for this long (it does not read) is dropped, 1 ms .. 60 s.
+  /// The loop never waits on it: a client's next request is answered once its last reply is out.
+  std::chrono::milliseconds write_timeout{5000};
   /// A client must finish each message within this of its first byte, and its first message within
   /// this of connecting, or it is dropped: a few stalled peers cannot hold every place. 1 ms .. 10 min.
   std::chrono::milliseconds read_timeout{5000};
@@ -38,9 +40,12 @@ struct SimServerConfig {
   /// (experiments finish sooner; NaoHead still waits for each move to settle).
   double time_scale = 1.0;
   bool service_info_object_uid = true;  ///< false: 6-field ServiceInfo, as older NAOqi
-  int max_subscribers = 8;        ///< camera subscriptions alive at once, 1 .. 64 (NAOqi refuses more)
-  std::string auth_user;          ///< when set, clients must send this auth_user...
-  std::string auth_token;         ///< ...and this auth_token
+  int max_subscribers = 8;        ///< camera subscriptions alive at once, 1 .. 64 (NAOqi refuses more); a connection's end with it
+  /// When set, clients must send this auth_user and auth_token. A wrong pair is answered and the
+  /// connection closed; an address with recent failures waits 50 ms doubling to 2 s (the failures of the
+  /// last minute) before each new connection of it is served.
+  std::string auth_user;
+  std::string auth_token;         ///< see auth_user
   /// Throws ConfigError naming the field (SimServerConfig.<field>) and its allowed range.
   void validate() const;
 };
@@ -52,7 +57,8 @@ struct SimServerStats {
   std::uint64_t errors = 0;       ///< Error replies made (a failed Post counts, though it is not answered)
   int subscribers = 0;            ///< camera subscriptions alive now
   std::uint64_t refused = 0;      ///< connections turned away: the server was full
-  std::uint64_t dropped = 0;      ///< clients dropped for stalling (read_timeout) or idling (idle_timeout)
+  std::uint64_t dropped = 0;      ///< connections ended by the server or the peer: stalled, idle, closed
+  std::uint64_t auth_failures = 0;  ///< authenticate calls with wrong or missing credentials
 };
 
 /// The simulated NAO server. Binds in the constructor (so the port is known at once); serves on a

@@ -20,7 +20,7 @@ void CameraFaults::validate() const {
     require_in("CameraFaults.white_balance[" + std::to_string(k) + "]", white_balance[k], 0.5, 1.5);
   require_in("CameraFaults.exposure", exposure, 0.2, 4.0);
   require_in("CameraFaults.gamma", gamma, 0.4, 2.5);
-  require_in("CameraFaults.blur_length", blur_length, 0, 31);
+  require_in("CameraFaults.blur_length", blur_length, 0, kMaxBlurLength);
   require_finite("CameraFaults.blur_angle", blur_angle);
   require_in("CameraFaults.noise_sigma", noise_sigma, 0.0, 64.0);
   require_in("CameraFaults.jpeg_quality", jpeg_quality, 0, 100);

@@ -141,7 +141,9 @@ CameraFaults draw_faults(std::uint64_t seed, int size) {
   if (rng.bernoulli(0.5)) f.exposure = std::exp(rng.uniform(std::log(0.45), std::log(2.0)));
   if (rng.bernoulli(0.5)) f.gamma = std::exp(rng.uniform(std::log(0.6), std::log(1.8)));
   if (rng.bernoulli(0.35)) {
-    f.blur_length = 2 + static_cast<int>(rng.below(static_cast<std::uint64_t>(std::max(1, size / 10))));
+    // Up to a tenth of the image, within the fault's bound (every image up to 300 px draws as before).
+    const int longest = std::clamp(size / 10, 1, kMaxBlurLength - 1);
+    f.blur_length = 2 + static_cast<int>(rng.below(static_cast<std::uint64_t>(longest)));
     f.blur_angle = rng.uniform(0.0, kPi);
   }
   if (rng.bernoulli(0.5)) f.noise_sigma = rng.uniform(2.0, 14.0);
