@@ -15,24 +15,16 @@ import concurrent.futures
 import json
 import os
 import statistics
-import subprocess
 import sys
+
+from cli_runs import run_once
 
 LEARNED = 50  # pipes: the threshold of `flappy compare`'s capable_fraction
 
 
 def run(anv1, d, algo, policy, seed, generations):
-    if os.path.exists(os.path.join(d, "summary.json")):
-        return
-    if os.path.exists(d):
-        subprocess.run(["rm", "-rf", d], check=True)
-    os.makedirs(os.path.dirname(d), exist_ok=True)
-    cmd = [anv1, "flappy", "train", "--algo", algo, "--policy", policy, "--seed", str(seed), "--threads", "1",
-           "--generations", str(generations), "--quiet", "--out", d]
-    with open(d + ".log", "w") as log:
-        r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=log)
-    if r.returncode != 0:
-        raise RuntimeError(f"{' '.join(cmd)} exited {r.returncode} (see {d}.log)")
+    run_once([anv1, "flappy", "train", "--algo", algo, "--policy", policy, "--seed", str(seed), "--threads", "1",
+              "--generations", str(generations), "--quiet", "--out", d], d)
 
 
 def main():

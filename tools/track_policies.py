@@ -17,8 +17,9 @@ import concurrent.futures
 import json
 import os
 import shlex
-import subprocess
 import sys
+
+from cli_runs import run_once
 
 MOTIONS = ["sweep", "sine", "walk"]
 SPEEDS = ["0.25", "0.5", "1.0"]
@@ -30,17 +31,8 @@ def folder(out, config, motion, speed, seed):
 
 def run(anv1, out, config, flags, motion, speed, seed):
     d = folder(out, config, motion, speed, seed)
-    if os.path.exists(os.path.join(d, "summary.json")):
-        return
-    if os.path.exists(d):
-        subprocess.run(["rm", "-rf", d], check=True)
-    os.makedirs(os.path.dirname(d), exist_ok=True)
-    cmd = [anv1, "track", "--motion", motion, "--speed", speed, "--seed", str(seed), "--threads", "1", "--quiet",
-           "--out", d] + shlex.split(flags)
-    with open(d + ".log", "w") as log:
-        r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=log)
-    if r.returncode != 0:
-        raise RuntimeError(f"{' '.join(cmd)} exited {r.returncode} (see {d}.log)")
+    run_once([anv1, "track", "--motion", motion, "--speed", speed, "--seed", str(seed), "--threads", "1", "--quiet",
+              "--out", d] + shlex.split(flags), d)
 
 
 def main():
@@ -72,7 +64,7 @@ def main():
                 r_rule = sum(r["reference_centred_fraction"]["rule"] for r in runs) / len(runs)
                 rule = r_rule if rule is None else rule
                 mean = sum(champ) / len(champ)
-                wins[n] += mean >= r_rule
+                wins[n] += mean >= r_rule - 1e-9  # a tie (the same centred steps) counts
                 episodes = sum(r["generations"] * r["population"] * r["trials"] for r in runs) / len(runs)
                 secs = sum(r["seconds"] for r in runs) / len(runs)
                 row.append(f"{mean:.2f} ({', '.join(f'{c:.2f}' for c in champ)})")

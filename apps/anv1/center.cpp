@@ -211,7 +211,7 @@ nlohmann::json run_center(const CenterOptions& given) {
                      "`anv1 nao sim`); " + o.robot + " has none");
   nlohmann::json config = o;
   config["command"] = "center";
-  const RunFolder folder = opened.resumed ? *opened.resumed : RunFolder::create(o.out, config);
+  const RunFolder folder = RunFolder::for_run(opened.resumed, o.out, config);
   // The probes ANv2 compares behaviours on: the one-hot of each cell, LocNet when it is sure.
   const std::unique_ptr<Strategy> strategy = make_head_strategy(o, strategy_config(o), tc.shape(), one_hot_probes(kNumCells), o.seed);
   CommandTask evaluator(o.mpi, task, "center", nlohmann::json(o));

@@ -275,7 +275,7 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
   config["command"] = "flappy compare";
   config["anv1_hidden"] = paper_hidden(anv_side(o));
   config["batchu_hidden"] = paper_hidden(StrategyKind::Batchu);
-  const RunFolder folder = opened.resumed ? *opened.resumed : RunFolder::create(o.out, config);
+  const RunFolder folder = RunFolder::for_run(opened.resumed, o.out, config);
   const fs::path& dir = folder.dir;
   if (o.mpi) mpi_note_run_folder(dir.string());
   const CompareHistories h = run_all(o, runs, dir, pool, threads);

@@ -74,7 +74,7 @@ nlohmann::json run_flappy_train(const FlappyTrainOptions& given) {
     config["init_state"] = o.init_state;
     config["init_generation"] = strategy->generation();
   }
-  const RunFolder folder = resumed ? *resumed : RunFolder::create(o.out, config);
+  const RunFolder folder = RunFolder::for_run(resumed, o.out, config);
   const std::filesystem::path kept_state = folder.dir / "init_state.bin";
   if (!init_state.empty()) atomic_write_file(kept_state, init_state);
   // A resumed run killed in its first generation starts over from where it began: its saved state.

@@ -181,7 +181,7 @@ json run_lifelong(const LifelongOptions& given) {
 
   json config = o;
   config["command"] = "lifelong";
-  const RunFolder folder = resumed ? *resumed : RunFolder::create(o.out, config);
+  const RunFolder folder = RunFolder::for_run(resumed, o.out, config);
   const fs::path& dir = folder.dir;
   if (!resumed) write_json(dir / "schedule.json", schedule_json(phases));
 

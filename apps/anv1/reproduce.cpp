@@ -238,7 +238,7 @@ void run_reproduce(const ReproduceOptions& given) {
   if (o.mpi && !mpi_lead(o.threads)) return;  // a worker rank: served rank 0, done
   nlohmann::json config = o;
   config["command"] = "reproduce";
-  const RunFolder folder = resumed ? *resumed : RunFolder::create(o.out, config);
+  const RunFolder folder = RunFolder::for_run(resumed, o.out, config);
   const fs::path& dir = folder.dir;
   if (o.mpi) mpi_note_run_folder(dir.string());
   std::ostringstream md;

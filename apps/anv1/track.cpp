@@ -179,7 +179,7 @@ nlohmann::json run_track(const TrackOptions& given) {
   head.connect([&] { task.prepare(threads); });  // a bad URL or model fails before anything is written
   nlohmann::json config = o;
   config["command"] = "track";
-  const RunFolder folder = opened.resumed ? *opened.resumed : RunFolder::create(o.out, config);
+  const RunFolder folder = RunFolder::for_run(opened.resumed, o.out, config);
   const std::unique_ptr<Strategy> strategy = make_head_strategy(o, strategy_base(o), tc.shape(), track_probes(), o.seed);
   CommandTask evaluator(o.mpi, task, "track", nlohmann::json(o));
   if (o.mpi) mpi_note_run_folder(folder.dir.string());

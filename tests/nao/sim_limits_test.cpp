@@ -25,13 +25,16 @@
 #include "anv1/nao_sim/kinematic_backend.hpp"
 #include "anv1/nao_sim/sim_server.hpp"
 #include "support/loopback_sim.hpp"
+#include "support/sim_peers.hpp"
 
 using namespace anv1::nao;
 using namespace std::chrono_literals;
 
 namespace {
 
+using anv1::test::closed_by_server;
 using anv1::test::loopback;
+using anv1::test::within;
 
 std::string config_error(const SimServerConfig& c) {
   try {
@@ -42,16 +45,6 @@ std::string config_error(const SimServerConfig& c) {
   return "no ConfigError";
 }
 
-// Polls `done` every 10 ms for up to `limit`; true once it holds.
-bool within(std::chrono::milliseconds limit, const std::function<bool()>& done) {
-  const auto end = Clock::now() + limit;
-  while (Clock::now() < end) {
-    if (done()) return true;
-    std::this_thread::sleep_for(10ms);
-  }
-  return done();
-}
-
 // A raw peer that connects and sends the first `n` bytes of a header, then nothing.
 TcpStream stalled_peer(const std::string& url, std::size_t n) {
   TcpStream t = TcpStream::connect(parse_url(url), 1000ms);
@@ -59,18 +52,6 @@ TcpStream stalled_peer(const std::string& url, std::size_t n) {
   h.type = MessageType::Call;
   t.write_all(encode_header(h).substr(0, n), Clock::now() + 1s);
   return t;
-}
-
-// True when the server has closed `t` (EOF), waiting up to `limit`.
-bool closed_by_server(TcpStream& t, std::chrono::milliseconds limit) {
-  std::string out;
-  try {
-    t.read_exact(out, 1, Clock::now() + limit, "byte");
-  } catch (const NetworkError&) {
-    return true;
-  } catch (const TimeoutError&) {
-  }
-  return false;
 }
 
 // The lowest two descriptor numbers free now.

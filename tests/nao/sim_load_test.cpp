@@ -24,22 +24,16 @@
 #include "anv1/nao_sim/kinematic_backend.hpp"
 #include "anv1/nao_sim/sim_server.hpp"
 #include "support/loopback_sim.hpp"
+#include "support/sim_peers.hpp"
 
 using namespace anv1::nao;
 using namespace std::chrono_literals;
 
 namespace {
 
+using anv1::test::closed_by_server;
 using anv1::test::loopback;
-
-bool within(std::chrono::milliseconds limit, const std::function<bool()>& done) {
-  const auto end = Clock::now() + limit;
-  while (Clock::now() < end) {
-    if (done()) return true;
-    std::this_thread::sleep_for(10ms);
-  }
-  return done();
-}
+using anv1::test::within;
 
 // A peer speaking the wire format by hand, so that it can do what no Session does: stop reading.
 struct RawPeer {
@@ -77,35 +71,46 @@ struct RawPeer {
     return decode_reply(reply(), Type::parse("s")).to_bytes();
   }
 
-  // True once the server has closed the connection (EOF), waiting up to `limit`.
-  bool closed_by_server(std::chrono::milliseconds limit) {
-    std::string out;
-    try {
-      t.read_exact(out, 1, Clock::now() + limit, "byte");
-    } catch (const NetworkError&) {
-      return true;
-    } catch (const TimeoutError&) {
-    }
-    return false;
-  }
 };
 
-// A well-behaved client: subscribes, takes `frames` frames; the slowest frame's seconds.
-double slowest_frame(const std::string& url, const std::string& name, int frames) {
+// What a well-behaved client saw: its slowest call (connecting, authenticating and subscribing count as
+// one) and its whole time.
+struct ClientTimes {
+  double slowest_call = 0.0, total = 0.0;
+};
+
+// A well-behaved client: connects, subscribes, takes `frames` frames.
+ClientTimes well_behaved(const std::string& url, const std::string& name, int frames) {
+  ClientTimes t;
+  const auto start = Clock::now();
+  auto lap = start;
+  const auto call_done = [&] {
+    const auto now = Clock::now();
+    t.slowest_call = std::max(t.slowest_call, std::chrono::duration<double>(now - lap).count());
+    lap = now;
+  };
   SessionOptions o;
-  o.call_timeout = 4000ms;
+  o.call_timeout = 20000ms;
   Session s(url, o);
   VideoDevice video(s);
   CameraSettings cam;
   cam.name = name;
   CameraSubscription sub(video, cam);
-  double slowest = 0.0;
+  call_done();
   for (int i = 0; i < frames; ++i) {
-    const auto t0 = Clock::now();
     (void)sub.frame();
-    slowest = std::max(slowest, std::chrono::duration<double>(Clock::now() - t0).count());
+    call_done();
   }
-  return slowest;
+  t.total = std::chrono::duration<double>(Clock::now() - start).count();
+  return t;
+}
+
+// A server that wants auth_user "nao" and auth_token "secret".
+SimServerConfig with_credentials() {
+  SimServerConfig c = loopback();
+  c.auth_user = "nao";
+  c.auth_token = "secret";
+  return c;
 }
 
 std::string auth_state_of(const Message& reply) {
@@ -135,23 +140,29 @@ TEST(SimLoad, PeersThatNeverReadTheirFramesDoNotSlowTheOthers) {
     for (int f = 0; f < 40; ++f) p->call(3, 151, encode(Value::tuple({Value(handle)}), Type::parse("(s)")));
     stalled.push_back(std::move(p));
   }
-  std::vector<double> slowest(kClients, 0.0);
+  std::vector<ClientTimes> times(kClients);
   std::vector<std::string> failed(kClients);
   std::vector<std::thread> threads;
   for (int k = 0; k < kClients; ++k)
     threads.emplace_back([&, k] {
       try {
-        slowest[static_cast<std::size_t>(k)] = slowest_frame(server.url(), "client" + std::to_string(k), kCalls);
+        times[static_cast<std::size_t>(k)] = well_behaved(server.url(), "client" + std::to_string(k), kCalls);
       } catch (const std::exception& e) {
         failed[static_cast<std::size_t>(k)] = e.what();
       }
     });
   for (auto& t : threads) t.join();
   for (const std::string& f : failed) EXPECT_EQ(f, "");
-  const double worst = *std::max_element(slowest.begin(), slowest.end());
-  std::printf("[ sim load ] %d stalled readers, %d clients x %d frames: slowest call %.3f s\n", kStalled, kClients,
-              kCalls, worst);
-  EXPECT_LT(worst, 0.5);  // before: a call waited out one stalled peer's 5 s write after another
+  double slowest = 0.0, longest = 0.0;
+  for (const ClientTimes& t : times) {
+    slowest = std::max(slowest, t.slowest_call);
+    longest = std::max(longest, t.total);
+  }
+  std::printf("[ sim load ] %d stalled readers, %d clients x %d frames: slowest call %.3f s, slowest client %.3f s\n",
+              kStalled, kClients, kCalls, slowest, longest);
+  // Before the queue, the loop blocked write_timeout (1.5 s here) in each stalled peer's send in turn.
+  EXPECT_LT(slowest, 0.5);
+  EXPECT_LT(longest, 1.0);
   // The stalled peers go once their reply has made no progress for write_timeout, and their
   // subscriptions with them.
   EXPECT_TRUE(within(4s, [&] { return server.stats().dropped >= static_cast<std::uint64_t>(kStalled + kClients); }))
@@ -183,24 +194,18 @@ TEST(SimLoad, ASubscriptionEndsWithTheConnectionThatMadeIt) {
 
 TEST(SimLoad, AFailedAuthenticationIsAnsweredThenTheConnectionCloses) {
   KinematicBackend backend;
-  SimServerConfig c = loopback();
-  c.auth_user = "nao";
-  c.auth_token = "secret";
-  SimServer server(backend, c);
+  SimServer server(backend, with_credentials());
   server.start();
   RawPeer p(server.url());
   const Message r = p.authenticate("nao", "guess");
   EXPECT_EQ(auth_state_of(r), std::to_string(static_cast<int>(AuthState::Error)));
-  EXPECT_TRUE(p.closed_by_server(1s));
+  EXPECT_TRUE(closed_by_server(p.t, 1s));
   EXPECT_EQ(server.stats().auth_failures, 1u);
 }
 
 TEST(SimLoad, RepeatedFailuresFromOneAddressAreSlowedAndTheRightPairStillLogsIn) {
   KinematicBackend backend;
-  SimServerConfig c = loopback();
-  c.auth_user = "nao";
-  c.auth_token = "secret";
-  SimServer server(backend, c);
+  SimServer server(backend, with_credentials());
   server.start();
   // Five guesses, each on a new connection (the server closes after each): the 2nd..5th wait
   // 50 + 100 + 200 + 400 ms before they are read.

@@ -57,9 +57,15 @@ RunFolder RunFolder::create(const fs::path& dir, nlohmann::json config) {
 RunFolder RunFolder::open(const fs::path& dir) {
   if (!fs::exists(dir / "config.json"))
     throw UsageError("'" + dir.string() + "' holds no run to resume (no config.json)");
-  std::shared_ptr<FolderLock> lock = FolderLock::acquire(dir, "--resume");
-  RunFolder f{dir, read_json(dir / "config.json"), std::move(lock)};
+  RunFolder f{dir, read_json(dir / "config.json"), nullptr};
   remove_stale_temporaries(dir);
+  return f;
+}
+
+RunFolder RunFolder::for_run(const std::optional<RunFolder>& resumed, const fs::path& out, nlohmann::json config) {
+  if (!resumed) return create(out, std::move(config));
+  RunFolder f = *resumed;
+  if (!f.lock) f.lock = FolderLock::acquire(f.dir, "--resume");
   return f;
 }
 

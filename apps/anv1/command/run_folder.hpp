@@ -37,9 +37,15 @@ struct RunFolder {
   /// run writes, or that is not writable (UsageError), so that nothing is overwritten; removes dead
   /// processes' temporaries; writes config.json.
   static RunFolder create(const std::filesystem::path& dir, nlohmann::json config);
-  /// An existing run, for --resume: locks the folder, needs config.json (UsageError otherwise). Removes
-  /// temporaries that killed processes left behind.
+  /// An existing run, for --resume: needs config.json (UsageError otherwise). Removes temporaries that
+  /// killed processes left behind. Reads only: every rank of an MPI job reads the options from it, and
+  /// the rank that writes takes the lock with for_run.
   static RunFolder open(const std::filesystem::path& dir);
+  /// The folder the run writes, from the point where the command is past its checks, on the rank that
+  /// writes: `resumed` with its lock taken (UsageError when another anv1 holds it), or a new
+  /// create(out, config).
+  static RunFolder for_run(const std::optional<RunFolder>& resumed, const std::filesystem::path& out,
+                           nlohmann::json config);
 
   std::filesystem::path checkpoint() const { return dir / "checkpoint.bin"; }
   /// Whether a generation completed (checkpoint.bin exists): resume from it, else start at generation 0.
