@@ -337,9 +337,9 @@ struct SimServer::Impl {
            " clients are connected (its max_clients); try again when one leaves";
   }
 
-  // A client past its deadlines: a message (or, for a newcomer, the first one) that takes longer
-  // than read_timeout. Refused clients get the same time to send the call their refusal answers.
-  // A client that does not read: its queue made no progress for write_timeout.
+  // A client past its deadlines: its reply made no progress for write_timeout (it does not read), or
+  // a message (for a newcomer, the first one, counted from the end of its hold) took longer than
+  // read_timeout. Refused clients get the same time to send the call their refusal answers.
   bool stalled(const Client& c, Clock::time_point now) const {
     if (c.pending() > 0) return now - c.out_progress > cfg.write_timeout;
     if (now < c.held_until) return false;
