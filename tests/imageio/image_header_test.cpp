@@ -9,8 +9,10 @@
 #include <vector>
 
 #include "anv1/imageio.hpp"
+#include "support/image_files.hpp"
 
 using anv1::ImageError;
+using anv1::test::png_declaring;
 
 namespace {
 
@@ -29,17 +31,6 @@ std::string encoded(const std::string& ext, int w, int h) {
 
 std::uint64_t width_of(const std::string& bytes) { return anv1::image_header_size(bytes).value().first; }
 std::uint64_t height_of(const std::string& bytes) { return anv1::image_header_size(bytes).value().second; }
-
-// A PNG that declares w x h grey pixels: signature, IHDR, then no image data (the CRC is not checked
-// before the bound).
-std::string png_declaring(std::uint32_t w, std::uint32_t h) {
-  std::string b = "\x89PNG\r\n\x1a\n";
-  b += std::string("\0\0\0\x0d", 4) + "IHDR";
-  for (std::uint32_t v : {w, h})
-    for (int shift = 24; shift >= 0; shift -= 8) b += static_cast<char>((v >> shift) & 0xFF);
-  b += std::string("\x08\x00\x00\x00\x00", 5) + std::string(4, '\0');  // 8-bit grey, CRC
-  return b + std::string(64, '\0');
-}
 
 std::string message_of(const std::string& bytes) {
   try {

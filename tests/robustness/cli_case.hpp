@@ -42,15 +42,15 @@ struct Scratch {
   Scratch& operator=(const Scratch&) = delete;
 };
 
-/// Runs `anv1 <args>` through the shell (args are shell words), stdin from /dev/null unless `stdin_file`.
-inline CliResult run_cli(const std::string& args, const std::string& stdin_file = "/dev/null") {
+/// Runs `<launcher>anv1 <args>` through the shell (args are shell words), stdin from `stdin_file`.
+inline CliResult run_cli_launched(const std::string& launcher, const std::string& args, const std::string& stdin_file) {
   static int calls = 0;
   const fs::path dir = fs::path(ANV1_BINARY_DIR) / "test_scratch" / "robustness_io";
   fs::create_directories(dir);
   const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(++calls);
   const std::string o = (dir / ("out_" + tag)).string(), e = (dir / ("err_" + tag)).string();
   const std::string cmd =
-      std::string("'") + ANV1_CLI + "' " + args + " >'" + o + "' 2>'" + e + "' <'" + stdin_file + "'";
+      launcher + "'" + ANV1_CLI + "' " + args + " >'" + o + "' 2>'" + e + "' <'" + stdin_file + "'";
   const int status = std::system(cmd.c_str());
   CliResult r;
   if (WIFEXITED(status)) r.code = WEXITSTATUS(status);
@@ -60,6 +60,18 @@ inline CliResult run_cli(const std::string& args, const std::string& stdin_file 
   fs::remove(o);
   fs::remove(e);
   return r;
+}
+
+/// Runs `anv1 <args>` through the shell (args are shell words), stdin from /dev/null unless `stdin_file`.
+inline CliResult run_cli(const std::string& args, const std::string& stdin_file = "/dev/null") {
+  return run_cli_launched("", args, stdin_file);
+}
+
+/// run_cli as user nobody when the tests run as root, whom a read-only folder does not stop (the
+/// shell that redirects the output stays root).
+inline CliResult run_cli_as_user(const std::string& args) {
+  return run_cli_launched(::geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "", args,
+                          "/dev/null");
 }
 
 /// Lines in `s` (a last line without '\n' counts).

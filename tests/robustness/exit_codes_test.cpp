@@ -1,30 +1,8 @@
 // The exit-code rule on the cases that broke it: bad usage or bad input exits 2 in every command alike
 // (a read-only --out, a malformed --mjcf, a flag given twice), with one line naming the cause.
-#include <unistd.h>
-
-#include <cstdlib>
-
 #include "cli_case.hpp"
 
 namespace anv1::robustness {
-
-namespace {
-
-// `anv1 <args>` as user nobody when run as root, whom a read-only folder does not stop.
-CliResult run_as_user(const Scratch& s, const std::string& args) {
-  const std::string as_user = ::geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "";
-  const fs::path o = s.path / "out.txt", e = s.path / "err.txt";
-  const int status = std::system((as_user + "'" + ANV1_CLI + "' " + args + " >'" + o.string() + "' 2>'" + e.string() +
-                                  "' </dev/null")
-                                     .c_str());
-  CliResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read_file(o);
-  r.err = read_file(e);
-  return r;
-}
-
-}  // namespace
 
 TEST(ExitCodes, AReadOnlyOutIsBadUsageForEveryRunCommand) {
   Scratch s;
@@ -36,9 +14,9 @@ TEST(ExitCodes, AReadOnlyOutIsBadUsageForEveryRunCommand) {
        {"flappy train --generations 1 --pop 6", "center --perception oracle --pop 8 --generations 1",
         "track --perception oracle --pop 8 --converge-count 4 --generations 1", "lifelong --perception oracle --pop 8 --seeds 1"}) {
     // The folder itself (it exists, empty, read-only), and a new folder inside it.
-    CliResult r = run_as_user(s, command + " --out '" + ro.string() + "'");
+    CliResult r = run_cli_as_user(command + " --out '" + ro.string() + "'");
     expect_one_line_error(r, 2, "--out '" + ro.string() + "' is not writable");
-    r = run_as_user(s, command + " --out '" + (ro / "run").string() + "'");
+    r = run_cli_as_user(command + " --out '" + (ro / "run").string() + "'");
     expect_one_line_error(r, 2, "--out '" + (ro / "run").string() + "' cannot be created");
     EXPECT_TRUE(fs::is_empty(ro)) << command;
   }

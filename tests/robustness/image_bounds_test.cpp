@@ -2,21 +2,11 @@
 // pixels is refused from its header (exit 2, one line, nothing decoded), and classify keeps one batch
 // of decoded images, so many large photos cost one batch.
 #include "cli_case.hpp"
+#include "support/image_files.hpp"
 
 namespace anv1::robustness {
 
-namespace {
-
-// A PNG that declares w x h grey pixels and holds none.
-std::string png_declaring(std::uint32_t w, std::uint32_t h) {
-  std::string b = "\x89PNG\r\n\x1a\n";
-  b += std::string("\0\0\0\x0d", 4) + "IHDR";
-  for (std::uint32_t v : {w, h})
-    for (int shift = 24; shift >= 0; shift -= 8) b += static_cast<char>((v >> shift) & 0xFF);
-  return b + std::string("\x08\x00\x00\x00\x00", 5) + std::string(68, '\0');
-}
-
-}  // namespace
+using test::png_declaring;
 
 TEST(ImageBounds, ClassifyRefusesAnImageDeclaringTooManyPixels) {
   Scratch s;

@@ -99,16 +99,8 @@ TEST(Outputs, EvalOnAReadOnlyDatasetIsRefusedBeforeEvaluating) {
   fs::permissions(d, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::group_exec |
                          fs::perms::others_read | fs::perms::others_exec);
   const std::string before = tree_hash(d);
-  // Root writes into a read-only folder anyway: run the CLI as nobody then.
-  const std::string as_user = ::geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "";
-  const fs::path o = s.path / "out.txt", e = s.path / "err.txt";
-  const int status = std::system((as_user + "'" + ANV1_CLI + "' locnet eval " + quoted(d) + " >" + quoted(o) + " 2>" +
-                                  quoted(e) + " </dev/null")
-                                     .c_str());
-  CliResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read_file(o);
-  r.err = read_file(e);
+  // Root writes into a read-only folder anyway: the CLI runs as nobody then.
+  const CliResult r = run_cli_as_user("locnet eval " + quoted(d));
   expect_one_line_error(r, 2, "folder '" + d.string() + "' is not writable");
   EXPECT_EQ(r.out, "");
   EXPECT_EQ(tree_hash(d), before);
