@@ -30,7 +30,7 @@ find_package(${ANV1_FIND_mujoco} REQUIRED)                                # head
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET ${ANV1_PKG_OSMESA})     # head
 find_package(CLI11 REQUIRED)                                              # the CLI
-find_package(nlohmann_json 3.11 REQUIRED)                                 # locnet (private), the CLI
+find_package(nlohmann_json 3.11 REQUIRED)                                 # locnet, head (private), the CLI
 
 # Warnings and sanitizers apply to our own targets only, through this interface library.
 add_library(anv1_warnings INTERFACE)

@@ -4,8 +4,10 @@
      camera CameraTop; geoms object, table_top, backdrop_*, floor; light key; materials mat_checker,
      mat_gradient, mat_noise (object patterns) and, optionally, room_<pattern> (room surface patterns
      of textured dataset scenes; room_wood, room_bricks, room_blobs, room_stripes, room_clouds and room_patches are placeholders whose pixels
-     the library generates). Nothing uses the room_ materials unless a look asks for them, so the
-     plain room renders as without them. Units: metres, radians. World frame: x forward, y left, z up. -->
+     the library generates) and, optionally, photo_backdrop, photo_table, photo_floor and photo_object
+     (placeholders for the real photographs of photo scenes, which the library uploads per look). Nothing
+     uses the room_ or photo_ materials unless a look asks for them, so the plain room renders as
+     without them. Units: metres, radians. World frame: x forward, y left, z up. -->
 <mujoco model="anv1_head_world">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.002" gravity="0 0 -9.81"/>
@@ -55,6 +57,16 @@
     <material name="room_stripes" texture="room_stripes" texrepeat="0.8 0.8" texuniform="true"/>
     <material name="room_clouds" texture="room_clouds" texrepeat="0.6 0.6" texuniform="true"/>
     <material name="room_patches" texture="room_patches" texrepeat="0.6 0.6" texuniform="true"/>
+    <!-- photo scenes: 256 x 256 placeholders, filled per look with a crop of a real photograph; texrepeat
+         is per metre (the object's is replaced by one repeat across the object) -->
+    <texture name="photo_backdrop" type="2d" builtin="flat" width="256" height="256" rgb1="1 1 1" rgb2="1 1 1"/>
+    <texture name="photo_table" type="2d" builtin="flat" width="256" height="256" rgb1="1 1 1" rgb2="1 1 1"/>
+    <texture name="photo_floor" type="2d" builtin="flat" width="256" height="256" rgb1="1 1 1" rgb2="1 1 1"/>
+    <texture name="photo_object" type="2d" builtin="flat" width="256" height="256" rgb1="1 1 1" rgb2="1 1 1"/>
+    <material name="photo_backdrop" texture="photo_backdrop" texrepeat="0.8 0.8" texuniform="true"/>
+    <material name="photo_table" texture="photo_table" texrepeat="1.2 1.2" texuniform="true"/>
+    <material name="photo_floor" texture="photo_floor" texrepeat="0.8 0.8" texuniform="true"/>
+    <material name="photo_object" texture="photo_object" texrepeat="1 1" texuniform="true"/>
   </asset>
   <default>
     <geom contype="0" conaffinity="0"/>

@@ -7,7 +7,7 @@ PKGS=(build-essential cmake ninja-build pkg-config git
       libeigen3-dev libopencv-dev libbox2d-dev libgtest-dev libgmock-dev
       libmujoco-dev libqhull-dev libgl-dev libopengl-dev libosmesa6-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
       libcli11-dev nlohmann-json3-dev clang libclang-rt-14-dev libopenmpi-dev openmpi-bin
-      python3 python3-dev python3-venv python3-numpy python3-torch python3-onnx python3-matplotlib)
+      python3 python3-dev python3-venv python3-numpy python3-torch python3-onnx python3-matplotlib python3-pil)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

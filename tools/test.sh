@@ -41,7 +41,10 @@ fi
 
 if [ "${ANV1_SKIP_ASAN:-0}" != 1 ]; then
   echo "== build (ASan + UBSan)"
-  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DANV1_SANITIZE=ON -DANV1_BUILD_BENCH=OFF >/dev/null
+  # -O1 -g1: half the compile time of RelWithDebInfo's -O2 -g under the sanitizers (47 s against 24 s for
+  # conventions_test.cpp), with line tables left for the reports' stack traces.
+  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
+    -DANV1_SANITIZE=ON -DANV1_BUILD_BENCH=OFF >/dev/null
   cmake --build build-asan -j "$jobs"
   echo "== tests (ASan + UBSan)"
   # Mesa's llvmpipe JIT keeps allocations for the life of the process; suppress only those leaks.

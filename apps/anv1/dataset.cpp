@@ -32,6 +32,8 @@ struct DatasetOptions {
   std::string mjcf;
   std::string scene = "mixed";
   double textured = 0.5;
+  double photo = 0.0;
+  std::string images;
   std::string split = "train";
   bool quiet = false;
   std::set<std::string> given;
@@ -62,6 +64,8 @@ DatasetConfig dataset_config(const DatasetOptions& o) {
   c.mjcf_path = o.mjcf;
   c.scene = parse_name("--scene", o.scene, parse_dataset_scene);
   c.textured_fraction = o.textured;
+  c.photo_fraction = o.photo;
+  c.images = o.images;
   c.split = parse_name("--split", o.split, parse_texture_split);
   // A flag the scene ignores would be a dataset other than the one asked for: refused, not dropped.
   if (o.given.count("--textured") && c.scene != DatasetScene::Mixed)
@@ -69,6 +73,15 @@ DatasetConfig dataset_config(const DatasetOptions& o) {
                      " has no share to set");
   if (o.given.count("--split") && c.scene == DatasetScene::Plain)
     throw UsageError("--split picks the textures of textured rooms; --scene plain has none");
+  if (o.given.count("--photo") && c.scene != DatasetScene::Mixed)
+    throw UsageError("--photo sets the share of photo scenes of --scene mixed; --scene " + o.scene +
+                     " has no share to set");
+  if (c.draws_photos() && c.images.empty())
+    throw UsageError("--images FOLDER is required: --scene " + o.scene +
+                     (c.scene == DatasetScene::Mixed ? " with --photo above 0" : "") + " draws photo scenes");
+  if (!c.images.empty() && !c.draws_photos())
+    throw UsageError("--images gives the photographs of photo scenes; --scene " + o.scene +
+                     (c.scene == DatasetScene::Mixed ? " with --photo 0" : "") + " draws none");
   c.validate();
   return c;
 }
@@ -94,6 +107,14 @@ void run_dataset(const DatasetOptions& o) {
       throw UsageError("--mjcf: " + std::string(e.what()));
     }
   }
+  // The photographs next: one that does not decode is bad input, named before anything is written.
+  if (c.draws_photos()) {
+    try {
+      (void)PhotoLibrary::load(c.images);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--") + e.what());
+    }
+  }
   const auto lock = lock_new_folder(c.out, "--out");
   Progress bar("dataset", c.count);
   const DatasetSummary s = render_dataset(c, [&](long done) { bar.update(done); });
@@ -109,6 +130,7 @@ void run_dataset(const DatasetOptions& o) {
   j["scene"] = dataset_scene_name(c.scene);
   j["split"] = texture_split_name(c.split);
   j["textured"] = s.textured;
+  j["photo"] = s.photo;
   j["pairs"] = s.pairs;
   j["redraws"] = s.redraws;
   nlohmann::json counts = nlohmann::json::object();
@@ -147,9 +169,18 @@ const OptionTable<DatasetOptions>& dataset_table() {
        option<O>("--sheet", "", &O::sheet, "Images on contact_sheet.png (0 = none)").field("DatasetConfig.sheet_tiles"),
        option<O>("--scene", "", &O::scene,
                  "Rooms: plain (one-colour walls, as the paper), textured (patterned walls, table and floor, "
-                 "coloured light, clutter, camera faults) or mixed (each image or pair either, see --textured)"),
+                 "coloured light, clutter, camera faults), photo (a textured room with real photographs from "
+                 "--images on its surfaces and the object) or mixed (each image or pair one of these, see "
+                 "--textured and --photo)"),
        option<O>("--textured", "", &O::textured, "With --scene mixed: the share of textured images")
            .field("DatasetConfig.textured_fraction"),
+       option<O>("--photo", "", &O::photo,
+                 "With --scene mixed: the share of photo scenes (the rest, after --textured, are plain)")
+           .field("DatasetConfig.photo_fraction"),
+       option<O>("--images", "", &O::images,
+                 "Folder of photographs (.png, .jpg; searched recursively) for photo scenes; "
+                 "tools/locnet/setup_images.sh makes a training and a held-out one")
+           .field("DatasetConfig.images"),
        option<O>("--split", "", &O::split,
                  "Texture families and clutter shapes of textured images: train (" +
                      split_contents(TextureSplit::Train) + ") or test (held out: " +

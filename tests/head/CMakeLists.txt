@@ -13,3 +13,5 @@ set_tests_properties(head.dataset_cli PROPERTIES LABELS "head;cli")
 anv1_add_test(test_textured_scene SOURCES textured_scene_test.cpp LIBS anv1::head mujoco::mujoco LABELS "head;locnet")
 anv1_add_test(test_room_textures SOURCES room_textures_test.cpp LIBS anv1::head LABELS "head;locnet")
 anv1_add_test(test_camera_faults SOURCES camera_faults_test.cpp LIBS anv1::head LABELS "head;locnet")
+# Photo scenes: the photograph library, its textures, the renderer's photo slots, the dataset's photo rooms.
+anv1_add_test(test_photo_scene SOURCES photo_scene_test.cpp LIBS anv1::head anv1::imageio LABELS "head;locnet")

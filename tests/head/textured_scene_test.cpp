@@ -20,14 +20,14 @@ using anv1::Image;
 using anv1::SceneLook;
 using anv1::SurfaceTexture;
 
-// The built-in scene without any room_ texture or material: the scene as it was before textured rooms.
+// The built-in scene without any room_ or photo_ texture or material: the scene as it was before textured rooms.
 std::string mjcf_without_room_assets() {
   std::stringstream in(anv1::head_world_builtin_mjcf()), out;
   std::string line, element;
   // Each room_ asset element may span lines: drop from its opening line to the line closing it.
   bool dropping = false;
   while (std::getline(in, line)) {
-    if (!dropping && std::regex_search(line, std::regex("<(texture|material) name=\"room_"))) dropping = true;
+    if (!dropping && std::regex_search(line, std::regex("<(texture|material) name=\"(room|photo)_"))) dropping = true;
     if (!dropping) out << line << "\n";
     if (dropping && line.find("/>") != std::string::npos) dropping = false;
   }

@@ -29,7 +29,7 @@ TEST(CliMessages, SeedAtOrAbove2To64IsRefusedNotClamped) {
 
 TEST(CliMessages, DatasetSceneAndSplitNamesAreChecked) {
   expect_one_line_error(run_cli("dataset --out x --scene fancy"), 2,
-                        "--scene: unknown scene 'fancy' (known: plain, textured, mixed)");
+                        "--scene: unknown scene 'fancy' (known: plain, textured, mixed, photo)");
   expect_one_line_error(run_cli("dataset --out x --split val"), 2,
                         "--split: unknown texture split 'val' (known: train, test)");
   expect_one_line_error(run_cli("dataset --out x --textured 2"), 2, "--textured must be in [0, 1], got 2");

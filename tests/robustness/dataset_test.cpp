@@ -1,6 +1,10 @@
 // `anv1 dataset` over the documented image sizes and its scene flags: every size in 8..1024 renders
 // whole datasets of every scene (a blur drawn from the size used to break the fault's bound at 512
-// px, 18 images in), and a flag the chosen scene ignores is refused instead of dropped.
+// px, 18 images in), a flag the chosen scene ignores is refused instead of dropped, and photo scenes
+// refuse a folder of photographs they cannot use before writing anything.
+#include <fstream>
+
+#include "anv1/imageio.hpp"
 #include "cli_case.hpp"
 
 namespace anv1::robustness {
@@ -50,6 +54,38 @@ TEST(DatasetCli, AFlagTheSceneIgnoresIsRefused) {
   // Where they apply, they are taken.
   const CliResult r = run_cli("dataset --scene mixed --textured 0.7 --split test --sheet 0 --threads 1 --quiet" + out);
   EXPECT_EQ(r.code, 0) << r.err;
+}
+
+TEST(DatasetCli, PhotoScenesRefuseFoldersTheyCannotUseAndWriteNothing) {
+  Scratch s;
+  const fs::path dir = s.path / "out", photos = s.path / "photos";
+  fs::create_directories(photos);
+  const std::string out = " --count 4 --sheet 0 --quiet --out '" + dir.string() + "'";
+  const std::string images = " --images '" + photos.string() + "'";
+  expect_one_line_error(run_cli("dataset --scene photo" + out), 2,
+                        "--images FOLDER is required: --scene photo draws photo scenes");
+  expect_one_line_error(run_cli("dataset --scene mixed --photo 0.3" + out), 2, "--scene mixed with --photo above 0");
+  expect_one_line_error(run_cli("dataset --scene textured --photo 0.3" + images + out), 2,
+                        "--photo sets the share of photo scenes of --scene mixed");
+  expect_one_line_error(run_cli("dataset --scene plain" + images + out), 2,
+                        "--images gives the photographs of photo scenes; --scene plain draws none");
+  expect_one_line_error(run_cli("dataset --scene photo --images '" + (s.path / "missing").string() + "'" + out), 2,
+                        "is not a folder");
+  expect_one_line_error(run_cli("dataset --scene photo" + images + out), 2, "holds no .png, .jpg or .jpeg file");
+  std::ofstream(photos / "cut.jpg") << "\xff\xd8\xff";
+  expect_one_line_error(run_cli("dataset --scene photo" + images + out), 2, "cut.jpg");
+  expect_one_line_error(run_cli("dataset --scene mixed --textured 0.7 --photo 0.5" + images + out), 2,
+                        "--photo");
+  EXPECT_FALSE(fs::exists(dir));
+  // A folder it can use: the photo rooms are rendered and labelled.
+  fs::remove(photos / "cut.jpg");
+  Image wall(64, 48, 3);
+  for (std::size_t i = 0; i < wall.data.size(); ++i) wall.data[i] = static_cast<std::uint8_t>(i * 7 % 251);
+  write_png(wall, photos / "wall.png");
+  const CliResult r = run_cli("dataset --scene photo --threads 2" + images + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(pngs_in(dir), 4);
+  EXPECT_NE(read_file(dir / "labels.csv").find(",photo\n"), std::string::npos);
 }
 
 }  // namespace anv1::robustness

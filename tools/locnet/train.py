@@ -80,9 +80,15 @@ def load_folder(folder, size):
     return torch.from_numpy(x), torch.from_numpy(y)
 
 
-def render(anv1, out, count, size, seed, scene="mixed", split="train", textured=0.5):
+def render(anv1, out, count, size, seed, scene="mixed", split="train", textured=0.5, photo=0.0, images=None):
     cmd = [str(anv1), "dataset", "--out", str(out), "--count", str(count), "--image-size", str(size), "--seed", str(seed),
-           "--scene", scene, "--split", split, "--textured", str(textured)]
+           "--scene", scene]
+    if scene != "plain":
+        cmd += ["--split", split]
+    if scene == "mixed":
+        cmd += ["--textured", str(textured), "--photo", str(photo)]
+    if scene == "photo" or (scene == "mixed" and photo > 0):
+        cmd += ["--images", str(images)]
     log("render: " + " ".join(cmd))
     t = time.time()
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
@@ -157,6 +163,20 @@ def predict(net, x_uint8, mean, std, batch=256):
     return torch.cat(out) if out else torch.empty(0, dtype=torch.long)
 
 
+def images_info(folder):
+    """The training photographs as the card records them: the folder's name, its file count and the
+    packages they come from (tools/locnet/setup_images.sh's MANIFEST.tsv beside it, when there)."""
+    folder = pathlib.Path(folder)
+    files = sorted(p.name for p in folder.rglob("*") if p.suffix.lower() in (".png", ".jpg", ".jpeg"))
+    info = {"folder": folder.name, "files": len(files)}
+    manifest = folder.parent / "MANIFEST.tsv"
+    if manifest.is_file():
+        with open(manifest, newline="") as f:
+            rows = [r for r in csv.DictReader(f, delimiter="\t") if r["split"] == folder.name]
+        info["packages"] = sorted({f"{r['package']} {r['version']}" for r in rows})
+    return info
+
+
 # The textured test set's held-out texture families and clutter shapes (anv1 dataset --split test),
 # fixed before the model was trained; training (--split train) never draws them.
 HELD_OUT = {"room_patterns_train": ["checker", "gradient", "noise", "grid", "wood", "bricks", "stripes", "clouds",
@@ -183,7 +203,7 @@ def calibrate_none(net, x_uint8, y, mean, std):
         accuracy.append((shifted.argmax(1) == y).float().mean().item())
     best = max(range(len(grid)), key=lambda k: (accuracy[k], -k))
     net.classifier[-1].bias[9] += grid[best]
-    return {"size": len(y), "scene": "textured", "split": "train", "none_logit_bias": grid[best],
+    return {"size": len(y), "split": "train", "none_logit_bias": grid[best],
             "accuracy_before": accuracy[0], "accuracy_after": accuracy[best],
             "grid": {f"{b:g}": a for b, a in zip(grid, accuracy)}}
 
@@ -214,10 +234,14 @@ def main():
     ap.add_argument("--test-count", type=int, default=2000, help="fresh test images to render")
     ap.add_argument("--data-seed", type=int, default=101, help="dataset seed of the training set")
     ap.add_argument("--test-seed", type=int, default=9001, help="dataset seed of the fresh plain test set")
-    ap.add_argument("--scene", default="mixed", choices=["plain", "textured", "mixed"],
+    ap.add_argument("--scene", default="mixed", choices=["plain", "textured", "mixed", "photo"],
                     help="rooms of the training set (anv1 dataset --scene)")
     ap.add_argument("--textured", type=float, default=0.5,
                     help="with --scene mixed: the share of textured rooms in the training set")
+    ap.add_argument("--photo", type=float, default=0.0,
+                    help="with --scene mixed: the share of photo scenes in the training set (needs --images)")
+    ap.add_argument("--images", help="folder of training photographs for photo scenes "
+                                     "(tools/locnet/setup_images.sh's train/)")
     ap.add_argument("--calibrate-seed", type=int, default=0,
                     help="dataset seed of a fresh textured set of the training split (0 = no calibration): the "
                          "bias added to the none logit is chosen on it, from 0 to 3 in steps of 0.25")
@@ -252,26 +276,38 @@ def main():
     textured_dir = calibrate_dir = None
     if args.anv1:
         work = pathlib.Path(args.work) if args.work else pathlib.Path(tmp := tempfile.mkdtemp(prefix="locnet-"))
-        train_dir = work / f"train-{args.scene}-t{args.textured}-s{args.data_seed}-n{args.count}-{args.size}px"
+        if (args.scene == "photo" or args.photo > 0) and not args.images:
+            ap.error("photo scenes need --images (tools/locnet/setup_images.sh's train/ folder)")
+        train_dir = work / (f"train-{args.scene}-t{args.textured}-p{args.photo}-s{args.data_seed}-n{args.count}-"
+                            f"{args.size}px")
         test_dir = work / f"test-plain-s{args.test_seed}-n{args.test_count}-{args.size}px"
         given = [s for s in (args.data_seed, args.test_seed, args.textured_test_seed, args.calibrate_seed) if s]
         if args.data_seed in (args.test_seed, args.textured_test_seed) or len(set(given)) < len(given):
             ap.error("--data-seed, --test-seed, --textured-test-seed and --calibrate-seed must differ")
         sets = [(train_dir, args.count, args.data_seed, args.scene, "train"),
                 (test_dir, args.test_count, args.test_seed, "plain", "train")]
+        # The prior shift is chosen on fresh rooms of the training distribution that are not plain: textured
+        # ones, and with photo scenes in training, half textured and half photo scenes of the training images.
+        calibrate_scene = "mixed" if args.photo > 0 else "textured"
         if args.calibrate_seed:
-            calibrate_dir = work / f"calibrate-textured-s{args.calibrate_seed}-n{args.test_count}-{args.size}px"
-            sets.append((calibrate_dir, args.test_count, args.calibrate_seed, "textured", "train"))
+            calibrate_dir = work / f"calibrate-{calibrate_scene}-s{args.calibrate_seed}-n{args.test_count}-{args.size}px"
+            sets.append((calibrate_dir, args.test_count, args.calibrate_seed, calibrate_scene, "train"))
         if args.textured_test_seed:
             textured_dir = work / f"test-textured-s{args.textured_test_seed}-n{args.test_count}-{args.size}px"
             sets.append((textured_dir, args.test_count, args.textured_test_seed, "textured", "test"))
         for d, n, s, scene, split in sets:
             if not (d / "labels.csv").is_file():
-                render(args.anv1, d, n, args.size, s, scene, split, args.textured)
+                if d == calibrate_dir and scene == "mixed":
+                    render(args.anv1, d, n, args.size, s, scene, split, 0.5, 0.5, args.images)
+                else:
+                    render(args.anv1, d, n, args.size, s, scene, split, args.textured,
+                           args.photo if d == train_dir else 0.0, args.images)
         dataset_info = {"source": "anv1 dataset", "count": args.count, "seed": args.data_seed, "scene": args.scene,
                         "split": "train", "test_count": args.test_count, "test_seed": args.test_seed,
                         "test_scene": "plain", "size": args.size,
-                        "textured_fraction": args.textured if args.scene == "mixed" else None}
+                        "textured_fraction": args.textured if args.scene == "mixed" else None,
+                        "photo_fraction": args.photo if args.scene == "mixed" else None,
+                        "images": images_info(args.images) if args.images else None}
         if args.textured_test_seed:
             dataset_info.update(textured_test_count=args.test_count, textured_test_seed=args.textured_test_seed,
                                 textured_test_scene="textured", textured_test_split="test",
@@ -342,6 +378,8 @@ def main():
     if calibrate_dir is not None:
         calibration = calibrate_none(net, *load_folder(calibrate_dir, args.size), mean, std)
         calibration["seed"] = args.calibrate_seed
+        calibration["scene"] = ("mixed: half textured, half photo scenes of the training images" if args.photo > 0
+                                else "textured")
         log(f"none-logit bias {calibration['none_logit_bias']} on the calibration set: accuracy "
             f"{calibration['accuracy_before']:.4f} -> {calibration['accuracy_after']:.4f}")
 

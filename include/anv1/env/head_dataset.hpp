@@ -25,6 +25,12 @@
 /// plain-or-textured choice has its own seed and its plain draws are those of the plain dataset, so
 /// a plain image of a mixed dataset equals the same index of the plain one.
 ///
+/// Photo scenes (anv1/env/photo_library.hpp): a textured room whose walls, table and floor hold crops
+/// of real photographs instead of patterns (each with its own probability), and whose object's surface
+/// is, in 6 of 10 images, a photograph's brightness tinted by its colour; light, clutter and camera
+/// faults as in textured rooms. The photographs come from a folder (DatasetConfig::images), so a test
+/// set drawn from another folder holds photographs that training never saw.
+///
 /// Clutter rule (what makes the object "the object"): the object is the one saturated thing (HSV
 /// saturation >= 0.55, random_object) in front of the camera within depth_max (<= 1.4 m, 1.1 by
 /// default) of it; clutter is desaturated (HSV saturation <= 0.35) and stands on the floor 1.38-1.5 m
@@ -49,13 +55,14 @@
 #include "anv1/core/cell.hpp"
 #include "anv1/env/camera_faults.hpp"
 #include "anv1/env/head_world.hpp"
+#include "anv1/env/photo_library.hpp"
 #include "anv1/core/image.hpp"
 
 namespace anv1 {
 
 /// Which rooms a dataset renders.
-enum class DatasetScene : int { Plain = 0, Textured = 1, Mixed = 2 };
-/// "plain", "textured", "mixed".
+enum class DatasetScene : int { Plain = 0, Textured = 1, Mixed = 2, Photo = 3 };
+/// "plain", "textured", "mixed", "photo".
 const char* dataset_scene_name(DatasetScene s);
 /// Parses a scene name; throws std::invalid_argument("unknown scene ...") otherwise.
 DatasetScene parse_dataset_scene(const std::string& name);
@@ -95,6 +102,12 @@ struct DatasetConfig {
   /// mixed, the training set of the shipped model.
   DatasetScene scene = DatasetScene::Plain;
   double textured_fraction = 0.5;  ///< Mixed: probability that an image (a pair) is textured, [0, 1]
+  /// Mixed: probability that an image (a pair) is a photo scene, [0, 1 - textured_fraction]; the rest
+  /// are plain. 0 draws the mixed datasets as they were before photo scenes.
+  double photo_fraction = 0.0;
+  /// Folder of the photographs of photo scenes (PhotoLibrary::load); required exactly when photo
+  /// scenes are drawn (scene Photo, or Mixed with photo_fraction > 0).
+  std::string images;
   TextureSplit split = TextureSplit::Train;  ///< texture families and clutter of textured images
   std::string mjcf_xml;            ///< scene override (see HeadWorldConfig)
   std::string mjcf_path;           ///< scene override
@@ -102,6 +115,8 @@ struct DatasetConfig {
   /// Throws ConfigError ("DatasetConfig.<field> must be <requirement>, got <value>") for the first
   /// field outside its range.
   void validate() const;
+  /// True when the settings draw photo scenes.
+  bool draws_photos() const { return scene == DatasetScene::Photo || (scene == DatasetScene::Mixed && photo_fraction > 0); }
 };
 
 /// One labelled image.
@@ -114,7 +129,8 @@ struct DatasetSample {
   bool has_object = true;    ///< false: class 9 with no object at all
   ObjectSpec object;         ///< the object as placed
   SceneLook look;            ///< the scene's look
-  bool textured = false;     ///< a textured scene (look's patterns, clutter and faults)
+  bool textured = false;     ///< a textured or photo scene (look's patterns, clutter and faults)
+  bool photo = false;        ///< a photo scene (look's photos on its surfaces)
   CameraFaults faults;       ///< applied after rendering (defaults, i.e. none, in plain scenes)
   double yaw = 0.0, pitch = 0.0;  ///< head pose, rad
   int redraws = 0;           ///< poses rejected before this one
@@ -124,21 +140,25 @@ struct DatasetSample {
 struct DatasetSummary {
   std::array<long, kNumCells> class_counts{};  ///< images per class id
   long pairs = 0;            ///< adversarial pairs
-  long textured = 0;         ///< images of textured scenes
+  long textured = 0;         ///< images of textured scenes (photo scenes not counted)
+  long photo = 0;            ///< images of photo scenes
   long redraws = 0;          ///< rejected poses, all images
   double seconds = 0.0;      ///< wall time
   std::vector<DatasetSample> samples;  ///< in index order
 };
 
 /// Draws image `index` of the dataset `c` in `world` (whose image size must be c.size square) and
-/// renders it into `image`. Pure in (c.seed, index): the same arguments give the same image.
-DatasetSample make_dataset_sample(HeadWorld& world, const DatasetConfig& c, long index, Image& image);
+/// renders it into `image`. Pure in (c.seed, index, photos): the same arguments give the same image.
+/// `photos` is the library of c.images; throws std::invalid_argument when the image is a photo scene
+/// and `photos` is null.
+DatasetSample make_dataset_sample(HeadWorld& world, const DatasetConfig& c, long index, Image& image,
+                                  const PhotoLibrary* photos = nullptr);
 
 /// Renders the dataset: c.out/NNNNNN.png, c.out/labels.csv (file,class_id,class_name,u,v,pair,
-/// object,texture,yaw,pitch,scene), c.out/contact_sheet.png (the first sheet_tiles images with their labels,
+/// object,texture,yaw,pitch,scene; scene plain, textured or photo), c.out/contact_sheet.png (the first sheet_tiles images with their labels,
 /// "*" marking pair members; when sheet_tiles > 0) and c.out/dataset.json.
-/// `progress(done)` (optional) is called from worker threads, serialised. Validates everything
-/// before writing anything.
+/// `progress(done)` (optional) is called from worker threads, serialised. Validates everything (the
+/// photo library loaded included) before writing anything.
 DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(long)>& progress = {});
 
 /// A grid of `images` (RGB) with their labels written under each, scale x enlarged.

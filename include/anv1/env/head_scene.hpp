@@ -5,9 +5,11 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "anv1/core/image.hpp"
 #include "anv1/core/validate.hpp"
 
 namespace anv1 {
@@ -81,6 +83,19 @@ struct ClutterSpec {
 /// Most clutter objects in one look.
 inline constexpr int kMaxClutter = 8;
 
+/// Side of a photo texture (SceneLook's photos), pixels: the MJCF's photo_ placeholders are this size.
+inline constexpr int kPhotoTextureSide = 256;
+
+/// Real photographs on the room's surfaces and the object (photo scenes, anv1/env/photo_library.hpp).
+/// Each set one is a kPhotoTextureSide-square RGB image; it replaces that surface's pattern and is
+/// multiplied by the surface's colour (the object's: by its rgb, so a grey photo keeps the object's
+/// hue). Held by pointer: a look is copied per image, the pixels are not, and the renderer uploads a
+/// photo again only when the pointer changes.
+struct SurfacePhotos {
+  std::shared_ptr<const Image> backdrop, table, floor, object;
+  bool any() const { return backdrop || table || floor || object; }
+};
+
 /// Scene appearance that the dataset randomises: backdrop, table, floor, light and clutter. The
 /// defaults (no surface texture, white light, no clutter, floor as in the MJCF) draw the plain room
 /// exactly as before these fields existed.
@@ -102,7 +117,7 @@ struct SceneLook {
   std::array<double, 3> floor_rgb{0.45, 0.45, 0.47};       ///< each in [0,1]
   double texture_repeat = 1.0;   ///< scales every surface pattern's repeat, [0.25, 8]
   std::vector<ClutterSpec> clutter;  ///< at most kMaxClutter, each valid
-
+  SurfacePhotos photos;              ///< none by default; a set photo overrides the surface's pattern
 
   /// Throws ConfigError ("SceneLook.<field> must be <requirement>, got <value>") for the first
   /// field outside its range.

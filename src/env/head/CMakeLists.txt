@@ -23,6 +23,7 @@ add_library(anv1_head STATIC
   osmesa_context.cpp      # the software GL context
   scene_renderer.cpp      # MuJoCo's renderer, restyled per frame
   room_textures.cpp       # the generated room patterns (wood, bricks, blobs)
+  photo_library.cpp       # real photographs for photo scenes
   camera_faults.cpp       # what a real camera does to an image (white balance, noise, blur, JPEG...)
   head_world.cpp          # HeadWorld, tying these together
   mujoco_errors.cpp
@@ -33,6 +34,7 @@ add_library(anv1::head ALIAS anv1_head)
 set_target_properties(anv1_head PROPERTIES EXPORT_NAME head POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(anv1_head
   PUBLIC anv1::core
-  PRIVATE $<BUILD_INTERFACE:anv1_warnings> anv1::imageio mujoco::mujoco PkgConfig::OSMESA opencv_core opencv_imgproc
+  PRIVATE $<BUILD_INTERFACE:anv1_warnings> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> anv1::imageio mujoco::mujoco
+          PkgConfig::OSMESA opencv_core opencv_imgproc
           opencv_imgcodecs)
 anv1_install_component(head anv1_head)

@@ -11,6 +11,8 @@
 #include <mutex>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "anv1/core/files.hpp"
 #include "anv1/core/nao_spec.hpp"
 #include "anv1/core/rng.hpp"
@@ -132,6 +134,30 @@ void draw_textured_look(std::uint64_t seed, TextureSplit split, SceneLook& look)
   for (int k = 0; k < n; ++k) look.clutter.push_back(draw_clutter(rng, split));
 }
 
+// The photographs of a photo scene, on top of its textured look: each surface holds a photo with its
+// own probability, under a light grey (the photo carries the colour), and the object's surface a
+// photo's brightness in 6 of 10 looks. A pair shares its photos as it shares its look.
+void draw_photos(std::uint64_t seed, const PhotoLibrary& lib, SceneLook& look) {
+  Rng rng(derive_seed(seed, {0x9407}));
+  auto grey = [&rng] {
+    const double v = rng.uniform(0.75, 1.0);
+    return std::array<double, 3>{v, v, v};
+  };
+  if (rng.bernoulli(0.9)) {
+    look.photos.backdrop = photo_texture(lib, rng, PhotoUse::Surface);
+    look.backdrop_rgb = grey();
+  }
+  if (rng.bernoulli(0.8)) {
+    look.photos.table = photo_texture(lib, rng, PhotoUse::Surface);
+    look.table_rgb = grey();
+  }
+  if (rng.bernoulli(0.8)) {
+    look.photos.floor = photo_texture(lib, rng, PhotoUse::Surface);
+    look.floor_rgb = grey();
+  }
+  if (rng.bernoulli(0.6)) look.photos.object = photo_texture(lib, rng, PhotoUse::Object);
+}
+
 // A NAO camera's faults, each present with its own probability.
 CameraFaults draw_faults(std::uint64_t seed, int size) {
   Rng rng(derive_seed(seed, {0xfa17}));
@@ -212,14 +238,15 @@ const char* dataset_scene_name(DatasetScene s) {
     case DatasetScene::Plain: return "plain";
     case DatasetScene::Textured: return "textured";
     case DatasetScene::Mixed: return "mixed";
+    case DatasetScene::Photo: return "photo";
   }
   return "?";
 }
 
 DatasetScene parse_dataset_scene(const std::string& name) {
-  for (DatasetScene s : {DatasetScene::Plain, DatasetScene::Textured, DatasetScene::Mixed})
+  for (DatasetScene s : {DatasetScene::Plain, DatasetScene::Textured, DatasetScene::Mixed, DatasetScene::Photo})
     if (name == dataset_scene_name(s)) return s;
-  throw std::invalid_argument("unknown scene '" + name + "' (known: plain, textured, mixed)");
+  throw std::invalid_argument("unknown scene '" + name + "' (known: plain, textured, mixed, photo)");
 }
 
 std::vector<SurfaceTexture> split_room_patterns(TextureSplit s) {
@@ -273,14 +300,22 @@ void DatasetConfig::validate() const {
   require_in(field("sheet_tiles"), sheet_tiles, 0, 400);
   require_in(field("sheet_columns"), sheet_columns, 1, 40);
   const int sc = static_cast<int>(scene);
-  require(sc >= 0 && sc <= 2, field("scene"), "plain (0), textured (1) or mixed (2)", std::to_string(sc));
+  require(sc >= 0 && sc <= 3, field("scene"), "plain (0), textured (1), mixed (2) or photo (3)", std::to_string(sc));
   require_in(field("textured_fraction"), textured_fraction, 0.0, 1.0);
+  require(photo_fraction >= 0.0 && photo_fraction <= 1.0 - textured_fraction + 1e-12, field("photo_fraction"),
+          "in [0, 1 - textured_fraction] = [0, " + format_number(1.0 - textured_fraction) + "]",
+          format_number(photo_fraction));
+  if (draws_photos())
+    require(!images.empty(), field("images"), "a folder of photographs when photo scenes are drawn", "\"\"");
+  else
+    require(images.empty(), field("images"), "empty when no photo scene is drawn", "'" + images + "'");
   const int sp = static_cast<int>(split);
   require(sp == 0 || sp == 1, field("split"), "train (0) or test (1)", std::to_string(sp));
 }
 
 
-DatasetSample make_dataset_sample(HeadWorld& world, const DatasetConfig& c, long index, Image& image) {
+DatasetSample make_dataset_sample(HeadWorld& world, const DatasetConfig& c, long index, Image& image,
+                                  const PhotoLibrary* photos) {
   if (world.config().width != c.size || world.config().height != c.size)
     throw std::invalid_argument("make_dataset_sample: the world's image size must be size x size = " +
                                 std::to_string(c.size));
@@ -299,11 +334,23 @@ DatasetSample make_dataset_sample(HeadWorld& world, const DatasetConfig& c, long
   Appearance app = draw_appearance(look_seed);
   // A pair shares its room as it shares its look.
   Rng scene_rng(derive_seed(look_seed, {0x5ce}));
-  s.textured = c.scene == DatasetScene::Textured ||
-               (c.scene == DatasetScene::Mixed && scene_rng.bernoulli(c.textured_fraction));
+  // One draw picks the room of a mixed image: textured below textured_fraction, a photo scene in the
+  // next photo_fraction, plain above (so photo_fraction 0 draws the mixed datasets of before).
+  const double room = c.scene == DatasetScene::Mixed ? scene_rng.uniform() : 0.0;
+  s.photo = c.scene == DatasetScene::Photo ||
+            (c.scene == DatasetScene::Mixed && room >= c.textured_fraction &&
+             room < c.textured_fraction + c.photo_fraction);
+  s.textured = s.photo || c.scene == DatasetScene::Textured ||
+               (c.scene == DatasetScene::Mixed && room < c.textured_fraction);
   if (s.textured) {
     draw_textured_look(look_seed, c.split, app.look);
     s.faults = draw_faults(derive_seed(c.seed, {0xfa, idx}), c.size);
+  }
+  if (s.photo) {
+    if (!photos)
+      throw std::invalid_argument("make_dataset_sample: image " + std::to_string(index) +
+                                  " is a photo scene and no photo library is given (DatasetConfig.images)");
+    draw_photos(look_seed, *photos, app.look);
   }
   world.set_look(app.look);
   s.look = app.look;
@@ -374,8 +421,9 @@ DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(l
     throw std::invalid_argument("out: '" + c.out + "' already holds a dataset (labels.csv); choose another folder");
   if (fs::exists(out) && !fs::is_directory(out))
     throw std::invalid_argument("out: '" + c.out + "' exists and is not a folder");
-  // Load the scene (fails early on bad MJCF) before creating anything on disk.
+  // Load the scene (fails early on bad MJCF) and the photographs before creating anything on disk.
   const auto model = HeadModel::load(c.mjcf_xml, c.mjcf_path);
+  const std::shared_ptr<const PhotoLibrary> photos = c.draws_photos() ? PhotoLibrary::load(c.images) : nullptr;
   HeadWorldConfig wc;
   wc.width = wc.height = c.size;
   std::error_code ec;
@@ -400,7 +448,7 @@ DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(l
     if (!worlds[w]) worlds[w] = std::make_unique<HeadWorld>(wc, model);
     Image& img = images[w];
     const long i = item;
-    DatasetSample s = make_dataset_sample(*worlds[w], c, i, img);
+    DatasetSample s = make_dataset_sample(*worlds[w], c, i, img, photos.get());
     write_png(img, out / s.file);
     if (i < n_sheet) sheet_images[static_cast<std::size_t>(i)] = img;
     sum.samples[static_cast<std::size_t>(i)] = std::move(s);
@@ -420,8 +468,9 @@ DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(l
     csv += s.file + "," + std::to_string(id) + "," + cell_name(id) + "," + csv_double(s.u) + "," + csv_double(s.v) +
            "," + std::to_string(s.pair) + "," + (s.has_object ? object_shape_name(s.object.shape) : "absent") + "," +
            (s.has_object ? object_texture_name(s.object.texture) : "none") + "," + csv_double(s.yaw) + "," +
-           csv_double(s.pitch) + "," + (s.textured ? "textured" : "plain") + "\n";
-    sum.textured += s.textured ? 1 : 0;
+           csv_double(s.pitch) + "," + (s.photo ? "photo" : s.textured ? "textured" : "plain") + "\n";
+    sum.textured += s.textured && !s.photo ? 1 : 0;
+    sum.photo += s.photo ? 1 : 0;
   }
   atomic_write_file(out / "labels.csv", csv);
   if (n_sheet > 0) {
@@ -441,8 +490,10 @@ DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(l
      << c.pair_fraction << ",\n  \"absent_fraction\": " << c.absent_fraction << ",\n  \"depth\": [" << c.depth_min
      << ", " << c.depth_max << "],\n  \"yaw_range\": " << c.yaw_range << ",\n  \"pitch\": [" << c.pitch_min << ", "
      << c.pitch_max << "],\n  \"scene\": \"" << dataset_scene_name(c.scene) << "\",\n  \"textured_fraction\": "
-     << c.textured_fraction << ",\n  \"split\": \"" << texture_split_name(c.split) << "\",\n  \"textured\": "
-     << sum.textured << ",\n  \"pairs\": " << sum.pairs << ",\n  \"redraws\": " << sum.redraws
+     << c.textured_fraction << ",\n  \"photo_fraction\": " << c.photo_fraction << ",\n  \"split\": \""
+     << texture_split_name(c.split) << "\",\n  \"textured\": " << sum.textured << ",\n  \"photo\": " << sum.photo;
+  if (photos) js << ",\n  \"images\": " << nlohmann::json(c.images).dump() << ",\n  \"photos_in_library\": " << photos->size();
+  js << ",\n  \"pairs\": " << sum.pairs << ",\n  \"redraws\": " << sum.redraws
      << ",\n  \"class_counts\": {";
   for (int k = 0; k < kNumCells; ++k)
     js << (k ? ", " : "") << "\"" << kCellNames[static_cast<std::size_t>(k)] << "\": "

@@ -89,6 +89,16 @@ std::shared_ptr<const HeadModel> HeadModel::load(const std::string& mjcf_xml, co
   for (int t = 1; t < kNumSurfaceTextures; ++t)
     I.room_material[static_cast<std::size_t>(t)] =
         mj_name2id(m, mjOBJ_MATERIAL, (std::string("room_") + surface_texture_name(static_cast<SurfaceTexture>(t))).c_str());
+  for (std::size_t k = 0; k < I.photo_material.size(); ++k) {
+    const int mat = mj_name2id(m, mjOBJ_MATERIAL, Impl::kPhotoSlotNames[k]);
+    if (mat < 0) continue;
+    const int tex = m->mat_texid[mat];
+    if (tex < 0 || m->tex_type[tex] != mjTEXTURE_2D || m->tex_width[tex] != kPhotoTextureSide ||
+        m->tex_height[tex] != kPhotoTextureSide)
+      throw MujocoError("the MJCF (" + what + ") material '" + Impl::kPhotoSlotNames[k] + "' must have a 2-D " +
+                        std::to_string(kPhotoTextureSide) + "x" + std::to_string(kPhotoTextureSide) + " texture");
+    I.photo_material[k] = mat;
+  }
   return hm;
 }
 

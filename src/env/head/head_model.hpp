@@ -27,6 +27,11 @@ struct HeadModel::Impl {
   int floor_geom = -1;  ///< "floor", optional: restyled only by looks with a floor texture
   /// Material "room_<name>" per SurfaceTexture (optional in the MJCF; -1 when absent, and for None).
   std::array<int, kNumSurfaceTextures> room_material{};
+  /// Material photo_backdrop, photo_table, photo_floor, photo_object (optional; -1 when absent), in
+  /// the order of kPhotoSlotNames, each with a kPhotoTextureSide-square 2-D texture.
+  std::array<int, 4> photo_material{-1, -1, -1, -1};
+  static constexpr std::array<const char*, 4> kPhotoSlotNames{"photo_backdrop", "photo_table", "photo_floor",
+                                                               "photo_object"};
 
   Impl() = default;
   Impl(const Impl&) = delete;

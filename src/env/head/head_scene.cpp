@@ -119,6 +119,18 @@ void check_look(const SceneLook& s, const std::string& prefix) {
     require_finite(f + ".yaw", c.yaw);
     check_rgb(f + ".rgb", c.rgb);
   }
+  auto check_photo = [&](const char* name, const std::shared_ptr<const Image>& p) {
+    if (!p) return;
+    const bool ok = p->width == kPhotoTextureSide && p->height == kPhotoTextureSide && p->channels == 3 &&
+                    p->data.size() == static_cast<std::size_t>(kPhotoTextureSide) * kPhotoTextureSide * 3;
+    require(ok, prefix + ".photos." + name,
+            "a " + std::to_string(kPhotoTextureSide) + "x" + std::to_string(kPhotoTextureSide) + " RGB image",
+            std::to_string(p->width) + "x" + std::to_string(p->height) + "x" + std::to_string(p->channels));
+  };
+  check_photo("backdrop", s.photos.backdrop);
+  check_photo("table", s.photos.table);
+  check_photo("floor", s.photos.floor);
+  check_photo("object", s.photos.object);
 }
 
 }  // namespace head_detail

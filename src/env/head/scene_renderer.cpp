@@ -80,6 +80,10 @@ SceneRenderer::SceneRenderer(const HeadModel::Impl& model, const RenderSettings&
     if (tex_rgb_.empty()) tex_rgb_.assign(m->tex_rgb, m->tex_rgb + m->ntexdata);  // ntexdata counts bytes
     fill_room_texture(st, m->tex_width[id], m->tex_height[id], tex_rgb_.data() + m->tex_adr[id]);
   }
+  // The photo slots are filled per look (upload_photos) from the same copy of the pixels.
+  if (tex_rgb_.empty() && std::any_of(model_.photo_material.begin(), model_.photo_material.end(),
+                                      [](int mat) { return mat >= 0; }))
+    tex_rgb_.assign(m->tex_rgb, m->tex_rgb + m->ntexdata);
   if (!tex_rgb_.empty()) sized.tex_rgb = tex_rgb_.data();
   mjrContext& con = resources_.con;
   mjr_defaultContext(&con);
@@ -102,6 +106,7 @@ void SceneRenderer::render(mjData* d, const ObjectSpec& object, const SceneLook&
   {
     std::lock_guard<std::mutex> lock(gl_mutex());  // one context at a time (see gl_mutex)
     OsmesaContext::Current current(gl_);
+    upload_photos(look.photos);
     const mjrRect viewport{0, 0, w, h};
     mjr_setBuffer(mjFB_OFFSCREEN, &resources_.con);
     mjr_render(viewport, &scene_.scn, &resources_.con);
@@ -154,7 +159,11 @@ void SceneRenderer::style(const mjData* d, const ObjectSpec& object, const Scene
       for (int k = 0; k < 3; ++k) g.rgba[k] = static_cast<float>(object.rgb[static_cast<std::size_t>(k)]);
       g.rgba[3] = 1.0f;
       const int mat_id = model_.texture_material[static_cast<std::size_t>(object.texture)];
-      if (mat_id >= 0) {
+      if (look.photos.object) {
+        // One repeat of the photo across the object's largest side.
+        const double side = 2.0 * std::max({h[0], h[1], h[2]});
+        photo(g, 3, 1.0 / side);
+      } else if (mat_id >= 0) {
         g.texid = mm->mat_texid[mat_id];
         g.texuniform = mm->mat_texuniform[mat_id];
         g.texrepeat[0] = mm->mat_texrepeat[2 * mat_id];
@@ -164,14 +173,18 @@ void SceneRenderer::style(const mjData* d, const ObjectSpec& object, const Scene
       }
     } else if (g.objtype == mjOBJ_GEOM && g.objid == model_.table_geom) {
       for (int k = 0; k < 3; ++k) g.rgba[k] = static_cast<float>(look.table_rgb[static_cast<std::size_t>(k)]);
-      pattern(g, look.table_texture, look.texture_repeat);
+      if (look.photos.table) photo(g, 1, look.texture_repeat);
+      else pattern(g, look.table_texture, look.texture_repeat);
     } else if (g.objtype == mjOBJ_GEOM && std::find(model_.backdrop_geoms.begin(), model_.backdrop_geoms.end(),
                                                     g.objid) != model_.backdrop_geoms.end()) {
       for (int k = 0; k < 3; ++k) g.rgba[k] = static_cast<float>(look.backdrop_rgb[static_cast<std::size_t>(k)]);
-      pattern(g, look.backdrop_texture, look.texture_repeat);
-    } else if (g.objtype == mjOBJ_GEOM && g.objid == model_.floor_geom && look.floor_texture != SurfaceTexture::None) {
+      if (look.photos.backdrop) photo(g, 0, look.texture_repeat);
+      else pattern(g, look.backdrop_texture, look.texture_repeat);
+    } else if (g.objtype == mjOBJ_GEOM && g.objid == model_.floor_geom &&
+               (look.floor_texture != SurfaceTexture::None || look.photos.floor)) {
       for (int k = 0; k < 3; ++k) g.rgba[k] = static_cast<float>(look.floor_rgb[static_cast<std::size_t>(k)]);
-      pattern(g, look.floor_texture, look.texture_repeat);
+      if (look.photos.floor) photo(g, 2, look.texture_repeat);
+      else pattern(g, look.floor_texture, look.texture_repeat);
     }
     ++i;
   }
@@ -198,10 +211,7 @@ void SceneRenderer::style(const mjData* d, const ObjectSpec& object, const Scene
   }
 }
 
-// Puts room pattern `t` on `g` (None: leaves it as the model has it). MuJoCo maps a 2-D texture on a
-// box through the box's own x and y, so a wall (thin along one of them) would show stripes: the box is
-// re-expressed with its thinnest axis as local z, the same solid, so that its broad faces take the
-// pattern in both directions.
+// Puts room pattern `t` on `g` (None: leaves it as the model has it).
 void SceneRenderer::pattern(mjvGeom& g, SurfaceTexture t, double repeat_scale) const {
   if (t == SurfaceTexture::None) return;
   const int mat_id = model_.room_material[static_cast<std::size_t>(t)];
@@ -209,10 +219,32 @@ void SceneRenderer::pattern(mjvGeom& g, SurfaceTexture t, double repeat_scale) c
     throw MujocoError(std::string("the MJCF has no material 'room_") + surface_texture_name(t) +
                       "' for the look's surface texture");
   const mjModel* mm = model_.m;
+  apply_material(g, mat_id, mm->mat_texrepeat[2 * mat_id] * repeat_scale,
+                 mm->mat_texrepeat[2 * mat_id + 1] * repeat_scale);
+}
+
+// Puts the photo of slot `slot` (kPhotoSlotNames order) on `g`; the slot's pixels are the look's
+// photo (upload_photos). The object's call passes its repeat per metre itself.
+void SceneRenderer::photo(mjvGeom& g, std::size_t slot, double repeat_scale) const {
+  const int mat_id = model_.photo_material[slot];
+  if (mat_id < 0)
+    throw MujocoError(std::string("the MJCF has no material '") + HeadModel::Impl::kPhotoSlotNames[slot] +
+                      "' for the look's photo");
+  const mjModel* mm = model_.m;
+  const bool object = slot == 3;
+  apply_material(g, mat_id, object ? repeat_scale : mm->mat_texrepeat[2 * mat_id] * repeat_scale,
+                 object ? repeat_scale : mm->mat_texrepeat[2 * mat_id + 1] * repeat_scale);
+}
+
+// Points `g` at material `mat_id`'s 2-D texture. MuJoCo maps a 2-D texture on a box through the box's
+// own x and y, so a wall (thin along one of them) would show stripes: the box is re-expressed with its
+// thinnest axis as local z, the same solid, so that its broad faces take the pattern in both directions.
+void SceneRenderer::apply_material(mjvGeom& g, int mat_id, double repeat_x, double repeat_y) const {
+  const mjModel* mm = model_.m;
   g.texid = mm->mat_texid[mat_id];
   g.texuniform = 1;
-  g.texrepeat[0] = static_cast<float>(mm->mat_texrepeat[2 * mat_id] * repeat_scale);
-  g.texrepeat[1] = static_cast<float>(mm->mat_texrepeat[2 * mat_id + 1] * repeat_scale);
+  g.texrepeat[0] = static_cast<float>(repeat_x);
+  g.texrepeat[1] = static_cast<float>(repeat_y);
   if (g.type != mjGEOM_BOX) return;
   int thin = 0;
   for (int k = 1; k < 3; ++k)
@@ -231,6 +263,24 @@ void SceneRenderer::pattern(mjvGeom& g, SurfaceTexture t, double repeat_scale) c
   }
   std::memcpy(g.size, size, sizeof(size));
   std::memcpy(g.mat, mat, sizeof(mat));
+}
+
+// Copies each of the look's photos that the GL side does not hold yet into its slot's texture pixels
+// and uploads that texture (mjr_uploadTexture reads the model's pixels, here the renderer's copy).
+void SceneRenderer::upload_photos(const SurfacePhotos& photos) {
+  const std::array<const std::shared_ptr<const Image>*, 4> wanted{&photos.backdrop, &photos.table, &photos.floor,
+                                                                   &photos.object};
+  const mjModel* m = model_.m;
+  for (std::size_t k = 0; k < wanted.size(); ++k) {
+    const std::shared_ptr<const Image>& p = *wanted[k];
+    if (!p || p == uploaded_[k] || model_.photo_material[k] < 0) continue;
+    const int tex = m->mat_texid[model_.photo_material[k]];
+    std::memcpy(tex_rgb_.data() + m->tex_adr[tex], p->data.data(), p->data.size());
+    mjModel with_photo = *m;  // a shallow copy whose pixels are the renderer's
+    with_photo.tex_rgb = tex_rgb_.data();
+    mjr_uploadTexture(&with_photo, &resources_.con, tex);
+    uploaded_[k] = p;
+  }
 }
 
 // Appends the look's clutter to the scene as decoration geoms (no model element behind them).

@@ -4,6 +4,8 @@
 
 #include <mujoco/mujoco.h>
 
+#include <array>
+#include <memory>
 #include <vector>
 
 #include "anv1/core/image.hpp"
@@ -49,6 +51,9 @@ class SceneRenderer {
 
   void style(const mjData* d, const ObjectSpec& object, const SceneLook& look);
   void pattern(mjvGeom& g, SurfaceTexture t, double repeat_scale) const;
+  void photo(mjvGeom& g, std::size_t slot, double repeat_scale) const;
+  void apply_material(mjvGeom& g, int mat_id, double repeat_x, double repeat_y) const;
+  void upload_photos(const SurfacePhotos& photos);  // in the GL context, under gl_mutex
   void add_clutter(const std::vector<ClutterSpec>& clutter);
 
   const HeadModel::Impl& model_;
@@ -60,6 +65,9 @@ class SceneRenderer {
   mjvOption vopt_;
   std::vector<unsigned char> rgb_;  // bottom-up, as read back
   std::vector<mjtByte> tex_rgb_;    // the model's texture pixels with the generated room patterns
+  // The photo in each photo_ slot's texture on the GL side; held, so that its address cannot be reused
+  // by another photo while it stands for the uploaded pixels.
+  std::array<std::shared_ptr<const Image>, 4> uploaded_;
 };
 
 }  // namespace anv1::head_detail
