@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -222,13 +223,58 @@ TEST(PhotoDataset, MixedRoomsKeepTheirImagesAndPhotoRoomsRepeatAtAnyThreadCount)
   for (std::size_t i = 0; i < a.samples.size(); ++i) {
     const auto& s = a.samples[i];
     EXPECT_EQ(read(out.path / "with" / s.file), read(out.path / "with2" / s.file)) << s.file;
-    if (!s.photo) EXPECT_EQ(read(out.path / "with" / s.file), read(out.path / "without" / s.file)) << s.file;
-    else EXPECT_FALSE(b.samples[i].textured) << s.file;  // the photo share comes out of the plain rooms
+    if (!s.photo) {
+      EXPECT_EQ(read(out.path / "with" / s.file), read(out.path / "without" / s.file)) << s.file;
+    } else {
+      EXPECT_FALSE(b.samples[i].textured) << s.file;  // the photo share comes out of the plain rooms
+    }
   }
   const std::string labels = read(out.path / "with" / "labels.csv");
   EXPECT_NE(labels.find(",photo\n"), std::string::npos);
   const std::string info = read(out.path / "with" / "dataset.json");
   EXPECT_NE(info.find("\"photos_in_library\": 3"), std::string::npos) << info;
+}
+
+// Depth along the camera's axis at the world's current pose.
+double axis_depth(const anv1::HeadWorld& w, const std::array<double, 3>& p) {
+  const auto cam = w.camera_position(), ahead = w.unproject(0.5, 0.5, 1.0);
+  double d = 0;
+  for (std::size_t k = 0; k < 3; ++k) d += (p[k] - cam[k]) * (ahead[k] - cam[k]);
+  return d;
+}
+
+TEST(PhotoDataset, DistractorsAreDesaturatedAndStandBehindTheObject) {
+  Photos p;
+  const auto lib = PhotoLibrary::load(p.dir.path);
+  anv1::DatasetConfig photo = photo_config("unused", p.dir.path);
+  photo.scene = anv1::DatasetScene::Photo;
+  anv1::DatasetConfig textured = photo;
+  textured.scene = anv1::DatasetScene::Textured;
+  textured.images.clear();
+  textured.photo_fraction = 0.0;
+  anv1::HeadWorldConfig wc;
+  wc.width = wc.height = photo.size;
+  anv1::HeadWorld w(wc);
+  Image im;
+  int distractors = 0;
+  for (long i = 0; i < 40; ++i) {
+    const auto t = anv1::make_dataset_sample(w, textured, i, im);
+    const auto s = anv1::make_dataset_sample(w, photo, i, im, lib.get());
+    // The textured room's clutter first, then at most three distractors.
+    ASSERT_GE(s.look.clutter.size(), t.look.clutter.size()) << i;
+    ASSERT_LE(s.look.clutter.size(), t.look.clutter.size() + 3) << i;
+    w.set_pose(s.yaw, s.pitch);
+    for (std::size_t k = t.look.clutter.size(); k < s.look.clutter.size(); ++k, ++distractors) {
+      const auto& c = s.look.clutter[k];
+      const double mx = std::max({c.rgb[0], c.rgb[1], c.rgb[2]}), mn = std::min({c.rgb[0], c.rgb[1], c.rgb[2]});
+      EXPECT_LE((mx - mn) / mx, 0.35 + 1e-9) << i;
+      EXPECT_LE(axis_depth(w, c.position), 1.4 + 1e-9) << i;
+      if (s.has_object && s.cell != anv1::Cell::None) {
+        EXPECT_GE(axis_depth(w, c.position), axis_depth(w, s.object.position) + 0.12 - 1e-9) << i;
+      }
+    }
+  }
+  EXPECT_GT(distractors, 20);
 }
 
 TEST(PhotoDataset, SettingsThatCannotBeMetAreNamed) {

@@ -15,7 +15,7 @@ A frame, 4:3 like the NAO's cameras:
   with a vignette); or `textured`, a random crop of a backdrop photograph, 4:3, mirrored at random.
   Backdrops are desaturated to HSV saturation <= 0.35 (the clutter rule: the object is the one
   saturated thing in view, so a photograph's own flower or ladybird is not a second object).
-- distractors: 0-2 other photographed things, desaturated to <= 0.35 and darkened or lightened at
+- distractors: 0-2 (--distractors) other photographed things, desaturated to <= 0.35 and darkened or lightened at
   random, placed anywhere (they never change the label);
 - the object (classes 0-8): a photographed thing whose opaque pixels' median saturation is >= 0.45,
   scaled so that its box's longer side is 0.09-0.3 of the frame's (as in the renders), mirrored at
@@ -158,11 +158,14 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=9301)
     ap.add_argument("--images", type=pathlib.Path,
                     default=pathlib.Path(__file__).resolve().parents[2] / ".cache" / "locnet-images")
+    ap.add_argument("--distractors", type=int, default=2, help="most distractors per frame (0-8)")
     ap.add_argument("--width", type=int, default=320)
     ap.add_argument("--height", type=int, default=240)
     a = ap.parse_args(argv)
-    if not 1 <= a.count <= 100000 or not 32 <= a.width <= 2048 or not 24 <= a.height <= 2048:
-        ap.error("--count must be in [1, 100000], --width in [32, 2048], --height in [24, 2048]")
+    if not 1 <= a.count <= 100000 or not 32 <= a.width <= 2048 or not 24 <= a.height <= 2048 \
+            or not 0 <= a.distractors <= 8:
+        ap.error("--count must be in [1, 100000], --width in [32, 2048], --height in [24, 2048], "
+                 "--distractors in [0, 8]")
     if (a.out / "labels.csv").exists():
         ap.error(f"--out: {a.out} already holds labels.csv")
     objects, others = load_objects(a.images / "test" / "objects")
@@ -182,7 +185,7 @@ def main(argv=None):
             perm = rng.permutation(10)
         cls = int(perm[i % 10])
         frame = plain_wall(rng, w, h) if a.backdrop == "plain" else textured_wall(rng, backdrops, w, h)
-        for _ in range(int(rng.integers(0, 3))):
+        for _ in range(int(rng.integers(0, a.distractors + 1))):
             _, t, _ = others[rng.integers(len(others))] if others and rng.random() < 0.5 else \
                 objects[rng.integers(len(objects))]
             t = t.copy()

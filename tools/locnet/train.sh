@@ -6,7 +6,7 @@
 # and 2000 fresh textured test images of the held-out split (seed 9002) with `anv1 dataset`, trains 24 epochs
 # on 1 thread, writes models/locnet.onnx + models/locnet.json, re-records the C++ test's onnxruntime
 # reference (tests/data/locnet) and the card's robustness table (tools/locnet/stress_eval.py), then composes
-# the real-photograph test sets (make_photo_set.py, seeds 9301 plain walls and 9302 textured backdrops,
+# the real-photograph test sets (make_photo_set.py, seeds 9311 plain walls and 9312 textured backdrops,
 # from packages training never draws) and records their scores in the card. About 45 minutes on this
 # 2-core machine.
 # Usage: tools/locnet/train.sh [BUILD_DIR] [extra train.py args]
@@ -38,7 +38,7 @@ if "$py" -c "import onnxruntime" 2>/dev/null; then
 fi
 # The real-photograph test sets, scored through the C++ path (anv1 locnet eval) and recorded in the card.
 photos=$(mktemp -d)
-for set in "plain 9301" "textured 9302"; do
+for set in "plain 9311" "textured 9312"; do
   read -r backdrop seed <<<"$set"
   /usr/bin/python3 tools/locnet/make_photo_set.py --images "$images" --out "$photos/$backdrop" --backdrop "$backdrop" \
     --seed "$seed" --count 2000 >/dev/null

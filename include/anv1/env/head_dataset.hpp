@@ -28,13 +28,15 @@
 /// Photo scenes (anv1/env/photo_library.hpp): a textured room whose walls, table and floor hold crops
 /// of real photographs instead of patterns (each with its own probability), and whose object's surface
 /// is, in 6 of 10 images, a photograph's brightness tinted by its colour; light, clutter and camera
-/// faults as in textured rooms. The photographs come from a folder (DatasetConfig::images), so a test
+/// faults as in textured rooms, and 0-3 distractors: desaturated things of the object's size anywhere
+/// in view, behind the object (at least 0.12 m deeper along the camera axis) when there is one. The photographs come from a folder (DatasetConfig::images), so a test
 /// set drawn from another folder holds photographs that training never saw.
 ///
 /// Clutter rule (what makes the object "the object"): the object is the one saturated thing (HSV
 /// saturation >= 0.55, random_object) in front of the camera within depth_max (<= 1.4 m, 1.1 by
 /// default) of it; clutter is desaturated (HSV saturation <= 0.35) and stands on the floor 1.38-1.5 m
-/// from the head's axis (behind any object at the default depths) or hangs flat on a wall (posters).
+/// from the head's axis (behind any object at the default depths), hangs flat on a wall (posters) or,
+/// in photo scenes, stands behind the object as a distractor.
 /// Clutter never changes the label: class 9 images may hold clutter and no object.
 ///
 /// Texture split: training draws room patterns from {checker, gradient, noise, grid, wood, bricks,

@@ -158,6 +158,33 @@ void draw_photos(std::uint64_t seed, const PhotoLibrary& lib, SceneLook& look) {
   if (rng.bernoulli(0.6)) look.photos.object = photo_texture(lib, rng, PhotoUse::Object);
 }
 
+// Distractors of photo scenes: up to three desaturated things of the object's size (random_object's
+// sizes, the split's clutter shapes) anywhere in view, always behind the object when there is one (at
+// least 0.12 m deeper along the camera axis, so none can hide it), and anywhere within the dataset's
+// depths in an empty view. Real rooms hold such things beside the object; the textured rooms' clutter
+// (far on the floor, flat on a wall) does not teach that a thing of the object's size is not the object
+// unless it is saturated.
+void add_distractors(std::uint64_t seed, HeadWorld& world, TextureSplit split, double object_depth, SceneLook& look) {
+  Rng rng(seed);
+  constexpr double kDeepest = 1.4, kBehind = 0.12;
+  const double nearest = object_depth > 0 ? object_depth + kBehind : 0.35;
+  if (nearest >= kDeepest) return;
+  const int room = kMaxClutter - static_cast<int>(look.clutter.size());
+  const int n = std::min(room, static_cast<int>(rng.below(4)));
+  const auto& shapes = split == TextureSplit::Train ? kTrainClutter : kTestClutter;
+  for (int k = 0; k < n; ++k) {
+    ClutterSpec c;
+    c.shape = shapes[static_cast<std::size_t>(rng.below(shapes.size()))];
+    const double a = rng.uniform(0.025, 0.065);
+    c.half_size = {a, rng.uniform(0.6, 1.4) * a, rng.uniform(0.6, 1.6) * a};
+    if (c.shape == ClutterShape::Capsule) c.half_size[2] = std::max(0.005, c.half_size[2] - a);
+    c.rgb = desaturated(rng, 0.2, 0.95);
+    c.position = world.unproject(rng.uniform(0.05, 0.95), rng.uniform(0.05, 0.95), rng.uniform(nearest, kDeepest));
+    c.yaw = rng.uniform(-kPi, kPi);
+    look.clutter.push_back(c);
+  }
+}
+
 // A NAO camera's faults, each present with its own probability.
 CameraFaults draw_faults(std::uint64_t seed, int size) {
   Rng rng(derive_seed(seed, {0xfa17}));
@@ -356,6 +383,7 @@ DatasetSample make_dataset_sample(HeadWorld& world, const DatasetConfig& c, long
   s.look = app.look;
   Rng rng(derive_seed(c.seed, {0x905e, idx}));
   s.has_object = !(s.cell == Cell::None && rng.bernoulli(c.absent_fraction));
+  double object_depth = 0.0;
 
   for (int attempt = 0;; ++attempt) {
     if (attempt >= c.max_redraws)
@@ -406,7 +434,14 @@ DatasetSample make_dataset_sample(HeadWorld& world, const DatasetConfig& c, long
       s.u = p.centre.u;
       s.v = p.centre.v;
     }
+    object_depth = depth;
     break;
+  }
+  if (s.photo) {
+    add_distractors(derive_seed(c.seed, {0xd157, idx}), world, c.split,
+                    s.has_object && s.cell != Cell::None ? object_depth : -1.0, app.look);
+    world.set_look(app.look);
+    s.look = app.look;
   }
   world.render_into(image);
   if (s.textured) apply_camera_faults(s.faults, image);
