@@ -58,7 +58,7 @@
     <material name="room_clouds" texture="room_clouds" texrepeat="0.6 0.6" texuniform="true"/>
     <material name="room_patches" texture="room_patches" texrepeat="0.6 0.6" texuniform="true"/>
     <!-- photo scenes: 256 x 256 placeholders, filled per look with a crop of a real photograph; texrepeat
-         is per metre (the object's is replaced by one repeat across the object) -->
+         is per metre, the object's per its largest side -->
     <texture name="photo_backdrop" type="2d" builtin="flat" width="256" height="256" rgb1="1 1 1" rgb2="1 1 1"/>
     <texture name="photo_table" type="2d" builtin="flat" width="256" height="256" rgb1="1 1 1" rgb2="1 1 1"/>
     <texture name="photo_floor" type="2d" builtin="flat" width="256" height="256" rgb1="1 1 1" rgb2="1 1 1"/>

@@ -107,17 +107,19 @@ void run_dataset(const DatasetOptions& o) {
       throw UsageError("--mjcf: " + std::string(e.what()));
     }
   }
-  // The photographs next: one that does not decode is bad input, named before anything is written.
+  // The photographs next, loaded once for the run: one that does not decode is bad input, named
+  // before anything is written.
+  std::shared_ptr<const PhotoLibrary> photos;
   if (c.draws_photos()) {
     try {
-      (void)PhotoLibrary::load(c.images);
+      photos = PhotoLibrary::load(c.images);
     } catch (const std::invalid_argument& e) {
       throw UsageError(std::string("--") + e.what());
     }
   }
   const auto lock = lock_new_folder(c.out, "--out");
   Progress bar("dataset", c.count);
-  const DatasetSummary s = render_dataset(c, [&](long done) { bar.update(done); });
+  const DatasetSummary s = render_dataset(c, [&](long done) { bar.update(done); }, photos);
   bar.finish();
   nlohmann::json j;
   j["out"] = c.out;

@@ -146,10 +146,6 @@ def camera(rng, frame):
     return np.asarray(Image.open(io.BytesIO(buf.getvalue())).convert("RGB"))
 
 
-def near_border(x):
-    return any(abs(x - b) < MARGIN for b in (0, 1 / 3, 2 / 3, 1))
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--out", required=True, type=pathlib.Path)
@@ -203,11 +199,9 @@ def main(argv=None):
             k = extent / max(t.shape[1] / w, t.shape[0] / h)
             tw, th = max(2, int(round(t.shape[1] * k))), max(2, int(round(t.shape[0] * k)))
             col, row = cls % 3, cls // 3
-            while True:
-                u = col / 3 + MARGIN + rng.random() * (1 / 3 - 2 * MARGIN)
-                v = row / 3 + MARGIN + rng.random() * (1 / 3 - 2 * MARGIN)
-                if not (near_border(u) or near_border(v)):
-                    break
+            # Inside the cell, at least MARGIN from each of its borders (the border rule of the renders).
+            u = col / 3 + MARGIN + rng.random() * (1 / 3 - 2 * MARGIN)
+            v = row / 3 + MARGIN + rng.random() * (1 / 3 - 2 * MARGIN)
             paste(frame, resize(t, tw, th), u * w, v * h, shadow=rng.uniform(0.2, 0.5))
         img = camera(rng, frame)
         fname = f"{i:06d}.png"

@@ -29,8 +29,9 @@
 /// of real photographs instead of patterns (each with its own probability), and whose object's surface
 /// is, in 6 of 10 images, a photograph's brightness tinted by its colour; light, clutter and camera
 /// faults as in textured rooms, and 0-3 distractors: desaturated things of the object's size anywhere
-/// in view, behind the object (at least 0.12 m deeper along the camera axis) when there is one. The photographs come from a folder (DatasetConfig::images), so a test
-/// set drawn from another folder holds photographs that training never saw.
+/// in view, behind the object (at least 0.12 m deeper along the camera axis) when there is one. The
+/// photographs come from a folder (DatasetConfig::images), so a test set drawn from another folder
+/// holds photographs that training never saw.
 ///
 /// Clutter rule (what makes the object "the object"): the object is the one saturated thing (HSV
 /// saturation >= 0.55, random_object) in front of the camera within depth_max (<= 1.4 m, 1.1 by
@@ -118,7 +119,9 @@ struct DatasetConfig {
   /// field outside its range.
   void validate() const;
   /// True when the settings draw photo scenes.
-  bool draws_photos() const { return scene == DatasetScene::Photo || (scene == DatasetScene::Mixed && photo_fraction > 0); }
+  bool draws_photos() const {
+    return scene == DatasetScene::Photo || (scene == DatasetScene::Mixed && photo_fraction > 0);
+  }
 };
 
 /// One labelled image.
@@ -157,11 +160,14 @@ DatasetSample make_dataset_sample(HeadWorld& world, const DatasetConfig& c, long
                                   const PhotoLibrary* photos = nullptr);
 
 /// Renders the dataset: c.out/NNNNNN.png, c.out/labels.csv (file,class_id,class_name,u,v,pair,
-/// object,texture,yaw,pitch,scene; scene plain, textured or photo), c.out/contact_sheet.png (the first sheet_tiles images with their labels,
-/// "*" marking pair members; when sheet_tiles > 0) and c.out/dataset.json.
-/// `progress(done)` (optional) is called from worker threads, serialised. Validates everything (the
-/// photo library loaded included) before writing anything.
-DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(long)>& progress = {});
+/// object,texture,yaw,pitch,scene; scene plain, textured or photo), c.out/contact_sheet.png (the first
+/// sheet_tiles images with their labels, "*" marking pair members; when sheet_tiles > 0) and
+/// c.out/dataset.json.
+/// `progress(done)` (optional) is called from worker threads, serialised. `photos`: the library of
+/// c.images when the caller has loaded it already (it is loaded here otherwise). Validates everything
+/// (the photo library loaded included) before writing anything.
+DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(long)>& progress = {},
+                              std::shared_ptr<const PhotoLibrary> photos = nullptr);
 
 /// A grid of `images` (RGB) with their labels written under each, scale x enlarged.
 Image contact_sheet(const std::vector<Image>& images, const std::vector<std::string>& labels, int columns,

@@ -93,7 +93,6 @@ inline constexpr int kPhotoTextureSide = 256;
 /// photo again only when the pointer changes.
 struct SurfacePhotos {
   std::shared_ptr<const Image> backdrop, table, floor, object;
-  bool any() const { return backdrop || table || floor || object; }
 };
 
 /// Scene appearance that the dataset randomises: backdrop, table, floor, light and clutter. The

@@ -42,11 +42,9 @@ class PhotoLibrary {
   /// The image's path relative to the folder, '/'-separated.
   const std::string& name(std::size_t i) const { return names_.at(i); }
   const Image& photo(std::size_t i) const { return photos_.at(i); }
-  const std::string& folder() const { return folder_; }
 
  private:
   PhotoLibrary() = default;
-  std::string folder_;
   std::vector<std::string> names_;
   std::vector<Image> photos_;
 };

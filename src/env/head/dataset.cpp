@@ -90,6 +90,11 @@ std::array<double, 3> desaturated(Rng& rng, double vlo, double vhi) {
   return c;
 }
 
+ClutterShape draw_clutter_shape(Rng& rng, TextureSplit split) {
+  const auto& shapes = split == TextureSplit::Train ? kTrainClutter : kTestClutter;
+  return shapes[static_cast<std::size_t>(rng.below(shapes.size()))];
+}
+
 // Clutter: free-standing things on the floor behind any object, or flat posters on a wall.
 ClutterSpec draw_clutter(Rng& rng, TextureSplit split) {
   ClutterSpec c;
@@ -103,8 +108,7 @@ ClutterSpec draw_clutter(Rng& rng, TextureSplit split) {
     c.yaw = wall;
     return c;
   }
-  const auto& shapes = split == TextureSplit::Train ? kTrainClutter : kTestClutter;
-  c.shape = shapes[static_cast<std::size_t>(rng.below(shapes.size()))];
+  c.shape = draw_clutter_shape(rng, split);
   const double a = rng.uniform(0.03, 0.08), h = rng.uniform(0.03, 0.35);
   c.half_size = {a, rng.uniform(0.5, 1.0) * a, h};
   if (c.shape == ClutterShape::Capsule) c.half_size[2] = std::max(0.005, h - a);  // half length between the caps
@@ -160,8 +164,8 @@ void draw_photos(std::uint64_t seed, const PhotoLibrary& lib, SceneLook& look) {
 
 // Distractors of photo scenes: up to three desaturated things of the object's size (random_object's
 // sizes, the split's clutter shapes) anywhere in view, always behind the object when there is one (at
-// least 0.12 m deeper along the camera axis, so none can hide it), and anywhere within the dataset's
-// depths in an empty view. Real rooms hold such things beside the object; the textured rooms' clutter
+// least 0.12 m deeper along the camera axis, so none can hide it) and no deeper than 1.4 m, and from
+// 0.35 to 1.4 m in an empty view. Real rooms hold such things beside the object; the textured rooms' clutter
 // (far on the floor, flat on a wall) does not teach that a thing of the object's size is not the object
 // unless it is saturated.
 void add_distractors(std::uint64_t seed, HeadWorld& world, TextureSplit split, double object_depth, SceneLook& look) {
@@ -171,10 +175,9 @@ void add_distractors(std::uint64_t seed, HeadWorld& world, TextureSplit split, d
   if (nearest >= kDeepest) return;
   const int room = kMaxClutter - static_cast<int>(look.clutter.size());
   const int n = std::min(room, static_cast<int>(rng.below(4)));
-  const auto& shapes = split == TextureSplit::Train ? kTrainClutter : kTestClutter;
   for (int k = 0; k < n; ++k) {
     ClutterSpec c;
-    c.shape = shapes[static_cast<std::size_t>(rng.below(shapes.size()))];
+    c.shape = draw_clutter_shape(rng, split);
     const double a = rng.uniform(0.025, 0.065);
     c.half_size = {a, rng.uniform(0.6, 1.4) * a, rng.uniform(0.6, 1.6) * a};
     if (c.shape == ClutterShape::Capsule) c.half_size[2] = std::max(0.005, c.half_size[2] - a);
@@ -448,7 +451,8 @@ DatasetSample make_dataset_sample(HeadWorld& world, const DatasetConfig& c, long
   return s;
 }
 
-DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(long)>& progress) {
+DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(long)>& progress,
+                              std::shared_ptr<const PhotoLibrary> photos) {
   namespace fs = std::filesystem;
   c.validate();
   const fs::path out(c.out);
@@ -458,7 +462,8 @@ DatasetSummary render_dataset(const DatasetConfig& c, const std::function<void(l
     throw std::invalid_argument("out: '" + c.out + "' exists and is not a folder");
   // Load the scene (fails early on bad MJCF) and the photographs before creating anything on disk.
   const auto model = HeadModel::load(c.mjcf_xml, c.mjcf_path);
-  const std::shared_ptr<const PhotoLibrary> photos = c.draws_photos() ? PhotoLibrary::load(c.images) : nullptr;
+  if (!c.draws_photos()) photos = nullptr;
+  else if (!photos) photos = PhotoLibrary::load(c.images);
   HeadWorldConfig wc;
   wc.width = wc.height = c.size;
   std::error_code ec;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "anv1/env/head_scene.hpp"
@@ -22,7 +23,10 @@ bool photo_file(const std::filesystem::path& p) {
   return ext == ".png" || ext == ".jpg" || ext == ".jpeg";
 }
 
-cv::Mat view(Image& image) { return cv::Mat(image.height, image.width, CV_8UC3, image.data.data()); }
+// The image's pixels as an OpenCV matrix, sharing them (as imageio's own view does; neither is public).
+cv::Mat view(const Image& image) {
+  return cv::Mat(image.height, image.width, CV_8UC(image.channels), const_cast<std::uint8_t*>(image.data.data()));
+}
 
 }  // namespace
 
@@ -46,7 +50,6 @@ std::shared_ptr<const PhotoLibrary> PhotoLibrary::load(const std::filesystem::pa
   if (files.empty()) throw std::invalid_argument(where + " holds no .png, .jpg or .jpeg file");
   std::sort(files.begin(), files.end());
   std::shared_ptr<PhotoLibrary> lib(new PhotoLibrary());
-  lib->folder_ = folder.string();
   for (const fs::path& f : files) {
     Image rgb;
     try {
@@ -77,15 +80,10 @@ std::shared_ptr<const Image> photo_texture(const PhotoLibrary& lib, Rng& rng, Ph
   const int y0 = static_cast<int>(rng.below(static_cast<std::uint64_t>(src.height - side + 1)));
   const bool mirror = rng.bernoulli(0.5);
   Image crop(side, side, 3);
-  for (int y = 0; y < side; ++y)
-    for (int x = 0; x < side; ++x) {
-      const int sx = x0 + (mirror ? side - 1 - x : x);
-      const std::uint8_t* s = &src.data[3 * (static_cast<std::size_t>(y0 + y) * src.width + sx)];
-      std::uint8_t* d = &crop.data[3 * (static_cast<std::size_t>(y) * side + x)];
-      d[0] = s[0];
-      d[1] = s[1];
-      d[2] = s[2];
-    }
+  const cv::Mat window = view(src)(cv::Rect(x0, y0, side, side));
+  cv::Mat into = view(crop);
+  if (mirror) cv::flip(window, into, 1);
+  else window.copyTo(into);
   auto out = std::make_shared<Image>(resize_area(crop, kPhotoTextureSide, kPhotoTextureSide));
   cv::Mat m = view(*out);
   if (use == PhotoUse::Surface) {

@@ -160,7 +160,7 @@ void SceneRenderer::style(const mjData* d, const ObjectSpec& object, const Scene
       g.rgba[3] = 1.0f;
       const int mat_id = model_.texture_material[static_cast<std::size_t>(object.texture)];
       if (look.photos.object) {
-        // One repeat of the photo across the object's largest side.
+        // photo_object's repeat (1 in the built-in MJCF) across the object's largest side.
         const double side = 2.0 * std::max({h[0], h[1], h[2]});
         photo(g, 3, 1.0 / side);
       } else if (mat_id >= 0) {
@@ -223,17 +223,16 @@ void SceneRenderer::pattern(mjvGeom& g, SurfaceTexture t, double repeat_scale) c
                  mm->mat_texrepeat[2 * mat_id + 1] * repeat_scale);
 }
 
-// Puts the photo of slot `slot` (kPhotoSlotNames order) on `g`; the slot's pixels are the look's
-// photo (upload_photos). The object's call passes its repeat per metre itself.
+// Puts the photo of slot `slot` (kPhotoSlotNames order) on `g`, at its material's repeat times
+// `repeat_scale`; the slot's pixels are the look's photo (upload_photos).
 void SceneRenderer::photo(mjvGeom& g, std::size_t slot, double repeat_scale) const {
   const int mat_id = model_.photo_material[slot];
   if (mat_id < 0)
     throw MujocoError(std::string("the MJCF has no material '") + HeadModel::Impl::kPhotoSlotNames[slot] +
                       "' for the look's photo");
   const mjModel* mm = model_.m;
-  const bool object = slot == 3;
-  apply_material(g, mat_id, object ? repeat_scale : mm->mat_texrepeat[2 * mat_id] * repeat_scale,
-                 object ? repeat_scale : mm->mat_texrepeat[2 * mat_id + 1] * repeat_scale);
+  apply_material(g, mat_id, mm->mat_texrepeat[2 * mat_id] * repeat_scale,
+                 mm->mat_texrepeat[2 * mat_id + 1] * repeat_scale);
 }
 
 // Points `g` at material `mat_id`'s 2-D texture. MuJoCo maps a 2-D texture on a box through the box's
