@@ -24,7 +24,29 @@ include(${PROJECT_SOURCE_DIR}/cmake/anv1_package_components.cmake)
 # the same arguments (ANV1_FIND_<Package>, cmake/anv1_package_components.cmake).
 find_package(${ANV1_FIND_Threads} REQUIRED)                               # core
 find_package(${ANV1_FIND_Eigen3} REQUIRED)                                # evolve
+# OpenCV: auto takes the one tools/setup-opencv.sh built (.cache/opencv/install, stamped when complete;
+# its DNN runs LocNet ~1.7x faster than Debian 12's 4.6) when it is there, else find_package's own search;
+# system always searches (set OpenCV_DIR for another one; -UOpenCV_DIR after switching from auto).
+set(ANV1_OPENCV auto CACHE STRING "auto: tools/setup-opencv.sh's OpenCV if built, else the system's; system: the system's")
+set_property(CACHE ANV1_OPENCV PROPERTY STRINGS auto system)
+set(ANV1_OPENCV_CACHE "${PROJECT_SOURCE_DIR}/.cache/opencv/install" CACHE PATH "where tools/setup-opencv.sh installs OpenCV")
+if(ANV1_OPENCV STREQUAL "auto" AND EXISTS "${ANV1_OPENCV_CACHE}/.anv1-recipe")
+  set(OpenCV_DIR "${ANV1_OPENCV_CACHE}/lib/cmake/opencv4" CACHE PATH "OpenCV's package folder" FORCE)
+endif()
 find_package(${ANV1_FIND_OpenCV} REQUIRED COMPONENTS core imgproc imgcodecs videoio dnn)  # imageio, plot, flappy, head, locnet
+message(STATUS "anv1: OpenCV ${OpenCV_VERSION} from ${OpenCV_DIR}")
+# The installed package asks for this very OpenCV: the static libraries are compiled against its headers.
+set(ANV1_FIND_OpenCV OpenCV ${OpenCV_VERSION} EXACT HINTS "\"${OpenCV_DIR}\"")
+# Installed binaries and extension modules find an OpenCV outside the system's folders through their run path.
+get_target_property(_anv1_cv_configs opencv_core IMPORTED_CONFIGURATIONS)
+if(_anv1_cv_configs)
+  list(GET _anv1_cv_configs 0 _anv1_cv_config)
+  get_target_property(_anv1_cv_lib opencv_core IMPORTED_LOCATION_${_anv1_cv_config})
+  get_filename_component(_anv1_cv_libdir "${_anv1_cv_lib}" DIRECTORY)
+  if(_anv1_cv_lib AND NOT _anv1_cv_libdir IN_LIST CMAKE_CXX_IMPLICIT_LINK_DIRECTORIES)
+    list(APPEND CMAKE_INSTALL_RPATH "${_anv1_cv_libdir}")
+  endif()
+endif()
 find_package(${ANV1_FIND_box2d} REQUIRED)                                 # flappy
 find_package(${ANV1_FIND_mujoco} REQUIRED)                                # head
 find_package(PkgConfig REQUIRED)

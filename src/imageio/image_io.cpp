@@ -86,8 +86,9 @@ std::string quiet_stderr(F&& decode) {
 }
 
 // A JPEG whose main scan has no end: entropy-coded data never holds an unstuffed marker, so the last
-// start-of-scan (FF DA) must be followed by an end-of-image (FF D9). libjpeg decodes a truncated file
-// anyway, grey below the cut, and OpenCV passes on no warning.
+// start-of-scan (FF DA) must be followed by an end-of-image (FF D9). Checked on the bytes, before any
+// decoding, because OpenCV's versions differ: 4.6 decodes a truncated file anyway (grey below the cut,
+// no warning), 4.12 refuses it with no reason given.
 bool jpeg_cut_short(const std::string& b) {
   if (b.size() < 3 || static_cast<unsigned char>(b[0]) != 0xFF || static_cast<unsigned char>(b[1]) != 0xD8) return false;
   const std::size_t scan = b.rfind("\xFF\xDA"), end = b.rfind("\xFF\xD9");
@@ -107,6 +108,7 @@ Image decode_image(const std::string& bytes, const std::string& what) {
   if (bytes.empty()) throw ImageError(what + " is empty");
   const auto declared = image_header_size(bytes);
   if (declared) check_pixels(declared->first, declared->second, what);
+  if (jpeg_cut_short(bytes)) throw ImageError(what + " is cut short (a JPEG without its end-of-image marker)");
   cv::Mat m;
   std::string said;
   try {
@@ -119,7 +121,6 @@ Image decode_image(const std::string& bytes, const std::string& what) {
   }
   if (m.empty())
     throw ImageError(what + " cannot be decoded (not an image, or damaged)" + (said.empty() ? "" : ": " + said));
-  if (jpeg_cut_short(bytes)) throw ImageError(what + " is cut short (a JPEG without its end-of-image marker)");
   if (!declared) check_pixels(static_cast<std::uint64_t>(m.cols), static_cast<std::uint64_t>(m.rows), what);
   if (m.depth() == CV_16U) {
     cv::Mat m8;

@@ -51,6 +51,22 @@ set_tests_properties(package_components_unknown PROPERTIES
 set_tests_properties(package_components_order PROPERTIES
   PASS_REGULAR_EXPRESSION "component 'image' links 'base', which is registered after it")
 
+# Which OpenCV the build takes (tools/setup-opencv.sh's when stamped, else the system's) and that the
+# package config asks for the same one, on a stand-in OpenCV (configure only).
+foreach(case stamped unstamped system)
+  add_test(NAME opencv_choice_${case}
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/opencv_choice
+            -DCBUILD=${PROJECT_BINARY_DIR}/test-opencv-choice-${case}
+            -DANV1_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DCASE=${case} -DGENERATOR=${CMAKE_GENERATOR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/configure_only.cmake)
+  set_tests_properties(opencv_choice_${case} PROPERTIES LABELS install TIMEOUT 300)
+endforeach()
+
+# tools/setup-opencv.sh offline: the fallback named on one line, exit 0, an older build unstamped.
+add_test(NAME setup_opencv_offline
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/setup_opencv_offline.sh ${PROJECT_SOURCE_DIR}/tools/setup-opencv.sh)
+set_tests_properties(setup_opencv_offline PROPERTIES LABELS install TIMEOUT 120)
+
 # anv1 as another project's subproject: configured (never built) from this source tree.
 add_test(NAME subproject_has_no_tests
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/subproject -DCBUILD=${PROJECT_BINARY_DIR}/test-subproject

@@ -7,3 +7,8 @@ endif()
 if(NOT EXISTS ${PREFIX}/bin/anv1)
   message(FATAL_ERROR "the anv1 binary was not installed")
 endif()
+# The installed CLI runs from its own run path (an OpenCV outside the system's folders included).
+execute_process(COMMAND ${PREFIX}/bin/anv1 --version RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc)
+  message(FATAL_ERROR "the installed anv1 does not run: ${rc} ${err}")
+endif()

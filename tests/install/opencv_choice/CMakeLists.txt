@@ -1,0 +1,58 @@
+# Which OpenCV anv1 builds against, configured only (never built), on a stand-in OpenCV 4.99.0 (a package
+# config whose modules are empty interface targets) in ANV1_OPENCV_CACHE:
+#   stamped    ANV1_OPENCV=auto and the folder stamped as tools/setup-opencv.sh leaves it when complete:
+#              anv1 takes it, and its package config asks for that very OpenCV (version and folder)
+#   unstamped  the folder without the stamp (a build cut short): find_package's own search
+#   system     ANV1_OPENCV=system: find_package's own search, stamp or not
+cmake_minimum_required(VERSION 3.22)
+project(anv1_opencv_choice LANGUAGES CXX)
+if(NOT ANV1_SOURCE_DIR OR NOT CASE)
+  message(FATAL_ERROR "give -DANV1_SOURCE_DIR=<anv1's source tree> -DCASE=stamped|unstamped|system")
+endif()
+
+set(fake ${CMAKE_BINARY_DIR}/fake-opencv)
+set(fake_dir ${fake}/lib/cmake/opencv4)
+file(WRITE ${fake_dir}/OpenCVConfig.cmake [=[
+set(OpenCV_VERSION 4.99.0)
+set(OpenCV_FOUND TRUE)
+foreach(m core imgproc imgcodecs videoio dnn)
+  if(NOT TARGET opencv_${m})
+    add_library(opencv_${m} INTERFACE IMPORTED)
+  endif()
+endforeach()
+]=])
+file(WRITE ${fake_dir}/OpenCVConfig-version.cmake [=[
+set(PACKAGE_VERSION 4.99.0)
+set(PACKAGE_VERSION_COMPATIBLE TRUE)
+if(PACKAGE_FIND_VERSION STREQUAL PACKAGE_VERSION)
+  set(PACKAGE_VERSION_EXACT TRUE)
+endif()
+]=])
+if(NOT CASE STREQUAL "unstamped")
+  file(WRITE ${fake}/.anv1-recipe "opencv-python test\n")
+endif()
+if(CASE STREQUAL "system")
+  set(ANV1_OPENCV system CACHE STRING "")
+endif()
+set(ANV1_OPENCV_CACHE ${fake} CACHE PATH "")
+
+add_subdirectory(${ANV1_SOURCE_DIR} anv1)
+
+file(READ ${CMAKE_BINARY_DIR}/anv1/anv1Config.cmake config)
+string(REGEX MATCH "find_dependency\\(OpenCV [^)]*\\)" asked "${config}")
+if(CASE STREQUAL "stamped")
+  if(NOT OpenCV_DIR STREQUAL fake_dir)
+    message(FATAL_ERROR "ANV1_OPENCV=auto with a stamped ${fake}: OpenCV_DIR is ${OpenCV_DIR}")
+  endif()
+  if(NOT asked MATCHES "^find_dependency\\(OpenCV 4\\.99\\.0 EXACT HINTS \"${fake_dir}\" COMPONENTS ")
+    message(FATAL_ERROR "the package config asks for another OpenCV than the build's: ${asked}")
+  endif()
+else()
+  if(OpenCV_DIR STREQUAL fake_dir)
+    message(FATAL_ERROR "case ${CASE}: anv1 took ${fake} (ANV1_OPENCV=${ANV1_OPENCV})")
+  endif()
+  if(asked MATCHES "4\\.99\\.0" OR NOT asked MATCHES "^find_dependency\\(OpenCV [0-9.]+ EXACT HINTS \"${OpenCV_DIR}\" ")
+    message(FATAL_ERROR "case ${CASE}: the package config asks for ${asked}, the build found ${OpenCV_DIR}")
+  endif()
+endif()
+message(STATUS "opencv_choice ${CASE}: OpenCV_DIR ${OpenCV_DIR}; the package config: ${asked}")
