@@ -23,6 +23,7 @@
 #include "anv1/core/thread_pool.hpp"
 #include "anv1/tasks/flappy_task.hpp"
 #include "bench_args.hpp"
+#include "bench_stats.hpp"
 #include "playing_genome.hpp"
 
 using namespace anv1;
@@ -212,10 +213,7 @@ int main(int argc, char** argv) {
     round_speedup.push_back(rate2.back() / rate1.back());
     bf1 += a, bf2 += b, bf_bare += c, s1 += ta, s2 += tb, s_bare += tc;
   }
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-  };
+  using anv1::bench::median;
   const double r1 = median(rate1), r2 = median(rate2), rb = median(rate_bare);
   const double ratio = median(round_ratio), speedup = median(round_speedup);
   nlohmann::json j;

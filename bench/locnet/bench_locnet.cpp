@@ -22,16 +22,14 @@
 
 #include "anv1/locnet/locnet.hpp"
 #include "bench_args.hpp"
+#include "bench_stats.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
-}
+using anv1::bench::median;
 
 std::string run_capture(const std::string& cmd) {
   FILE* p = ::popen(cmd.c_str(), "r");

@@ -19,8 +19,11 @@
 
 #include "anv1/env/head_world.hpp"
 #include "bench_args.hpp"
+#include "bench_stats.hpp"
 
 namespace {
+
+using anv1::bench::median;
 
 using Clock = std::chrono::steady_clock;
 
@@ -60,12 +63,13 @@ Result time_render(int size, int threads, bool shadows, bool aa, int frames,
   return r;
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
-}
-
 double round4(double x) { return std::round(x * 1e4) / 1e4; }
+
+std::vector<double> round4(const std::vector<double>& v) {
+  std::vector<double> out;
+  for (double x : v) out.push_back(round4(x));
+  return out;
+}
 
 }  // namespace
 
@@ -110,20 +114,15 @@ int main(int argc, char** argv) {
     std::vector<double> ratio;
     for (int r = 0; r < rounds; ++r)
       ratio.push_back(fps[k][1][static_cast<std::size_t>(r)] / fps[k][0][static_cast<std::size_t>(r)]);
-    auto rounded = [](const std::vector<double>& v) {
-      std::vector<double> out;
-      for (double x : v) out.push_back(round4(x));
-      return out;
-    };
     scaling.push_back({{"size", sizes[k]},
                        {"frames_per_second_1_thread_median", round4(median(fps[k][0]))},
-                       {"frames_per_second_1_thread_rounds", rounded(fps[k][0])},
+                       {"frames_per_second_1_thread_rounds", round4(fps[k][0])},
                        {"frames_per_second_threads_median", round4(median(fps[k][1]))},
-                       {"frames_per_second_threads_rounds", rounded(fps[k][1])},
+                       {"frames_per_second_threads_rounds", round4(fps[k][1])},
                        {"ms_per_frame_1_thread_median", round4(1000.0 / median(fps[k][0]))},
                        {"scaling_median", round4(median(ratio))},
                        {"scaling_best_round", round4(*std::max_element(ratio.begin(), ratio.end()))},
-                       {"scaling_rounds", rounded(ratio)}});
+                       {"scaling_rounds", round4(ratio)}});
   }
   nlohmann::json references = nlohmann::json::array();
   for (int size : sizes) {

@@ -36,15 +36,27 @@ if(TARGET anv1::mpi)
   anv1_consumer_test(consume_mpi_only consumer_mpi HIDE ${ANV1_HIDDEN} LABELS mpi nosanitize)
 endif()
 
-# The package config's generated part, on made-up components (configure only): the text it writes,
-# and its refusals of a third-party target it cannot find and of components out of order.
-foreach(case ok unknown order)
-  add_test(NAME package_components_${case}
-    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package_components
-            -DCBUILD=${PROJECT_BINARY_DIR}/test-package-components-${case}
-            -DANV1_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DCASE=${case} -DGENERATOR=${CMAKE_GENERATOR}
+# anv1_configure_only_test(<test> <folder> TIMEOUT <s> [CASE <case>]): configures the project in <folder>
+# (never built) in a fresh build folder, with anv1's source tree and the case handed on; the project's own
+# checks are the test (configure_only.cmake).
+function(anv1_configure_only_test name folder)
+  cmake_parse_arguments(C "" "CASE;TIMEOUT" "" ${ARGN})
+  set(case_arg "")
+  if(C_CASE)
+    set(case_arg -DCASE=${C_CASE})
+  endif()
+  string(REPLACE "_" "-" build ${name})
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/${folder} -DCBUILD=${PROJECT_BINARY_DIR}/test-${build}
+            -DANV1_SOURCE_DIR=${PROJECT_SOURCE_DIR} ${case_arg} -DGENERATOR=${CMAKE_GENERATOR}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/configure_only.cmake)
-  set_tests_properties(package_components_${case} PROPERTIES LABELS install TIMEOUT 120)
+  set_tests_properties(${name} PROPERTIES LABELS install TIMEOUT ${C_TIMEOUT})
+endfunction()
+
+# The package config's generated part, on made-up components: the text it writes, and its refusals of a
+# third-party target it cannot find and of components out of order.
+foreach(case ok unknown order)
+  anv1_configure_only_test(package_components_${case} package_components CASE ${case} TIMEOUT 120)
 endforeach()
 set_tests_properties(package_components_unknown PROPERTIES
   PASS_REGULAR_EXPRESSION "component 'odd' links 'Unknown::Unknown', which")
@@ -52,14 +64,9 @@ set_tests_properties(package_components_order PROPERTIES
   PASS_REGULAR_EXPRESSION "component 'image' links 'base', which is registered after it")
 
 # Which OpenCV the build takes (tools/setup-opencv.sh's when stamped, else the system's) and that the
-# package config asks for the same one, on a stand-in OpenCV (configure only).
+# package config asks for the same one, on a stand-in OpenCV.
 foreach(case stamped unstamped system)
-  add_test(NAME opencv_choice_${case}
-    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/opencv_choice
-            -DCBUILD=${PROJECT_BINARY_DIR}/test-opencv-choice-${case}
-            -DANV1_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DCASE=${case} -DGENERATOR=${CMAKE_GENERATOR}
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/configure_only.cmake)
-  set_tests_properties(opencv_choice_${case} PROPERTIES LABELS install TIMEOUT 300)
+  anv1_configure_only_test(opencv_choice_${case} opencv_choice CASE ${case} TIMEOUT 300)
 endforeach()
 
 # tools/setup-opencv.sh offline: the fallback named on one line, exit 0, an older build unstamped.
@@ -67,9 +74,5 @@ add_test(NAME setup_opencv_offline
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/setup_opencv_offline.sh ${PROJECT_SOURCE_DIR}/tools/setup-opencv.sh)
 set_tests_properties(setup_opencv_offline PROPERTIES LABELS install TIMEOUT 120)
 
-# anv1 as another project's subproject: configured (never built) from this source tree.
-add_test(NAME subproject_has_no_tests
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/subproject -DCBUILD=${PROJECT_BINARY_DIR}/test-subproject
-          -DANV1_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DGENERATOR=${CMAKE_GENERATOR}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/configure_only.cmake)
-set_tests_properties(subproject_has_no_tests PROPERTIES LABELS install TIMEOUT 300)
+# anv1 as another project's subproject, from this source tree.
+anv1_configure_only_test(subproject_has_no_tests subproject TIMEOUT 300)
