@@ -51,8 +51,8 @@ anv1_python_module(_evolve SOURCES src/evolve_module.cpp src/evolve_shape.cpp sr
 anv1_python_module(_flappy SOURCES src/flappy_module.cpp src/flappy_game_binding.cpp LIBS anv1::flappy_task)
 add_dependencies(_flappy_stub _evolve)
 anv1_python_module(_locnet SOURCES src/locnet_module.cpp LIBS anv1::locnet)
-# _head promotes the OSMesa it loads to the global scope (head_module.cpp says why): it links it and libdl.
-anv1_python_module(_head SOURCES src/head_module.cpp LIBS anv1::head anv1::tasks PkgConfig::OSMESA ${CMAKE_DL_LIBS})
+# _head draws through anv1::head's render processes (anv1-render), so it loads no GL itself.
+anv1_python_module(_head SOURCES src/head_module.cpp LIBS anv1::head anv1::tasks)
 
 # LocNet's shipped model and the head scene travel inside the package (anv1/models).
 install(FILES ${PROJECT_SOURCE_DIR}/models/locnet.json ${PROJECT_SOURCE_DIR}/models/locnet.onnx

@@ -1,4 +1,5 @@
-"""The simulated NAO head (MuJoCo 2.2, OSMesa): importing this module loads both.
+"""The simulated NAO head (MuJoCo 2.2): importing this module loads MuJoCo; each HeadWorld draws in a
+render process of its own (OSMesa).
 
 ``import anv1`` does not import it; anv1/HeadCentering-v0 imports it when an environment is made.
 """

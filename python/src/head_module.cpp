@@ -5,9 +5,6 @@
 #include <nanobind/stl/pair.h>
 #include <nanobind/stl/string.h>
 
-#include <GL/osmesa.h>
-#include <dlfcn.h>
-
 #include <cstdint>
 #include <mutex>
 #include <string>
@@ -32,22 +29,6 @@ struct PyHeadWorld {
 };
 using Lock = std::lock_guard<std::mutex>;
 
-// MuJoCo 2.2's GL loader (glad) takes its function pointers from the first GL library it finds in the
-// process, and it looks for GLX before OSMesa unless OSMesaGetProcAddress is in the global symbol
-// scope. The CLI links OSMesa into the executable, so it is global there. Python loads this module
-// RTLD_LOCAL, and anv1._flappy (OpenCV's videoio -> FFmpeg -> libva-x11) brings libGLX into the
-// process: glad then binds GLX's dispatch stubs, which have no context, and HeadWorld fails with
-// "gladLoadGL error". Re-opening the already loaded OSMesa with RTLD_GLOBAL restores the CLI's
-// lookup. Only OSMesa is promoted; MuJoCo itself stays local to this module (see the coexistence
-// test with PyPI's mujoco).
-void make_osmesa_global() {
-  Dl_info info{};
-  if (!dladdr(reinterpret_cast<void*>(&OSMesaGetProcAddress), &info) || !info.dli_fname)
-    throw std::runtime_error("anv1._head: cannot locate the loaded OSMesa library");
-  if (!dlopen(info.dli_fname, RTLD_NOW | RTLD_GLOBAL | RTLD_NOLOAD))
-    throw std::runtime_error(std::string("anv1._head: cannot make OSMesa global: ") + dlerror());
-}
-
 anv1::HeadCommand command_from(int command, const char* name) {
   if (command < 0 || command >= anv1::head_command_count(1))  // the Python API is 1-DOF
     throw nb::value_error((std::string(name) + " must be 0 (move-left), 1 (no-movement) or 2 (move-right), got " +
@@ -65,8 +46,7 @@ anv1::Cell cell_from(int cell, const char* name) {
 }  // namespace
 
 NB_MODULE(_head, m) {
-  m.doc() = "The MuJoCo NAO head world with its camera (imported on first use: it loads MuJoCo and OSMesa).";
-  make_osmesa_global();
+  m.doc() = "The MuJoCo NAO head world with its camera (imported on first use: it loads MuJoCo).";
   m.attr("COMMAND_NAMES") = nb::make_tuple("move-left", "no-movement", "move-right");
   m.attr("START_SIDES") = nb::make_tuple("left", "center", "right");
 
@@ -92,7 +72,8 @@ NB_MODULE(_head, m) {
 
   nb::class_<PyHeadWorld>(m, "HeadWorld",
                           "The simulated NAO head (HeadYaw + HeadPitch) with its top camera, a table and one object, "
-                          "rendered headless by OSMesa. Construction ~70 ms; render ~0.2 ms at 64x64.")
+                          "rendered headless by OSMesa in a render process of its own. Construction ~0.3 s (the process "
+                          "starts); render ~0.3 ms at 64x64.")
       .def(
           "__init__",
           [](PyHeadWorld* self, int width, int height, double fovy_deg, bool shadows, bool antialias,

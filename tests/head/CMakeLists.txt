@@ -3,7 +3,8 @@
 anv1_add_test(test_camera_geometry SOURCES camera_geometry_test.cpp LIBS anv1_head_camera LABELS head)
 anv1_add_test(test_head_world SOURCES head_world_test.cpp head_placement_test.cpp head_motion_test.cpp head_pitch_test.cpp head_object_arc_test.cpp LIBS anv1::head mujoco::mujoco LABELS head)
 anv1_add_test(test_head_dataset SOURCES head_dataset_test.cpp LIBS anv1::head anv1::imageio LABELS head)
-anv1_add_test(test_gl_mutex SOURCES gl_mutex_test.cpp LIBS anv1::head LABELS head)
+# Each world's render process and the scene it is sent.
+anv1_add_test(test_render_process SOURCES render_process_test.cpp scene_copy_test.cpp LIBS anv1::head mujoco::mujoco LABELS head)
 # The `anv1 dataset` command end to end (exit codes, files, thread-count independence).
 add_test(NAME head.dataset_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dataset_cli_test.sh $<TARGET_FILE:anv1_cli>

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <mutex>
+#include <string>
 
 #include "mujoco_errors.hpp"
 #include "room_textures.hpp"
@@ -12,6 +12,13 @@
 namespace anv1::head_detail {
 
 namespace {
+// The look's photo for slot k (kPhotoSlotNames order).
+const std::shared_ptr<const Image>* slot_photo(const SurfacePhotos& photos, std::size_t k) {
+  const std::array<const std::shared_ptr<const Image>*, RenderProcess::kPhotoSlots> slots{
+      &photos.backdrop, &photos.table, &photos.floor, &photos.object};
+  return slots[k];
+}
+
 // The scene's copy of model light `key`, or -1 when it is off. mjvLight names no model light:
 // mjv_updateScene lists the headlight (when active) first, then the model's active lights in model
 // order, with each one's global position and direction, which confirm the match.
@@ -38,20 +45,9 @@ SceneRenderer::Scene::~Scene() {
   if (made) mjv_freeScene(&scn);
 }
 
-SceneRenderer::GlResources::~GlResources() {
-  if (!made) return;
-  std::lock_guard<std::mutex> lock(gl_mutex());
-  gl.try_make_current();
-  mjr_freeContext(&con);
-  OsmesaContext::release();
-}
-
 SceneRenderer::SceneRenderer(const HeadModel::Impl& model, const RenderSettings& settings)
-    : model_(model), settings_(settings), gl_(settings.width, settings.height), resources_(gl_) {
+    : model_(model), settings_(settings) {
   const mjModel* m = model_.m;
-  std::lock_guard<std::mutex> lock(gl_mutex());
-  // Current before mjr_makeContext: MuJoCo loads the GL functions there.
-  OsmesaContext::Current current(gl_);
   mjv_defaultScene(&scene_.scn);
   mjv_makeScene(m, &scene_.scn, 200);
   scene_.made = true;
@@ -65,7 +61,8 @@ SceneRenderer::SceneRenderer(const HeadModel::Impl& model, const RenderSettings&
   scene_.scn.flags[mjRND_REFLECTION] = 0;
   // mjr_makeContext sizes the offscreen buffer and its multisampling from the model; a shallow
   // copy with those two settings changed leaves the shared model untouched (it is only read).
-  mjModel sized = *m;
+  mjModel& sized = sized_;
+  sized = *m;
   sized.vis.global.offwidth = std::max(settings_.width, 8);
   sized.vis.global.offheight = std::max(settings_.height, 8);
   sized.vis.quality.offsamples = settings_.antialias ? 4 : 0;
@@ -80,44 +77,40 @@ SceneRenderer::SceneRenderer(const HeadModel::Impl& model, const RenderSettings&
     if (tex_rgb_.empty()) tex_rgb_.assign(m->tex_rgb, m->tex_rgb + m->ntexdata);  // ntexdata counts bytes
     fill_room_texture(st, m->tex_width[id], m->tex_height[id], tex_rgb_.data() + m->tex_adr[id]);
   }
-  // The photo slots are filled per look (upload_photos) from the same copy of the pixels.
+  // The photo slots are filled per look (photos_to_upload) from the same copy of the pixels.
   if (tex_rgb_.empty() && std::any_of(model_.photo_material.begin(), model_.photo_material.end(),
                                       [](int mat) { return mat >= 0; }))
     tex_rgb_.assign(m->tex_rgb, m->tex_rgb + m->ntexdata);
   if (!tex_rgb_.empty()) sized.tex_rgb = tex_rgb_.data();
-  mjrContext& con = resources_.con;
-  mjr_defaultContext(&con);
-  mjr_makeContext(&sized, &con, mjFONTSCALE_50);
-  resources_.made = true;
-  mjr_setBuffer(mjFB_OFFSCREEN, &con);
-  if (con.currentBuffer != mjFB_OFFSCREEN) throw MujocoError("no offscreen framebuffer in the GL context");
-  if (con.offWidth < settings_.width || con.offHeight < settings_.height)
-    throw MujocoError("offscreen framebuffer smaller than the image");
-  rgb_.assign(static_cast<std::size_t>(settings_.width) * settings_.height * 3, 0);
+  for (std::size_t k = 0; k < photo_textures_.size(); ++k)
+    photo_textures_[k] = model_.photo_material[k] < 0 ? -1 : m->mat_texid[model_.photo_material[k]];
+  start_process();
+}
+
+void SceneRenderer::start_process() {
+  process_.reset();
+  uploaded_ = {};  // a new process holds the model's own pixels
+  process_ = std::make_unique<RenderProcess>(&sized_, photo_textures_, settings_.width, settings_.height,
+                                             scene_.scn.maxgeom);
 }
 
 void SceneRenderer::render(mjData* d, const ObjectSpec& object, const SceneLook& look, Image& out) {
   const int w = settings_.width, h = settings_.height;
   if (out.width != w || out.height != h || out.channels != 3 || out.data.size() != static_cast<std::size_t>(w) * h * 3)
     out = Image(w, h, 3);
-  // The abstract scene is plain memory of this world's: built outside the lock, in parallel.
   mjv_updateScene(model_.m, d, &vopt_, nullptr, &cam_, mjCAT_ALL, &scene_.scn);
   style(d, object, look);
-  {
-    std::lock_guard<std::mutex> lock(gl_mutex());  // one context at a time (see gl_mutex)
-    OsmesaContext::Current current(gl_);
-    upload_photos(look.photos);
-    const mjrRect viewport{0, 0, w, h};
-    mjr_setBuffer(mjFB_OFFSCREEN, &resources_.con);
-    mjr_render(viewport, &scene_.scn, &resources_.con);
-    mjr_readPixels(rgb_.data(), nullptr, viewport, &resources_.con);
-  }
+  if (!process_->owned()) start_process();  // the process was forked: its render process is not ours
+  const unsigned upload = photos_to_upload(look.photos);
+  const unsigned char* rgb = process_->draw(scene_.scn, upload);
+  for (std::size_t k = 0; k < uploaded_.size(); ++k)
+    if (upload & (1u << k)) uploaded_[k] = *slot_photo(look.photos, k);
   detail::check_mujoco_warnings("HeadWorld::render", d);
   // OpenGL rows are bottom-up; Image rows are top-down.
   const std::size_t row = static_cast<std::size_t>(w) * 3;
   for (int y = 0; y < h; ++y)
-    std::memcpy(out.data.data() + static_cast<std::size_t>(y) * row,
-                rgb_.data() + static_cast<std::size_t>(h - 1 - y) * row, row);
+    std::memcpy(out.data.data() + static_cast<std::size_t>(y) * row, rgb + static_cast<std::size_t>(h - 1 - y) * row,
+                row);
 }
 
 // Applies the object and the look to the abstract scene that mjv_updateScene built from the model.
@@ -224,7 +217,7 @@ void SceneRenderer::pattern(mjvGeom& g, SurfaceTexture t, double repeat_scale) c
 }
 
 // Puts the photo of slot `slot` (kPhotoSlotNames order) on `g`, at its material's repeat times
-// `repeat_scale`; the slot's pixels are the look's photo (upload_photos).
+// `repeat_scale`; the slot's pixels are the look's photo (photos_to_upload).
 void SceneRenderer::photo(mjvGeom& g, std::size_t slot, double repeat_scale) const {
   const int mat_id = model_.photo_material[slot];
   if (mat_id < 0)
@@ -264,22 +257,21 @@ void SceneRenderer::apply_material(mjvGeom& g, int mat_id, double repeat_x, doub
   std::memcpy(g.mat, mat, sizeof(mat));
 }
 
-// Copies each of the look's photos that the GL side does not hold yet into its slot's texture pixels
-// and uploads that texture (mjr_uploadTexture reads the model's pixels, here the renderer's copy).
-void SceneRenderer::upload_photos(const SurfacePhotos& photos) {
-  const std::array<const std::shared_ptr<const Image>*, 4> wanted{&photos.backdrop, &photos.table, &photos.floor,
-                                                                   &photos.object};
-  const mjModel* m = model_.m;
-  for (std::size_t k = 0; k < wanted.size(); ++k) {
-    const std::shared_ptr<const Image>& p = *wanted[k];
-    if (!p || p == uploaded_[k] || model_.photo_material[k] < 0) continue;
-    const int tex = m->mat_texid[model_.photo_material[k]];
-    std::memcpy(tex_rgb_.data() + m->tex_adr[tex], p->data.data(), p->data.size());
-    mjModel with_photo = *m;  // a shallow copy whose pixels are the renderer's
-    with_photo.tex_rgb = tex_rgb_.data();
-    mjr_uploadTexture(&with_photo, &resources_.con, tex);
-    uploaded_[k] = p;
+// Copies each of the look's photos that the GL side does not hold yet into the render process's memory
+// for its slot, and returns those slots (bit k: slot k) for the draw to upload.
+unsigned SceneRenderer::photos_to_upload(const SurfacePhotos& photos) {
+  unsigned upload = 0;
+  for (std::size_t k = 0; k < uploaded_.size(); ++k) {
+    const std::shared_ptr<const Image>& p = *slot_photo(photos, k);
+    if (!p || p == uploaded_[k] || photo_textures_[k] < 0) continue;
+    if (p->data.size() != process_->photo_bytes(k))
+      throw MujocoError(std::string("a ") + std::to_string(p->width) + "x" + std::to_string(p->height) +
+                        " photo for the texture of '" + HeadModel::Impl::kPhotoSlotNames[k] + "' (" +
+                        std::to_string(process_->photo_bytes(k)) + " bytes)");
+    std::memcpy(process_->photo_pixels(k), p->data.data(), p->data.size());
+    upload |= 1u << k;
   }
+  return upload;
 }
 
 // Appends the look's clutter to the scene as decoration geoms (no model element behind them).

@@ -1,6 +1,7 @@
 #pragma once
-// Private to src/env/head: draws a HeadWorld's camera view with MuJoCo's renderer in its own OSMesa
-// context, restyling the model's scene per frame with the world's object and look.
+// Private to src/env/head: draws a HeadWorld's camera view with MuJoCo's renderer, restyling the model's
+// scene per frame with the world's object and look. The abstract scene is built here, in the world's
+// thread; the GL drawing happens in the world's render process (render_process.hpp).
 
 #include <mujoco/mujoco.h>
 
@@ -11,7 +12,7 @@
 #include "anv1/core/image.hpp"
 #include "anv1/env/head_scene.hpp"
 #include "head_model.hpp"
-#include "osmesa_context.hpp"
+#include "render_process.hpp"
 
 namespace anv1::head_detail {
 
@@ -24,15 +25,20 @@ struct RenderSettings {
 
 class SceneRenderer {
  public:
-  /// Makes the GL context, MuJoCo's abstract scene and its GL resources for `model` (which must
-  /// outlive the renderer). Throws MujocoError when the offscreen framebuffer cannot be had.
+  /// Makes MuJoCo's abstract scene for `model` (which must outlive the renderer) and starts the render
+  /// process with its GL resources. Throws MujocoError when the offscreen framebuffer cannot be had or
+  /// the process cannot be started.
   SceneRenderer(const HeadModel::Impl& model, const RenderSettings& settings);
   SceneRenderer(const SceneRenderer&) = delete;
   SceneRenderer& operator=(const SceneRenderer&) = delete;
 
   /// Renders `d`'s state, with `object` and `look` in place of the model's, into `out` (resized to
-  /// width x height RGB when needed), rows top-down.
+  /// width x height RGB when needed), rows top-down. In a process forked from the one that made the
+  /// renderer, first starts a render process of that process's own.
   void render(mjData* d, const ObjectSpec& object, const SceneLook& look, Image& out);
+
+  /// The render process's id (for tests).
+  pid_t render_pid() const { return process_->pid(); }
 
  private:
   // Each owner frees what it made, also when the constructor throws half-way.
@@ -41,33 +47,28 @@ class SceneRenderer {
     bool made = false;
     ~Scene();
   };
-  struct GlResources {
-    explicit GlResources(OsmesaContext& c) : gl(c) {}
-    ~GlResources();  // frees in its own context
-    OsmesaContext& gl;
-    mjrContext con;
-    bool made = false;
-  };
 
   void style(const mjData* d, const ObjectSpec& object, const SceneLook& look);
   void pattern(mjvGeom& g, SurfaceTexture t, double repeat_scale) const;
   void photo(mjvGeom& g, std::size_t slot, double repeat_scale) const;
   void apply_material(mjvGeom& g, int mat_id, double repeat_x, double repeat_y) const;
-  void upload_photos(const SurfacePhotos& photos);  // in the GL context, under gl_mutex
+  unsigned photos_to_upload(const SurfacePhotos& photos);  // copies them into the process's memory
+  void start_process();
   void add_clutter(const std::vector<ClutterSpec>& clutter);
 
   const HeadModel::Impl& model_;
   RenderSettings settings_;
-  OsmesaContext gl_;  // declared before what lives in it, so destroyed after
   Scene scene_;
-  GlResources resources_;
   mjvCamera cam_;
   mjvOption vopt_;
-  std::vector<unsigned char> rgb_;  // bottom-up, as read back
-  std::vector<mjtByte> tex_rgb_;    // the model's texture pixels with the generated room patterns
+  std::vector<mjtByte> tex_rgb_;  // the model's texture pixels with the generated room patterns
+  // The model as the GL side sees it: a shallow copy with the offscreen size, sampling and tex_rgb_.
+  mjModel sized_;
+  std::array<int, RenderProcess::kPhotoSlots> photo_textures_{};  // -1: the MJCF has no such slot
   // The photo in each photo_ slot's texture on the GL side; held, so that its address cannot be reused
   // by another photo while it stands for the uploaded pixels.
-  std::array<std::shared_ptr<const Image>, 4> uploaded_;
+  std::array<std::shared_ptr<const Image>, RenderProcess::kPhotoSlots> uploaded_;
+  std::unique_ptr<RenderProcess> process_;
 };
 
 }  // namespace anv1::head_detail
