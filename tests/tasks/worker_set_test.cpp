@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
+#include <thread>
 #include <stdexcept>
 
 #include "anv1/tasks/worker_set.hpp"
@@ -49,4 +51,37 @@ TEST(WorkerSet, FewerWorkersThanPoolThreadsRunInTurnOnWorkerZero) {
   set.run(5, &pool, [&](int, Counter& c) { ids.push_back(c.id); });  // in turn: no race on ids
   EXPECT_EQ(ids, std::vector<int>(5, 1));
   EXPECT_EQ(made.load(), 1);
+}
+
+TEST(WorkerSet, MakeBuildsTheMissingWorkersAtOnce) {
+  std::atomic<int> inside{0}, most{0};
+  WorkerSet<Counter> set(
+      [&] {
+        const int now = ++inside;
+        int seen = most.load();
+        while (now > seen && !most.compare_exchange_weak(seen, now)) {
+        }
+        // Wait (bounded) for the other two: built one after another, each would wait out the bound alone.
+        const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+        while (most.load() < 3 && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+        --inside;
+        return Counter{now};
+      },
+      3, {}, "T");
+  set.make(3);
+  EXPECT_EQ(most.load(), 3) << "the workers were built one after another";
+}
+
+TEST(WorkerSet, AFailedBuildIsThrownAndTheOthersAreKept) {
+  std::atomic<int> calls{0};
+  WorkerSet<Counter> set(
+      [&] {
+        if (++calls == 2) throw std::runtime_error("no robot");
+        return Counter{calls.load()};
+      },
+      3, {}, "T");
+  EXPECT_THROW(set.make(3), std::runtime_error);
+  EXPECT_EQ(calls.load(), 3);
+  set.make(3);  // only the failed one is built again
+  EXPECT_EQ(calls.load(), 4);
 }

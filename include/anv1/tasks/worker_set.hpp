@@ -4,6 +4,7 @@
 /// that runs a generation's episodes on them.
 
 #include <algorithm>
+#include <exception>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -43,10 +44,40 @@ class WorkerSet {
     return *w;
   }
 
-  /// Makes workers 0..count-1 (at least one, at most max_workers) that do not exist yet, one after
-  /// another.
+  /// Makes workers 0..count-1 (at least one, at most max_workers) that do not exist yet; several at
+  /// once, each on a thread of its own, so that a run's start does not grow with its threads (a head
+  /// world's construction is mostly its render process starting, about 0.3 s, which does not wait for
+  /// another's). The factory must allow that; the first failure is thrown, after every build ended.
   void make(int count) {
-    for (int i = 0; i < std::max(1, std::min(count, max_workers_)); ++i) get(i);
+    const int n = std::max(1, std::min(count, max_workers_));
+    std::vector<int> missing;
+    {
+      std::lock_guard<std::mutex> lk(mutex_);
+      if (static_cast<int>(workers_.size()) < n) workers_.resize(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i)
+        if (!workers_[static_cast<std::size_t>(i)]) missing.push_back(i);
+    }
+    if (missing.size() < 2) {
+      for (int i : missing) get(i);
+      return;
+    }
+    std::vector<std::unique_ptr<Worker>> made(missing.size());
+    ThreadPool builders(static_cast<int>(missing.size()));
+    std::exception_ptr failure;
+    try {
+      builders.parallel_for(static_cast<int>(missing.size()), [&](int k) {
+        auto w = std::make_unique<Worker>(make_());
+        if (check_) check_(*w);
+        made[static_cast<std::size_t>(k)] = std::move(w);
+      });
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    std::lock_guard<std::mutex> lk(mutex_);
+    for (std::size_t k = 0; k < missing.size(); ++k)  // the ones made are kept, also after a failure
+      if (made[k] && !workers_[static_cast<std::size_t>(missing[k])])
+        workers_[static_cast<std::size_t>(missing[k])] = std::move(made[k]);
+    if (failure) std::rethrow_exception(failure);
   }
 
   /// Runs one(k, worker) for k in 0..n-1: on the pool, one worker per pool thread, when there are
