@@ -81,7 +81,10 @@ TEST(WorkerSet, AFailedBuildIsThrownAndTheOthersAreKept) {
       },
       3, {}, "T");
   EXPECT_THROW(set.make(3), std::runtime_error);
-  EXPECT_EQ(calls.load(), 3);
-  set.make(3);  // only the failed one is built again
+  // Builds not yet begun when the failure came may be skipped (2 or 3 calls); either way the next make
+  // builds only what is missing: the failed one and any skipped, never one that was kept.
+  const int first = calls.load();
+  ASSERT_TRUE(first == 2 || first == 3) << first;
+  set.make(3);
   EXPECT_EQ(calls.load(), 4);
 }

@@ -47,7 +47,8 @@ class WorkerSet {
   /// Makes workers 0..count-1 (at least one, at most max_workers) that do not exist yet; several at
   /// once, each on a thread of its own, so that a run's start does not grow with its threads (a head
   /// world's construction is mostly its render process starting, about 0.3 s, which does not wait for
-  /// another's). The factory must allow that; the first failure is thrown, after every build ended.
+  /// another's). The factory must allow that. On a failure the builds under way end, those not begun are
+  /// skipped, the workers built are kept, and the first failure is thrown.
   void make(int count) {
     const int n = std::max(1, std::min(count, max_workers_));
     std::vector<int> missing;
