@@ -27,13 +27,6 @@ namespace {
 namespace rp = anv1::head_detail::render_protocol;
 using anv1::MujocoError;
 
-bool send_byte(char b) {
-  for (;;) {
-    if (::send(rp::kSocketFd, &b, 1, MSG_NOSIGNAL) == 1) return true;
-    if (errno != EINTR) return false;
-  }
-}
-
 // The shared memory, its header checked against the memory's real size before any region is used.
 rp::Header* map_shared() {
   struct stat st {};
@@ -56,7 +49,7 @@ unsigned char* at(rp::Header* h, std::uint64_t offset) { return reinterpret_cast
 void report(rp::Header* h, const char* what) {
   std::strncpy(h->error, what, sizeof(h->error) - 1);
   h->error[sizeof(h->error) - 1] = '\0';
-  send_byte(rp::kFailed);
+  rp::send_byte(rp::kSocketFd, rp::kFailed);
 }
 
 // The model the world wrote (mj_saveModel's bytes), through a one-file virtual file system.
@@ -78,8 +71,8 @@ void check_photo_slots(const mjModel* m, const rp::Header* h) {
   for (std::size_t k = 0; k < rp::kPhotoSlots; ++k) {
     const int t = h->photo_texture[k];
     if (t < 0) continue;
-    if (t >= m->ntex ||
-        h->photo_bytes[k] != static_cast<std::uint64_t>(m->tex_width[t]) * static_cast<std::uint64_t>(m->tex_height[t]) * 3)
+    if (t >= m->ntex || h->photo_bytes[k] != static_cast<std::uint64_t>(m->tex_width[t]) *
+                                                  static_cast<std::uint64_t>(m->tex_height[t]) * 3)
       throw MujocoError("a photo slot that does not match the model's texture");
   }
 }
@@ -108,7 +101,7 @@ int main() {
     report(h, e.what());
     ::_exit(1);
   }
-  if (!send_byte(rp::kDone)) ::_exit(1);
+  if (!rp::send_byte(rp::kSocketFd, rp::kDone)) ::_exit(1);
   for (;;) {
     char op = 0;
     const ssize_t r = ::recv(rp::kSocketFd, &op, 1, 0);
@@ -129,6 +122,6 @@ int main() {
       report(h, e.what());
       continue;
     }
-    if (!send_byte(rp::kDone)) ::_exit(0);
+    if (!rp::send_byte(rp::kSocketFd, rp::kDone)) ::_exit(0);
   }
 }

@@ -39,13 +39,6 @@ std::size_t aligned(std::size_t n) { return (n + kAlign - 1) / kAlign * kAlign; 
 
 std::string errno_text(const std::string& what) { return what + ": " + std::strerror(errno); }
 
-bool send_byte(int socket, char b) {
-  for (;;) {
-    if (::send(socket, &b, 1, MSG_NOSIGNAL) == 1) return true;
-    if (errno != EINTR) return false;
-  }
-}
-
 void reap(pid_t pid) {
   while (::waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
   }
@@ -115,10 +108,9 @@ RenderProcess::RenderProcess(const mjModel* sized, const std::array<int, kPhotoS
   for (std::size_t k = 0; k < kPhotoSlots; ++k) {
     const int t = photo_textures[k];
     h.photo_texture[k] = t;
-    photo_bytes_[k] = t < 0 ? 0 : static_cast<std::size_t>(sized->tex_width[t]) * sized->tex_height[t] * 3;
     h.photo_offset[k] = at;
-    h.photo_bytes[k] = photo_bytes_[k];
-    at += aligned(photo_bytes_[k]);
+    h.photo_bytes[k] = t < 0 ? 0 : static_cast<std::uint64_t>(sized->tex_width[t]) * sized->tex_height[t] * 3;
+    at += aligned(h.photo_bytes[k]);
   }
   h.image_offset = at;
   h.image_bytes = static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height) * 3;
@@ -213,7 +205,7 @@ RenderProcess::~RenderProcess() { release(); }
 void RenderProcess::release() noexcept {
   if (socket_ < 0) return;
   if (owned()) {
-    if (dead_.empty()) send_byte(socket_, rp::kQuit);
+    if (dead_.empty()) rp::send_byte(socket_, rp::kQuit);
     ::close(socket_);
     // The process exits on the quit byte, or on the closed socket; a stuck one is killed after 5 s.
     for (int waited_ms = 0; dead_.empty();) {
@@ -282,7 +274,7 @@ const unsigned char* RenderProcess::draw(const mjvScene& scn, unsigned upload) {
   rp::Header& h = header();
   h.upload = upload;
   write_scene(scn, model_, shared_ + h.scene_offset);
-  send_byte(socket_, rp::kDraw);  // a process that is gone shows in its answer
+  rp::send_byte(socket_, rp::kDraw);  // a process that is gone shows in its answer
   answer(-1);
   return shared_ + h.image_offset;
 }

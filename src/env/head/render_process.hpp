@@ -54,7 +54,7 @@ class RenderProcess {
   /// Where slot k's photo pixels go before a draw that uploads the slot (photo_bytes(k) bytes).
   unsigned char* photo_pixels(std::size_t slot) { return shared_ + header().photo_offset[slot]; }
   /// The size of slot k's texture pixels (width x height x 3); 0 for a slot without a texture.
-  std::size_t photo_bytes(std::size_t slot) const { return photo_bytes_[slot]; }
+  std::size_t photo_bytes(std::size_t slot) const { return header().photo_bytes[slot]; }
 
   /// Uploads the photo slots in `upload` (bit k: slot k) from photo_pixels, draws `scn` (made for the
   /// model, with `maxgeom` geoms of room) and returns the width x height RGB image, rows bottom-up,
@@ -68,12 +68,12 @@ class RenderProcess {
 
  private:
   render_protocol::Header& header() { return *reinterpret_cast<render_protocol::Header*>(shared_); }
+  const render_protocol::Header& header() const { return *reinterpret_cast<const render_protocol::Header*>(shared_); }
   void release() noexcept;  // the destructor's work, also for a constructor that fails half-way
   void answer(int timeout_ms);  // waits for kDone; throws the reason otherwise (timeout_ms < 0: no limit)
   [[noreturn]] void fail(const std::string& why);
 
   const mjModel* model_;
-  std::array<std::size_t, kPhotoSlots> photo_bytes_{};
   std::size_t size_ = 0;
   unsigned char* shared_ = nullptr;
   int socket_ = -1;

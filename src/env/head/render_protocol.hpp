@@ -1,8 +1,11 @@
 #pragma once
 // Private to src/env/head: what a world and its render process (render_process.hpp, render_helper.cpp)
-// share. Plain data: the layout of the shared memory, set by the world before the process starts and
-// only read by the process, and the bytes on the socket between them.
+// share: the layout of the shared memory, set by the world before the process starts and only read by
+// the process, and the bytes on the socket between them, with the one way either side sends one.
 
+#include <sys/socket.h>
+
+#include <cerrno>
 #include <cstddef>
 #include <cstdint>
 
@@ -18,6 +21,15 @@ inline constexpr int kSocketFd = 3, kMemoryFd = 4, kExecutableFd = 5;
 // On the socket: the world asks with kDraw or kQuit; the process answers kDone, or kFailed with its
 // reason in Header::error. A closed socket on either side ends the other's wait.
 inline constexpr char kDraw = 'D', kQuit = 'Q', kDone = 'K', kFailed = 'E';
+
+/// Sends byte `b` on `socket`, retrying when a signal interrupts; false when the other side is gone
+/// (MSG_NOSIGNAL: a closed peer is a return value, not a SIGPIPE).
+inline bool send_byte(int socket, char b) {
+  for (;;) {
+    if (::send(socket, &b, 1, MSG_NOSIGNAL) == 1) return true;
+    if (errno != EINTR) return false;
+  }
+}
 
 /// At offset 0 of the shared memory. Offsets are from the start of the memory; every region is
 /// 64-byte aligned and lies within `size`, which the process checks before it reads any of them.
