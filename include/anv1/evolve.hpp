@@ -1,7 +1,8 @@
 #pragma once
-/// \file Everything of the evolution core (header-only; Eigen and the standard library).
+/// \file Everything of the evolution core (anv1::evolve: Eigen and the standard library).
 #include "anv1/evolve/anv1_strategy.hpp"
 #include "anv1/evolve/anv2_strategy.hpp"
+#include "anv1/evolve/batched_mlp.hpp"
 #include "anv1/evolve/batchu_strategy.hpp"
 #include "anv1/evolve/behaviour.hpp"
 #include "anv1/evolve/genome_io.hpp"

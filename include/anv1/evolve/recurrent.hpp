@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "anv1/evolve/mlp.hpp"
 #include "anv1/evolve/population.hpp"
@@ -49,6 +50,15 @@ class RecurrentMlp {
   void reset() { state_.setZero(); }
   /// Forgets lane `lane`'s past only (one episode of a batch ended).
   void reset(int lane) { state_.col(check_lane(lane)).setZero(); }
+  /// Keeps lanes `keep` only (each in 0..lanes()-1, at least one), with their pasts: lane keep[i]
+  /// becomes lane i. Throws std::invalid_argument or std::out_of_range, changing nothing, on a bad list.
+  void keep_lanes(const std::vector<int>& keep) {
+    if (keep.empty()) throw std::invalid_argument("RecurrentMlp: keep_lanes keeps no lane");
+    for (int k : keep) check_lane(k);
+    Eigen::MatrixXf kept(state_.rows(), static_cast<Eigen::Index>(keep.size()));
+    for (std::size_t i = 0; i < keep.size(); ++i) kept.col(static_cast<Eigen::Index>(i)) = state_.col(keep[i]);
+    state_.swap(kept);
+  }
 
   /// One step of every lane: column k of `inputs` (inputs() x lanes()) through genome column k of
   /// `genomes` (num_params() x lanes(), or x 1: one genome for every lane) from lane k's state.
