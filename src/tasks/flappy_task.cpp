@@ -1,5 +1,5 @@
-// The Flappy Bird task: MLP policies (with or without memory) in shared Box2D games, chunked over the
-// thread pool.
+// The Flappy Bird task: MLP policies (with or without memory) in shared Box2D games, a game's policies
+// stepped as one batch, games chunked over the thread pool.
 #include "anv1/tasks/flappy_task.hpp"
 
 #include <algorithm>
@@ -8,7 +8,7 @@
 #include <string>
 
 #include "anv1/core/rng.hpp"
-#include "anv1/evolve/recurrent.hpp"
+#include "anv1/evolve/batched_mlp.hpp"
 
 namespace anv1 {
 
@@ -25,25 +25,44 @@ FlappyOutcome play_flappy(const FlappyConfig& cfg, const MlpShape& shape, const 
   check_policy(shape);
   const int n = static_cast<int>(genomes.size());
   FlappyGame game(cfg, n, pipe_seed);
-  // One lane per bird: a policy with memory remembers its own game only, from an empty state.
-  RecurrentMlp net(shape, std::max(n, 1));
-  std::vector<std::uint8_t> flap(static_cast<std::size_t>(n), 0);
   FlappyOutcome out;
   out.lifetimes.assign(static_cast<std::size_t>(n), 0);
   if (on_frame) on_frame(game);
+  // Every bird's policy in one batch, one lane per bird, each remembering its own game from an empty
+  // state; lane_bird[k] is lane k's bird. Lanes of dead birds are dropped as soon as they fill a block
+  // of lanes the batch computes together.
+  BatchedMlp net(shape, genomes);
+  std::vector<int> lane_bird(static_cast<std::size_t>(n));
+  std::iota(lane_bird.begin(), lane_bird.end(), 0);
+  std::vector<std::uint8_t> flap(static_cast<std::size_t>(n), 0);
   float obs[3];
-  float y = 0.0f;
   while (!game.done()) {
     out.bird_frames += game.alive();
-    for (int i = 0; i < n; ++i) {
+    float* in0 = net.input_row(0);
+    float* in1 = net.input_row(1);
+    float* in2 = net.input_row(2);
+    for (std::size_t k = 0; k < lane_bird.size(); ++k) {
+      const int i = lane_bird[k];
       if (!game.bird(i).alive) continue;
       ++out.lifetimes[static_cast<std::size_t>(i)];
       game.observe(i, obs);
-      net.step_unchecked(i, genomes[static_cast<std::size_t>(i)], obs, &y);
-      flap[static_cast<std::size_t>(i)] = y <= 0.5f;  // the baseline flaps on <= 0.5
+      in0[k] = obs[0], in1[k] = obs[1], in2[k] = obs[2];
+    }
+    net.step();
+    const float* y = net.output_row(0);
+    for (std::size_t k = 0; k < lane_bird.size(); ++k) {
+      const int i = lane_bird[k];
+      if (game.bird(i).alive) flap[static_cast<std::size_t>(i)] = y[k] <= 0.5f;  // the baseline flaps on <= 0.5
     }
     game.step(flap);
     if (on_frame) on_frame(game);
+    if (!game.done() && net.lanes() - game.alive() >= BatchedMlp::kLaneBlock) {
+      std::vector<int> keep, birds;
+      for (std::size_t k = 0; k < lane_bird.size(); ++k)
+        if (game.bird(lane_bird[k]).alive) keep.push_back(static_cast<int>(k)), birds.push_back(lane_bird[k]);
+      net.keep_lanes(keep);
+      lane_bird.swap(birds);
+    }
   }
   out.frames_played = game.frame();
   for (int i = 0; i < n; ++i) {
