@@ -202,6 +202,11 @@ struct FlappyGame::Impl {
       birds[i].velocity = cfg.bird_start_velocity;
     }
     alive = static_cast<int>(birds.size());
+    living.resize(birds.size());
+    for (std::size_t i = 0; i < birds.size(); ++i) living[i] = static_cast<int>(i);
+    world_alive.assign(worlds.size(), 0);
+    for (std::size_t i = 0; i < birds.size(); ++i) ++world_alive[i / kBirdsPerWorld];
+    for (std::size_t w = 0; w < worlds.size(); ++w) active.push_back(static_cast<int>(w));
 
     spawn(cfg.first_pipe_x);
     spawn(cfg.second_pipe_x);
@@ -248,12 +253,13 @@ struct FlappyGame::Impl {
     body->CreateFixture(&fd);
   }
 
-  // Places a pipe pair (a kinematic body with two boxes, in every world) at x with the next gap of
-  // the sequence; bodies of pipes that left the screen are reused.
+  // Places a pipe pair (a kinematic body with two boxes, in every world with a living bird) at x with
+  // the next gap of the sequence; bodies of pipes that left the screen are reused.
   void spawn(float x) {
     const int gap = draw.next();
     gaps.push_back(gap);
-    for (auto& w : worlds) {
+    for (int a : active) {
+      World* w = worlds[static_cast<std::size_t>(a)].get();
       b2Body* body = nullptr;
       if (!w->parked.empty()) {
         body = w->parked.back();
@@ -303,9 +309,9 @@ struct FlappyGame::Impl {
   void step(const std::vector<std::uint8_t>& flap) {
     // 1. Velocities from the baseline's rules; Box2D integrates them.
     const float floor_y = cfg.ground_y - cfg.bird_height;
-    for (std::size_t i = 0; i < birds.size(); ++i) {
+    for (int bird : living) {
+      const auto i = static_cast<std::size_t>(bird);
       FlappyBird& b = birds[i];
-      if (!b.alive) continue;
       if (flap[i]) b.velocity = cfg.flap_velocity;
       else if (b.velocity < cfg.max_fall_velocity) b.velocity += cfg.gravity;
       // The baseline lands a bird on the ground instead of moving it through.
@@ -316,12 +322,16 @@ struct FlappyGame::Impl {
     for (const Pipe& p : pipes) pre_x.push_back(p.state.x);
 
     // 2. Collide (on the positions before the move), then integrate. Sensors need no solver iterations.
-    for (auto& w : worlds) w->world.Step(cfg.time_step, 1, 1);
+    // A world whose birds are all dead is never stepped again: nothing in it can touch a living bird.
+    // The pipes move alike in every world stepped; this frame's positions are read from the first one.
+    const World& stepped = *worlds[static_cast<std::size_t>(active.front())];
+    for (int a : active) worlds[static_cast<std::size_t>(a)]->world.Step(cfg.time_step, 1, 1);
 
     // 3. Deaths from the contacts of the collide phase; frame credit.
-    for (std::size_t i = 0; i < birds.size(); ++i) {
+    bool any_died = false;
+    for (int bird : living) {
+      const auto i = static_cast<std::size_t>(bird);
       FlappyBird& b = birds[i];
-      if (!b.alive) continue;
       FlappyDeath death = FlappyDeath::None;
       for (b2ContactEdge* e = bodies[i]->GetContactList(); e; e = e->next) {
         if (!e->contact->IsTouching()) continue;
@@ -338,6 +348,8 @@ struct FlappyGame::Impl {
         b.death = death;
         b.death_frame = frame;
         --alive;
+        any_died = true;
+        --world_alive[i / kBirdsPerWorld];
         // The dead stay where they died (the step moved them): undo the move, leave the world.
         bodies[i]->SetEnabled(false);
         bodies[i]->SetTransform(to_world(cfg.bird_x, b.y), 0.0f);
@@ -352,23 +364,35 @@ struct FlappyGame::Impl {
       if (!pipes[k].state.passed && right <= cfg.bird_x && cfg.bird_x < right + cfg.scroll_speed) {
         pipes[k].state.passed = true;
         ++score;
-        for (FlappyBird& b : birds)
-          if (b.alive) ++b.pipes;
+        for (int bird : living)
+          if (birds[static_cast<std::size_t>(bird)].alive) ++birds[static_cast<std::size_t>(bird)].pipes;
       }
     }
-    for (FlappyBird& b : birds)
-      if (b.alive || b.death_frame == frame)
-        b.fitness = b.frames * cfg.fitness_per_frame + b.pipes * cfg.fitness_per_pipe;
+    // Fitness of the living and of this frame's dead, then the living list and the worlds still stepped.
+    for (int bird : living) {
+      FlappyBird& b = birds[static_cast<std::size_t>(bird)];
+      b.fitness = b.frames * cfg.fitness_per_frame + b.pipes * cfg.fitness_per_pipe;
+    }
+    if (any_died) {
+      living.erase(std::remove_if(living.begin(), living.end(),
+                                  [&](int bird) { return !birds[static_cast<std::size_t>(bird)].alive; }),
+                   living.end());
+      active.erase(std::remove_if(active.begin(), active.end(),
+                                  [&](int w) { return world_alive[static_cast<std::size_t>(w)] == 0; }),
+                   active.end());
+    }
 
-    // 5. Pipes after the move (Box2D's positions, the same in every world), new and leaving ones.
+    // 5. Pipes after the move (Box2D's positions, the same in every world stepped), new and leaving
+    // ones (their bodies in the worlds still stepped).
     for (std::size_t k = 0; k < pipes.size(); ++k)
-      pipes[k].state.x = worlds.front()->pipes[k]->GetPosition().x * cfg.pixels_per_meter;
+      pipes[k].state.x = stepped.pipes[k]->GetPosition().x * cfg.pixels_per_meter;
     if (!pipes.empty() && !pipes.front().spawned_next && pipes.front().state.x < cfg.spawn_trigger_x) {
       pipes.front().spawned_next = true;
       spawn(cfg.spawn_x);
     }
     if (!pipes.empty() && pipes.front().state.x < -cfg.pipe_width) {
-      for (auto& w : worlds) {
+      for (int a : active) {
+        World* w = worlds[static_cast<std::size_t>(a)].get();
         w->pipes.front()->SetEnabled(false);
         w->parked.push_back(w->pipes.front());
         w->pipes.pop_front();
@@ -390,6 +414,9 @@ struct FlappyGame::Impl {
   PipeDraw draw;
   std::vector<FlappyBird> birds;
   std::vector<b2Body*> bodies;  // bird i's body, in world i / kBirdsPerWorld
+  std::vector<int> living;      // the living birds, in order
+  std::vector<int> world_alive; // living birds per world
+  std::vector<int> active;      // the worlds with a living bird, in order: the only ones stepped
   std::deque<Pipe> pipes;
   std::vector<float> pre_x;
   std::vector<int> gaps;
