@@ -392,6 +392,47 @@ TEST(FlappyGame, BirdsInAnyWorldPlayAsIfTheyWereAlone) {
   }
 }
 
+TEST(FlappyGame, OnceAWorldsBirdsAreAllDeadTheOthersAndThePipesPlayOn) {
+  // The first world's birds never flap and die within a second; the game then steps only the other
+  // worlds and reads the pipes from the second. The others hold the gap's height (each with its own
+  // margin), so they meet pipes; one of the third world must still play as it would alone, and the
+  // pipes must be where its lone game has them, frame by frame.
+  anv1::FlappyConfig c;
+  c.max_frames = 900;
+  const int per = anv1::FlappyGame::birds_per_world(), n = 2 * per + 10, watched = 2 * per + 5;
+  auto keeps_height = [](const anv1::FlappyGame& g, int bird, int margin) {
+    float obs[3];
+    g.observe(bird, obs);
+    return obs[0] > obs[2] + 0.01f * static_cast<float>(margin % 5);
+  };
+  anv1::FlappyGame many(c, n, 9), alone(c, 1, 9);
+  std::vector<std::uint8_t> flap(static_cast<std::size_t>(n)), one(1);
+  int frames_after_first_world_died = 0;
+  while (!alone.done()) {
+    ASSERT_FALSE(many.done());
+    for (int i = 0; i < n; ++i)
+      flap[static_cast<std::size_t>(i)] = i >= per && many.bird(i).alive && keeps_height(many, i, i);
+    one[0] = keeps_height(alone, 0, watched);
+    many.step(flap);
+    alone.step(one);
+    bool first_world_dead = true;
+    for (int i = 0; i < per; ++i) first_world_dead = first_world_dead && !many.bird(i).alive;
+    frames_after_first_world_died += first_world_dead;
+    const auto a = alone.pipes(), m = many.pipes();
+    ASSERT_EQ(a.size(), m.size()) << "frame " << alone.frame();
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      ASSERT_EQ(a[k].x, m[k].x) << "frame " << alone.frame() << ", pipe " << k;
+      ASSERT_EQ(a[k].gap_top, m[k].gap_top) << "frame " << alone.frame() << ", pipe " << k;
+    }
+  }
+  // The pipes were read from another world past spawns and removals.
+  EXPECT_GT(frames_after_first_world_died, 300);
+  EXPECT_GE(alone.bird(0).pipes, 2);
+  EXPECT_EQ(alone.bird(0).y, many.bird(watched).y);
+  EXPECT_EQ(alone.bird(0).fitness, many.bird(watched).fitness);
+  EXPECT_EQ(alone.bird(0).death_frame, many.bird(watched).death_frame);
+}
+
 TEST(FlappyGame, BroadPhaseWorkPerBirdDoesNotGrowWithThePopulation) {
   // All birds start on one spot: in a single world the broad phase would propose ~N/2 pairs per bird
   // and frame (2000 birds: ~1000, 40 times population 50's). Split over worlds, a bird of a population
