@@ -43,8 +43,9 @@ void activate_scalar(Activation a, float* x) {
 
 }  // namespace
 
-// The genomes, inputs, states and outputs as rows of `stride` floats (lane k at [k]); the padding lanes
-// hold zeros and compute harmless values nobody reads.
+// The inputs, states and outputs as rows of `stride` floats (lane k at [k]); the genomes tile by tile
+// (tile_params), so that a tile's parameters are one contiguous block however many lanes there are. The
+// padding lanes hold zeros and compute harmless values nobody reads.
 struct BatchedMlp::Interleaved {
   Interleaved(const MlpShape& s, int lanes) : shape(s), stride(padded(lanes)) {
     const Eigen::Index st = stride;
@@ -52,6 +53,7 @@ struct BatchedMlp::Interleaved {
     input = Eigen::VectorXf::Zero(s.inputs() * st);
     state = Eigen::VectorXf::Zero(Eigen::Index{s.state_size()} * st);
     output = Eigen::VectorXf::Zero(s.outputs() * st);
+    num_params = s.num_params();
     const Eigen::Index widest = detail::widest_layer(s);
     first.resize(widest * kTile);
     a.resize(widest * kTile);
@@ -89,9 +91,9 @@ struct BatchedMlp::Interleaved {
   // W_l x + b_l into the rows y, in Eigen's order (lane_kernels.hpp).
   void layer(int l, int n_in, int n_out, int t0, int n) {
     detail::DenseLayer d;
-    d.params = params.data();
-    d.stride = stride;
-    d.t0 = t0;
+    d.params = tile_params(t0);
+    d.stride = tile_width(t0);
+    d.t0 = 0;
     d.n = n;
     d.weights = weight_offset[static_cast<std::size_t>(l)];
     d.biases = bias_offset[static_cast<std::size_t>(l)];
@@ -127,6 +129,16 @@ struct BatchedMlp::Interleaved {
     for (int t0 = 0; t0 < stride; t0 += kTile) step_tile(t0, std::min(kTile, stride - t0));
   }
 
+  // Tile [t0, t0 + kTile): its parameters are rows of tile_width(t0) floats from tile_params(t0).
+  int tile_width(int t0) const { return std::min(kTile, stride - t0); }
+  float* tile_params(int t0) { return params.data() + Eigen::Index{t0} * num_params; }
+  const float* tile_params(int t0) const { return params.data() + Eigen::Index{t0} * num_params; }
+  // Parameter p of lane k.
+  float& param(Eigen::Index p, int k) {
+    const int t0 = k / kTile * kTile;
+    return tile_params(t0)[p * tile_width(t0) + (k - t0)];
+  }
+
   // Rows of `old_stride` floats to rows of this->stride, keeping lanes `keep`.
   static Eigen::VectorXf gather(const Eigen::VectorXf& from, Eigen::Index rows, int old_stride, int new_stride,
                                 const std::vector<int>& keep) {
@@ -141,8 +153,16 @@ struct BatchedMlp::Interleaved {
 
   void keep_lanes(const std::vector<int>& keep) {
     const int old_stride = stride;
+    Eigen::VectorXf old_params = std::move(params);
+    // Old lane k's parameter p, in the old tiling.
+    auto old_param = [&](Eigen::Index p, int k) {
+      const int t0 = k / kTile * kTile;
+      return old_params[Eigen::Index{t0} * num_params + p * std::min(kTile, old_stride - t0) + (k - t0)];
+    };
     stride = padded(static_cast<int>(keep.size()));
-    params = gather(params, shape.num_params(), old_stride, stride, keep);
+    params = Eigen::VectorXf::Zero(num_params * stride);
+    for (std::size_t i = 0; i < keep.size(); ++i)
+      for (Eigen::Index p = 0; p < num_params; ++p) param(p, static_cast<int>(i)) = old_param(p, keep[i]);
     input = gather(input, shape.inputs(), old_stride, stride, keep);
     state = gather(state, shape.state_size(), old_stride, stride, keep);
     output = gather(output, shape.outputs(), old_stride, stride, keep);
@@ -150,6 +170,7 @@ struct BatchedMlp::Interleaved {
 
   MlpShape shape;
   int stride;
+  Eigen::Index num_params = 0;
   Eigen::VectorXf params, input, state, output;
   Eigen::VectorXf first, a, b;  // one tile's hidden layers, rows of kTile
   std::vector<Eigen::Index> weight_offset, bias_offset;
@@ -167,11 +188,9 @@ BatchedMlp::BatchedMlp(MlpShape shape, const std::vector<const float*>& genomes,
   const Eigen::Index params = shape_.num_params();
   if (path == Path::Best && kEigenOrderRepeatable) {
     fast_ = std::make_unique<Interleaved>(shape_, lanes_);
-    // Parameter p of lane k at params[p * stride + k]: one pass over each genome.
     for (int k = 0; k < lanes_; ++k) {
       const float* g = genomes[static_cast<std::size_t>(k)];
-      float* dst = fast_->params.data() + k;
-      for (Eigen::Index p = 0; p < params; ++p) dst[p * fast_->stride] = g[p];
+      for (Eigen::Index p = 0; p < params; ++p) fast_->param(p, k) = g[p];
     }
     return;
   }

@@ -4,9 +4,10 @@
 ///
 /// Why: a Flappy world steps 50 to 100,000 birds a frame, each with its own 3-50-1 policy. Stepped one
 /// by one (RecurrentMlp::step_unchecked), each bird pays Eigen's small-matrix dispatch and a 4-wide
-/// exponential. Here the genomes are copied once, lane-interleaved (parameter p of every lane side by
-/// side), so each operation of the pass runs across lanes: plain vector loops, and the activation on
-/// whole packets of lanes, with AVX2 where the CPU has it (lane_activation.hpp).
+/// exponential. Here the genomes are copied once, lane-interleaved (parameter p of 64 lanes side by
+/// side, each tile of 64 lanes' parameters one block), so each operation of the pass runs across lanes:
+/// the dense layers and the activation on whole packets of lanes, with AVX2 where the CPU has it
+/// (lane_kernels.hpp). The copy doubles the genomes' memory while the batch lives.
 ///
 /// The contract: lane k's outputs and state are bit for bit those of RecurrentMlp::step_unchecked for
 /// the same genome, input and past, written to a 16-byte aligned output (the alignment decides which

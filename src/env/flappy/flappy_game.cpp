@@ -350,9 +350,10 @@ struct FlappyGame::Impl {
         --alive;
         any_died = true;
         --world_alive[i / kBirdsPerWorld];
-        // The dead stay where they died (the step moved them): undo the move, leave the world.
-        bodies[i]->SetEnabled(false);
-        bodies[i]->SetTransform(to_world(cfg.bird_x, b.y), 0.0f);
+        // The dead stay where they died (b.y, from before the step's move) and leave the world: a
+        // disabled body would still be walked by every later step of its world.
+        worlds[i / kBirdsPerWorld]->world.DestroyBody(bodies[i]);
+        bodies[i] = nullptr;
       } else {
         b.y = -bodies[i]->GetPosition().y * cfg.pixels_per_meter;
       }
@@ -413,7 +414,7 @@ struct FlappyGame::Impl {
   std::vector<std::unique_ptr<World>> worlds;
   PipeDraw draw;
   std::vector<FlappyBird> birds;
-  std::vector<b2Body*> bodies;  // bird i's body, in world i / kBirdsPerWorld
+  std::vector<b2Body*> bodies;  // bird i's body, in world i / kBirdsPerWorld; null once it died
   std::vector<int> living;      // the living birds, in order
   std::vector<int> world_alive; // living birds per world
   std::vector<int> active;      // the worlds with a living bird, in order: the only ones stepped
