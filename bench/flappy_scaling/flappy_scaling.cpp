@@ -1,5 +1,5 @@
 // Flappy cost per bird-frame as the population grows: populations 50, 1000, 10000 and 100000 in one
-// run, one thread, each bird a 3-50-1 policy that plays. Prints JSON: per population the seconds per
+// run, one thread, each bird a 3-50-1 policy that plays, all through play_flappy (FlappyTask's game). Prints JSON: per population the seconds per
 // bird-frame (the fastest of --rounds rounds), its ratio to population 50's measured in the same run,
 // the broad-phase pairs per bird-frame (a clock-free measure of the same cost) and the peak RSS.
 //   flappy_scaling [--frames F] [--rounds R] [--pops 50,1000,10000,100000]
@@ -16,8 +16,8 @@
 
 #include "anv1/core/rng.hpp"
 #include "anv1/env/flappy_game.hpp"
-#include "anv1/evolve/mlp.hpp"
 #include "anv1/evolve/population.hpp"
+#include "anv1/tasks/flappy_task.hpp"
 #include "bench_args.hpp"
 #include "playing_genome.hpp"
 
@@ -33,33 +33,24 @@ struct Measure {
   long long pairs = 0;
 };
 
-// One game of `pop` birds for at most `frames` frames: observe, forward, step (what FlappyTask does).
+// One game of `pop` birds for at most `frames` frames through play_flappy, what FlappyTask runs on one
+// thread: the game's construction, the policies' batch, every frame.
 Measure play(int pop, int frames) {
   const MlpShape shape({3, 50, 1});
   Rng rng(7);
-  std::vector<Genome> genomes;
-  genomes.reserve(static_cast<std::size_t>(pop));
-  for (int i = 0; i < pop; ++i) genomes.push_back(bench::playing_genome(shape, static_cast<float>(-10 + (i % 41)), rng));
+  Population genomes(shape.num_params(), pop);
+  for (int i = 0; i < pop; ++i) genomes.col(i) = bench::playing_genome(shape, static_cast<float>(-10 + (i % 41)), rng);
+  std::vector<const float*> birds;
+  for (int i = 0; i < pop; ++i) birds.push_back(genomes.col(i).data());
   FlappyConfig cfg;
   cfg.max_frames = frames;
-  Mlp net(shape);
-  const auto t0 = Clock::now();
-  FlappyGame game(cfg, pop, 3);
-  std::vector<std::uint8_t> flap(static_cast<std::size_t>(pop));
-  float obs[3], out[1];
   Measure m;
-  while (!game.done()) {
-    for (int i = 0; i < pop; ++i) {
-      if (!game.bird(i).alive) continue;
-      game.observe(i, obs);
-      net.forward_unchecked(genomes[static_cast<std::size_t>(i)].data(), obs, out);
-      flap[static_cast<std::size_t>(i)] = out[0] <= 0.5f;
-      ++m.bird_frames;
-    }
-    game.step(flap);
-  }
+  const auto t0 = Clock::now();
+  const FlappyOutcome out = play_flappy(cfg, shape, birds, 3, [&](const FlappyGame& g) {
+    if (g.done()) m.pairs = g.candidate_pairs();
+  });
   m.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  m.pairs = game.candidate_pairs();
+  m.bird_frames = out.bird_frames;
   return m;
 }
 

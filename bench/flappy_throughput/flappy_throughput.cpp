@@ -4,9 +4,10 @@
 // The policies are hand-made 3-50-1 genomes that play (one hidden unit compares the bird's height with
 // the gap's, the 49 others carry small random weights that do not reach the output), so games last
 // thousands of frames as a trained population's do; each bird gets its own flap margin so the flock
-// spreads over the screen. The bare loop replays the very bird velocities, deaths and pipes of the
-// policy run in a raw b2World built like FlappyGame's (same bodies, shapes and filters), stepping it
-// with nothing else: no policy, no observation, no death or score bookkeeping.
+// spreads over the screen. Every part plays the same 16 games (the pipe sequences of 16 generations),
+// in whole cycles. The bare loop replays the very bird velocities, deaths and pipes of those games in a
+// raw b2World built like FlappyGame's (same bodies, shapes and filters), stepping it with nothing else:
+// no policy, no observation, no death or score bookkeeping.
 #include <box2d/box2d.h>
 
 #include <algorithm>
@@ -144,43 +145,48 @@ int main(int argc, char** argv) {
   }
   FlappyTask task(cfg, shape);
 
-  // Policy + world on 1 and 2 threads: whole generations through FlappyTask, several seeds.
+  // Every part plays the same games: the 16 generations' pipe sequences of run seed 7, in cycles of
+  // all 16, for at least its share of the round's time (games differ in length and in how many birds
+  // live how long, and so in their cost per bird-frame).
+  constexpr int kGames = 16;
   ThreadPool pool1(1), pool2(2);
-  int generation = 0;
   auto run_policy = [&](ThreadPool& pool, double budget, long long& bird_frames) {
     double secs = 0;
-    for (; secs < budget; ++generation) {
-      EvalContext ctx{7, generation % 16, &pool};
-      const auto t0 = Clock::now();
-      Evaluation ev = task.evaluate(population, ctx);
-      secs += seconds_since(t0);
-      for (const auto& m : ev.metrics)
-        if (m.first == "bird_frames") bird_frames += static_cast<long long>(m.second);
-    }
+    do {
+      for (int g = 0; g < kGames; ++g) {
+        EvalContext ctx{7, g, &pool};
+        const auto t0 = Clock::now();
+        Evaluation ev = task.evaluate(population, ctx);
+        secs += seconds_since(t0);
+        for (const auto& m : ev.metrics)
+          if (m.first == "bird_frames") bird_frames += static_cast<long long>(m.second);
+      }
+    } while (secs < budget);
     return secs;
   };
 
-  // The same world bare: record one game of the policies (the move of every living bird per frame),
-  // then replay it in a raw b2World.
-  Recording rec;
-  {
+  // The same games bare: record each (the move of every living bird per frame), then replay them in a
+  // raw b2World.
+  std::vector<Recording> recs(kGames);
+  for (int g = 0; g < kGames; ++g) {
+    Recording& rec = recs[static_cast<std::size_t>(g)];
     std::vector<const float*> gs;
     for (int i = 0; i < pop; ++i) gs.push_back(population.col(i).data());
     std::vector<float> last_y(pop, cfg.bird_start_y);
-    play_flappy(cfg, shape, gs, FlappyTask::pipe_seed(7, 0), [&](const FlappyGame& g) {
-      std::vector<FlappyPipe> ps = g.pipes();
-      if (g.frame() > 0) {
+    play_flappy(cfg, shape, gs, FlappyTask::pipe_seed(7, g), [&](const FlappyGame& game) {
+      std::vector<FlappyPipe> ps = game.pipes();
+      if (game.frame() > 0) {
         std::vector<float> dy(pop);
         for (int i = 0; i < pop; ++i) {
-          const FlappyBird& b = g.bird(i);
+          const FlappyBird& b = game.bird(i);
           // Living: the move it made; dying in this frame: still in the world, unmoved; dead: gone.
           dy[static_cast<std::size_t>(i)] = b.alive ? b.y - last_y[static_cast<std::size_t>(i)]
-                                                    : (b.death_frame == g.frame() - 1 ? 0.0f : NAN);
+                                                    : (b.death_frame == game.frame() - 1 ? 0.0f : NAN);
           last_y[static_cast<std::size_t>(i)] = b.y;
         }
         rec.dy.push_back(dy);
       }
-      if (!g.done()) {
+      if (!game.done()) {
         std::vector<int> gp;
         std::vector<float> xs;
         for (const auto& p : ps) gp.push_back(static_cast<int>(p.gap_top)), xs.push_back(p.x);
@@ -191,14 +197,42 @@ int main(int argc, char** argv) {
   }
   auto run_bare = [&](double budget, long long& bird_frames) {
     double secs = 0;
-    while (secs < budget) secs += bare_loop(cfg, rec, pop, bird_frames);
+    do {
+      for (const Recording& rec : recs) secs += bare_loop(cfg, rec, pop, bird_frames);
+    } while (secs < budget);
     return secs;
+  };
+
+  // What the 2-thread split allows: each game's two chunks (FlappyTask's split, even and odd
+  // individuals) played one after the other on one thread. A generation on two threads lasts as long as
+  // its slower chunk, so sum(whole game) / sum(max(chunk times)) is the 2-thread speedup a machine
+  // whose two cores ran as fast together as alone would give.
+  std::vector<const float*> all, even, odd;
+  for (int i = 0; i < pop; ++i) {
+    all.push_back(population.col(i).data());
+    (i % 2 ? odd : even).push_back(population.col(i).data());
+  }
+  auto split_bound = [&] {
+    double whole = 0, slower = 0;
+    for (int g = 0; g < kGames; ++g) {
+      const std::uint64_t seed = FlappyTask::pipe_seed(7, g);
+      double t[3];
+      const std::vector<const float*>* parts[3] = {&all, &even, &odd};
+      for (int k = 0; k < 3; ++k) {
+        const auto t0 = Clock::now();
+        play_flappy(cfg, shape, *parts[k], seed);
+        t[k] = seconds_since(t0);
+      }
+      whole += t[0];
+      slower += std::max(t[1], t[2]);
+    }
+    return whole / slower;
   };
 
   // The machine is shared: measure in interleaved rounds and report the median round of each, so that
   // a change of load hits all three alike.
   const int rounds = 5;
-  std::vector<double> rate1, rate2, rate_bare, round_ratio, round_speedup;
+  std::vector<double> rate1, rate2, rate_bare, round_ratio, round_speedup, round_bound;
   long long bf1 = 0, bf2 = 0, bf_bare = 0;
   double s1 = 0, s2 = 0, s_bare = 0;
   for (int r = 0; r < rounds; ++r) {
@@ -211,6 +245,7 @@ int main(int argc, char** argv) {
     rate_bare.push_back(c / tc);
     round_ratio.push_back(rate1.back() / rate_bare.back());
     round_speedup.push_back(rate2.back() / rate1.back());
+    round_bound.push_back(split_bound());
     bf1 += a, bf2 += b, bf_bare += c, s1 += ta, s2 += tb, s_bare += tc;
   }
   using anv1::bench::median;
@@ -226,12 +261,13 @@ int main(int argc, char** argv) {
   j["note"] = "bird_frames_per_s: median over interleaved rounds; ratios: median of per-round ratios";
   j["policy_1_thread"] = {{"bird_frames", bf1}, {"seconds", s1}, {"bird_frames_per_s", r1}, {"rounds", rate1}};
   j["policy_2_threads"] = {{"bird_frames", bf2}, {"seconds", s2}, {"bird_frames_per_s", r2}, {"rounds", rate2}};
-  j["bare_box2d_1_thread"] = {{"bird_frames", bf_bare}, {"seconds", s_bare}, {"frames_per_replay", rec.dy.size()},
-                              {"bird_frames_per_s", rb}, {"rounds", rate_bare}};
+  j["games"] = kGames;
+  j["bare_box2d_1_thread"] = {{"bird_frames", bf_bare}, {"seconds", s_bare}, {"bird_frames_per_s", rb}, {"rounds", rate_bare}};
   j["ratio_policy_to_bare"] = ratio;
   j["speedup_2_threads"] = speedup;
-  j["targets"] = {{"policy_1_thread_bird_frames_per_s", 1e6}, {"ratio_policy_to_bare", 0.7}, {"speedup_2_threads", 1.7}};
-  j["targets_met"] = {{"policy_1_thread", r1 >= 1e6}, {"ratio_policy_to_bare", ratio >= 0.7}, {"speedup_2_threads", speedup >= 1.7}};
+  j["speedup_2_threads_split_bound"] = median(round_bound);
+  j["targets"] = {{"ratio_policy_to_bare", 0.85}, {"speedup_2_threads", 1.9}};
+  j["targets_met"] = {{"ratio_policy_to_bare", ratio >= 0.85}, {"speedup_2_threads", speedup >= 1.9}};
   // The other engineers' builds share these cores: say how loaded the machine was.
   double load[3] = {0, 0, 0};
   if (getloadavg(load, 3) == 3) j["load_average_1_5_15_min"] = {load[0], load[1], load[2]};

@@ -1,0 +1,2 @@
+add_executable(bench_batched_mlp bench_batched_mlp.cpp)
+target_link_libraries(bench_batched_mlp PRIVATE anv1_warnings anv1::evolve nlohmann_json::nlohmann_json)
