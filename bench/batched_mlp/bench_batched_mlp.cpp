@@ -3,6 +3,7 @@
 // lanes and the head's 13-10-3 tanh/linear at 50, in interleaved rounds; the medians and the median of
 // the per-round ratios. Prints JSON.
 //   bench_batched_mlp [--steps S] [--rounds R]
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>

@@ -41,16 +41,23 @@ int main() {
   });
   Anv1Strategy probe({}, shape, 2);
   const Population& pop = probe.ask();
-  Mlp net(shape);
-  float in[3] = {0.1f, -0.2f, 0.3f}, out[1];
+  // The birds' policies as play_flappy steps them: one BatchedMlp step of all 50 per frame.
+  std::vector<const float*> birds;
+  for (int b = 0; b < 50; ++b) birds.push_back(pop.col(b).data());
+  BatchedMlp net(shape, birds);
+  float out = 0;
   double ref_us = best_of(3, 3, [&] {
-    for (int frame = 0; frame < 1000; ++frame)
+    for (int frame = 0; frame < 1000; ++frame) {
       for (int b = 0; b < 50; ++b) {
-        in[0] = 0.001f * static_cast<float>(frame);
-        net.forward_unchecked(pop.col(b).data(), in, out);
+        net.input_row(0)[b] = 0.001f * static_cast<float>(frame);
+        net.input_row(1)[b] = -0.2f;
+        net.input_row(2)[b] = 0.3f;
       }
+      net.step();
+      out += net.output_row(0)[frame % 50];
+    }
   });
-  volatile float sink = out[0];
+  volatile float sink = out;
   (void)sink;
   std::printf(
       "{\n  \"benchmark\": \"evolve_ask_tell\",\n  \"population\": 50,\n  \"parameters\": %d,\n"

@@ -6,8 +6,8 @@ set_target_properties(anv1_evolve PROPERTIES EXPORT_NAME evolve POSITION_INDEPEN
 target_link_libraries(anv1_evolve PUBLIC anv1::core Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:anv1_warnings>)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   # AVX2 without FMA (a multiply-add stays two roundings, as on baseline x86-64), at -O3 whatever the
-  # build type: unoptimised, Eigen would leave inline helpers with plain signatures in this object,
-  # which the linker could pick for the baseline code (tests/evolve checks the object's symbols).
+  # build type: optimised, the object inlines all of Eigen it uses and so shares no inline function with
+  # other objects at link time (tests/evolve checks the object's symbols).
   add_library(anv1_evolve_avx2 OBJECT lane_kernels_avx2.cpp)
   set_target_properties(anv1_evolve_avx2 PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_link_libraries(anv1_evolve_avx2 PRIVATE anv1::core Eigen3::Eigen $<BUILD_INTERFACE:anv1_warnings>)

@@ -14,9 +14,10 @@ namespace anv1 {
 namespace {
 
 // Whether this build's Eigen computes a forward pass in the order the interleaved pass repeats: SSE
-// packets of 4 floats, a multiply-add rounded twice.
+// packets of 4 floats, a multiply-add rounded twice, tanh's packet function (EIGEN_FAST_MATH) and
+// aligned buffers (which decide where Eigen's packet part of a vector begins).
 #if defined(EIGEN_VECTORIZE_SSE2) && !defined(EIGEN_VECTORIZE_AVX) && !defined(EIGEN_VECTORIZE_FMA) && \
-    !defined(__FMA__) && !defined(EIGEN_DONT_VECTORIZE)
+    !defined(__FMA__) && !defined(EIGEN_DONT_VECTORIZE) && EIGEN_FAST_MATH && EIGEN_MAX_ALIGN_BYTES >= 16
 constexpr bool kEigenOrderRepeatable = true;
 #else
 constexpr bool kEigenOrderRepeatable = false;
@@ -44,7 +45,7 @@ void activate_scalar(Activation a, float* x) {
 }  // namespace
 
 // The inputs, states and outputs as rows of `stride` floats (lane k at [k]); the genomes tile by tile
-// (tile_params), so that a tile's parameters are one contiguous block however many lanes there are. The
+// (param_index), so that a tile's parameters are one contiguous block however many lanes there are. The
 // padding lanes hold zeros and compute harmless values nobody reads.
 struct BatchedMlp::Interleaved {
   Interleaved(const MlpShape& s, int lanes) : shape(s), stride(padded(lanes)) {
@@ -91,9 +92,8 @@ struct BatchedMlp::Interleaved {
   // W_l x + b_l into the rows y, in Eigen's order (lane_kernels.hpp).
   void layer(int l, int n_in, int n_out, int t0, int n) {
     detail::DenseLayer d;
-    d.params = tile_params(t0);
-    d.stride = tile_width(t0);
-    d.t0 = 0;
+    d.params = params.data() + tile_offset(t0, num_params);
+    d.stride = tile_width(t0, stride);
     d.n = n;
     d.weights = weight_offset[static_cast<std::size_t>(l)];
     d.biases = bias_offset[static_cast<std::size_t>(l)];
@@ -129,15 +129,16 @@ struct BatchedMlp::Interleaved {
     for (int t0 = 0; t0 < stride; t0 += kTile) step_tile(t0, std::min(kTile, stride - t0));
   }
 
-  // Tile [t0, t0 + kTile): its parameters are rows of tile_width(t0) floats from tile_params(t0).
-  int tile_width(int t0) const { return std::min(kTile, stride - t0); }
-  float* tile_params(int t0) { return params.data() + Eigen::Index{t0} * num_params; }
-  const float* tile_params(int t0) const { return params.data() + Eigen::Index{t0} * num_params; }
-  // Parameter p of lane k.
-  float& param(Eigen::Index p, int k) {
+  // The parameter layout, tile by tile: the tile of lanes [t0, t0 + kTile) of a batch of `stride` lanes
+  // holds rows of tile_width floats from tile_offset on (every tile before it is full).
+  static int tile_width(int t0, int stride) { return std::min(kTile, stride - t0); }
+  static Eigen::Index tile_offset(int t0, Eigen::Index num_params) { return Eigen::Index{t0} * num_params; }
+  // Where parameter p of lane k is.
+  static Eigen::Index param_index(Eigen::Index p, int k, int stride, Eigen::Index num_params) {
     const int t0 = k / kTile * kTile;
-    return tile_params(t0)[p * tile_width(t0) + (k - t0)];
+    return tile_offset(t0, num_params) + p * tile_width(t0, stride) + (k - t0);
   }
+  float& param(Eigen::Index p, int k) { return params[param_index(p, k, stride, num_params)]; }
 
   // Rows of `old_stride` floats to rows of this->stride, keeping lanes `keep`.
   static Eigen::VectorXf gather(const Eigen::VectorXf& from, Eigen::Index rows, int old_stride, int new_stride,
@@ -151,21 +152,22 @@ struct BatchedMlp::Interleaved {
     return to;
   }
 
+  // Everything is built aside first, so that a failed allocation leaves the batch as it was.
   void keep_lanes(const std::vector<int>& keep) {
-    const int old_stride = stride;
-    Eigen::VectorXf old_params = std::move(params);
-    // Old lane k's parameter p, in the old tiling.
-    auto old_param = [&](Eigen::Index p, int k) {
-      const int t0 = k / kTile * kTile;
-      return old_params[Eigen::Index{t0} * num_params + p * std::min(kTile, old_stride - t0) + (k - t0)];
-    };
-    stride = padded(static_cast<int>(keep.size()));
-    params = Eigen::VectorXf::Zero(num_params * stride);
+    const int kept_stride = padded(static_cast<int>(keep.size()));
+    Eigen::VectorXf kept_params = Eigen::VectorXf::Zero(num_params * kept_stride);
     for (std::size_t i = 0; i < keep.size(); ++i)
-      for (Eigen::Index p = 0; p < num_params; ++p) param(p, static_cast<int>(i)) = old_param(p, keep[i]);
-    input = gather(input, shape.inputs(), old_stride, stride, keep);
-    state = gather(state, shape.state_size(), old_stride, stride, keep);
-    output = gather(output, shape.outputs(), old_stride, stride, keep);
+      for (Eigen::Index p = 0; p < num_params; ++p)
+        kept_params[param_index(p, static_cast<int>(i), kept_stride, num_params)] =
+            params[param_index(p, keep[i], stride, num_params)];
+    Eigen::VectorXf kept_input = gather(input, shape.inputs(), stride, kept_stride, keep);
+    Eigen::VectorXf kept_state = gather(state, shape.state_size(), stride, kept_stride, keep);
+    Eigen::VectorXf kept_output = gather(output, shape.outputs(), stride, kept_stride, keep);
+    params.swap(kept_params);
+    input.swap(kept_input);
+    state.swap(kept_state);
+    output.swap(kept_output);
+    stride = kept_stride;
   }
 
   MlpShape shape;
@@ -199,6 +201,8 @@ BatchedMlp::BatchedMlp(MlpShape shape, const std::vector<const float*>& genomes,
   net_ = std::make_unique<RecurrentMlp>(shape_, lanes_);
   in_.assign(static_cast<std::size_t>(shape_.inputs()) * static_cast<std::size_t>(lanes_), 0.0f);
   out_.assign(static_cast<std::size_t>(shape_.outputs()) * static_cast<std::size_t>(lanes_), 0.0f);
+  x_.resize(shape_.inputs());
+  y_.resize(shape_.outputs());
 }
 
 BatchedMlp::~BatchedMlp() = default;
@@ -225,11 +229,10 @@ void BatchedMlp::step() {
     return;
   }
   const int ni = shape_.inputs(), no = shape_.outputs();
-  Eigen::VectorXf x(ni), y(no);  // y: aligned, as the contract's output
   for (int k = 0; k < lanes_; ++k) {
-    for (int j = 0; j < ni; ++j) x[j] = in_[std::size_t(j) * std::size_t(lanes_) + std::size_t(k)];
-    net_->step_unchecked(k, genomes_.col(k).data(), x.data(), y.data());
-    for (int j = 0; j < no; ++j) out_[std::size_t(j) * std::size_t(lanes_) + std::size_t(k)] = y[j];
+    for (int j = 0; j < ni; ++j) x_[j] = in_[std::size_t(j) * std::size_t(lanes_) + std::size_t(k)];
+    net_->step_unchecked(k, genomes_.col(k).data(), x_.data(), y_.data());
+    for (int j = 0; j < no; ++j) out_[std::size_t(j) * std::size_t(lanes_) + std::size_t(k)] = y_[j];
   }
 }
 

@@ -1,4 +1,4 @@
-// The dense layer of lane_kernels.hpp over packets of lanes, written once and compiled once per
+// The dense layer (dense_layer.hpp) over packets of lanes, written once and compiled once per
 // instruction set (lane_kernels.cpp with the baseline's packets, lane_kernels_avx2.cpp with AVX2's).
 // In an anonymous namespace: each object keeps its own copy, which the linker never merges.
 #include <Eigen/Core>
@@ -23,8 +23,8 @@ void dense_output(const DenseLayer& L, int i, int k, int block) {
   constexpr int P = unpacket_traits<Packet>::size;
   const Packet zero = pset1<Packet>(0.0f), one = pset1<Packet>(1.0f);
   const Eigen::Index next_column = Eigen::Index{L.n_out} * L.stride;  // from W(i, j) to W(i, j + 1)
-  const float* w = L.params + (L.weights + i) * L.stride + L.t0 + k;  // W(i, 0)
-  const float* bias = L.params + (L.biases + i) * L.stride + L.t0 + k;
+  const float* w = L.params + (L.weights + i) * L.stride + k;  // W(i, 0)
+  const float* bias = L.params + (L.biases + i) * L.stride + k;
   Packet r[U];
   if (L.n_out == 1) {
     ANV1_UNROLL for (int u = 0; u < U; ++u) r[u] = pmul(ploadu<Packet>(w + u * P), ploadu<Packet>(L.x[0] + k + u * P));

@@ -1,6 +1,7 @@
 // The baseline build's lane kernels and the run-time choice of the AVX2 ones.
 #include "anv1/evolve/lane_kernels.hpp"
 
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -17,7 +18,10 @@ void tanh_packets_avx2(float* x, std::size_t n);
 bool avx2_available() {
 #if defined(ANV1_HAVE_AVX2_KERNELS)
   // libgcc's check covers the OS too (XSAVE enabled for the AVX state).
-  static const bool yes = __builtin_cpu_supports("avx2");
+  static const bool yes = [] {
+    const char* choice = std::getenv("ANV1_LANE_KERNELS");
+    return __builtin_cpu_supports("avx2") && !(choice && std::string(choice) == "baseline");
+  }();
   return yes;
 #else
   return false;
@@ -27,7 +31,7 @@ bool avx2_available() {
 namespace {
 void require_avx2(const char* what) {
 #if defined(ANV1_HAVE_AVX2_KERNELS)
-  if (!avx2_available()) throw std::logic_error(std::string(what) + ": this CPU has no AVX2");
+  if (!avx2_available()) throw std::logic_error(std::string(what) + ": no AVX2 (this CPU, or ANV1_LANE_KERNELS=baseline)");
 #else
   throw std::logic_error(std::string(what) + ": this build has no AVX2 kernels");
 #endif

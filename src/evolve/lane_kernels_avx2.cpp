@@ -1,8 +1,8 @@
 // The AVX2 kernels of lane_kernels.hpp. This file alone is compiled with -mavx2 (and without FMA, so
-// that a multiply-add stays two roundings, as on baseline x86-64). Everything it instantiates with
-// external linkage takes 256-bit vectors, so no inline function of it can stand in, at link time, for
-// the baseline build's copy of the same function (tests/evolve/check_avx2_symbols.cmake checks the
-// object); hence only lane_kernels.hpp's plain declarations and Eigen's packet functions here.
+// that a multiply-add stays two roundings, as on baseline x86-64), at -O3: every Eigen function it uses
+// is inlined, so it shares no inline function with other objects at link time, neither giving baseline
+// code an AVX2 copy nor taking a copy built with FMA (tests/evolve/check_avx2_symbols.cmake checks the
+// object). Hence only dense_layer.hpp's plain data and Eigen's packet functions here.
 #include <Eigen/Core>
 
 #include <cstddef>
@@ -11,7 +11,7 @@
 #error "lane_kernels_avx2.cpp must be compiled with -mavx2 and without -mfma"
 #endif
 
-#include "anv1/evolve/lane_kernels.hpp"
+#include "anv1/evolve/dense_layer.hpp"
 #include "dense_layer.inl"
 
 namespace anv1::detail {

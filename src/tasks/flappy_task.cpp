@@ -29,8 +29,10 @@ FlappyOutcome play_flappy(const FlappyConfig& cfg, const MlpShape& shape, const 
   out.lifetimes.assign(static_cast<std::size_t>(n), 0);
   if (on_frame) on_frame(game);
   // Every bird's policy in one batch, one lane per bird, each remembering its own game from an empty
-  // state; lane_bird[k] is lane k's bird. Lanes of dead birds are dropped as soon as they fill a block
-  // of lanes the batch computes together.
+  // state; lane_bird[k] is lane k's bird. The dead birds' lanes are dropped once they fill a block of
+  // lanes the batch computes together and an eighth of the batch: a step computes at most a block or an
+  // eighth more lanes than there are living birds, and a game copies the genomes about 8 ln(n) times at
+  // most.
   BatchedMlp net(shape, genomes);
   std::vector<int> lane_bird(static_cast<std::size_t>(n));
   std::iota(lane_bird.begin(), lane_bird.end(), 0);
@@ -46,7 +48,9 @@ FlappyOutcome play_flappy(const FlappyConfig& cfg, const MlpShape& shape, const 
       if (!game.bird(i).alive) continue;
       ++out.lifetimes[static_cast<std::size_t>(i)];
       game.observe(i, obs);
-      in0[k] = obs[0], in1[k] = obs[1], in2[k] = obs[2];
+      in0[k] = obs[0];
+      in1[k] = obs[1];
+      in2[k] = obs[2];
     }
     net.step();
     const float* y = net.output_row(0);
@@ -56,10 +60,14 @@ FlappyOutcome play_flappy(const FlappyConfig& cfg, const MlpShape& shape, const 
     }
     game.step(flap);
     if (on_frame) on_frame(game);
-    if (!game.done() && net.lanes() - game.alive() >= BatchedMlp::kLaneBlock) {
+    const int dead_lanes = net.lanes() - game.alive();
+    if (!game.done() && dead_lanes >= std::max(BatchedMlp::kLaneBlock, net.lanes() / 8)) {
       std::vector<int> keep, birds;
       for (std::size_t k = 0; k < lane_bird.size(); ++k)
-        if (game.bird(lane_bird[k]).alive) keep.push_back(static_cast<int>(k)), birds.push_back(lane_bird[k]);
+        if (game.bird(lane_bird[k]).alive) {
+          keep.push_back(static_cast<int>(k));
+          birds.push_back(lane_bird[k]);
+        }
       net.keep_lanes(keep);
       lane_bird.swap(birds);
     }

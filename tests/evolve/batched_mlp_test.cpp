@@ -2,13 +2,16 @@
 // take each branch of Eigen's order; lanes dropped mid-episode keep their pasts; bad arguments.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
 
 #include "anv1/core/rng.hpp"
 #include "anv1/evolve/batched_mlp.hpp"
+#include "anv1/evolve/lane_kernels.hpp"
 
 using namespace anv1;
 
@@ -45,6 +48,9 @@ int mismatches(const Case& c, BatchedMlp::Path path, int steps, int drop_at, std
     std::vector<Eigen::VectorXf> inputs;
     for (std::size_t k = 0; k < lane_of.size(); ++k) {
       for (int j = 0; j < s.inputs(); ++j) x[j] = spread(rng);
+      // Now and then a signed zero, an infinity or a NaN: their signs and payloads must match too.
+      if (rng.uniform() < 0.05) x[static_cast<Eigen::Index>(rng.below(static_cast<std::uint64_t>(s.inputs())))] =
+          std::array<float, 5>{0.0f, -0.0f, INFINITY, -INFINITY, NAN}[rng.below(5)];
       for (int j = 0; j < s.inputs(); ++j) batch.input_row(j)[k] = x[j];
       inputs.push_back(x);
     }
@@ -78,6 +84,7 @@ std::vector<Case> cases() {
       {MlpShape({5, 12, 9, 4}, R, S), 8},                           // two hidden layers, 4 outputs
       {MlpShape({130, 6, 2}, S, T), 3},                             // 130 inputs: blocks of 16 columns
       {MlpShape({2, 130, 1}, T, S), 4},                             // a 130-unit dot product
+      {MlpShape({130, 8000, 1}, L, S), 1},                          // 8000 rows: blocks of 4 columns
       {MlpShape({4, 5, 5}, L, R), 11},                              // 5 outputs: one packet, one scalar
       {MlpShape({3, 50, 1}, S, S, MlpMemory{true, 0}), 21},         // Elman
       {MlpShape({3, 6, 2}, T, L, MlpMemory{false, 2}), 10},         // an input window
@@ -106,7 +113,12 @@ TEST(BatchedMlp, LanesKeptMidEpisodeGoOnFromTheirOwnPasts) {
   }
 }
 
-TEST(BatchedMlp, ThisBuildRunsInterleaved) {
+TEST(BatchedMlp, ThisBuildRunsInterleavedOnTheKernelsTheEnvironmentAllows) {
+  // ctest also runs this file with ANV1_LANE_KERNELS=baseline: the baseline kernels end to end.
+  const char* choice = std::getenv("ANV1_LANE_KERNELS");
+  if (choice && std::string(choice) == "baseline") {
+    EXPECT_FALSE(detail::avx2_available());
+  }
   Genome g = Genome::Zero(MlpShape({3, 50, 1}).num_params());
   BatchedMlp net(MlpShape({3, 50, 1}), {g.data()});
   EXPECT_FALSE(BatchedMlp(MlpShape({3, 50, 1}), {g.data()}, BatchedMlp::Path::PerLane).interleaved());
@@ -139,6 +151,29 @@ TEST(BatchedMlp, RefusesNoGenomesANullOneAndBadLaneLists) {
     EXPECT_EQ(net.lanes(), 3);  // nothing changed
     EXPECT_THROW(net.input_row(3), std::out_of_range);
     EXPECT_THROW(net.output_row(-1), std::out_of_range);
+  }
+}
+
+TEST(BatchedMlp, ARefusedLaneListLeavesTheNextStepsAsTheyWere) {
+  const MlpShape s({2, 6, 1}, Activation::Tanh, Activation::Sigmoid, MlpMemory{true, 1});
+  Rng rng(7);
+  std::vector<Genome> genomes(3, Genome(s.num_params()));
+  for (Genome& g : genomes)
+    for (Eigen::Index p = 0; p < g.size(); ++p) g[p] = spread(rng);
+  const std::vector<const float*> ptrs = {genomes[0].data(), genomes[1].data(), genomes[2].data()};
+  for (BatchedMlp::Path path : {BatchedMlp::Path::Best, BatchedMlp::Path::PerLane}) {
+    BatchedMlp refused(s, ptrs, path), plain(s, ptrs, path);
+    for (int t = 0; t < 4; ++t) {
+      if (t == 2) {
+        EXPECT_THROW(refused.keep_lanes({1, 1}), std::invalid_argument);
+      }
+      for (BatchedMlp* net : {&refused, &plain})
+        for (int j = 0; j < 2; ++j)
+          for (int k = 0; k < 3; ++k) net->input_row(j)[k] = 0.1f * static_cast<float>(t + j - k);
+      refused.step();
+      plain.step();
+      EXPECT_EQ(std::memcmp(refused.output_row(0), plain.output_row(0), 3 * sizeof(float)), 0) << "step " << t;
+    }
   }
 }
 

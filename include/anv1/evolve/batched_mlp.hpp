@@ -32,7 +32,8 @@ namespace anv1 {
 
 class BatchedMlp {
  public:
-  /// Lanes are computed in blocks of this many (one AVX2 packet): dropping fewer saves nothing.
+  /// Lanes are computed in blocks of this many (one AVX2 packet): a batch of n lanes costs what one of
+  /// the next multiple of kLaneBlock does.
   static constexpr int kLaneBlock = 8;
 
   /// How a pass runs: interleaved across lanes (where Eigen's order can be repeated, else per lane), or
@@ -60,8 +61,8 @@ class BatchedMlp {
   void step();
 
   /// Keeps only the lanes `keep` (strictly increasing, each < lanes(), at least one), with their
-  /// genomes and states; kept lane keep[i] becomes lane i. Throws std::invalid_argument, changing
-  /// nothing, on a bad list.
+  /// genomes and states; kept lane keep[i] becomes lane i. Throws std::invalid_argument on a bad list
+  /// (or std::bad_alloc), changing nothing.
   void keep_lanes(const std::vector<int>& keep);
 
  private:
@@ -70,10 +71,12 @@ class BatchedMlp {
   int lanes_ = 0;
   std::unique_ptr<Interleaved> fast_;  // null on the per-lane path
   // The per-lane path: genomes side by side (num_params x lanes), RecurrentMlp's states, and the
-  // interleaved input and output rows copied to and from its lane-major calls.
+  // interleaved input and output rows copied to and from its lane-major calls (through x_ and y_, y_
+  // aligned as the contract's output).
   Population genomes_;
   std::unique_ptr<RecurrentMlp> net_;
   std::vector<float> in_, out_;
+  Eigen::VectorXf x_, y_;
 };
 
 }  // namespace anv1

@@ -12,28 +12,17 @@
 /// disabled Exhaustive case, on all 2^32) and on random layers.
 ///
 /// Rows: value v of lane k lives at row_v[k]; a kernel reads and writes n lanes from each row pointer
-/// it is given, n a multiple of 8, every row pointer aligned to 16 bytes.
+/// it is given, n a multiple of 8, every row pointer aligned to 16 bytes. Where avx2_available() is
+/// true, the environment variable ANV1_LANE_KERNELS=baseline (read once) keeps the baseline kernels.
 
 #include <cstddef>
 
+#include "anv1/evolve/dense_layer.hpp"
 #include "anv1/evolve/mlp.hpp"
 
 namespace anv1::detail {
 
-/// One dense layer over n lanes: y_i = W x + b in Eigen's order (batched_mlp.hpp's file comment), with
-/// parameter p of lane k at params[p * stride + t0 + k].
-struct DenseLayer {
-  const float* params = nullptr;
-  Eigen::Index stride = 0;      ///< floats per parameter row
-  int t0 = 0;                   ///< the first lane
-  int n = 0;                    ///< lanes, a multiple of 8
-  Eigen::Index weights = 0;     ///< parameter index of W(0, 0); W is column-major (n_out x n_in)
-  Eigen::Index biases = 0;      ///< parameter index of b(0)
-  int n_in = 0, n_out = 0;
-  const float* const* x = nullptr;  ///< n_in input rows
-  float* const* y = nullptr;        ///< n_out output rows
-};
-
+/// One dense layer (dense_layer.hpp) in Eigen's order (batched_mlp.hpp's file comment).
 /// With the CPU's best kernel: AVX2 where avx2_available(), else the baseline's.
 void dense_layer(const DenseLayer& layer);
 void dense_layer_baseline(const DenseLayer& layer);
@@ -42,14 +31,16 @@ void dense_layer_avx2(const DenseLayer& layer);
 
 /// x[0..n) as apply_activation (mlp.hpp) leaves an element that falls in Eigen's packet part of a
 /// baseline-build vector (an aligned buffer's first 4 * floor(size / 4) elements); the scalar tail of
-/// such a vector takes the C library's functions instead and is not these kernels' business. With the
-/// CPU's best kernel (AVX2 for sigmoid and tanh where avx2_available()).
+/// such a vector takes Eigen's scalar functions instead (the C library's expf for the sigmoid) and is
+/// not these kernels' business. With the CPU's best kernel (AVX2 for sigmoid and tanh where
+/// avx2_available()).
 void activate_packets(Activation a, float* x, std::size_t n);
 void activate_packets_baseline(Activation a, float* x, std::size_t n);
 /// Sigmoid and tanh by AVX2, the others as the baseline. Only where avx2_available().
 void activate_packets_avx2(Activation a, float* x, std::size_t n);
 
-/// True where this build has the AVX2 kernels (x86-64) and the CPU and OS run AVX2.
+/// True where this build has the AVX2 kernels (x86-64), the CPU and OS run AVX2 and
+/// ANV1_LANE_KERNELS is not "baseline".
 bool avx2_available();
 
 }  // namespace anv1::detail
