@@ -35,7 +35,9 @@ struct Setup {
     }
     for (const Genome& g : genomes) ptrs.push_back(g.data());
   }
-  float input(int step, int k, int j) const { return 0.001f * static_cast<float>(step % 500) - 0.01f * static_cast<float>((k + j) % 7); }
+  float input(int step, int k, int j) const {
+    return 0.001f * static_cast<float>(step % 500) - 0.01f * static_cast<float>((k + j) % 7);
+  }
 };
 
 // ns per lane-step; `sink` keeps the outputs alive.

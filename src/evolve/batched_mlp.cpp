@@ -30,6 +30,9 @@ constexpr int kTile = 64;      // lanes per tile: a tile's hidden values stay in
 
 int padded(int lanes) { return (lanes + kLaneAlign - 1) / kLaneAlign * kLaneAlign; }
 
+// Where row j of a per-lane path's rows of `lanes` floats begins.
+std::size_t row_start(int j, int lanes) { return std::size_t(j) * std::size_t(lanes); }
+
 // The element's scalar activation, as Eigen's scalar tail computes it: for the sigmoid its functors
 // written out (negate, the C library's expf, add one, divide one by it), the others by Eigen's own code
 // on a vector of one.
@@ -81,7 +84,8 @@ struct BatchedMlp::Interleaved {
       float* base = l == 0 ? first.data() : (l % 2 == 1 ? a.data() : b.data());
       y.resize(static_cast<std::size_t>(n_out));
       for (int i = 0; i < n_out; ++i)
-        y[static_cast<std::size_t>(i)] = last ? output.data() + Eigen::Index{i} * stride + t0 : base + Eigen::Index{i} * kTile;
+        y[static_cast<std::size_t>(i)] =
+            last ? output.data() + Eigen::Index{i} * stride + t0 : base + Eigen::Index{i} * kTile;
       layer(l, n_in, n_out, t0, n);
       activate(last ? s.output : s.hidden, n_out, n);
       x.assign(y.begin(), y.end());
@@ -120,7 +124,8 @@ struct BatchedMlp::Interleaved {
     const int inputs = s.inputs(), window = inputs * s.memory.history;
     auto row = [&](int r) { return state.data() + Eigen::Index{r} * stride + t0; };
     for (int r = window - 1; r >= inputs; --r) std::copy_n(row(r - inputs), n, row(r));
-    for (int r = 0; r < std::min(inputs, window); ++r) std::copy_n(input.data() + Eigen::Index{r} * stride + t0, n, row(r));
+    for (int r = 0; r < std::min(inputs, window); ++r)
+      std::copy_n(input.data() + Eigen::Index{r} * stride + t0, n, row(r));
     if (s.memory.recurrent)
       for (int i = 0; i < s.sizes[1]; ++i) std::copy_n(first.data() + Eigen::Index{i} * kTile, n, row(window + i));
   }
@@ -213,14 +218,16 @@ bool BatchedMlp::interleaved() const { return fast_ != nullptr; }
 
 float* BatchedMlp::input_row(int j) {
   if (j < 0 || j >= shape_.inputs())
-    throw std::out_of_range("BatchedMlp: input " + std::to_string(j) + " not in 0.." + std::to_string(shape_.inputs() - 1));
-  return fast_ ? fast_->input.data() + Eigen::Index{j} * fast_->stride : in_.data() + std::size_t(j) * std::size_t(lanes_);
+    throw std::out_of_range("BatchedMlp: input " + std::to_string(j) + " not in 0.." +
+                            std::to_string(shape_.inputs() - 1));
+  return fast_ ? fast_->input.data() + Eigen::Index{j} * fast_->stride : in_.data() + row_start(j, lanes_);
 }
 
 const float* BatchedMlp::output_row(int j) const {
   if (j < 0 || j >= shape_.outputs())
-    throw std::out_of_range("BatchedMlp: output " + std::to_string(j) + " not in 0.." + std::to_string(shape_.outputs() - 1));
-  return fast_ ? fast_->output.data() + Eigen::Index{j} * fast_->stride : out_.data() + std::size_t(j) * std::size_t(lanes_);
+    throw std::out_of_range("BatchedMlp: output " + std::to_string(j) + " not in 0.." +
+                            std::to_string(shape_.outputs() - 1));
+  return fast_ ? fast_->output.data() + Eigen::Index{j} * fast_->stride : out_.data() + row_start(j, lanes_);
 }
 
 void BatchedMlp::step() {
@@ -230,9 +237,9 @@ void BatchedMlp::step() {
   }
   const int ni = shape_.inputs(), no = shape_.outputs();
   for (int k = 0; k < lanes_; ++k) {
-    for (int j = 0; j < ni; ++j) x_[j] = in_[std::size_t(j) * std::size_t(lanes_) + std::size_t(k)];
+    for (int j = 0; j < ni; ++j) x_[j] = in_[row_start(j, lanes_) + std::size_t(k)];
     net_->step_unchecked(k, genomes_.col(k).data(), x_.data(), y_.data());
-    for (int j = 0; j < no; ++j) out_[std::size_t(j) * std::size_t(lanes_) + std::size_t(k)] = y_[j];
+    for (int j = 0; j < no; ++j) out_[row_start(j, lanes_) + std::size_t(k)] = y_[j];
   }
 }
 
@@ -248,13 +255,14 @@ void BatchedMlp::keep_lanes(const std::vector<int>& keep) {
     fast_->keep_lanes(keep);
   } else {
     Population g(genomes_.rows(), kept);
-    std::vector<float> in(std::size_t(shape_.inputs()) * std::size_t(kept)), out(std::size_t(shape_.outputs()) * std::size_t(kept));
+    std::vector<float> in(row_start(shape_.inputs(), kept)), out(row_start(shape_.outputs(), kept));
     for (int i = 0; i < kept; ++i) {
-      g.col(i) = genomes_.col(keep[std::size_t(i)]);
+      const int from = keep[std::size_t(i)];
+      g.col(i) = genomes_.col(from);
       for (int j = 0; j < shape_.inputs(); ++j)
-        in[std::size_t(j) * std::size_t(kept) + std::size_t(i)] = in_[std::size_t(j) * std::size_t(lanes_) + std::size_t(keep[std::size_t(i)])];
+        in[row_start(j, kept) + std::size_t(i)] = in_[row_start(j, lanes_) + std::size_t(from)];
       for (int j = 0; j < shape_.outputs(); ++j)
-        out[std::size_t(j) * std::size_t(kept) + std::size_t(i)] = out_[std::size_t(j) * std::size_t(lanes_) + std::size_t(keep[std::size_t(i)])];
+        out[row_start(j, kept) + std::size_t(i)] = out_[row_start(j, lanes_) + std::size_t(from)];
     }
     net_->keep_lanes(keep);
     genomes_.swap(g);

@@ -30,7 +30,8 @@ void dense_output(const DenseLayer& L, int i, int k, int block) {
     ANV1_UNROLL for (int u = 0; u < U; ++u) r[u] = pmul(ploadu<Packet>(w + u * P), ploadu<Packet>(L.x[0] + k + u * P));
     for (int j = 1; j < L.n_in; ++j) {
       w += next_column;
-      ANV1_UNROLL for (int u = 0; u < U; ++u) r[u] = padd(r[u], pmul(ploadu<Packet>(w + u * P), ploadu<Packet>(L.x[j] + k + u * P)));
+      ANV1_UNROLL for (int u = 0; u < U; ++u)
+        r[u] = padd(r[u], pmul(ploadu<Packet>(w + u * P), ploadu<Packet>(L.x[j] + k + u * P)));
     }
     ANV1_UNROLL for (int u = 0; u < U; ++u) r[u] = padd(zero, r[u]);
   } else {
@@ -40,7 +41,8 @@ void dense_output(const DenseLayer& L, int i, int k, int block) {
       Packet c[U];
       ANV1_UNROLL for (int u = 0; u < U; ++u) c[u] = zero;
       for (int j = j0; j < j1; ++j, w += next_column)
-        ANV1_UNROLL for (int u = 0; u < U; ++u) c[u] = padd(pmul(ploadu<Packet>(w + u * P), ploadu<Packet>(L.x[j] + k + u * P)), c[u]);
+        ANV1_UNROLL for (int u = 0; u < U; ++u)
+          c[u] = padd(pmul(ploadu<Packet>(w + u * P), ploadu<Packet>(L.x[j] + k + u * P)), c[u]);
       ANV1_UNROLL for (int u = 0; u < U; ++u) r[u] = padd(pmul(c[u], one), r[u]);
     }
   }

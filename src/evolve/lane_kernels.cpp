@@ -31,7 +31,8 @@ bool avx2_available() {
 namespace {
 void require_avx2(const char* what) {
 #if defined(ANV1_HAVE_AVX2_KERNELS)
-  if (!avx2_available()) throw std::logic_error(std::string(what) + ": no AVX2 (this CPU, or ANV1_LANE_KERNELS=baseline)");
+  if (!avx2_available())
+    throw std::logic_error(std::string(what) + ": no AVX2 (this CPU, or ANV1_LANE_KERNELS=baseline)");
 #else
   throw std::logic_error(std::string(what) + ": this build has no AVX2 kernels");
 #endif

@@ -23,7 +23,8 @@ void dense_layer_avx2_unchecked(const DenseLayer& layer) { dense_layer_packets<E
 void sigmoid_packets_avx2(float* x, std::size_t n) {
   using namespace Eigen::internal;
   const Packet8f one = pset1<Packet8f>(1.0f), sign = pset1frombits<Packet8f>(0x80000000u);
-  for (std::size_t i = 0; i < n; i += 8) pstoreu(x + i, pdiv(one, padd(one, pexp(pxor(ploadu<Packet8f>(x + i), sign)))));
+  for (std::size_t i = 0; i < n; i += 8)
+    pstoreu(x + i, pdiv(one, padd(one, pexp(pxor(ploadu<Packet8f>(x + i), sign)))));
 }
 
 void tanh_packets_avx2(float* x, std::size_t n) {

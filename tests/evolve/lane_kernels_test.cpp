@@ -99,7 +99,8 @@ std::vector<float> run_layer(void (*kernel)(const detail::DenseLayer&), int n_in
   Rng rng(seed);
   auto spread = [&] { return static_cast<float>(rng.uniform(-1.0, 1.0) * std::pow(10.0, rng.uniform(-3.0, 2.0))); };
   const Eigen::Index params = Eigen::Index{n_out} * (n_in + 1);
-  Eigen::VectorXf p(params * lanes), x(Eigen::Index{n_in} * lanes), y = Eigen::VectorXf::Zero(Eigen::Index{n_out} * lanes);
+  Eigen::VectorXf p(params * lanes), x(Eigen::Index{n_in} * lanes);
+  Eigen::VectorXf y = Eigen::VectorXf::Zero(Eigen::Index{n_out} * lanes);
   for (Eigen::Index i = 0; i < p.size(); ++i) p[i] = spread();
   for (Eigen::Index i = 0; i < x.size(); ++i) x[i] = spread();
   std::vector<const float*> xs;
