@@ -50,11 +50,6 @@ void dense_layer_avx2(const DenseLayer& layer) {
 #endif
 }
 
-void dense_layer(const DenseLayer& layer) {
-  if (avx2_available()) dense_layer_avx2(layer);
-  else dense_layer_baseline(layer);
-}
-
 void activate_packets_baseline(Activation a, float* x, std::size_t n) {
   // n is a multiple of every packet size and x is aligned, so Eigen takes its packet path throughout.
   Eigen::Map<Eigen::VectorXf, Eigen::Aligned16> v(x, static_cast<Eigen::Index>(n));
@@ -75,9 +70,32 @@ void activate_packets_avx2(Activation a, float* x, std::size_t n) {
 #endif
 }
 
+// The dispatch calls the kernels directly once avx2_available() said yes: the checked entry points above
+// would ask a second time for every row of every step.
+void dense_layer(const DenseLayer& layer) {
+#if defined(ANV1_HAVE_AVX2_KERNELS)
+  if (avx2_available()) {
+    dense_layer_avx2_unchecked(layer);
+    return;
+  }
+#endif
+  dense_layer_baseline(layer);
+}
+
 void activate_packets(Activation a, float* x, std::size_t n) {
-  if ((a == Activation::Sigmoid || a == Activation::Tanh) && avx2_available()) activate_packets_avx2(a, x, n);
-  else activate_packets_baseline(a, x, n);
+#if defined(ANV1_HAVE_AVX2_KERNELS)
+  if (avx2_available()) {
+    if (a == Activation::Sigmoid) {
+      sigmoid_packets_avx2(x, n);
+      return;
+    }
+    if (a == Activation::Tanh) {
+      tanh_packets_avx2(x, n);
+      return;
+    }
+  }
+#endif
+  activate_packets_baseline(a, x, n);
 }
 
 }  // namespace anv1::detail

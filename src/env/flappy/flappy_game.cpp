@@ -7,6 +7,7 @@
 #include <cmath>
 #include <deque>
 #include <memory>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -201,9 +202,8 @@ struct FlappyGame::Impl {
       birds[i].y = cfg.bird_start_y;
       birds[i].velocity = cfg.bird_start_velocity;
     }
-    alive = static_cast<int>(birds.size());
     living.resize(birds.size());
-    for (std::size_t i = 0; i < birds.size(); ++i) living[i] = static_cast<int>(i);
+    std::iota(living.begin(), living.end(), 0);
     world_alive.assign(worlds.size(), 0);
     for (std::size_t i = 0; i < birds.size(); ++i) ++world_alive[i / kBirdsPerWorld];
     for (std::size_t w = 0; w < worlds.size(); ++w) active.push_back(static_cast<int>(w));
@@ -347,7 +347,6 @@ struct FlappyGame::Impl {
         b.alive = false;
         b.death = death;
         b.death_frame = frame;
-        --alive;
         any_died = true;
         --world_alive[i / kBirdsPerWorld];
         // The dead stay where they died (b.y, from before the step's move) and leave the world: a
@@ -424,7 +423,6 @@ struct FlappyGame::Impl {
   float m_per_px;
   float v_per_px_frame;  // m/s per px/frame
   float next_obs[2] = {0.0f, 0.0f};
-  int alive = 0;
   int frame = 0;
   int score = 0;
 };
@@ -440,8 +438,8 @@ FlappyGame::~FlappyGame() = default;
 const FlappyConfig& FlappyGame::config() const { return impl_->cfg; }
 int FlappyGame::num_birds() const { return static_cast<int>(impl_->birds.size()); }
 int FlappyGame::frame() const { return impl_->frame; }
-int FlappyGame::alive() const { return impl_->alive; }
-bool FlappyGame::done() const { return impl_->alive == 0 || impl_->frame >= impl_->cfg.max_frames; }
+int FlappyGame::alive() const { return static_cast<int>(impl_->living.size()); }
+bool FlappyGame::done() const { return impl_->living.empty() || impl_->frame >= impl_->cfg.max_frames; }
 int FlappyGame::score() const { return impl_->score; }
 
 void FlappyGame::observe(int bird, float* out) const {
