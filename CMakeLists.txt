@@ -47,6 +47,7 @@ if(_anv1_cv_configs)
     list(APPEND CMAKE_INSTALL_RPATH "${_anv1_cv_libdir}")
   endif()
 endif()
+find_package(${ANV1_FIND_OpenSSL} REQUIRED)                               # nao (tcps://)
 find_package(${ANV1_FIND_box2d} REQUIRED)                                 # flappy
 find_package(${ANV1_FIND_mujoco} REQUIRED)                                # head
 find_package(PkgConfig REQUIRED)

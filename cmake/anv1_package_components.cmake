@@ -8,6 +8,7 @@
 set(ANV1_FIND_Threads Threads)
 set(ANV1_FIND_Eigen3 Eigen3 3.4 NO_MODULE)
 set(ANV1_FIND_OpenCV OpenCV 4.6)  # the build adds COMPONENTS; the config asks for the modules a component links
+set(ANV1_FIND_OpenSSL OpenSSL 1.1.1)  # TLS 1.3 and the OpenSSL 1.1 API; Debian 12 has 3.0
 set(ANV1_FIND_box2d box2d 2.4.1)
 set(ANV1_FIND_mujoco mujoco 2.2.2 EXACT)
 set(ANV1_FIND_MPI MPI COMPONENTS CXX)
@@ -33,6 +34,11 @@ function(_anv1_find_lines dep component out_var out_opencv)
   elseif(dep STREQUAL "Eigen3::Eigen")
     list(JOIN ANV1_FIND_Eigen3 " " args)
     set(lines "find_dependency(${args})")
+  elseif(dep MATCHES "^OpenSSL::(SSL|Crypto)$")
+    list(JOIN ANV1_FIND_OpenSSL " " args)
+    # CMake's FindOpenSSL calls pkg_check_modules whether or not pkg-config was found; a project that
+    # disabled find_package(PkgConfig) has no such command, so the module that defines it is included.
+    set(lines "if(NOT COMMAND pkg_check_modules)" "  include(FindPkgConfig)" "endif()" "find_dependency(${args})")
   elseif(dep STREQUAL "box2d::box2d")
     list(JOIN ANV1_FIND_box2d " " args)
     set(lines "find_dependency(${args})")

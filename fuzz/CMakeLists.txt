@@ -33,3 +33,13 @@ target_compile_options(anv1_fuzz_json PRIVATE -fsanitize=fuzzer,address,undefine
 target_link_options(anv1_fuzz_json PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_libraries(anv1_fuzz_json PRIVATE anv1::core anv1_warnings nlohmann_json::nlohmann_json CLI11::CLI11
   Eigen3::Eigen)
+
+# The client's TLS transport: transport.cpp and tls.cpp compiled in, as above, with the framing they
+# read through; OpenSSL itself is the system's, uninstrumented (its own fuzzing is OpenSSL's). A real
+# TLS server of this library's plays the peer in half the inputs (a certificate made at start-up).
+add_executable(anv1_fuzz_tls fuzz_tls.cpp fuzz_tls_entry.cpp
+  ${ANV1_NAO_SRC}/transport.cpp ${ANV1_NAO_SRC}/tls.cpp ${ANV1_NAO_SRC}/message.cpp)
+target_include_directories(anv1_fuzz_tls PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_options(anv1_fuzz_tls PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -g)
+target_link_options(anv1_fuzz_tls PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(anv1_fuzz_tls PRIVATE anv1::core anv1_warnings OpenSSL::SSL Threads::Threads)

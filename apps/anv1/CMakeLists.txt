@@ -11,7 +11,7 @@ target_link_libraries(anv1_command PUBLIC anv1::evolve anv1::plot anv1::nao CLI1
 
 add_library(anv1_commands STATIC
   flappy.cpp flappy_run.cpp flappy_train.cpp flappy_play.cpp flappy_compare.cpp
-  dataset.cpp locnet.cpp head_command.cpp center.cpp track.cpp lifelong.cpp lifelong_report.cpp lifelong_schedule.cpp
+  dataset.cpp locnet.cpp head_command.cpp head_sweep.cpp center.cpp track.cpp lifelong.cpp lifelong_report.cpp lifelong_schedule.cpp
   worker_locnet.cpp nao.cpp reproduce.cpp mpi_run.cpp)
 target_include_directories(anv1_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(anv1_commands PUBLIC anv1_command anv1::evolve anv1::imageio anv1::plot anv1::env anv1::locnet

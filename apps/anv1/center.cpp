@@ -138,7 +138,8 @@ const OptionTable<CenterOptions>& center_table() {
                  "Degrees of freedom: 1 HeadYaw (the paper, 10 -> hidden -> 3), 2 HeadYaw and HeadPitch "
                  "(10 -> hidden -> 5: left, no movement, right, up, down)")
            .field("CenterConfig.dof"),
-       head_option<O>("--algo"), head_option<O>("--seed"), head_option<O>("--pop"),
+       head_option<O>("--algo"), head_option<O>("--seed"), sweep_option<O>("--seeds"),
+       sweep_option<O>("--first-seed"), head_option<O>("--pop"),
        head_option<O>("--hidden", "Control net hidden units (10 -> hidden -> 3, or 5 with --dof 2)").field("CenterConfig.hidden"),
        option<O>("--episodes", "episodes", &O::episodes, "Perceive-act steps per individual").field("CenterConfig.episodes"),
        head_option<O>("--generations"),
@@ -164,7 +165,8 @@ const OptionTable<CenterOptions>& center_table() {
        head_option<O>("--anv2-change-immigrants"), head_option<O>("--anv2-stagnation"), head_option<O>("--threads"),
        head_option<O>("--out", "Run folder (config.json, generations.csv, champion, summary.json, PNG)"),
        head_option<O>("--resume", "Continue the run in this folder from its checkpoint"),
-       head_option<O>("--auth-user"), head_option<O>("--auth-token"), head_option<O>("--quiet"), head_option<O>("--mpi")},
+       head_option<O>("--auth-user"), head_option<O>("--auth-token"), head_option<O>("--ca"), head_option<O>("--quiet"),
+       head_option<O>("--mpi")},
       check_center);
   return table;
 }
@@ -193,11 +195,17 @@ nlohmann::json run_center(const CenterOptions& given) {
   const OpenedRun<CenterOptions> opened =
       open_run(center_table(), "center", given,
                {{"dof", "adaptive_magnitude", "magnitude_min", "magnitude_max", "algo", "anv2_without", "anv2_elite", "anv2_immigrants", "anv2_change_immigrants",
-                "anv2_stagnation"},
+                "anv2_stagnation", "seeds", "first_seed"},
                 {{"max_generations", "generations"}}, {}});
   const CenterOptions& o = opened.options;
   check_center(o);
+  check_sweep(o, o.given);
   if (o.mpi && !mpi_lead(o.threads)) return nullptr;  // a worker rank: served rank 0, done
+  if (o.seeds > 0)
+    return run_sweep<CenterOptions>(opened, "center", "center-run", run_center, head_threads(o), [](const nlohmann::json& s) {
+      return nlohmann::json{{"champion_fitness", s.at("champion_fitness")},
+                            {"closing_check_all_centered", s.value("closing_check_all_centered", false)}};
+    });
   const CenterConfig tc = task_config(o);
   const int threads = head_threads(o);
   const EvolutionConfig ec = evolution_config(o, threads);
@@ -237,9 +245,10 @@ nlohmann::json run_center(const CenterOptions& given) {
     if (has_truth) closing_check(task, o, tc, ev.champion(), s);
   };
   const nlohmann::json summary = head.run(ev, folder, opened.resumed.has_value(), report);
-  std::fprintf(stderr, "%s after %d generation(s) (%s); champion reward %.0f of %.0f; %s\n",
-               summary["converged"].get<bool>() ? "converged" : "did not converge", summary["generations"].get<int>(),
-               ev.stop_reason().c_str(), ev.champion_fitness(), tc.max_fitness(), folder.dir.string().c_str());
+  if (!runs_silenced())
+    std::fprintf(stderr, "%s after %d generation(s) (%s); champion reward %.0f of %.0f; %s\n",
+                 summary["converged"].get<bool>() ? "converged" : "did not converge", summary["generations"].get<int>(),
+                 ev.stop_reason().c_str(), ev.champion_fitness(), tc.max_fitness(), folder.dir.string().c_str());
   print_result(o.quiet, summary);
   return summary;
 }

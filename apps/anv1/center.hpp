@@ -7,12 +7,13 @@
 
 #include "anv1/tasks/center_task.hpp"
 #include "head_command.hpp"
+#include "head_sweep.hpp"
 #include "option_table.hpp"
 
 namespace anv1::cli {
 
 /// Every option of `anv1 center`: the head commands' (HeadOptions) and its own.
-struct CenterOptions : HeadOptions {
+struct CenterOptions : HeadOptions, SeedSweep {
   StartSide start = StartSide::Left;
   int dof = 1;                     ///< 1: HeadYaw (the paper); 2: HeadYaw and HeadPitch (5 actions, 9 starts)
   int episodes = 5;

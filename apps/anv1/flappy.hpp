@@ -2,6 +2,7 @@
 /// \file `anv1 flappy train | play | compare` as plain functions, for the CLI, `anv1 reproduce` and tests.
 
 #include <cstdint>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -132,5 +133,9 @@ void check_flappy_compare(const FlappyCompareOptions& o);
 
 /// Runs the comparison; returns summary.json's content (key "ratio").
 nlohmann::json run_flappy_compare(const FlappyCompareOptions& o);
+
+/// One run of a comparison, as a whole run for an MPI rank ("flappy-unit"): spec {"options": its
+/// FlappyTrainOptions}; writes (or continues) its <algo>_seed<N>.csv and .checkpoint.bin in `dir`.
+void run_compare_unit(const nlohmann::json& spec, const std::filesystem::path& dir);
 
 }  // namespace anv1::cli

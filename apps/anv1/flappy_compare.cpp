@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "anv1/core/files.hpp"
 #include "anv1/core/thread_pool.hpp"
 #include "anv1/core/validate.hpp"
 #include "anv1/plot.hpp"
@@ -100,47 +101,114 @@ nlohmann::json learning_of(const std::vector<std::vector<GenerationRecord>>& his
           {"final_best_pipes_median", quantile(last, 0.5)}};
 }
 
-// Every run's history, seed-major as `runs`, and under --mpi the evaluations each rank made.
+// Every run's history, seed-major as `runs`, and under --mpi where the work went (summary.json's "mpi").
 struct CompareHistories {
   std::vector<std::vector<GenerationRecord>> histories;
-  std::vector<long long> evaluations_per_rank;
+  nlohmann::json mpi = nullptr;
 };
 
+// A run's unit in its folder: <algo>_seed<N> (.csv, .checkpoint.bin).
+std::string unit_stem(const CompareRun& run) {
+  return name_of(run.options.algo) + "_seed" + std::to_string(run.options.seed);
+}
+
+// One comparison run as a run unit of its own in `dir`, <algo>_seed<N>.csv and .checkpoint.bin, so that
+// --resume continues an interrupted comparison where each run stopped (a finished run loads as finished).
+// `mpi`: each generation spread over the ranks, on each rank's `threads`.
+std::vector<GenerationRecord> run_one(const CompareRun& run, const fs::path& dir, bool mpi, int threads,
+                                      std::vector<long long>* evaluations_per_rank) {
+  std::unique_ptr<Strategy> strategy = run.settings.make_strategy();
+  FlappyTask task(run.settings.game, strategy->shape());
+  CommandTask evaluator(mpi, task, "flappy", nlohmann::json(run.options));
+  EvolutionConfig ec = run.settings.evolution;
+  if (mpi) ec.threads = threads;
+  std::unique_ptr<Task> column;
+  Evolution ev(*strategy, with_magnitude_column(evaluator.task(), *strategy, column), ec);
+  UnitHooks hooks;
+  hooks.csv_each_generation = false;
+  run_unit(ev, UnitFiles::named(dir, unit_stem(run)), hooks);
+  if (mpi && evaluations_per_rank) {
+    const auto counts = evaluator.summary()["evaluations_per_rank"].get<std::vector<long long>>();
+    evaluations_per_rank->resize(counts.size(), 0);
+    for (std::size_t r = 0; r < counts.size(); ++r) (*evaluations_per_rank)[r] += counts[r];
+  }
+  return ev.history();
+}
+
+// Whether a run's unit in `dir` is finished: its CSV (written when the unit ends; a resume rewrites it
+// at once, with the rows so far) holds every generation.
+bool unit_finished(const CompareRun& run, const fs::path& dir) {
+  const fs::path csv = dir / (unit_stem(run) + ".csv");
+  if (!fs::exists(csv)) return false;
+  const std::string text = read_file(csv);
+  return std::count(text.begin(), text.end(), '\n') == 1 + run.settings.evolution.max_generations;
+}
+
+// The unfinished runs of a comparison as whole runs for the ranks (their indices in `order`), the ANv
+// side's first: its 3-50-1 runs cost several times the baseline's 3-7-1, and handing out the longest
+// first leaves the shortest to fill the end.
+std::vector<WholeRun> whole_runs(const std::vector<CompareRun>& runs, const fs::path& dir,
+                                 std::vector<std::size_t>& order) {
+  order.clear();
+  for (std::size_t side = 0; side < kNumAlgos; ++side)
+    for (std::size_t i = side; i < runs.size(); i += kNumAlgos)
+      if (!unit_finished(runs[i], dir)) order.push_back(i);
+  std::vector<WholeRun> out;
+  for (std::size_t i : order) {
+    const std::string stem = unit_stem(runs[i]);
+    out.push_back({"flappy-unit", {{"options", runs[i].options}}, {stem + ".csv", stem + ".checkpoint.bin"}});
+  }
+  return out;
+}
+
 // Runs (or finishes, or reads back) every run in `dir`. Without MPI the runs share the pool, one run per
-// thread; with --mpi they run one after another (one thread talks MPI), each generation spread over the
-// ranks and each rank's `threads`. Results do not depend on either.
+// thread. With --mpi and at least as many runs as ranks, whole runs go to the ranks first (each rank its
+// `threads` runs at a time), and are then read back here; with fewer runs than ranks they run one after
+// another, each generation spread over the ranks. Results depend on none of this.
 CompareHistories run_all(const FlappyCompareOptions& o, const std::vector<CompareRun>& runs, const fs::path& dir,
                          ThreadPool& pool, int threads) {
   CompareHistories out;
   out.histories.resize(runs.size());
+  std::vector<std::size_t> order;
+  const std::vector<WholeRun> jobs = o.mpi ? whole_runs(runs, dir, order) : std::vector<WholeRun>{};
+  const bool whole = whole_runs_to_ranks(o.mpi, jobs.size());
+  if (whole) {
+    Progress progress("flappy compare", static_cast<long>(jobs.size()));
+    long finished = 0;
+    out.mpi = run_whole_runs(jobs, dir, threads, 1, [&](std::size_t k) {
+      const CompareRun& r = runs[order[k]];
+      progress.update(++finished, name_of(r.options.algo) + " seed " + std::to_string(r.options.seed) + " done");
+    });
+    progress.finish();
+    // Per run, in `runs` order (rank_of_run and seconds_per_run were in hand-out order); -1 for a run
+    // finished before this invocation.
+    std::vector<int> ranks(runs.size(), -1);
+    std::vector<double> secs(runs.size(), 0.0);
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      ranks[order[k]] = out.mpi["rank_of_run"][k].get<int>();
+      secs[order[k]] = out.mpi["seconds_per_run"][k].get<double>();
+    }
+    out.mpi["rank_of_run"] = ranks;
+    out.mpi["seconds_per_run"] = secs;
+  }
   std::atomic<long> finished{0};
   std::mutex progress_mutex;
-  Progress progress("flappy compare", static_cast<long>(runs.size()));
+  std::vector<long long> evaluations_per_rank;
+  std::optional<Progress> progress;  // none while the finished runs are read back
+  if (!whole) progress.emplace("flappy compare", static_cast<long>(runs.size()));
+  const bool spread = o.mpi && !whole;
   pool.parallel_for(static_cast<int>(runs.size()), [&](int i) {
     const CompareRun& run = runs[static_cast<std::size_t>(i)];
-    const std::string algo = name_of(run.options.algo), seed = std::to_string(run.options.seed);
-    std::unique_ptr<Strategy> strategy = run.settings.make_strategy();
-    FlappyTask task(run.settings.game, strategy->shape());
-    CommandTask evaluator(o.mpi, task, "flappy", nlohmann::json(run.options));
-    EvolutionConfig ec = run.settings.evolution;
-    if (o.mpi) ec.threads = threads;
-    std::unique_ptr<Task> column;
-    Evolution ev(*strategy, with_magnitude_column(evaluator.task(), *strategy, column), ec);
-    // Each run is a run unit of its own, so that --resume continues an interrupted comparison where
-    // each run stopped (a finished run loads as finished).
-    UnitHooks hooks;
-    hooks.csv_each_generation = false;
-    run_unit(ev, UnitFiles::named(dir, algo + "_seed" + seed), hooks);
-    out.histories[static_cast<std::size_t>(i)] = ev.history();
+    std::vector<long long> counts;
+    out.histories[static_cast<std::size_t>(i)] = run_one(run, dir, spread, threads, &counts);
     std::lock_guard<std::mutex> lk(progress_mutex);
-    if (o.mpi) {
-      const auto counts = evaluator.summary()["evaluations_per_rank"].get<std::vector<long long>>();
-      out.evaluations_per_rank.resize(counts.size(), 0);
-      for (std::size_t r = 0; r < counts.size(); ++r) out.evaluations_per_rank[r] += counts[r];
-    }
-    progress.update(++finished, algo + " seed " + seed + " done");
+    evaluations_per_rank.resize(std::max(evaluations_per_rank.size(), counts.size()), 0);
+    for (std::size_t r = 0; r < counts.size(); ++r) evaluations_per_rank[r] += counts[r];
+    if (progress) progress->update(++finished, name_of(run.options.algo) + " seed " + std::to_string(run.options.seed) + " done");
   });
-  progress.finish();
+  if (progress) progress->finish();
+  if (spread)
+    out.mpi = {{"ranks", evaluations_per_rank.size()}, {"mode", "generations"}, {"evaluations_per_rank", evaluations_per_rank}};
   return out;
 }
 
@@ -263,6 +331,13 @@ nlohmann::json compare_results(const FlappyCompareOptions& o, const std::vector<
 
 void check_flappy_compare(const FlappyCompareOptions& o) { (void)compare_runs(o); }
 
+void run_compare_unit(const nlohmann::json& spec, const fs::path& dir) {
+  CompareRun run;
+  run.options = spec.at("options").get<FlappyTrainOptions>();
+  run.settings = flappy_run(run.options, 1);
+  (void)run_one(run, dir, false, 1, nullptr);
+}
+
 nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
   const OpenedRun<FlappyCompareOptions> opened =
       open_run(flappy_compare_table(), "flappy compare", given, {kFlappyCompareKeysAddedLater, {}, {}});
@@ -283,9 +358,7 @@ nlohmann::json run_flappy_compare(const FlappyCompareOptions& given) {
 
   std::vector<std::uint64_t> seeds;
   for (int s = 0; s < o.seeds; ++s) seeds.push_back(runs[static_cast<std::size_t>(2 * s)].options.seed);
-  nlohmann::json mpi = nullptr;
-  if (o.mpi) mpi = {{"ranks", h.evaluations_per_rank.size()}, {"evaluations_per_rank", h.evaluations_per_rank}};
-  nlohmann::json summary = summary_header({"flappy compare", seeds, o.pop, o.mpi ? threads : pool.size(), mpi});
+  nlohmann::json summary = summary_header({"flappy compare", seeds, o.pop, o.mpi ? threads : pool.size(), h.mpi});
   summary.update(compare_results(o, runs, h.histories));
   write_json(dir / "summary.json", summary);
   const char* claim = !summary["claim_assessed"].get<bool>() ? "not assessed"

@@ -25,8 +25,10 @@ double radians(double deg) { return deg * kPi / 180.0; }
 
 void check_head_values(const HeadOptions& o) {
   head_strategy(o.pop).validate();  // --pop first: --converge-count's range depends on it
-  require(is_sim(o) || o.robot.rfind("tcp://", 0) == 0, "--robot", "sim or tcp://host:port", "'" + o.robot + "'");
+  require(is_sim(o) || o.robot.rfind("tcp://", 0) == 0 || o.robot.rfind("tcps://", 0) == 0, "--robot",
+          "sim, tcp://host:port or tcps://host:port", "'" + o.robot + "'");
   if (!is_sim(o)) check_robot_url("--robot", o.robot);
+  if (!o.ca_file.empty()) check_ca_file(o.ca_file, o.robot, "--robot");
   require_in("--converge-count", o.converge_count, 1, std::max(o.pop, 1));
   // Degrees here, radians in the robots' configs (which allow up to 1 rad): the one check of the flag.
   require(o.increment_deg > 0.0 && o.increment_deg <= kHeadMaxIncrementDeg, "--increment",
@@ -86,13 +88,17 @@ nao::NaoHeadConfig robot_config(const HeadOptions& o, bool pitch, const std::ato
   nc.pitch_increment = nc.yaw_increment;
   nc.session.auth_user = o.auth_user;
   nc.session.auth_token = o.auth_token;
+  nc.session.ca_file = o.ca_file;
   nc.session.cancel = cancel;
   nc.validate();
   return nc;
 }
 
 HeadRun::HeadRun(const std::string& command, const HeadOptions& o)
-    : command_(command), robot_(o.robot), login_(!o.auth_user.empty() || !o.auth_token.empty()) {
+    : command_(command), robot_(o.robot) {
+  const bool login = !o.auth_user.empty() || !o.auth_token.empty();
+  if (login) again_ = "--auth-user/--auth-token";
+  if (!o.ca_file.empty()) again_ += std::string(login ? ", " : "") + "--ca";
   if (!is_sim(o)) ctrl_c_.emplace();
 }
 
@@ -102,7 +108,7 @@ nlohmann::json HeadRun::run(Evolution& ev, const RunFolder& folder, bool resumed
   } catch (const nao::InterruptedError&) {
     const int saved = static_cast<int>(ev.history().size());
     const std::string resume = "resume with: anv1 " + command_ + " --resume " + folder.dir.string() +
-                               (login_ ? " (and --auth-user/--auth-token)" : "");
+                               (again_.empty() ? "" : " (and " + again_ + ")");
     if (ev.done())
       throw HeadInterrupted("interrupted in the closing check after generation " + std::to_string(saved) + "; " +
                             resume + "; " + kHeadLeft);

@@ -35,7 +35,7 @@ inline constexpr double kHeadMaxIncrementDeg = 45.0;
 
 /// The options every head command has (a command's struct derives from it and sets its defaults).
 struct HeadOptions : Anv2Settings {
-  std::string robot = "sim";       ///< "sim" or tcp://host:port (a NAO, or `anv1 nao sim`)
+  std::string robot = "sim";       ///< "sim", tcp://host:port or tcps://host:port (a NAO, or `anv1 nao sim`)
   AnvKind algo = AnvKind::Anv1;    ///< --algo; a command past the paper sets its own default
   std::uint64_t seed = 1;
   int pop = 15;
@@ -54,6 +54,9 @@ struct HeadOptions : Anv2Settings {
   /// The robot's credentials (NAOqi 2.9, `anv1 nao sim --auth-user`). Never recorded: --resume takes
   /// them from its own command line.
   std::string auth_user, auth_token;
+  /// --ca: the CA file a tcps:// robot's certificate must verify against. Not recorded either (a
+  /// path of this machine): --resume takes it from its own command line.
+  std::string ca_file;
   std::set<std::string> given;     ///< flags given on the command line (aliases as their flag)
 };
 
@@ -108,6 +111,11 @@ OptionSpec<O> head_option(const std::string& flag, const std::string& help = "")
   if (flag == "--auth-token")
     return option<O>(flag, "", &HeadOptions::auth_token, "auth_token for --robot tcp://... (never recorded)")
         .alias("--token");
+  if (flag == "--ca")
+    return option<O>(flag, "", &HeadOptions::ca_file,
+                     "PEM CA file that a --robot tcps://... certificate must verify against (host name included); "
+                     "without it tcps:// is encrypted but the robot is not verified")
+        .field("SessionOptions.ca_file");
   throw std::logic_error("head_option: no head option " + flag);
 }
 
@@ -115,7 +123,7 @@ OptionSpec<O> head_option(const std::string& flag, const std::string& help = "")
 inline bool is_sim(const HeadOptions& o) { return o.robot == "sim"; }
 
 /// The checks of the values only the CLI has, in the library's words: --pop (Anv1Config.population)
-/// first, then --robot's form, --converge-count
+/// first, then --robot's form, --ca (a readable file, with a tcps:// robot), --converge-count
 /// in 1..pop, --increment in (0, kHeadMaxIncrementDeg] degrees, --mpi with a robot (refused: one robot
 /// cannot be shared by ranks), and with --algo anv2 the ANv2 flags.
 void check_head_values(const HeadOptions& o);
@@ -143,7 +151,7 @@ EvolutionConfig head_evolution(const HeadOptions& o, int threads, std::function<
 /// HeadPitch (square images: a row spans the angle of a column).
 HeadWorldConfig head_world_config(const HeadOptions& o, bool pitch);
 
-/// The robot's settings (validated), with its credentials and `cancel` ending its waits.
+/// The robot's settings (validated), with its credentials, its CA file and `cancel` ending its waits.
 nao::NaoHeadConfig robot_config(const HeadOptions& o, bool pitch, const std::atomic<bool>* cancel);
 
 /// The workers a head task evaluates on: how to make one (a simulated head, or the one robot), how many
@@ -186,7 +194,7 @@ class HeadRun {
 
  private:
   std::string command_, robot_;
-  bool login_;
+  std::string again_;  ///< the unrecorded flags --resume needs again ("--auth-user/--auth-token, --ca")
   std::optional<nao::ScopedInterrupt> ctrl_c_;
 };
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "commands.hpp"
 #include "lifelong_report.hpp"
 #include "lifelong_schedule.hpp"
+#include "mpi_run.hpp"
 #include "summary.hpp"
 #include "worker_locnet.hpp"
 
@@ -135,13 +137,111 @@ const OptionTable<LifelongOptions>& lifelong_table() {
        head_option<O>("--anv2-change-immigrants"), head_option<O>("--anv2-stagnation"), head_option<O>("--threads"),
        head_option<O>("--out", "Run folder (config.json, schedule.json, per-unit CSVs and checkpoints, summary.json, "
                                "report.md, lifelong_fitness.png)"),
-       head_option<O>("--resume", "Continue the run in this folder from its checkpoints"), head_option<O>("--quiet")},
+       head_option<O>("--resume", "Continue the run in this folder from its checkpoints"), head_option<O>("--quiet"),
+       head_option<O>("--mpi")},
       check_lifelong);
   return table;
 }
 
 void to_json(json& j, const LifelongOptions& o) { lifelong_table().write(j, o); }
 void from_json(const json& j, LifelongOptions& o) { lifelong_table().read(j, o); }
+
+namespace {
+
+// What every seed of a lifelong run shares: the phases, and one task per phase shared by the carried and
+// the scratch runs (a task keeps only its workers: a simulated head, changed as the phase says, and a
+// LocNet each).
+struct LifelongWorlds {
+  std::vector<LifelongPhase> phases;
+  std::vector<std::unique_ptr<CenterTask>> tasks;
+  WorkerLocNet locnet;
+  Anv1Config strategy;
+  MlpShape shape;
+  int threads = 1;
+};
+
+// The models load and every phase's object is placed before anything is written: a bad --model or an
+// object that fits nowhere fails here.
+LifelongWorlds make_worlds(const LifelongOptions& o, std::vector<LifelongPhase> phases, const std::string& where) {
+  LifelongWorlds w;
+  w.phases = std::move(phases);
+  std::vector<CenterConfig> task_configs;
+  for (const LifelongPhase& p : w.phases) {
+    task_configs.push_back(phase_task_config(o, p));
+    (void)world_config(o, p);
+  }
+  w.threads = head_threads(o);
+  w.locnet = load_worker_locnet(o.perception, o.model);
+  auto head_model = HeadModel::load("");
+  check_placements(o, w.phases, where, head_model);
+  for (std::size_t k = 0; k < w.phases.size(); ++k) {
+    const HeadWorldConfig hc = world_config(o, w.phases[k]);
+    const WorldChange change = w.phases[k].change;
+    auto factory = [hc, change, head_model, locnet = w.locnet]() {
+      CenterWorker worker;
+      worker.robot = std::make_unique<ChangedHead>(std::make_unique<HeadWorld>(hc, head_model), change);
+      worker.classify = locnet.classifier();
+      return worker;
+    };
+    w.tasks.push_back(std::make_unique<CenterTask>(task_configs[k], factory, w.threads));
+  }
+  w.strategy = head_strategy(o.pop);
+  w.strategy.validate();
+  w.shape = task_configs.front().shape();
+  return w;
+}
+
+// Every unit of one seed in `dir`: each phase carried on, and (but the first) from scratch. Adds the
+// seed's results to `outcome` and its evaluation seconds to `seconds`; `on_unit(status)` after each unit.
+// Returns the carried run's history, phase after phase, with a marker at each phase's start.
+std::vector<GenerationRecord> run_seed(const LifelongOptions& o, const LifelongWorlds& w, std::uint64_t seed,
+                                       const fs::path& dir, std::vector<PhaseOutcome>& outcome, double& seconds,
+                                       std::vector<CurveMarker>& markers,
+                                       const std::function<void(const std::string&)>& on_unit) {
+  const std::unique_ptr<Strategy> carried_strategy =
+      make_head_strategy(o, w.strategy, w.shape, one_hot_probes(kNumCells), seed);
+  Strategy& carried = *carried_strategy;
+  std::vector<GenerationRecord> history;
+  fs::path previous;
+  for (std::size_t k = 0; k < w.phases.size(); ++k) {
+    const LifelongPhase& phase = w.phases[k];
+    const int cap = phase.max_generations;
+    // The population the last phase left: its last checkpoint holds the strategy after its last tell.
+    if (!previous.empty()) carried.restore(read_strategy_state(previous), "'" + previous.string() + "'");
+    const UnitFiles unit = UnitFiles::named(dir, unit_stem(seed, k, false, phase.name));
+    const auto h = run_phase(carried, *w.tasks[k], unit, seed, cap, o.converge_count, w.threads, outcome[k], false);
+    seconds += evaluation_seconds(h);
+    if (!h.empty()) markers.push_back({static_cast<double>(h.front().generation), phase.name});
+    history.insert(history.end(), h.begin(), h.end());
+    previous = unit.checkpoint;
+    on_unit(unit_status(seed, phase, false, outcome[k]));
+    if (!o.scratch) continue;
+    // Phase 1 from scratch is the carried run itself (same seed, same world).
+    if (k == 0) {
+      outcome[k].add(true, outcome[k].carried_used.back(), outcome[k].carried.back().has_value(), cap,
+                     outcome[k].carried_perception.back());
+      continue;
+    }
+    const std::unique_ptr<Strategy> fresh = make_head_strategy(o, w.strategy, w.shape, one_hot_probes(kNumCells), seed);
+    const UnitFiles scratch_unit = UnitFiles::named(dir, unit_stem(seed, k, true, phase.name));
+    seconds += evaluation_seconds(
+        run_phase(*fresh, *w.tasks[k], scratch_unit, seed, cap, o.converge_count, w.threads, outcome[k], true));
+    on_unit(unit_status(seed, phase, true, outcome[k]));
+  }
+  return history;
+}
+
+}  // namespace
+
+void run_lifelong_seed(const json& spec, const fs::path& dir) {
+  LifelongOptions o = spec.at("options").get<LifelongOptions>();
+  o.threads = spec.value("threads", 0);  // not recorded in the options: the rank's --threads
+  LifelongWorlds w = make_worlds(o, parse_schedule(spec.at("schedule").dump(), "rank 0's schedule"), "");
+  std::vector<PhaseOutcome> outcome(w.phases.size());
+  double seconds = 0;
+  std::vector<CurveMarker> markers;
+  (void)run_seed(o, w, spec.at("seed").get<std::uint64_t>(), dir, outcome, seconds, markers, [](const std::string&) {});
+}
 
 json run_lifelong(const LifelongOptions& given) {
   const OpenedRun<LifelongOptions> opened = open_run(lifelong_table(), "lifelong", given, {{"anv2_without", "anv2_elite", "anv2_immigrants", "anv2_change_immigrants",
@@ -150,100 +250,74 @@ json run_lifelong(const LifelongOptions& given) {
   const std::optional<RunFolder>& resumed = opened.resumed;
   check_lifelong(o);
   // The schedule: a resumed run reads the copy it kept, so that editing the user's file cannot change it.
-  const std::vector<LifelongPhase> phases =
-      resumed ? read_schedule(resumed->dir / "schedule.json")
-              : (o.schedule.empty() ? default_schedule() : read_schedule(o.schedule));
-  std::vector<CenterConfig> task_configs;
-  for (const LifelongPhase& p : phases) {
-    task_configs.push_back(phase_task_config(o, p));
-    (void)world_config(o, p);
-  }
-  const int threads = head_threads(o);
-
-  // The models load before anything is written: a bad --model fails here.
-  const WorkerLocNet locnet = load_worker_locnet(o.perception, o.model);
-  auto head_model = HeadModel::load("");
-  check_placements(o, phases, resumed ? (resumed->dir / "schedule.json").string() : o.schedule, head_model);
-  // One task per phase, shared by every seed and by the carried and scratch runs: a task keeps only
-  // its workers (a simulated head, changed as the phase says, and a LocNet each).
-  std::vector<std::unique_ptr<CenterTask>> tasks;
-  for (std::size_t k = 0; k < phases.size(); ++k) {
-    const HeadWorldConfig hc = world_config(o, phases[k]);
-    const WorldChange change = phases[k].change;
-    auto factory = [hc, change, head_model, locnet]() {
-      CenterWorker w;
-      w.robot = std::make_unique<ChangedHead>(std::make_unique<HeadWorld>(hc, head_model), change);
-      w.classify = locnet.classifier();
-      return w;
-    };
-    tasks.push_back(std::make_unique<CenterTask>(task_configs[k], factory, threads));
-  }
+  const std::string where = resumed ? (resumed->dir / "schedule.json").string() : o.schedule;
+  LifelongWorlds w = make_worlds(o, where.empty() ? default_schedule() : read_schedule(where), where);
+  if (o.mpi && !mpi_lead(o.threads)) return nullptr;  // a worker rank: served rank 0, done
+  const std::vector<LifelongPhase>& phases = w.phases;
 
   json config = o;
   config["command"] = "lifelong";
   const RunFolder folder = RunFolder::for_run(resumed, o.out, config);
   const fs::path& dir = folder.dir;
   if (!resumed) write_json(dir / "schedule.json", schedule_json(phases));
+  if (o.mpi) mpi_note_run_folder(dir.string());
 
   std::vector<std::uint64_t> seeds;
   for (int i = 0; i < o.seeds; ++i) seeds.push_back(o.first_seed + static_cast<std::uint64_t>(i));
-  const Anv1Config ac = [&] {
-    Anv1Config c = head_strategy(o.pop);
-    c.validate();
-    return c;
-  }();
-  const MlpShape shape = task_configs.front().shape();
+  const long units_per_seed = static_cast<long>(phases.size()) * (o.scratch ? 2 : 1) - (o.scratch ? 1 : 0);
+  // --mpi: a seed's units follow one another (each phase carries the last one's population), so a seed is
+  // a whole run for a rank; with fewer seeds than ranks they still go whole (a phase's generation of 15
+  // is too small to spread). Rank 0 then reads every unit back below.
+  json mpi = nullptr;
+  if (o.mpi) {
+    std::vector<WholeRun> runs;
+    for (std::uint64_t seed : seeds) {
+      WholeRun r{"lifelong-seed",
+                 {{"options", o}, {"seed", seed}, {"schedule", schedule_json(phases)}, {"threads", o.threads}},
+                 {}};
+      for (std::size_t k = 0; k < phases.size(); ++k)
+        for (bool scratch : {false, true}) {
+          const std::string stem = unit_stem(seed, k, scratch, phases[k].name);
+          r.inputs.push_back(stem + ".csv");
+          r.inputs.push_back(stem + ".checkpoint.bin");
+        }
+      runs.push_back(std::move(r));
+    }
+    Progress progress("lifelong", o.seeds);
+    long finished = 0;
+    mpi = run_whole_runs(runs, dir, w.threads, w.threads, [&](std::size_t i) {
+      progress.update(++finished, "seed " + std::to_string(seeds[i]) + " done");
+    });
+    progress.finish();
+  }
   std::vector<PhaseOutcome> outcome(phases.size());
   std::vector<GenerationRecord> first_seed_history;  // the first seed's carried run, phase after phase
   std::vector<CurveMarker> markers;
   double seconds = 0;
-  // Phase 1 from scratch is the carried run itself (same seed, same world).
-  const long units_per_seed = static_cast<long>(phases.size()) * (o.scratch ? 2 : 1) - (o.scratch ? 1 : 0);
-  Progress progress("lifelong", units_per_seed * o.seeds);
+  Progress progress(o.mpi ? "lifelong (reading back)" : "lifelong", units_per_seed * o.seeds);
   long done = 0;
   for (std::uint64_t seed : seeds) {
-    const std::unique_ptr<Strategy> carried_strategy = make_head_strategy(o, ac, shape, one_hot_probes(kNumCells), seed);
-    Strategy& carried = *carried_strategy;
-    fs::path previous;
-    for (std::size_t k = 0; k < phases.size(); ++k) {
-      const int cap = phases[k].max_generations;
-      // The population the last phase left: its last checkpoint holds the strategy after its last tell.
-      if (!previous.empty()) carried.restore(read_strategy_state(previous), "'" + previous.string() + "'");
-      const UnitFiles unit = UnitFiles::named(dir, unit_stem(seed, k, false, phases[k].name));
-      const auto h = run_phase(carried, *tasks[k], unit, seed, cap, o.converge_count, threads, outcome[k], false);
-      seconds += evaluation_seconds(h);
-      if (seed == seeds.front() && !h.empty()) {
-        markers.push_back({static_cast<double>(h.front().generation), phases[k].name});
-        first_seed_history.insert(first_seed_history.end(), h.begin(), h.end());
-      }
-      previous = unit.checkpoint;
-      progress.update(++done, unit_status(seed, phases[k], false, outcome[k]));
-      if (!o.scratch) continue;
-      if (k == 0) {
-        outcome[k].add(true, outcome[k].carried_used.back(), outcome[k].carried.back().has_value(), cap,
-                       outcome[k].carried_perception.back());
-        continue;
-      }
-      const std::unique_ptr<Strategy> fresh = make_head_strategy(o, ac, shape, one_hot_probes(kNumCells), seed);
-      const UnitFiles scratch_unit = UnitFiles::named(dir, unit_stem(seed, k, true, phases[k].name));
-      seconds += evaluation_seconds(
-          run_phase(*fresh, *tasks[k], scratch_unit, seed, cap, o.converge_count, threads, outcome[k], true));
-      progress.update(++done, unit_status(seed, phases[k], true, outcome[k]));
+    std::vector<CurveMarker> seed_markers;
+    std::vector<GenerationRecord> h = run_seed(o, w, seed, dir, outcome, seconds, seed_markers,
+                                               [&](const std::string& status) { progress.update(++done, status); });
+    if (seed == seeds.front()) {
+      first_seed_history = std::move(h);
+      markers = std::move(seed_markers);
     }
   }
   progress.finish();
 
-  json summary = summary_header({"lifelong", seeds, o.pop, threads, nullptr});
+  json summary = summary_header({"lifelong", seeds, o.pop, w.threads, mpi});
   summary.update({{"algo", o.algo},
                   {"anv2_without", o.anv2_without},
-                  {"network", shape.describe()},
+                  {"network", w.shape.describe()},
                   {"max_fitness_per_start", o.episodes * kFullStepReward},
                   {"perception", o.perception},
                   {"judge", "effect"},
                   {"phases", phase_entries(phases, outcome, o.scratch, static_cast<long long>(o.pop) * o.episodes)},
                   {"medians_count_unconverged_at_cap", true},
                   {"evaluation_seconds", seconds}});
-  if (!locnet.card.empty()) summary["model"] = locnet.card;
+  if (!w.locnet.card.empty()) summary["model"] = w.locnet.card;
   write_json(dir / "summary.json", summary);
   write_report(dir / "report.md", o, phases, outcome, seeds);
   save_learning_curve(first_seed_history,

@@ -3,6 +3,7 @@
 /// restarting (lifelong_schedule.hpp), against learning each phase from scratch with the same seeds.
 
 #include <cstdint>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -32,5 +33,10 @@ void from_json(const nlohmann::json& j, LifelongOptions& o);
 
 /// Validates, runs (or resumes) and writes the run folder; returns summary.json's content.
 nlohmann::json run_lifelong(const LifelongOptions& options);
+
+/// One seed of a lifelong run, as a whole run for an MPI rank ("lifelong-seed"): spec {"options", "seed",
+/// "schedule", "threads" (the --threads config.json does not record)}; writes (or continues) the seed's
+/// units in `dir`.
+void run_lifelong_seed(const nlohmann::json& spec, const std::filesystem::path& dir);
 
 }  // namespace anv1::cli

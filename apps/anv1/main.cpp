@@ -5,10 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "anv1/core/binary.hpp"
-#include "anv1/core/validate.hpp"
 #include "anv1/imageio.hpp"
-#include "anv1/locnet/locnet.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "mpi_run.hpp"
@@ -64,21 +61,12 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const std::vector<std::string> args(argv + 1, argv + argc);
     return fail(2, parse_error_message(app, e, args));
-  } catch (const UsageError& e) {
-    return fail(2, e.what());
-  } catch (const anv1::ConfigError& e) {
-    // A value out of range (under the user's flag: see naming_flags) is bad usage too. Any other
-    // std::invalid_argument is a broken invariant inside anv1: a failure at run time (1).
-    return fail(2, e.what());
-  } catch (const anv1::locnet::ModelCardError& e) {
-    // A model card that is not one (malformed, a field wrong) is bad input; a model that cannot run is not.
-    return fail(2, e.what());
-  } catch (const anv1::FormatError& e) {
-    // A genome, checkpoint or state file that is missing, corrupted, foreign or inconsistent is bad
-    // input, wherever a command reads it (a run folder, a comparison's per-seed runs, --genome).
-    return fail(2, e.what());
   } catch (const std::exception& e) {
-    return fail(1, e.what());
+    // Bad usage or bad input is 2: a refused flag, a value out of range (under the user's flag: see
+    // naming_flags), a model card that is not one, a genome, checkpoint or state file that is missing,
+    // corrupted, foreign or inconsistent, wherever a command reads it; a rank's refusal of the same.
+    // Anything else (a broken invariant inside anv1 included) is a failure at run time: 1.
+    return fail(is_bad_input(e) ? 2 : 1, e.what());
   }
   return mpi_finish(0);
 }

@@ -3,10 +3,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <mutex>
 #include <optional>
 
 #include "anv1/tasks/center_task.hpp"
@@ -16,11 +19,20 @@
 #include "cli.hpp"
 #include "flappy.hpp"
 #include "flappy_run.hpp"
+#include "lifelong.hpp"
+#include "anv1/core/binary.hpp"
+#include "anv1/core/files.hpp"
+#include "anv1/core/validate.hpp"
+#include "anv1/locnet/locnet.hpp"
 #ifdef ANV1_HAVE_MPI
 #include "anv1/mpi/mpi_task.hpp"
+#include "anv1/mpi/errors.hpp"
+#include "anv1/mpi/run_jobs.hpp"
 #endif
 
 namespace anv1::cli {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -67,6 +79,54 @@ std::unique_ptr<PartitionedTask> worker_task(const std::string& kind, const std:
   if (kind == "track") return make_track_task(j.get<TrackOptions>(), threads);
   return nullptr;
 }
+
+// Every file under `dir` (recursively, by '/'-separated relative name), but no atomic-write temporary.
+std::vector<mpi::RunFile> files_under(const fs::path& dir) {
+  std::vector<mpi::RunFile> files;
+  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator(); ++it) {
+    if (!it->is_regular_file() || it->path().filename().string().front() == '.') continue;
+    files.push_back({fs::relative(it->path(), dir).generic_string(), read_file(it->path())});
+  }
+  return files;
+}
+
+// A worker rank's whole run: in a scratch folder of its own (node-local), seeded with the files rank 0
+// sent, removed once the files the run wrote are read.
+std::vector<mpi::RunFile> worker_whole_run(const mpi::RunJob& job) {
+  static std::atomic<int> runs{0};
+  const fs::path scratch = fs::temp_directory_path() / ("anv1-run-" + std::to_string(::getpid()) + "-" +
+                                                         std::to_string(runs++));
+  fs::remove_all(scratch);
+  fs::create_directories(scratch);
+  struct Cleanup {
+    fs::path dir;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  } cleanup{scratch};
+  for (const mpi::RunFile& f : job.inputs) {
+    const fs::path p = scratch / f.name;
+    fs::create_directories(p.parent_path());
+    atomic_write_file(p, f.bytes);
+  }
+  const nlohmann::json spec = nlohmann::json::parse(job.spec);
+  // A message names rank 0's folder, not this scratch one, and keeps its kind: bad input stays exit 2.
+  const std::string here = scratch.string(), there = spec.value("rank0_dir", here);
+  auto on_rank0 = [&](std::string what) {
+    for (std::size_t at = what.find(here); at != std::string::npos; at = what.find(here, at + there.size()))
+      what.replace(at, here.size(), there);
+    return what;
+  };
+  SilentRuns silent;
+  try {
+    run_whole_run(job.kind, spec, scratch);
+  } catch (const std::exception& e) {
+    if (is_bad_input(e)) throw mpi::BadInput(on_rank0(e.what()));
+    throw std::runtime_error(on_rank0(e.what()));
+  }
+  return files_under(scratch);
+}
 #endif
 
 }  // namespace
@@ -80,7 +140,7 @@ std::string mpirun_without_mpi(int argc, char** argv) {
       if (std::strcmp(argv[i], f) == 0) return "";
   return "started by mpirun with " + std::string(size) +
          " ranks but without --mpi: every rank would run the whole command; add --mpi (flappy train, flappy "
-         "compare, center, track, reproduce) or run it without mpirun";
+         "compare, center, track, lifelong, reproduce) or run it without mpirun";
 }
 
 bool silent_rank(int argc, char** argv) {
@@ -102,7 +162,7 @@ bool mpi_lead(int threads) {
   const char* fault = std::getenv("ANV1_MPI_TEST_FAULT");
   const int t = resolve_threads(threads);
   mpi::serve(*g_session, [t](const std::string& kind, const std::string& spec) { return worker_task(kind, spec, t); },
-             t, fault ? fault : "");
+             t, fault ? fault : "", worker_whole_run);
   g_served = true;
   return false;
 }
@@ -150,9 +210,74 @@ int mpi_finish(int code) {
     g_aborting = 1;
     g_session->abort(code);
   }
+  if (code != 0 && !mpi::quiescent()) {
+    // One rank, with runs still going on its run threads: end before they meet the process's teardown.
+    std::fflush(nullptr);
+    std::_Exit(code);
+  }
   if (g_session->rank() == 0) mpi::stop_workers(*g_session);
   g_session.reset();  // MPI_Finalize
   return code;
+}
+
+bool whole_runs_to_ranks(bool mpi, std::size_t runs) {
+  return mpi && g_session && runs >= static_cast<std::size_t>(g_session->size());
+}
+
+// The files of a run in the order rank 0 writes them: config.json first (a folder run is one once it is
+// there: --resume continues it), summary.json last (it is finished once that is there).
+void order_for_writing(std::vector<mpi::RunFile>& files) {
+  auto place = [](const mpi::RunFile& f) {
+    const fs::path name = fs::path(f.name).filename();
+    return name == "config.json" ? 0 : name == "summary.json" ? 2 : 1;
+  };
+  std::stable_sort(files.begin(), files.end(),
+                   [&](const mpi::RunFile& a, const mpi::RunFile& b) { return place(a) < place(b); });
+}
+
+nlohmann::json run_whole_runs(const std::vector<WholeRun>& runs, const fs::path& dir, int threads, int threads_per_run,
+                              const std::function<void(std::size_t)>& on_done) {
+  if (!g_session) throw std::logic_error("run_whole_runs: --mpi without mpi_lead");
+  // Rank 0's run threads own what they read: a run abandoned after a failure never reaches into this frame.
+  auto mine = std::make_shared<std::vector<WholeRun>>(runs);
+  std::vector<mpi::RunJob> jobs;
+  for (WholeRun& r : *mine) {
+    r.spec["rank0_dir"] = dir.string();  // for a worker's messages
+    mpi::RunJob j{r.kind, r.spec.dump(), {}};
+    for (const std::string& name : r.inputs)
+      if (fs::is_regular_file(dir / name)) j.inputs.push_back({name, read_file(dir / name)});
+    jobs.push_back(std::move(j));
+  }
+  mpi::RunStats st;
+  try {
+    st = mpi::run_jobs(
+        *g_session, jobs, threads, threads_per_run,
+        [mine, dir](std::size_t i) {
+          SilentRuns silent;
+          run_whole_run((*mine)[i].kind, (*mine)[i].spec, dir);
+        },
+        [&](std::size_t i, std::vector<mpi::RunFile> files) {
+          order_for_writing(files);
+          for (const mpi::RunFile& f : files) {
+            const fs::path rel = fs::path(f.name).lexically_normal();
+            if (rel.empty() || rel.is_absolute() || *rel.begin() == "..")
+              throw std::runtime_error("run " + std::to_string(i) + " returned a file outside its folder: " + f.name);
+            fs::create_directories((dir / rel).parent_path());
+            atomic_write_file(dir / rel, f.bytes);
+          }
+        },
+        on_done);
+  } catch (const mpi::RankError& e) {
+    if (e.bad_input()) throw UsageError(e.what());
+    throw;
+  }
+  return {{"ranks", g_session->size()},
+          {"mode", "runs"},
+          {"runs_per_rank", st.runs_per_rank},
+          {"rank_of_run", st.rank_of_run},
+          {"seconds_per_run", st.seconds_of_run},
+          {"bytes_received_by_rank_0", st.bytes_received},
+          {"seconds", st.seconds}};
 }
 
 #else  // a build without MPI
@@ -170,9 +295,40 @@ Task& CommandTask::task() { return local_; }
 nlohmann::json CommandTask::summary() const { return nullptr; }
 void mpi_note_run_folder(const std::string&) {}
 int mpi_finish(int code) { return code; }
+bool whole_runs_to_ranks(bool, std::size_t) { return false; }
+nlohmann::json run_whole_runs(const std::vector<WholeRun>&, const fs::path&, int, int,
+                              const std::function<void(std::size_t)>&) {
+  throw std::logic_error("run_whole_runs: a build without MPI");
+}
 
 #endif
 
 CommandTask::~CommandTask() = default;
+
+bool is_bad_input(const std::exception& e) {
+#ifdef ANV1_HAVE_MPI
+  if (const auto* r = dynamic_cast<const mpi::RankError*>(&e)) return r->bad_input();
+#endif
+  return dynamic_cast<const UsageError*>(&e) || dynamic_cast<const ConfigError*>(&e) ||
+         dynamic_cast<const locnet::ModelCardError*>(&e) || dynamic_cast<const FormatError*>(&e);
+}
+
+void run_whole_run(const std::string& kind, const nlohmann::json& spec, const fs::path& dir) {
+  if (kind == "flappy-unit") return run_compare_unit(spec, dir);
+  if (kind == "lifelong-seed") return run_lifelong_seed(spec, dir);
+  // A whole run folder of a head command: a started one (its config.json came with it) continues.
+  auto folder_run = [&](auto options, auto run) {
+    options.out = (dir / spec.at("folder").get<std::string>()).string();
+    options.resume = resume_if_started(options.out);
+    options.quiet = true;
+    options.mpi = false;
+    options.threads = spec.value("threads", 0);  // neither is recorded in config.json
+    options.given = spec.value("given", std::set<std::string>{});
+    (void)run(options);
+  };
+  if (kind == "center-run") return folder_run(spec.at("options").get<CenterOptions>(), run_center);
+  if (kind == "track-run") return folder_run(spec.at("options").get<TrackOptions>(), run_track);
+  throw std::logic_error("no whole run of kind '" + kind + "'");
+}
 
 }  // namespace anv1::cli

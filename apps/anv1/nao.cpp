@@ -28,6 +28,7 @@ struct NaoProbeOptions {
   std::string url;
   std::string png;  ///< PNG of one camera frame; empty: no frame saved
   std::string user, token;
+  std::string ca;  ///< CA file a tcps:// robot must verify against; empty: not verified
   bool quiet = false;
   int timeout_ms = 5000;
   int resolution = 1;
@@ -68,6 +69,7 @@ struct NaoSimOptions {
   bool allow_remote = false;  ///< serve a non-loopback --listen without credentials
   bool quiet = false;
   std::string auth_user, auth_token;
+  std::string cert, key;  ///< tcps://: the certificate served and its private key
   std::set<std::string> given;
 };
 
@@ -86,6 +88,7 @@ nao::CameraSettings probe_camera(const NaoProbeOptions& o) {
 nlohmann::json run_nao_probe(const NaoProbeOptions& o) {
   // Validate everything before touching the network or the disk.
   check_robot_url("URL", o.url);
+  if (!o.ca.empty()) check_ca_file(o.ca, o.url, "URL");
   // SessionOptions checks the same range, but in its own words (no ConfigError to name the flag by).
   require_in("--timeout", o.timeout_ms, 1, kMaxTimeoutMs);
   const nao::CameraSettings cam = probe_camera(o);
@@ -95,6 +98,7 @@ nlohmann::json run_nao_probe(const NaoProbeOptions& o) {
   so.connect_timeout = so.call_timeout = std::chrono::milliseconds(o.timeout_ms);
   so.auth_user = o.user;
   so.auth_token = o.token;
+  so.ca_file = o.ca;
   so.cancel = &ctrl_c.flag();
   nao::Session session(o.url, so);
   nlohmann::json j;
@@ -129,6 +133,8 @@ nao::SimServerConfig sim_config(const NaoSimOptions& o) {
   sc.service_info_object_uid = !o.old_service_info;
   sc.auth_user = o.auth_user;
   sc.auth_token = o.auth_token;
+  sc.cert_file = o.cert;
+  sc.key_file = o.key;
   sc.allow_remote = o.allow_remote;
   sc.validate();
   require_in("--duration", o.duration, 0.0, kMaxDurationS);
@@ -177,10 +183,17 @@ void run_nao_sim(const NaoSimOptions& o) {
 const OptionTable<NaoProbeOptions>& probe_table() {
   using O = NaoProbeOptions;
   static const OptionTable<O> table(
-      {option<O>("url", "", &O::url, "tcp://host:port of the robot, e.g. tcp://nao.local:9559").require(),
+      {option<O>("url", "", &O::url,
+                 "tcp://host:port of the robot, e.g. tcp://nao.local:9559, or tcps://host:port (TLS, NAOqi 2.9: "
+                 "tcps://pepper.local:9503)")
+           .require(),
        option<O>("--png", "", &O::png, "Save one camera frame to this new PNG file").alias("--out"),
        option<O>("--auth-user", "", &O::user, "auth_user (NAOqi 2.9 / Pepper)").alias("--user"),
        option<O>("--auth-token", "", &O::token, "auth_token (NAOqi 2.9 / Pepper; never recorded)").alias("--token"),
+       option<O>("--ca", "", &O::ca,
+                 "PEM CA file that a tcps:// robot's certificate must verify against (host name included); without "
+                 "it tcps:// is encrypted but the robot is not verified")
+           .field("SessionOptions.ca_file"),
        option<O>("--timeout", "", &O::timeout_ms, "Connect and call timeout, ms"),
        option<O>("--resolution", "", &O::resolution, "NAOqi resolution of the saved frame").field("CameraSettings.resolution"),
        option<O>("--color-space", "", &O::color_space, "NAOqi colour space of the saved frame")
@@ -198,8 +211,8 @@ const OptionTable<NaoSimOptions>& sim_table() {
   using O = NaoSimOptions;
   static const OptionTable<O> table(
       {option<O>("--listen", "", &O::listen,
-                 "tcp://host:port to listen on; port 0 picks one (printed as JSON). Loopback only, unless "
-                 "--allow-remote or --auth-user/--auth-token")
+                 "tcp://host:port to listen on, or tcps://host:port (TLS, with --cert and --key); port 0 picks one "
+                 "(printed as JSON). Loopback only, unless --allow-remote or --auth-user/--auth-token")
            .field("SimServerConfig.listen")
            .unprobed(),
        option<O>("--backend", "", &O::backend, "mujoco (the head world) or kinematic (no physics, a red disc)"),
@@ -216,6 +229,9 @@ const OptionTable<NaoSimOptions>& sim_table() {
                  "then move the head)"),
        option<O>("--auth-user", "", &O::auth_user, "Require this auth_user"),
        option<O>("--auth-token", "", &O::auth_token, "Require this auth_token"),
+       option<O>("--cert", "", &O::cert, "PEM certificate (chain) to serve a tcps:// --listen with")
+           .field("SimServerConfig.cert_file"),
+       option<O>("--key", "", &O::key, "PEM private key of --cert").field("SimServerConfig.key_file"),
        option<O>("--quiet", "", &O::quiet, "Print nothing on stdout (the listening and closing lines)")},
       [](const O& o) { (void)sim_config(o); });
   return table;

@@ -133,13 +133,33 @@ nlohmann::json run_center_suite(const ReproduceOptions& o, const std::filesystem
   std::vector<double> gens;
   std::vector<plot::Rgb> colors;
   int converged = 0, within5 = 0, total = 0;
+  const StartSide sides[] = {StartSide::Left, StartSide::Center, StartSide::Right};  // the paper's (1-DOF)
+  // --mpi with at least as many runs as ranks: the unfinished runs go to the ranks whole first, and the
+  // loop below reads them back; otherwise the loop runs them, each generation spread.
+  std::vector<WholeRun> unfinished;
+  for (StartSide side : sides)
+    for (int k = 0; k < o.center_seeds; ++k) {
+      const CenterOptions c = center_options(o, side, k, dir);
+      if (!finished_under(c.out, c.generations))
+        unfinished.push_back(folder_whole_run("center-run", c, std::filesystem::path(c.out).filename().string()));
+    }
+  const bool whole = whole_runs_to_ranks(o.mpi, unfinished.size());
+  nlohmann::json mpi = nullptr;
+  if (whole) {
+    Progress progress("center", static_cast<long>(unfinished.size()));
+    long finished = 0;
+    const int threads = resolve_threads(o.threads);
+    mpi = run_whole_runs(unfinished, dir, threads, threads, [&](std::size_t) { progress.update(++finished); });
+    progress.finish();
+  }
   Progress progress("center", 3L * o.center_seeds);
-  for (StartSide side : {StartSide::Left, StartSide::Center, StartSide::Right}) {  // the paper's (1-DOF)
+  for (StartSide side : sides) {
     const std::string start = name_of(side);
     for (int k = 0; k < o.center_seeds; ++k) {
       CenterOptions c = center_options(o, side, k, dir);
+      if (whole) c.mpi = false;  // every run is finished: read back here
       // On --resume a started run continues (a finished one is kept); the others start.
-      if (!o.resume.empty() && std::filesystem::exists(std::filesystem::path(c.out) / "config.json")) c.resume = c.out;
+      c.resume = resume_if_started(c.out);
       nlohmann::json s = run_center(c);
       const bool conv = s["converged"].get<bool>();
       const int g = s["generations"].get<int>();
@@ -217,8 +237,8 @@ nlohmann::json run_center_suite(const ReproduceOptions& o, const std::filesystem
        << " |\n";
   }
   md << "\n";
-  return {{"experiments", runs},  {"converged", converged}, {"within_5", within5},
-          {"total", total},       {"distribution", distribution}};
+  return {{"experiments", runs}, {"converged", converged},       {"within_5", within5},
+          {"total", total},      {"distribution", distribution}, {"mpi", mpi}};
 }
 
 void check_reproduce(const ReproduceOptions& o) {

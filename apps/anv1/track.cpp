@@ -121,7 +121,8 @@ const OptionTable<TrackOptions>& track_table() {
                  "(seeded random walk), sweep (constant speed, reflecting at the ends)"),
        option<O>("--speed", "speed", &O::speed, "Object bearing speed in head increments per perceive-act step")
            .field("MotionConfig.speed"),
-       head_option<O>("--algo"), head_option<O>("--seed"), head_option<O>("--pop"),
+       head_option<O>("--algo"), head_option<O>("--seed"), sweep_option<O>("--seeds"),
+       sweep_option<O>("--first-seed"), head_option<O>("--pop"),
        head_option<O>("--hidden", "Control net hidden units (13 -> hidden -> 3)").field("TrackConfig.hidden"),
        policy_option<O>("--policy"), policy_option<O>("--history"), policy_option<O>("--memory-init"),
        option<O>("--steps", "steps", &O::steps, "Perceive-act steps per episode").field("TrackConfig.steps"),
@@ -138,7 +139,8 @@ const OptionTable<TrackOptions>& track_table() {
        head_option<O>("--anv2-change-immigrants"), head_option<O>("--anv2-stagnation"), head_option<O>("--threads"),
        head_option<O>("--out", "Run folder (config.json, generations.csv, checkpoint, champion, summary.json, PNG)"),
        head_option<O>("--resume", "Continue the run in this folder from its checkpoint"),
-       head_option<O>("--auth-user"), head_option<O>("--auth-token"), head_option<O>("--quiet"), head_option<O>("--mpi")},
+       head_option<O>("--auth-user"), head_option<O>("--auth-token"), head_option<O>("--ca"), head_option<O>("--quiet"),
+       head_option<O>("--mpi")},
       check_track);
   return table;
 }
@@ -165,11 +167,19 @@ std::unique_ptr<TrackTask> make_track_task(const TrackOptions& o, int threads) {
 nlohmann::json run_track(const TrackOptions& given) {
   const OpenedRun<TrackOptions> opened =
       open_run(track_table(), "track", given, {{"anv2_without", "anv2_elite", "anv2_immigrants", "anv2_change_immigrants",
-                "anv2_stagnation"}, {{"max_generations", "generations"}},
+                "anv2_stagnation", "seeds", "first_seed"}, {{"max_generations", "generations"}},
                 {{"algo", "anv1"}, {"policy", "feedforward"}, {"history", 0}, {"memory_init", 0.0}}});
   const TrackOptions& o = opened.options;
   check_track(o);
+  check_sweep(o, o.given);
   if (o.mpi && !mpi_lead(o.threads)) return nullptr;  // a worker rank: served rank 0, done
+  if (o.seeds > 0)
+    return run_sweep<TrackOptions>(opened, "track", "track-run", run_track, head_threads(o), [](const nlohmann::json& s) {
+      return nlohmann::json{{"champion_fitness", s.at("champion_fitness")},
+                            {"champion_centred_fraction", s.at("centred_fraction")},
+                            {"rule_centred_fraction", s.at("reference_centred_fraction").at("rule")},
+                            {"random_centred_fraction", s.at("reference_centred_fraction").at("random")}};
+    });
   const TrackConfig tc = task_config(o);
   const int threads = head_threads(o);
   const EvolutionConfig ec = evolution_config(o, threads);
@@ -214,11 +224,12 @@ nlohmann::json run_track(const TrackOptions& given) {
                                     o.seed, o.check_episodes)}};
   };
   const nlohmann::json summary = head.run(ev, folder, opened.resumed.has_value(), report);
-  std::fprintf(stderr, "%s after %d generation(s) (%s); centred fraction: champion %.3f, rule %.3f, random %.3f; %s\n",
-               summary["converged"].get<bool>() ? "converged" : "did not converge", summary["generations"].get<int>(),
-               ev.stop_reason().c_str(), summary["centred_fraction"].get<double>(),
-               summary["reference_centred_fraction"]["rule"].get<double>(),
-               summary["reference_centred_fraction"]["random"].get<double>(), folder.dir.string().c_str());
+  if (!runs_silenced())
+    std::fprintf(stderr, "%s after %d generation(s) (%s); centred fraction: champion %.3f, rule %.3f, random %.3f; %s\n",
+                 summary["converged"].get<bool>() ? "converged" : "did not converge", summary["generations"].get<int>(),
+                 ev.stop_reason().c_str(), summary["centred_fraction"].get<double>(),
+                 summary["reference_centred_fraction"]["rule"].get<double>(),
+                 summary["reference_centred_fraction"]["random"].get<double>(), folder.dir.string().c_str());
   print_result(o.quiet, summary);
   return summary;
 }

@@ -7,6 +7,7 @@
 
 #include "anv1/tasks/track_task.hpp"
 #include "head_command.hpp"
+#include "head_sweep.hpp"
 #include "option_table.hpp"
 #include "policy_options.hpp"
 
@@ -14,7 +15,7 @@ namespace anv1::cli {
 
 /// Every option of `anv1 track`: the head commands' (HeadOptions), the control net's (PolicySettings)
 /// and its own.
-struct TrackOptions : HeadOptions, PolicySettings {
+struct TrackOptions : HeadOptions, PolicySettings, SeedSweep {
   TrackOptions() {
     // ANv2 by default: on tuning seeds 11-12 (sweep 0.25, walk 0.5, sweep 0.5) its champions centred
     // 0.597 of fresh steps on average against ANv1's 0.556 (docs/tracking.md); a folder from before

@@ -16,129 +16,16 @@
 
 #include "anv1/core/thread_pool.hpp"
 #include "anv1/core/validate.hpp"
+#include "run_slots.hpp"
+#include "wire.hpp"
 
 namespace anv1::mpi {
 
+using namespace wire;
+
 namespace {
 
-// Tags: rank 0 -> workers, then workers -> rank 0.
-constexpr int kTagTask = 11, kTagRelease = 12, kTagWork = 13, kTagStop = 14;
-constexpr int kTagResult = 21, kTagError = 22;
-
-// Once a rank has failed, nothing waits on the others any more (the job is being ended).
-std::atomic<bool> g_failed{false};
 std::atomic<std::uint32_t> g_next_task_id{0};
-// Rank 0 inside MpiTask::evaluate: workers may hold work and results may be on their way.
-std::atomic<bool> g_in_flight{false};
-
-using Clock = std::chrono::steady_clock;
-
-// An MPI call's error (MPI_ERRORS_RETURN is set) as an exception naming the call: the job then ends
-// through the caller's abort, with our line, rather than a code nobody reads.
-void ok(int rc, const char* call) {
-  if (rc == MPI_SUCCESS) return;
-  g_failed = true;
-  char text[MPI_MAX_ERROR_STRING] = {0};
-  int len = 0;
-  MPI_Error_string(rc, text, &len);
-  throw std::runtime_error(std::string("MPI: ") + call + " failed: " + std::string(text, static_cast<std::size_t>(len)));
-}
-
-// A flat byte buffer; values are copied in and out with memcpy (the ranks share one build and ABI).
-struct Buffer {
-  std::vector<char> bytes;
-  template <class T>
-  void put(const T* p, std::size_t n) {
-    const auto* c = reinterpret_cast<const char*>(p);
-    bytes.insert(bytes.end(), c, c + n * sizeof(T));
-  }
-  template <class T>
-  void put(T v) { put(&v, 1); }
-};
-
-struct Reader {
-  const std::vector<char>& bytes;
-  std::size_t at = 0;
-  template <class T>
-  void get(T* p, std::size_t n) {
-    if (at + n * sizeof(T) > bytes.size()) throw std::runtime_error("anv1::mpi: truncated message");
-    std::memcpy(p, bytes.data() + at, n * sizeof(T));
-    at += n * sizeof(T);
-  }
-  template <class T>
-  T get() {
-    T v;
-    get(&v, 1);
-    return v;
-  }
-};
-
-// A message in flight from this rank: the buffer lives until MPI is done with it.
-struct Outgoing {
-  Buffer buf;
-  MPI_Request request = MPI_REQUEST_NULL;
-};
-
-void send_now(int dest, int tag, const Buffer& b) {
-  ok(MPI_Send(b.bytes.data(), static_cast<int>(b.bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD), "MPI_Send");
-}
-
-// Sends `b` without waiting; `out` keeps it alive. Returns its size.
-std::size_t send_later(std::list<Outgoing>& out, int dest, int tag, Buffer b) {
-  out.push_back({std::move(b), MPI_REQUEST_NULL});
-  Outgoing& o = out.back();
-  ok(MPI_Isend(o.buf.bytes.data(), static_cast<int>(o.buf.bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD, &o.request), "MPI_Isend");
-  return o.buf.bytes.size();
-}
-
-// Frees the sends MPI has finished with.
-void reap(std::list<Outgoing>& out) {
-  for (auto it = out.begin(); it != out.end();) {
-    int done = 0;
-    ok(MPI_Test(&it->request, &done, MPI_STATUS_IGNORE), "MPI_Test");
-    it = done ? out.erase(it) : std::next(it);
-  }
-}
-
-// Receives the message `st` announced.
-std::vector<char> receive(const MPI_Status& st) {
-  int count = 0;
-  ok(MPI_Get_count(&st, MPI_BYTE, &count), "MPI_Get_count");
-  std::vector<char> bytes(static_cast<std::size_t>(count));
-  ok(MPI_Recv(bytes.data(), count, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
-  return bytes;
-}
-
-// A waiting rank polls rather than blocking in MPI (Open MPI's blocking calls spin at full speed): first
-// it yields for about a millisecond, so that a message in a busy exchange is seen within microseconds,
-// then it sleeps longer and longer (up to 1 ms), leaving its core to the ranks and threads that compute
-// (this host is oversubscribed by design in the tests).
-void pause(int& idle_rounds) {
-  ++idle_rounds;
-  if (idle_rounds < 2000) {
-    std::this_thread::yield();
-    return;
-  }
-  const int us = std::min(1000, 20 << std::min((idle_rounds - 2000) / 100, 6));
-  std::this_thread::sleep_for(std::chrono::microseconds(us));
-}
-
-struct Fault {
-  bool kill = false, fire = false;
-  int rank = -1, generation = -1;
-};
-
-Fault parse_fault(const std::string& s) {
-  Fault f;
-  if (s.empty()) return f;
-  char what[16] = {0};
-  if (std::sscanf(s.c_str(), "%15[a-z]:rank=%d:generation=%d", what, &f.rank, &f.generation) != 3 ||
-      (std::strcmp(what, "kill") != 0 && std::strcmp(what, "throw") != 0))
-    throw std::invalid_argument("ANV1_MPI_TEST_FAULT must be throw|kill:rank=R:generation=G, got '" + s + "'");
-  f.kill = std::strcmp(what, "kill") == 0;
-  f.fire = true;
-  return f;
-}
 
 }  // namespace
 
@@ -231,10 +118,7 @@ Evaluation MpiTask::evaluate(const Population& population, const EvalContext& ct
       if (!flag) break;
       const std::vector<char> msg = receive(st);
       stats_.bytes_received += static_cast<long long>(msg.size());
-      if (st.MPI_TAG == kTagError) {
-        g_failed = true;
-        throw std::runtime_error("rank " + std::to_string(st.MPI_SOURCE) + ": " + std::string(msg.begin(), msg.end()));
-      }
+      if (st.MPI_TAG == kTagError) throw rank_error(st.MPI_SOURCE, msg);
       if (st.MPI_TAG != kTagResult)
         throw std::logic_error("anv1::mpi: unexpected tag " + std::to_string(st.MPI_TAG) + " from rank " +
                                std::to_string(st.MPI_SOURCE));
@@ -278,9 +162,11 @@ Evaluation MpiTask::evaluate(const Population& population, const EvalContext& ct
   return local_.combine(records, n);
 }
 
-void serve(const Session& session, const TaskFactory& factory, int threads, const std::string& fault_spec) {
+void serve(const Session& session, const TaskFactory& factory, int threads, const std::string& fault_spec,
+           const RunFactory& run_factory) {
   const Fault fault = parse_fault(fault_spec);
   ThreadPool pool(threads);
+  RunSlots runs(run_factory, threads, fault, session.rank());
   std::map<std::uint32_t, std::unique_ptr<PartitionedTask>> tasks;
   std::list<Outgoing> out;
   int idle_rounds = 0;
@@ -289,6 +175,7 @@ void serve(const Session& session, const TaskFactory& factory, int threads, cons
       int flag = 0;
       MPI_Status st;
       ok(MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st), "MPI_Iprobe");
+      runs.poll();
       if (!flag) {
         reap(out);
         pause(idle_rounds);
@@ -310,6 +197,10 @@ void serve(const Session& session, const TaskFactory& factory, int threads, cons
         if (!tasks[id]) throw std::runtime_error("no task of kind '" + kind + "' on this rank");
       } else if (st.MPI_TAG == kTagRelease) {
         tasks.erase(rd.get<std::uint32_t>());
+      } else if (st.MPI_TAG == kTagRunsOpen) {
+        runs.open(rd);
+      } else if (st.MPI_TAG == kTagRun) {
+        runs.start(rd);
       } else if (st.MPI_TAG == kTagWork) {
         std::uint64_t h[6];
         rd.get(h, 6);
@@ -340,10 +231,7 @@ void serve(const Session& session, const TaskFactory& factory, int threads, cons
     }
   } catch (const std::exception& e) {
     // Rank 0 reports it (one line) and ends the job; should it not within a while, the caller does.
-    Buffer b;
-    const std::string what = e.what();
-    b.put(what.data(), what.size());
-    send_now(0, kTagError, b);
+    send_now(0, kTagError, error_message(dynamic_cast<const BadInput*>(&e) != nullptr, e.what()));
     const auto t0 = Clock::now();
     while (std::chrono::duration<double>(Clock::now() - t0).count() < 30.0)
       std::this_thread::sleep_for(std::chrono::milliseconds(50));

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "anv1/core/validate.hpp"
 #include "anv1/nao/errors.hpp"
 #include "anv1/nao/reply.hpp"
 
@@ -12,7 +13,12 @@ using Kind = Type::Kind;
 
 Connection::Connection(const Url& url, const SessionOptions& options) : url_(url), options_(options) {
   options_.validate();
-  stream_ = TcpStream::connect(url_, options_.connect_timeout, options_.cancel);
+  if (!url_.tls && !options_.ca_file.empty())
+    fail_setting("SessionOptions.ca_file", "empty for a tcp:// URL (certificates are checked over tcps:// only)",
+                 "'" + options_.ca_file + "' with " + url_.to_string());
+  std::shared_ptr<const TlsContext> tls;
+  if (url_.tls) tls = TlsContext::client(options_.ca_file);
+  stream_ = TcpStream::connect(url_, options_.connect_timeout, options_.cancel, std::move(tls));
   authenticate();
 }
 
@@ -32,7 +38,16 @@ void Connection::authenticate() {
   static const Type caps_t = Type::parse(kCapabilityMapSignature);
   // A server may ask to continue; answer with the credentials again, a bounded number of times.
   for (int round = 0; round < 4; ++round) {
-    Message reply = call(kServiceServer, 0, kActionAuthenticate, encode_capability_map(caps), "authenticate");
+    Message reply;
+    try {
+      reply = call(kServiceServer, 0, kActionAuthenticate, encode_capability_map(caps), "authenticate");
+    } catch (const NetworkError& e) {
+      // A TLS server drops a plain client at its first message, often with a reset that leaves no
+      // trace of TLS to recognise: say what the likely cause is.
+      const std::string what = e.what();
+      if (url_.tls || round > 0 || what.find("tcps://") != std::string::npos) throw;
+      throw NetworkError(what + " (before answering authentication: is it a tcps:// server?)");
+    }
     server_caps_ = capability_map_from_value(decode_reply(reply, caps_t));
     const Value* state = server_caps_.find(kAuthStateKey);
     if (!state) return;  // a server without authentication: nothing more to do

@@ -1,6 +1,7 @@
 // The session: the ServiceDirectory's connection, and one more per service endpoint elsewhere.
 #include "anv1/nao/session.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "anv1/nao/errors.hpp"
@@ -44,6 +45,19 @@ bool is_loopback_host(const std::string& h) {
 
 }  // namespace
 
+bool Session::shares_directory_endpoint(const ServiceInfo& info) {
+  if (!directory_endpoints_) {
+    try {
+      directory_endpoints_ = service("ServiceDirectory").endpoints;
+    } catch (const NotFoundError&) {
+      directory_endpoints_.emplace();  // a directory that does not list itself: nothing shared
+    }
+  }
+  for (const std::string& e : info.endpoints)
+    if (std::find(directory_endpoints_->begin(), directory_endpoints_->end(), e) != directory_endpoints_->end()) return true;
+  return false;
+}
+
 std::shared_ptr<Connection> Session::connection_for(const ServiceInfo& info) {
   // No endpoint at all: the service is reached through the directory's own connection.
   if (info.endpoints.empty()) return directory_;
@@ -54,15 +68,22 @@ std::shared_ptr<Connection> Session::connection_for(const ServiceInfo& info) {
     try {
       u = parse_url(e);
     } catch (const std::invalid_argument&) {
-      continue;  // tcps://, qi: relative URIs, unix sockets: not reachable by this client
+      continue;  // qi: relative URIs, unix sockets: not reachable by this client
     }
-    if (u.host == here.host && u.port == here.port) return directory_;
+    // The directory's scheme only: a session asked for over TLS stays encrypted (and verified), and
+    // one over tcp:// has no CA file to check a tcps:// endpoint with.
+    if (u.tls != here.tls) continue;
+    if (u == here) return directory_;
     for (const auto& c : others_)
-      if (c->url().host == u.host && c->url().port == u.port) return c;
+      if (c->url() == u) return c;
     // A robot lists its own loopback address too; from another machine that would be wrong.
     if (is_loopback_host(u.host) && !is_loopback_host(here.host)) continue;
     (u.host == here.host ? same_host : others).push_back(u);
   }
+  // Listed at the ServiceDirectory's own endpoint: the service lives in the directory's process, which
+  // the directory's connection reaches whatever lies between (a TLS front before a tcp:// robot, a
+  // tunnel), as libqi finds too.
+  if (shares_directory_endpoint(info)) return directory_;
   same_host.insert(same_host.end(), others.begin(), others.end());
   std::string errors;
   for (const Url& u : same_host) {

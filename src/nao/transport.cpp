@@ -1,4 +1,5 @@
-// TCP transport: non-blocking sockets + poll(), so every wait has a deadline.
+// TCP transport: non-blocking sockets + poll(), so every wait has a deadline; TLS (tls.cpp) steps in
+// between for tcps://, waiting through the same poll().
 #include "anv1/nao/transport.hpp"
 
 #include <arpa/inet.h>
@@ -21,16 +22,23 @@ namespace anv1::nao {
 
 std::string Url::to_string() const {
   bool v6 = host.find(':') != std::string::npos;
-  return "tcp://" + (v6 ? "[" + host + "]" : host) + ":" + std::to_string(port);
+  return (tls ? "tcps://" : "tcp://") + (v6 ? "[" + host + "]" : host) + ":" + std::to_string(port);
 }
 
 Url parse_url(std::string_view s) {
-  const std::string form = "expected a URL of the form tcp://host:port, got '" + std::string(s) + "'";
-  constexpr std::string_view scheme = "tcp://";
-  if (s.substr(0, scheme.size()) != scheme) throw std::invalid_argument(form);
-  std::string_view rest = s.substr(scheme.size());
-  if (!rest.empty() && rest.back() == '/') rest.remove_suffix(1);
+  const std::string form = "expected a URL of the form tcp://host:port or tcps://host:port, got '" + std::string(s) + "'";
+  constexpr std::string_view plain = "tcp://", tls = "tcps://";
   Url u;
+  std::string_view rest;
+  if (s.substr(0, plain.size()) == plain) {
+    rest = s.substr(plain.size());
+  } else if (s.substr(0, tls.size()) == tls) {
+    rest = s.substr(tls.size());
+    u.tls = true;
+  } else {
+    throw std::invalid_argument(form);
+  }
+  if (!rest.empty() && rest.back() == '/') rest.remove_suffix(1);
   std::string_view port;
   if (!rest.empty() && rest.front() == '[') {
     std::size_t close = rest.find(']');
@@ -61,6 +69,13 @@ void set_nonblocking(int fd) {
     throw NetworkError(std::string("cannot make socket non-blocking: ") + std::strerror(errno));
 }
 
+// A TLS record's start (an alert or a handshake, version 3.x): what a tcps:// server answers a plain
+// qi message with before it closes.
+bool looks_like_tls(const std::string& bytes, std::size_t n) {
+  return n >= 3 && (bytes[0] == 0x15 || bytes[0] == 0x16) && bytes[1] == 0x03;
+}
+constexpr const char* tls_hint = " (it answered with TLS: is it a tcps:// server?)";
+
 int ms_until(Clock::time_point deadline) {
   auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
   return static_cast<int>(std::clamp<long long>(left, 0, 50));  // 50 ms slices to notice cancel
@@ -69,26 +84,47 @@ int ms_until(Clock::time_point deadline) {
 }  // namespace
 
 TcpStream::~TcpStream() { close(); }
-TcpStream::TcpStream(TcpStream&& o) noexcept : fd_(o.fd_), peer_(std::move(o.peer_)), cancel_(o.cancel_) { o.fd_ = -1; }
+TcpStream::TcpStream(TcpStream&& o) noexcept
+    : fd_(o.fd_), peer_(std::move(o.peer_)), cancel_(o.cancel_), tls_(std::move(o.tls_)) {
+  o.fd_ = -1;
+}
 TcpStream& TcpStream::operator=(TcpStream&& o) noexcept {
   if (this != &o) {
     close();
     fd_ = o.fd_;
     peer_ = std::move(o.peer_);
     cancel_ = o.cancel_;
+    tls_ = std::move(o.tls_);
     o.fd_ = -1;
   }
   return *this;
 }
 
 void TcpStream::close() {
+  if (tls_) tls_->close_notify();
+  tls_.reset();
   if (fd_ >= 0) {
     ::close(fd_);
     fd_ = -1;
   }
 }
 
-TcpStream TcpStream::connect(const Url& url, std::chrono::milliseconds timeout, const std::atomic<bool>* cancel) {
+TcpStream TcpStream::adopt(int fd, std::string peer) {
+  TcpStream s(fd, std::move(peer));
+  set_nonblocking(fd);
+  return s;
+}
+
+void TcpStream::start_tls(std::shared_ptr<const TlsContext> tls, const std::string& host, Clock::time_point deadline) {
+  if (fd_ < 0) throw NetworkError("TLS handshake on a closed connection to " + peer_);
+  auto t = std::make_unique<TlsConnection>(std::move(tls), fd_, host, peer_);
+  for (TlsWant w = t->handshake(); w != TlsWant::Nothing; w = t->handshake())
+    wait(w == TlsWant::Write ? POLLOUT : POLLIN, deadline, "TLS handshake");
+  tls_ = std::move(t);
+}
+
+TcpStream TcpStream::connect(const Url& url, std::chrono::milliseconds timeout, const std::atomic<bool>* cancel,
+                             std::shared_ptr<const TlsContext> tls) {
   const auto deadline = Clock::now() + timeout;
   addrinfo hints{};
   hints.ai_family = AF_UNSPEC;
@@ -134,6 +170,15 @@ TcpStream TcpStream::connect(const Url& url, std::chrono::milliseconds timeout, 
     int one = 1;
     ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
     ::freeaddrinfo(res);
+    if (url.tls) {
+      try {
+        s.start_tls(tls ? std::move(tls) : TlsContext::client(""), url.host, deadline);
+      } catch (const TimeoutError&) {
+        // A TCP server that is not a TLS one waits for a qi message: say which wait it was.
+        throw TimeoutError("TLS handshake with " + where + " timed out after " + std::to_string(timeout.count()) +
+                           " ms (does it serve tcps:// there?)");
+      }
+    }
     return s;
   }
   ::freeaddrinfo(res);
@@ -160,6 +205,13 @@ void TcpStream::write_all(std::string_view bytes, Clock::time_point deadline) {
   if (fd_ < 0) throw NetworkError("write on a closed connection to " + peer_);
   std::size_t done = 0;
   while (done < bytes.size()) {
+    if (tls_) {
+      const TlsIo io = tls_->write(bytes.data() + done, bytes.size() - done);
+      done += io.bytes;
+      if (io.closed) throw NetworkError("write to " + peer_ + " failed: the peer closed the connection");
+      if (io.want != TlsWant::Nothing) wait(io.want == TlsWant::Write ? POLLOUT : POLLIN, deadline, "write");
+      continue;
+    }
     ssize_t n = ::send(fd_, bytes.data() + done, bytes.size() - done, MSG_NOSIGNAL);
     if (n > 0) {
       done += static_cast<std::size_t>(n);
@@ -178,15 +230,24 @@ void TcpStream::read_exact(std::string& out, std::size_t n, Clock::time_point de
   if (fd_ < 0) throw NetworkError("read on a closed connection to " + peer_);
   out.resize(n);
   std::size_t done = 0;
+  const auto closed = [&] {
+    return NetworkError("connection closed by " + peer_ + " after " + std::to_string(done) + " of " + std::to_string(n) +
+                        " bytes of a " + what + (!tls_ && looks_like_tls(out, done) ? tls_hint : ""));
+  };
   while (done < n) {
+    if (tls_) {
+      const TlsIo io = tls_->read(out.data() + done, n - done);
+      done += io.bytes;
+      if (io.closed) throw closed();
+      if (io.want != TlsWant::Nothing) wait(io.want == TlsWant::Write ? POLLOUT : POLLIN, deadline, what);
+      continue;
+    }
     ssize_t r = ::recv(fd_, out.data() + done, n - done, 0);
     if (r > 0) {
       done += static_cast<std::size_t>(r);
       continue;
     }
-    if (r == 0)
-      throw NetworkError("connection closed by " + peer_ + " after " + std::to_string(done) + " of " +
-                         std::to_string(n) + " bytes of a " + what);
+    if (r == 0) throw closed();
     if (errno == EINTR) continue;
     if (errno == EAGAIN || errno == EWOULDBLOCK) {
       wait(POLLIN, deadline, what);

@@ -6,6 +6,9 @@
 // has read deadlines too (a message must finish, a full server evicts the
 // longest idle), so stalled peers cannot lock others out. A failed authentication closes the
 // connection, and an address that keeps failing waits longer before each new connection is served.
+// Over tcps:// each client's TLS handshake is stepped by the same loop, as its socket is ready, and
+// counts as part of its first message's read_timeout: a peer that stalls in it, or fails it, costs the
+// others nothing.
 // What a message means is dispatch.cpp's; the services are in their own files.
 #include "anv1/nao_sim/sim_server.hpp"
 
@@ -30,6 +33,7 @@
 #include "anv1/core/validate.hpp"
 #include "anv1/nao/errors.hpp"
 #include "anv1/nao/reply.hpp"
+#include "anv1/nao/tls.hpp"
 #include "anv1/nao/transport.hpp"
 #include "dispatch.hpp"
 #include "service_table.hpp"
@@ -96,7 +100,15 @@ void SimServerConfig::validate() const {
   try {
     u = parse_url(listen);
   } catch (const std::invalid_argument&) {
-    fail_setting("SimServerConfig.listen", "a URL tcp://host:port", "'" + listen + "'");
+    fail_setting("SimServerConfig.listen", "a URL tcp://host:port or tcps://host:port", "'" + listen + "'");
+  }
+  if (u.tls) {
+    require(!cert_file.empty(), "SimServerConfig.cert_file", "a PEM certificate file for a tcps:// listen address", "''");
+    require(!key_file.empty(), "SimServerConfig.key_file", "a PEM private key file for a tcps:// listen address", "''");
+  } else {
+    const bool cert = !cert_file.empty();
+    require(!cert && key_file.empty(), cert ? "SimServerConfig.cert_file" : "SimServerConfig.key_file",
+            "empty for a tcp:// listen address (TLS is tcps://)", "'" + (cert ? cert_file : key_file) + "'");
   }
   require(allow_remote || (!auth_user.empty() && !auth_token.empty()) || is_loopback_host(u.host),
           "SimServerConfig.listen",
@@ -115,6 +127,8 @@ void SimServerConfig::validate() const {
 struct SimServer::Impl {
   struct Client {
     Fd fd;
+    std::unique_ptr<TlsConnection> tls;  ///< tcps://: the socket's TLS state (does no I/O when freed)
+    TlsWant tls_want = TlsWant::Nothing;  ///< what TLS's last step waits for, which poll() must wait for
     MessageStreamReader reader;
     std::uint64_t id = 0;                ///< owns the camera subscriptions it made
     std::string address;                 ///< the peer's numeric address (authentication backoff)
@@ -142,6 +156,8 @@ struct SimServer::Impl {
 
   Impl(SimBackend& b, SimServerConfig c) : backend(b), cfg(std::move(c)) {
     cfg.validate();
+    // The certificate and key are read before anything listens: a bad one is the caller's mistake.
+    if (parse_url(cfg.listen).tls) tls = TlsContext::server(cfg.cert_file, cfg.key_file);
     credentials = sim::Credentials{cfg.auth_user, cfg.auth_token};
     int p[2];
     if (::pipe2(p, O_CLOEXEC | O_NONBLOCK) != 0) throw NetworkError(std::string("pipe: ") + std::strerror(errno));
@@ -162,6 +178,7 @@ struct SimServer::Impl {
   SimBackend& backend;
   SimServerConfig cfg;
   sim::Credentials credentials;
+  std::shared_ptr<const TlsContext> tls;  ///< tcps://: the certificate every client is served with
   Url bound;
   bool bound_loopback = false;
   Fd listen_fd, wake_read, wake_write;
@@ -214,6 +231,7 @@ struct SimServer::Impl {
                     NI_NUMERICHOST | NI_NUMERICSERV);
       bound.host = host;
       bound.port = static_cast<std::uint16_t>(std::stoi(serv));
+      bound.tls = u.tls;
       bound_loopback = is_loopback(reinterpret_cast<sockaddr*>(&ss));
       listen_fd = std::move(fd);
       break;
@@ -224,17 +242,54 @@ struct SimServer::Impl {
 
   // ---- the loop ------------------------------------------------------------------------------
 
+  // Sends up to n bytes, through TLS where the client has it: the bytes sent, 0 when the socket takes
+  // none now, -1 when the peer is gone.
+  static ssize_t transmit(Client& c, const char* data, std::size_t n) {
+    if (c.tls) {
+      try {
+        const TlsIo io = c.tls->write(data, n);
+        c.tls_want = io.want;
+        return io.closed ? -1 : static_cast<ssize_t>(io.bytes);
+      } catch (const NetworkError&) {
+        return -1;
+      }
+    }
+    while (true) {
+      const ssize_t r = ::send(c.fd.get(), data, n, MSG_NOSIGNAL | MSG_DONTWAIT);
+      if (r > 0) return r;
+      if (r < 0 && errno == EINTR) continue;
+      return r < 0 && (errno == EAGAIN || errno == EWOULDBLOCK) ? 0 : -1;
+    }
+  }
+
+  // Reads up to n bytes, through TLS where the client has it: the bytes read, 0 when none are there
+  // now, -1 when the peer is gone (or its stream is broken).
+  static ssize_t receive(Client& c, char* data, std::size_t n) {
+    if (c.tls) {
+      try {
+        const TlsIo io = c.tls->read(data, n);
+        c.tls_want = io.want;
+        return io.closed ? -1 : static_cast<ssize_t>(io.bytes);
+      } catch (const NetworkError&) {
+        return -1;
+      }
+    }
+    while (true) {
+      const ssize_t r = ::recv(c.fd.get(), data, n, 0);
+      if (r > 0) return r;
+      if (r < 0 && errno == EINTR) continue;
+      return r < 0 && (errno == EAGAIN || errno == EWOULDBLOCK) ? 0 : -1;
+    }
+  }
+
   // Sends what the socket takes now of c's queue; false when the peer is gone.
   bool flush(Client& c, Clock::time_point now) {
     while (c.pending() > 0) {
-      const ssize_t n = ::send(c.fd.get(), c.out.data() + c.out_sent, c.pending(), MSG_NOSIGNAL | MSG_DONTWAIT);
-      if (n > 0) {
-        c.out_sent += static_cast<std::size_t>(n);
-        c.out_progress = now;
-        continue;
-      }
-      if (n < 0 && errno == EINTR) continue;
-      return n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK);
+      const ssize_t n = transmit(c, c.out.data() + c.out_sent, c.pending());
+      if (n < 0) return false;
+      if (n == 0) return true;
+      c.out_sent += static_cast<std::size_t>(n);
+      c.out_progress = now;
     }
     if (!c.out.empty()) {
       c.out.clear();
@@ -279,18 +334,25 @@ struct SimServer::Impl {
   // refused client: its first call gets the refusal); returns false when the client must be dropped.
   bool serve_client(Client& c, bool readable, bool refuse) {
     auto now = Clock::now();
+    if (c.tls && !c.tls->established()) {
+      // The handshake first (a held address's waits for the hold to end); its time counts against
+      // the first message's read_timeout (stalled()).
+      if (now < c.held_until) return true;
+      try {
+        c.tls_want = c.tls->handshake();
+      } catch (const NetworkError&) {
+        return false;  // not a TLS client, or it gave up
+      }
+      if (c.tls_want != TlsWant::Nothing) return true;
+    }
     if (!flush(c, now)) return false;
     if (c.closing) return c.pending() > 0;  // a last reply under way; nothing more is read
     if (readable && c.pending() == 0 && now >= c.held_until) {
       char buf[65536];
       for (int rounds = 0; rounds < 64; ++rounds) {  // bounded: other clients get their turn
-        ssize_t n = ::recv(c.fd.get(), buf, sizeof buf, 0);
-        if (n == 0) return false;
-        if (n < 0) {
-          if (errno == EINTR) continue;
-          if (errno == EAGAIN || errno == EWOULDBLOCK) break;
-          return false;
-        }
+        const ssize_t n = receive(c, buf, sizeof buf);
+        if (n < 0) return false;
+        if (n == 0) break;
         now = Clock::now();
         if (!c.reader.in_message()) c.message_started = now;
         try {
@@ -347,8 +409,11 @@ struct SimServer::Impl {
     return !c.spoke && now - std::max(c.last_message, c.held_until) > cfg.read_timeout;
   }
 
-  // A connection ends: its camera subscriptions end with it.
-  void forget(const Client& c) { sim::end_subscriptions_of(video, c.id); }
+  // A connection ends: its camera subscriptions end with it, and a TLS peer is told (close_notify).
+  void forget(const Client& c) {
+    sim::end_subscriptions_of(video, c.id);
+    if (c.tls) c.tls->close_notify();
+  }
 
   void drop_where(std::vector<Client>& list, const std::vector<bool>& drop, bool count) {
     // Counted before the sockets close, so that a peer that sees its end also sees it counted.
@@ -392,8 +457,10 @@ struct SimServer::Impl {
     return host;
   }
 
+  // Throws NetworkError when TLS cannot be set up for it (out of memory): the connection is not served.
   Client admitted(Fd fd, const std::string& address, Clock::time_point now) {
     Client c(std::move(fd), cfg.max_message_bytes, now);
+    if (tls) c.tls = std::make_unique<TlsConnection>(tls, c.fd.get(), "", address);
     c.id = next_client_id++;
     c.address = address;
     const auto f = auth_failures.find(address);
@@ -411,15 +478,19 @@ struct SimServer::Impl {
       ::setsockopt(fd.get(), IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
       const auto now = Clock::now();
       const std::string address = peer_address(ss, len);
-      if (static_cast<int>(clients.size()) >= cfg.max_clients && !evict_idle(now)) {
-        std::lock_guard<std::mutex> l(stats_mutex);
-        ++stats.refused;
-        // Kept until its first call is answered with the refusal (bounded: as many as clients; past
-        // that the connection closes at once).
-        if (static_cast<int>(refusing.size()) < cfg.max_clients) refusing.push_back(admitted(std::move(fd), address, now));
-        continue;
+      try {
+        if (static_cast<int>(clients.size()) >= cfg.max_clients && !evict_idle(now)) {
+          std::lock_guard<std::mutex> l(stats_mutex);
+          ++stats.refused;
+          // Kept until its first call is answered with the refusal (bounded: as many as clients; past
+          // that the connection closes at once).
+          if (static_cast<int>(refusing.size()) < cfg.max_clients) refusing.push_back(admitted(std::move(fd), address, now));
+          continue;
+        }
+        clients.push_back(admitted(std::move(fd), address, now));
+      } catch (const NetworkError&) {
+        continue;  // closed at once: it could not be served
       }
-      clients.push_back(admitted(std::move(fd), address, now));
       std::lock_guard<std::mutex> l(stats_mutex);
       ++stats.connections;
     }
@@ -457,10 +528,13 @@ struct SimServer::Impl {
       fds.push_back({wake_read.get(), POLLIN, 0});
       // A client with replies to send is polled for room to send them, never for more requests.
       // A held client (its address failed to authenticate) is not polled at all until the hold ends.
+      // A TLS step that waits (the handshake, a read that must write, a write that must read) is
+      // polled for what it waits for.
       const auto now_polled = Clock::now();
       const auto wanted = [now_polled](const Client& c) -> short {
-        if (c.pending() > 0) return POLLOUT;
-        return now_polled < c.held_until ? 0 : POLLIN;
+        if (c.pending() == 0 && now_polled < c.held_until) return 0;
+        if (c.tls_want != TlsWant::Nothing) return c.tls_want == TlsWant::Write ? POLLOUT : POLLIN;
+        return c.pending() > 0 ? POLLOUT : POLLIN;
       };
       for (const Client& c : clients) fds.push_back({c.fd.get(), wanted(c), 0});
       for (const Client& c : refusing) fds.push_back({c.fd.get(), wanted(c), 0});
@@ -481,10 +555,15 @@ struct SimServer::Impl {
         const auto now = Clock::now();
         for (std::size_t k = 0; k < list.size(); ++k) {
           const short ev = fds[first + k].revents;
-          // Served on any event, and when messages already read wait for a queue that has emptied.
-          const bool due = ev != 0 || (list[k].pending() == 0 && list[k].reader.has_message());
-          if (now < list[k].held_until && (ev & (POLLHUP | POLLERR))) drop[k] = true;
-          else if (due && !serve_client(list[k], (ev & (POLLIN | POLLHUP | POLLERR)) != 0, refuse)) drop[k] = true;
+          // Served on any event, when messages already read wait for a queue that has emptied, and
+          // when TLS holds decrypted bytes poll() cannot see. A TLS client is read on any event: its
+          // read may be the step a write waited for.
+          const Client& c = list[k];
+          const bool due = ev != 0 || (c.pending() == 0 && c.reader.has_message()) ||
+                           (c.tls && c.tls->established() && c.tls->pending());
+          const bool readable = (ev & (POLLIN | POLLHUP | POLLERR)) != 0 || c.tls;
+          if (now < c.held_until && (ev & (POLLHUP | POLLERR))) drop[k] = true;
+          else if (due && !serve_client(list[k], readable, refuse)) drop[k] = true;
           else if (stalled(list[k], now)) drop[k] = true;
         }
         return drop;

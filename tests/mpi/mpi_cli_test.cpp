@@ -1,11 +1,15 @@
 // `mpirun -np N anv1 ... --mpi` against a run without MPI: generations.csv (seconds aside) and the
 // champion identical at N = 1, 2, 3 (oversubscribed on this 2-core host), for flappy train, center and track;
-// summary.json's per-rank counts; faults on rank 1 (an exception, SIGKILL) in bounded time.
+// whole runs on the ranks for flappy compare, center and track sweeps, lifelong and reproduce; summary.json's
+// per-rank counts; faults on rank 1 (an exception, SIGKILL), mid-generation or mid-sweep, in bounded time.
 #include <chrono>
 #include <cstdlib>
+#include <algorithm>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "anv1/core/files.hpp"
 #include "robustness/cli_case.hpp"
 
 namespace anv1::robustness {
@@ -195,25 +199,232 @@ TEST(Mpi, ResumeWithMpiContinuesARunStartedWithout) {
   EXPECT_EQ(read_file(dir / "champion.genome"), read_file(ref / "champion.genome"));
 }
 
-TEST(Mpi, CompareIsTheSameOnThreeRanks) {
+// The runs of a comparison in `dir` are those in `ref`: every per-run CSV (seconds aside) and the summary's
+// per-seed results.
+void expect_same_compare(const fs::path& dir, const fs::path& ref, int seeds) {
+  for (int k = 1; k <= seeds; ++k)
+    for (const char* algo : {"anv1", "batchu"}) {
+      const std::string f = std::string(algo) + "_seed" + std::to_string(k) + ".csv";
+      EXPECT_EQ(csv_without_seconds(dir / f), csv_without_seconds(ref / f)) << dir / f;
+    }
+  EXPECT_EQ(json_of(dir / "summary.json").at("per_seed"), json_of(ref / "summary.json").at("per_seed"));
+  EXPECT_EQ(json_of(dir / "summary.json").at("learning"), json_of(ref / "summary.json").at("learning"));
+}
+
+// summary.json's "mpi" of whole runs: `ranks` ranks that ran `runs` runs between them, each run once, and
+// every rank some (rank 0 hands the first runs to the workers once they have all answered).
+void expect_whole_runs(const nlohmann::json& m, int ranks, int runs) {
+  EXPECT_EQ(m.at("mode"), "runs") << m.dump();
+  EXPECT_EQ(m.at("ranks"), ranks);
+  const auto per_rank = m.at("runs_per_rank").get<std::vector<int>>();
+  ASSERT_EQ(per_rank.size(), static_cast<std::size_t>(ranks)) << m.dump();
+  int sum = 0;
+  for (int c : per_rank) {
+    EXPECT_GT(c, 0) << "a rank ran nothing: " << m.dump();
+    sum += c;
+  }
+  EXPECT_EQ(sum, runs) << m.dump();
+  const auto rank_of = m.at("rank_of_run").get<std::vector<int>>();
+  ASSERT_EQ(rank_of.size(), static_cast<std::size_t>(runs));
+  for (int r : rank_of) EXPECT_TRUE(r >= 0 && r < ranks) << m.dump();
+}
+
+// Runs long enough (about 0.1 s each) that every rank takes some.
+const std::string kCompare = "flappy compare --generations 4 --pop 30 --max-frames 3000 --threads 1 --quiet";
+
+TEST(Mpi, CompareHandsWholeRunsToTheRanksWithTheSameNumbers) {
   Scratch s;
-  const std::string cmp = "flappy compare --seeds 2 --generations 3 --pop 12 --max-frames 1000 --threads 1";
+  const fs::path ref = s.path / "ref";
+  ASSERT_EQ(run_job(0, kCompare + " --seeds 3 --out '" + ref.string() + "'").code, 0);
+  for (int n : {2, 3}) {
+    const fs::path dir = s.path / ("np" + std::to_string(n));
+    const CliResult r = run_job(n, kCompare + " --seeds 3 --mpi --out '" + dir.string() + "'");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(diagnostic_lines(r.err).empty()) << r.err;
+    EXPECT_EQ(r.out, "");
+    expect_same_compare(dir, ref, 3);
+    expect_whole_runs(json_of(dir / "summary.json").at("mpi"), n, 6);
+  }
+}
+
+TEST(Mpi, CompareWithFewerRunsThanRanksSpreadsEachGeneration) {
+  Scratch s;
+  const std::string cmp = "flappy compare --seeds 1 --generations 3 --pop 12 --max-frames 1000 --threads 1 --quiet";
   const fs::path ref = s.path / "ref", dir = s.path / "np3";
   ASSERT_EQ(run_job(0, cmp + " --out '" + ref.string() + "'").code, 0);
   const CliResult r = run_job(3, cmp + " --mpi --out '" + dir.string() + "'");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(line_count(r.out), 1) << r.out;
-  for (const char* f : {"anv1_seed1.csv", "anv1_seed2.csv", "batchu_seed1.csv", "batchu_seed2.csv"})
-    EXPECT_EQ(csv_without_seconds(dir / f), csv_without_seconds(ref / f)) << f;
-  EXPECT_EQ(json_of(dir / "summary.json").at("per_seed"), json_of(ref / "summary.json").at("per_seed"));
-  const auto counts = json_of(dir / "summary.json")["mpi"]["evaluations_per_rank"].get<std::vector<long long>>();
+  expect_same_compare(dir, ref, 1);
+  const nlohmann::json m = json_of(dir / "summary.json")["mpi"];
+  EXPECT_EQ(m.at("mode"), "generations");
+  const auto counts = m.at("evaluations_per_rank").get<std::vector<long long>>();
   ASSERT_EQ(counts.size(), 3u);
   long long sum = 0;
   for (long long c : counts) {
     EXPECT_GT(c, 0);
     sum += c;
   }
-  EXPECT_EQ(sum, 2 * 2 * 3 * 12);
+  EXPECT_EQ(sum, 1 * 2 * 3 * 12);
+}
+
+TEST(Mpi, ACenterSweepIsItsSingleRunsAtAnyRankCount) {
+  Scratch s;
+  const std::string run = "center --perception oracle --generations 3 --converge-count 15 --threads 1 --quiet";
+  // The sweep's run of seed 5 is `center --seed 5`.
+  const fs::path single = s.path / "single";
+  ASSERT_EQ(run_job(0, run + " --seed 5 --out '" + single.string() + "'").code, 0);
+  const fs::path ref = s.path / "ref";
+  ASSERT_EQ(run_job(0, run + " --seeds 3 --first-seed 4 --out '" + ref.string() + "'").code, 0);
+  EXPECT_EQ(csv_without_seconds(ref / "seed5" / "generations.csv"), csv_without_seconds(single / "generations.csv"));
+  EXPECT_EQ(read_file(ref / "seed5" / "champion.genome"), read_file(single / "champion.genome"));
+  // 3 runs: whole runs on 2 and 3 ranks; on 4 ranks each run's generations are spread.
+  for (int n : {2, 3, 4}) {
+    const fs::path dir = s.path / ("np" + std::to_string(n));
+    const CliResult r = run_job(n, run + " --seeds 3 --first-seed 4 --mpi --out '" + dir.string() + "'");
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const char* seed : {"seed4", "seed5", "seed6"}) {
+      EXPECT_EQ(csv_without_seconds(dir / seed / "generations.csv"), csv_without_seconds(ref / seed / "generations.csv"))
+          << n << " " << seed;
+      EXPECT_EQ(read_file(dir / seed / "champion.genome"), read_file(ref / seed / "champion.genome")) << n << seed;
+    }
+    EXPECT_EQ(read_file(dir / "sweep.csv"), read_file(ref / "sweep.csv"));
+    const nlohmann::json sum = json_of(dir / "summary.json");
+    EXPECT_EQ(sum.at("runs"), json_of(ref / "summary.json").at("runs"));
+    if (n < 4) expect_whole_runs(sum.at("mpi"), n, 3);
+    else EXPECT_EQ(sum.at("mpi").at("mode"), "generations") << sum.at("mpi").dump();
+  }
+}
+
+TEST(Mpi, ACenterSweepResumedOnTheRanksRaisesTheGenerationLimitOfEveryRun) {
+  Scratch s;
+  const std::string run = "center --perception oracle --converge-count 15 --threads 1 --quiet --seeds 3";
+  const fs::path ref = s.path / "ref", dir = s.path / "run";
+  ASSERT_EQ(run_job(0, run + " --generations 4 --out '" + ref.string() + "'").code, 0);
+  ASSERT_EQ(run_job(2, run + " --generations 2 --mpi --out '" + dir.string() + "'").code, 0);
+  fs::remove_all(dir / "seed3");  // never started
+  const CliResult r = run_job(2, "center --quiet --generations 4 --mpi --resume '" + dir.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* seed : {"seed1", "seed2", "seed3"})
+    EXPECT_EQ(csv_without_seconds(dir / seed / "generations.csv"), csv_without_seconds(ref / seed / "generations.csv"))
+        << seed;
+  EXPECT_EQ(json_of(dir / "summary.json").at("runs"), json_of(ref / "summary.json").at("runs"));
+  expect_whole_runs(json_of(dir / "summary.json").at("mpi"), 2, 3);
+  // A limit below what the runs have done is refused as bad usage, whichever rank meets it, in one line
+  // that names the sweep's own folder.
+  const CliResult low = run_job(2, "center --quiet --generations 2 --mpi --resume '" + dir.string() + "'");
+  EXPECT_EQ(low.code, 2) << low.err;
+  const std::vector<std::string> lines = diagnostic_lines(low.err);
+  ASSERT_EQ(lines.size(), 1u) << low.err;
+  EXPECT_NE(lines[0].find("--generations 2"), std::string::npos) << lines[0];
+  EXPECT_EQ(lines[0].find("anv1-run-"), std::string::npos) << "names a worker's scratch folder: " << lines[0];
+}
+
+TEST(Mpi, ATrackSweepIsTheSameOnTwoRanks) {
+  Scratch s;
+  const std::string run =
+      "track --perception oracle --motion walk --seeds 2 --generations 2 --converge-count 15 --check-episodes 2 "
+      "--threads 1 --quiet";
+  const fs::path ref = s.path / "ref", dir = s.path / "np2";
+  ASSERT_EQ(run_job(0, run + " --out '" + ref.string() + "'").code, 0);
+  const CliResult r = run_job(2, run + " --mpi --out '" + dir.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* seed : {"seed1", "seed2"})
+    EXPECT_EQ(csv_without_seconds(dir / seed / "generations.csv"), csv_without_seconds(ref / seed / "generations.csv"));
+  EXPECT_EQ(json_of(dir / "summary.json").at("runs"), json_of(ref / "summary.json").at("runs"));
+  expect_whole_runs(json_of(dir / "summary.json").at("mpi"), 2, 2);
+}
+
+TEST(Mpi, LifelongHandsEachSeedToARankWithTheSameNumbers) {
+  Scratch s;
+  const nlohmann::json p1 = {{"name", "paper"}, {"mirror", false}, {"reverse_yaw", false}, {"goal", "center"},
+                             {"object", nullptr}, {"max_generations", 2}};
+  nlohmann::json p2 = p1;
+  p2["name"] = "mirrored";
+  p2["mirror"] = true;
+  const fs::path schedule = s.path / "schedule.json";
+  atomic_write_file(schedule, nlohmann::json{{"format", "anv1 lifelong schedule"}, {"version", 1}, {"phases", {p1, p2}}}.dump());
+  const std::string run = "lifelong --perception oracle --pop 8 --seeds 3 --threads 1 --quiet --schedule '" +
+                          schedule.string() + "'";
+  const fs::path ref = s.path / "ref", dir = s.path / "np2";
+  ASSERT_EQ(run_job(0, run + " --out '" + ref.string() + "'").code, 0);
+  const CliResult r = run_job(2, run + " --mpi --out '" + dir.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (int seed = 1; seed <= 3; ++seed)
+    for (const char* unit : {"_carried_1-paper.csv", "_carried_2-mirrored.csv", "_scratch_2-mirrored.csv"}) {
+      const std::string f = "seed" + std::to_string(seed) + unit;
+      EXPECT_EQ(csv_without_seconds(dir / f), csv_without_seconds(ref / f)) << f;
+    }
+  EXPECT_EQ(json_of(dir / "summary.json").at("phases"), json_of(ref / "summary.json").at("phases"));
+  EXPECT_EQ(read_file(dir / "report.md"), read_file(ref / "report.md"));
+  expect_whole_runs(json_of(dir / "summary.json").at("mpi"), 2, 3);
+}
+
+TEST(Mpi, ReproduceHandsItsRunsToTheRanksWithTheSameNumbers) {
+  Scratch s;
+  const std::string run = "reproduce --seeds 2 --generations 2 --center-seeds 1 --perception oracle --threads 1 --quiet";
+  const fs::path ref = s.path / "ref", dir = s.path / "np2";
+  ASSERT_EQ(run_job(0, run + " --out '" + ref.string() + "'").code, 0);
+  const CliResult r = run_job(2, run + " --mpi --out '" + dir.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  expect_same_compare(dir / "flappy", ref / "flappy", 2);
+  const nlohmann::json a = json_of(ref / "summary.json").at("center"), b = json_of(dir / "summary.json").at("center");
+  ASSERT_EQ(a.at("experiments").size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(a["experiments"][i]["generations"], b["experiments"][i]["generations"]) << i;
+    EXPECT_EQ(a["experiments"][i]["closing_check"], b["experiments"][i]["closing_check"]) << i;
+  }
+  EXPECT_EQ(csv_without_seconds(dir / "center" / "right_seed1" / "generations.csv"),
+            csv_without_seconds(ref / "center" / "right_seed1" / "generations.csv"));
+  expect_whole_runs(json_of(dir / "flappy" / "summary.json").at("mpi"), 2, 4);
+  expect_whole_runs(b.at("mpi"), 2, 3);
+}
+
+// A fault on rank 1 when it receives its second whole run (run=1): one line of ours, a non-zero exit, in
+// bounded time; every run whose files reached rank 0 is kept as it was, and `--resume` (on
+// `resume_ranks` ranks, 0: without MPI) runs the rest to the numbers of an unbroken comparison.
+void check_whole_run_fault(const std::string& fault, const std::string& words, int resume_ranks) {
+  Scratch s;
+  const fs::path ref = s.path / "ref", dir = s.path / "run";
+  ASSERT_EQ(run_job(0, kCompare + " --seeds 4 --out '" + ref.string() + "'").code, 0);
+  double seconds = 0;
+  const CliResult r =
+      run_job(2, kCompare + " --seeds 4 --mpi --out '" + dir.string() + "'", "ANV1_MPI_TEST_FAULT=" + fault, &seconds);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.code, 124) << "timed out: the job hung";
+  EXPECT_LT(seconds, 40.0) << "the job took too long to end";
+  const std::vector<std::string> lines = diagnostic_lines(r.err);
+  ASSERT_EQ(lines.size(), 1u) << r.err;
+  EXPECT_NE(lines[0].find(words), std::string::npos) << lines[0];
+  EXPECT_FALSE(fs::exists(dir / "summary.json"));
+  // A comparison's run writes its CSV when it ends: the runs with one are the finished ones. Rank 1's first
+  // run came back before it was handed the second, so at least that one is kept.
+  std::map<std::string, std::string> kept;  // checkpoint name -> bytes
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".csv") {
+      const std::string stem = e.path().stem().string();
+      kept[stem + ".checkpoint.bin"] = read_file(dir / (stem + ".checkpoint.bin"));
+    }
+  EXPECT_GE(kept.size(), 1u);
+  EXPECT_LT(kept.size(), 8u) << "every run finished: the fault did not fire";
+  // Resumed on the ranks (the finished runs are not handed out again) or without MPI.
+  const CliResult resumed = run_job(resume_ranks, "flappy compare --quiet --resume '" + dir.string() + "'" +
+                                                      (resume_ranks ? " --mpi" : ""));
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  expect_same_compare(dir, ref, 4);
+  for (const auto& [name, bytes] : kept) EXPECT_TRUE(read_file(dir / name) == bytes) << name << " was run again";
+  if (resume_ranks) {
+    const auto rank_of = json_of(dir / "summary.json").at("mpi").at("rank_of_run").get<std::vector<int>>();
+    EXPECT_EQ(static_cast<std::size_t>(std::count(rank_of.begin(), rank_of.end(), -1)), kept.size())
+        << "the finished runs are not run again";
+  }
+}
+
+TEST(Mpi, AWholeRunThatThrowsOnRank1EndsTheJobWithOneLineAndKeepsTheFinishedRuns) {
+  check_whole_run_fault("throw:rank=1:run=1", "anv1: error: rank 1: fault injected by ANV1_MPI_TEST_FAULT in run 1 of rank 1", 2);
+}
+
+TEST(Mpi, ARankKilledDuringWholeRunsKeepsTheFinishedRunsForResume) {
+  check_whole_run_fault("kill:rank=1:run=1", "anv1: error: the MPI job was ended from outside (a rank died", 0);
 }
 
 TEST(Mpi, ARefusedOptionEndsEveryRankWithOneLine) {

@@ -1,6 +1,9 @@
-// The fuzz entry point, exercised with any compiler: random bytes and byte-level mutations of
-// valid messages. A crash, a non-ProtocolError exception or (in the ASan build) a memory error fails.
+// The fuzz entry points, exercised with any compiler: random bytes and byte-level mutations of
+// valid messages, for the decoders and for the TLS transport. A crash, an exception other than the
+// documented ones or (in the ASan build) a memory error fails.
 #include <gtest/gtest.h>
+
+#include <chrono>
 
 #include "anv1/core/rng.hpp"
 #include "anv1/nao/capabilities.hpp"
@@ -11,6 +14,7 @@
 #include "anv1/nao/simulation_service.hpp"
 #include "anv1/nao/value.hpp"
 #include "fuzz_entry.hpp"
+#include "fuzz_tls_entry.hpp"
 
 using namespace anv1::nao;
 
@@ -56,4 +60,34 @@ TEST(FuzzReplay, MutatedValidInputsNeverCrashTheDecoders) {
       EXPECT_EQ(fuzz_decoders(reinterpret_cast<const std::uint8_t*>(b.data()), b.size()), 0);
     }
   }
+}
+
+// Either peer the TLS entry plays: raw bytes instead of a server's handshake (even first byte), and
+// a real TLS server sending random or mutated qi messages in records of every size (odd). Each input
+// must end long before the entry's 2 s deadline: a peer that has closed cannot make the client wait.
+TEST(FuzzReplay, TheTlsTransportTakesAnyServerBytes) {
+  anv1::Rng rng(2024);
+  Message msg;
+  msg.header.type = MessageType::Reply;
+  msg.header.id = 1;
+  msg.body = encode(Value("a reply"), Type::parse("m"));
+  const std::string valid = encode_message(msg) + encode_message(msg);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < 240; ++k) {
+    std::string b;
+    if (k % 3 == 2) {  // a real server, two valid messages with a few bytes changed
+      b = std::string(1, '\x01') + static_cast<char>(rng.next()) + valid;
+      for (int flips = static_cast<int>(rng.next() % 3); flips > 0; --flips)
+        b[2 + rng.next() % valid.size()] = static_cast<char>(rng.next());
+    } else {
+      b.resize(1 + rng.next() % 300);
+      for (char& c : b) c = static_cast<char>(rng.next());
+      // Raw bytes that start as a TLS handshake record, so that OpenSSL reads on into them.
+      if (k % 3 == 0 && b.size() > 6) b.replace(0, 4, std::string("\x00\x16\x03\x03", 4));
+    }
+    const auto t = std::chrono::steady_clock::now();
+    EXPECT_EQ(fuzz_tls_client(reinterpret_cast<const std::uint8_t*>(b.data()), b.size()), 0);
+    EXPECT_LT(std::chrono::steady_clock::now() - t, std::chrono::seconds(1)) << "input " << k;
+  }
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(60));
 }

@@ -20,6 +20,7 @@
 #include "anv1/nao/session.hpp"
 #include "anv1/nao_sim/kinematic_backend.hpp"
 #include "anv1/nao_sim/sim_server.hpp"
+#include "support/test_certificates.hpp"
 
 extern char** environ;
 
@@ -133,7 +134,65 @@ struct LibqiFake : ::testing::Test {
   }
 };
 
+// The libqi fake NAO behind tls_front.py (Python's ssl serving the test CA's certificate for
+// 127.0.0.1), since libqi's Python server cannot be given one: the C++ client speaks tcps:// to the
+// front, and the qi protocol inside goes to real libqi.
+struct LibqiFakeOverTls : LibqiFake {
+  anv1::test::TestCertificates certs;
+  std::unique_ptr<Child> front;
+  std::string tls_url;
+  void SetUp() override { start({}); }
+  void start(const std::vector<std::string>& extra) {
+    LibqiFake::start(extra);
+    if (HasFatalFailure()) return;
+    front.reset();
+    front = std::make_unique<Child>(
+        std::vector<std::string>{kPython, kPeers + "tls_front.py", url, certs.pem("server"), certs.key("server")});
+    tls_url = front->read_line_starting("tcps://", 20000ms);
+    ASSERT_EQ(tls_url.rfind("tcps://127.0.0.1:", 0), 0u) << "the TLS front did not start: '" << tls_url << "'";
+  }
+  SessionOptions verified() const {
+    SessionOptions o;
+    o.ca_file = certs.pem("ca");
+    return o;
+  }
+};
+
 }  // namespace
+
+TEST_F(LibqiFakeOverTls, ClientVerifiesTheFrontAndCallsLibqiOverTls) {
+  Session s(tls_url, verified());
+  EXPECT_EQ(s.server_capabilities().find("__qi_auth_state")->to_int(), 3);  // libqi's own answer
+  Motion motion(s);
+  // libqi lists ALMotion at its own tcp:// endpoint, the directory's: reached through the front.
+  EXPECT_EQ(motion.object().connection()->url().to_string(), tls_url);
+  motion.set_stiffnesses({"HeadYaw"}, {1.0});
+  motion.set_angles({"HeadYaw"}, {0.25}, 0.1);
+  EXPECT_NEAR(motion.get_angle("HeadYaw", true), 0.25, 1e-6);
+  VideoDevice video(s);
+  CameraSettings c;
+  c.resolution = Resolution::QVGA;  // 320x240: a 230 KB reply, many TLS records
+  CameraSubscription sub(video, c);
+  anv1::Image img = sub.frame();
+  ASSERT_EQ(img.width, 320);
+  EXPECT_EQ(img.pixel(33, 44)[1], 44);
+  sub.release();
+  EXPECT_TRUE(video.object().call("getSubscribers", {}).items().empty());
+}
+
+TEST_F(LibqiFakeOverTls, AServiceAtAPlainEndpointOnlyIsNotReachedFromATlsSession) {
+  start({"--split"});  // ALMotion in a second libqi session, at a tcp:// endpoint of its own
+  Session s(tls_url, verified());
+  try {
+    Motion motion(s);
+    FAIL() << "a tcps:// session went on over tcp://";
+  } catch (const NetworkError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot reach service 'ALMotion' at any of its endpoints (none usable)"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(VideoDevice(s).object().call("getSubscribers", {}));  // the directory's process: fine
+}
 
 TEST_F(LibqiFake, ClientAuthenticatesAndResolvesAgainstRealLibqi) {
   Session s(url);
@@ -251,4 +310,29 @@ TEST(LibqiClient, CallsTheSimulatedNao) {
   EXPECT_TRUE(j["unsubscribed"].get<bool>());
   EXPECT_NE(j["error"].get<std::string>().find("'LeftKnee' is not a joint"), std::string::npos) << line;
   EXPECT_EQ(server.stats().subscribers, 0);
+}
+
+// libqi's client over TLS: it accepts the simulator's certificate without verifying it (libqi 3.1.5's
+// default; the test CA's certificate is not in its trust store), then runs the same calls.
+TEST(LibqiClient, CallsTheSimulatedNaoOverTls) {
+  require_venv();
+  if (HasFatalFailure()) return;
+  anv1::test::TestCertificates certs;
+  KinematicBackend backend(0.0);
+  SimServerConfig cfg;
+  cfg.listen = "tcps://127.0.0.1:0";
+  cfg.cert_file = certs.pem("self_signed");
+  cfg.key_file = certs.key("self_signed");
+  SimServer server(backend, cfg);
+  server.start();
+  Child client({kPython, kPeers + "libqi_client.py", server.url()});
+  std::string line = client.read_line_starting("{", 30000ms);
+  ASSERT_EQ(client.wait_exit(10000ms), 0) << "libqi client failed: " << line;
+  auto j = nlohmann::json::parse(line);
+  EXPECT_EQ(j["services"], (nlohmann::json{"ALMotion", "ALVideoDevice", "ANV1Simulation", "ServiceDirectory"}));
+  EXPECT_NEAR(j["yaw1"].get<double>(), 0.4, 0.011);  // setAngles, then getAngles
+  EXPECT_EQ(j["image"], (nlohmann::json{80, 60, 3, 11, 80 * 60 * 3}));  // getImageRemote
+  EXPECT_TRUE(j["unsubscribed"].get<bool>());
+  EXPECT_EQ(server.stats().subscribers, 0);
+  EXPECT_GE(server.stats().calls, 8u);
 }

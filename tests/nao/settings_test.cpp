@@ -104,7 +104,7 @@ TEST(Settings, SimServerConfigNamesTheField) {
   s = SimServerConfig{};
   s.listen = "http://127.0.0.1:9559";
   EXPECT_EQ(config_error([&] { s.validate(); }),
-            "SimServerConfig.listen must be a URL tcp://host:port, got 'http://127.0.0.1:9559'");
+            "SimServerConfig.listen must be a URL tcp://host:port or tcps://host:port, got 'http://127.0.0.1:9559'");
   s = SimServerConfig{};
   s.max_message_bytes = 1023;
   EXPECT_EQ(config_error([&] { s.validate(); }), "SimServerConfig.max_message_bytes must be in 1024..1073741824, got 1023");

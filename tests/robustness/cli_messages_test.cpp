@@ -122,10 +122,10 @@ TEST(CliMessages, UndecodableImageIsBadInputInEvalAsInClassify) {
 
 TEST(CliMessages, BadRobotAddressIsBadUsage) {
   expect_one_line_error(run_cli("nao probe http://127.0.0.1:1"), 2,
-                        "URL: expected a URL of the form tcp://host:port, got 'http://127.0.0.1:1'");
+                        "URL: expected a URL of the form tcp://host:port or tcps://host:port, got 'http://127.0.0.1:1'");
   Scratch s;
   expect_one_line_error(run_cli("center --robot tcp://nocolon --out '" + (s.path / "run").string() + "'"), 2,
-                        "--robot: expected a URL of the form tcp://host:port, got 'tcp://nocolon'");
+                        "--robot: expected a URL of the form tcp://host:port or tcps://host:port, got 'tcp://nocolon'");
   EXPECT_FALSE(fs::exists(s.path / "run"));
 }
 

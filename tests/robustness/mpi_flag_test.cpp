@@ -92,8 +92,9 @@ TEST(MpiFlag, CompareAndReproduceOutsideMpirunGiveTheSameNumbers) {
     EXPECT_EQ(csv_without_seconds(s.path / "mpi" / f), csv_without_seconds(s.path / "plain" / f)) << f;
   const nlohmann::json a = json_of(s.path / "plain" / "summary.json"), b = json_of(s.path / "mpi" / "summary.json");
   EXPECT_EQ(a.at("per_seed"), b.at("per_seed"));
-  // 2 seeds x 2 algorithms x 2 generations x 6 birds, all on rank 0.
-  EXPECT_EQ(b.at("mpi").at("evaluations_per_rank"), nlohmann::json::array({2 * 2 * 2 * 6}));
+  // 2 seeds x 2 algorithms: at least as many runs as the one rank, so whole runs, all on rank 0.
+  EXPECT_EQ(b.at("mpi").at("mode"), "runs");
+  EXPECT_EQ(b.at("mpi").at("runs_per_rank"), nlohmann::json::array({2 * 2}));
 
   const std::string rep = "reproduce --skip-flappy --center-seeds 1 --perception oracle --threads 1";
   ASSERT_EQ(run_cli(rep + " --out '" + (s.path / "rplain").string() + "'").code, 0);

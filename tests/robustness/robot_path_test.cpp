@@ -1,5 +1,6 @@
 // The robot path through the real CLI: `anv1 center --robot tcp://...` against `anv1 nao sim` on
-// loopback, stopped by Ctrl-C or SIGTERM, with credentials, and `nao sim`'s listen address guard.
+// loopback, stopped by Ctrl-C or SIGTERM, with credentials, over TLS (tcps://, --cert/--key/--ca), and
+// `nao sim`'s listen address guard.
 // Every process is bounded in time and killed by the case that started it.
 #include <fcntl.h>
 #include <spawn.h>
@@ -16,14 +17,17 @@
 
 #include "background.hpp"
 #include "cli_case.hpp"
+#include "support/test_certificates.hpp"
 
 namespace anv1::robustness {
 namespace {
 
-// `anv1 nao sim` on 127.0.0.1 (a free port), the kinematic head; url() once it listens.
+// `anv1 nao sim` on 127.0.0.1 (a free port; `listen` tcps://127.0.0.1:0 with --cert/--key in `extra`
+// for TLS), the kinematic head; url() once it listens.
 class NaoSim {
  public:
-  NaoSim(const fs::path& dir, std::vector<std::string> extra) : proc_(args(std::move(extra)), dir, "sim") {
+  NaoSim(const fs::path& dir, std::vector<std::string> extra, const std::string& listen = "tcp://127.0.0.1:0")
+      : proc_(args(std::move(extra), listen), dir, "sim") {
     within(10s, [&] { return !url().empty(); });
   }
   std::string url() const {
@@ -40,8 +44,8 @@ class NaoSim {
   }
 
  private:
-  static std::vector<std::string> args(std::vector<std::string> extra) {
-    std::vector<std::string> a{"nao", "sim", "--listen", "tcp://127.0.0.1:0", "--backend", "kinematic"};
+  static std::vector<std::string> args(std::vector<std::string> extra, const std::string& listen) {
+    std::vector<std::string> a{"nao", "sim", "--listen", listen, "--backend", "kinematic"};
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   }
@@ -146,6 +150,77 @@ TEST(RobotPath, CenterAuthenticatesWithTheSimulatorsCredentialFlags) {
   }
   EXPECT_EQ(ok.out.find("s3cret"), std::string::npos);
   EXPECT_NE(sim.stop().find("\"subscribers_left\":0"), std::string::npos);
+}
+
+// center over TLS: `nao sim --listen tcps://... --cert --key`, `center --robot tcps://... --ca` verifying
+// it against the test CA, converging as over tcp:// (oracle perception, 4 individuals: about a second).
+TEST(RobotPath, CenterConvergesOverTlsVerifiedWithCa) {
+  Scratch s;
+  test::TestCertificates certs;
+  NaoSim sim(s.path, {"--time-scale", "50", "--start", "left", "--cert", certs.pem("server"), "--key",
+                      certs.key("server")},
+             "tcps://127.0.0.1:0");
+  ASSERT_EQ(sim.url().rfind("tcps://127.0.0.1:", 0), 0u) << sim.url();
+  const fs::path run = s.path / "run";
+  std::string args = "center --robot '" + sim.url() + "' --ca '" + certs.pem("ca") +
+                     "' --start left --perception oracle --pop 4 --converge-count 2 --episodes 2 --seed 1 "
+                     "--generations 60 --threads 1 --quiet --out '" + run.string() + "'";
+  const CliResult r = run_cli(args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(text_of(run / "summary.json").find("\"converged\": true"), std::string::npos) << text_of(run / "summary.json");
+  EXPECT_EQ(text_of(run / "config.json").find(certs.pem("ca")), std::string::npos);  // --ca is not recorded
+  EXPECT_NE(sim.stop().find("\"subscribers_left\":0"), std::string::npos);
+}
+
+// A robot whose certificate does not verify against --ca: one line naming OpenSSL's reason, exit 1
+// (a run-time failure, like an unreachable robot), nothing written.
+TEST(RobotPath, ARobotCertificateThatFailsVerificationIsOneLineAndExit1) {
+  Scratch s;
+  test::TestCertificates certs;
+  NaoSim sim(s.path, {"--cert", certs.pem("self_signed"), "--key", certs.key("self_signed")}, "tcps://127.0.0.1:0");
+  ASSERT_FALSE(sim.url().empty());
+  const std::string host_port = sim.url().substr(std::string("tcps://").size());
+  const CliResult r = run_cli("center --robot '" + sim.url() + "' --ca '" + certs.pem("ca") +
+                              "' --perception oracle --pop 4 --converge-count 2 --out '" + (s.path / "run").string() + "'");
+  expect_one_line_error(r, 1, "anv1: error: TLS: the certificate of " + host_port +
+                                  " failed verification: self-signed certificate (checked against " + certs.pem("ca") +
+                                  ")");
+  EXPECT_FALSE(fs::exists(s.path / "run"));
+  expect_one_line_error(run_cli("nao probe '" + sim.url() + "' --ca '" + certs.pem("other_ca") + "'"), 1,
+                        "failed verification: self-signed certificate (checked against " + certs.pem("other_ca") + ")");
+  sim.stop();
+}
+
+// --ca, --cert and --key misused: exit 2, one line, before anything connects or listens.
+TEST(RobotPath, TlsFlagsMisusedAreUsageErrors) {
+  Scratch s;
+  test::TestCertificates certs;
+  const std::string out = " --out '" + (s.path / "run").string() + "'";
+  expect_one_line_error(run_cli("center --ca '" + certs.pem("ca") + "'" + out), 2,
+                        "anv1: error: --ca needs a tcps:// --robot (certificates are checked over TLS only), got 'sim'");
+  expect_one_line_error(run_cli("center --robot tcps://127.0.0.1:1 --ca '" + (s.path / "none.pem").string() + "'" + out), 2,
+                        "anv1: error: --ca '" + (s.path / "none.pem").string() + "' is not a readable file");
+  expect_one_line_error(run_cli("track --robot tcp://127.0.0.1:1 --ca '" + certs.pem("ca") + "'" + out), 2,
+                        "anv1: error: --ca needs a tcps:// --robot");
+  expect_one_line_error(run_cli("nao probe tcps://127.0.0.1:1 --ca '" + certs.key("ca") + "'"), 2,
+                        "anv1: error: --ca must be a readable PEM file of CA certificates, got '" + certs.key("ca") +
+                            "' (no certificate or crl found)");
+  EXPECT_FALSE(fs::exists(s.path / "run"));
+  const std::string sim = "nao sim --backend kinematic --duration 0.05 --listen ";
+  expect_one_line_error(run_cli(sim + "tcps://127.0.0.1:0"), 2,
+                        "anv1: error: --cert must be a PEM certificate file for a tcps:// listen address, got ''");
+  expect_one_line_error(run_cli(sim + "tcp://127.0.0.1:0 --cert '" + certs.pem("server") + "' --key '" +
+                                certs.key("server") + "'"),
+                        2, "anv1: error: --cert must be empty for a tcp:// listen address (TLS is tcps://)");
+  const CliResult missing =
+      run_cli(sim + "tcps://127.0.0.1:0 --cert '" + (s.path / "none.pem").string() + "' --key '" + certs.key("server") + "'");
+  expect_one_line_error(missing, 2, "anv1: error: --cert must be a readable PEM certificate file, got '" +
+                                        (s.path / "none.pem").string() + "' (No such file or directory)");
+  EXPECT_TRUE(missing.out.empty()) << missing.out;  // never listened
+  expect_one_line_error(run_cli(sim + "tcps://127.0.0.1:0 --cert '" + certs.pem("server") + "' --key '" +
+                                certs.key("other_name") + "'"),
+                        2, "anv1: error: --key must be the private key of the certificate in " + certs.pem("server") +
+                               ", got '" + certs.key("other_name") + "' (a different key)");
 }
 
 // a listen address other than loopback is refused without --allow-remote or credentials.

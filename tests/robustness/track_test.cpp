@@ -51,7 +51,7 @@ TEST(Track, OtherBadFlagsNameTheFlag) {
   expect_one_line_error(run_cli("track --generations 0" + out_flag(dir)), 2, "--generations must be >= 1, got 0");
   expect_one_line_error(run_cli("track --check-episodes 0" + out_flag(dir)), 2, "--check-episodes must be in 1..10000, got 0");
   expect_one_line_error(run_cli("track --robot udp://nao" + out_flag(dir)), 2,
-                        "--robot must be sim or tcp://host:port, got 'udp://nao'");
+                        "--robot must be sim, tcp://host:port or tcps://host:port, got 'udp://nao'");
   EXPECT_FALSE(fs::exists(dir));
 }
 

@@ -26,7 +26,7 @@ refused "--generations must be >= 1, got 0" --generations 0
 refused "--converge-count must be in 1..15, got 16" --converge-count 16
 refused "--increment must be in (0, 45] degrees, got 50" --increment 50
 refused "--threads must be >= 0, got -1" --threads -1
-refused "--robot must be sim or tcp://host:port, got 'udp://nao'" --robot udp://nao
+refused "--robot must be sim, tcp://host:port or tcps://host:port, got 'udp://nao'" --robot udp://nao
 refused "--start must be one of left, center, right, top-left, top, top-right, bottom-left, bottom, bottom-right, got 'up'" --start up
 refused "--start must be left, center or right with dof 1 (the others need dof 2), got 'top'" --start top
 refused "--dof must be in 1..2, got 3" --dof 3
@@ -48,7 +48,8 @@ want = {"dof": 1, "start": "right", "perception": "oracle", "judge": "perceived"
 assert all(c[k] == v for k, v in want.items()), c
 assert set(c) == set(want) | {"episodes", "hidden", "image_size", "increment_deg", "model", "version",
                                 "adaptive_magnitude", "magnitude_min", "magnitude_max", "algo", "anv2_without",
-                                "anv2_elite", "anv2_immigrants", "anv2_change_immigrants", "anv2_stagnation"}, sorted(c)
+                                "anv2_elite", "anv2_immigrants", "anv2_change_immigrants", "anv2_stagnation",
+                                "seeds", "first_seed"}, sorted(c)
 c["generations"] = 4
 json.dump(c, open(sys.argv[1], "w"), indent=2)
 PY

@@ -167,6 +167,14 @@ void check_robot_url(const std::string& flag, const std::string& url) {
   }
 }
 
+void check_ca_file(const std::string& file, const std::string& url, const std::string& url_flag) {
+  if (url.rfind("tcps://", 0) != 0)
+    throw UsageError("--ca needs a tcps:// " + url_flag + " (certificates are checked over TLS only), got '" + url + "'");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec) || ::access(file.c_str(), R_OK) != 0)
+    throw UsageError("--ca '" + file + "' is not a readable file");
+}
+
 namespace {
 
 [[noreturn]] void refuse_existing(const std::filesystem::path& path, const std::string& flag) {
@@ -228,9 +236,17 @@ std::string version() { return ANV1_VERSION_STRING; }
 // Off a terminal, at most one line per this many seconds (and the last one).
 constexpr std::chrono::seconds kLogEvery{5};
 
+namespace {
+thread_local bool t_runs_silenced = false;
+}  // namespace
+
+SilentRuns::SilentRuns() : was_(t_runs_silenced) { t_runs_silenced = true; }
+SilentRuns::~SilentRuns() { t_runs_silenced = was_; }
+bool runs_silenced() { return t_runs_silenced; }
+
 Progress::Progress(std::string label, long total)
     : label_(std::move(label)), total_(total), terminal_(isatty(STDERR_FILENO) == 1),
-      start_(std::chrono::steady_clock::now()) {}
+      finished_(t_runs_silenced), start_(std::chrono::steady_clock::now()) {}
 
 Progress::~Progress() { finish(); }
 

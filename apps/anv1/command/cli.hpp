@@ -69,10 +69,16 @@ std::set<std::string> given_flags(const CLI::App& app);
 /// ConfigError naming --threads; the upper bound is the library's (EvolutionConfig, ThreadPool, ...).
 int resolve_threads(int threads);
 
-/// Checks a robot's address given by `flag` (tcp://host:port): a UsageError "<flag>: expected a URL of
-/// the form tcp://host:port, got 'x'" otherwise, so that the user's bad address exits 2 while the
-/// library's std::invalid_argument (an internal invariant) exits 1.
+/// Checks a robot's address given by `flag` (tcp://host:port or tcps://host:port): a UsageError
+/// "<flag>: expected a URL of the form tcp://host:port or tcps://host:port, got 'x'" otherwise, so that
+/// the user's bad address exits 2 while the library's std::invalid_argument (an internal invariant)
+/// exits 1.
 void check_robot_url(const std::string& flag, const std::string& url);
+
+/// Checks --ca `file` before anything connects: a UsageError unless it is a readable file and the
+/// robot's `url` (given by `url_flag`) is tcps:// (a CA file verifies nothing over tcp://). Whether it
+/// holds certificates, OpenSSL says when the client loads it (a ConfigError naming --ca).
+void check_ca_file(const std::string& file, const std::string& url, const std::string& url_flag);
 
 /// Requires the seeds first, first + 1, ..., first + count - 1 (count >= 1) to be distinct: a UsageError
 /// "--first-seed F with --seeds N runs past the largest seed (2^64 - 1)" where they would wrap to 0.
@@ -107,6 +113,22 @@ std::string version();
 
 /// Progress on stderr. On a terminal: one line redrawn in place (a bar, elapsed and left). Elsewhere (CI,
 /// nohup, a log file): a plain line "label done/total  Ns  status" every few seconds and at the end,
+/// While one lives, the runs on this thread say nothing on stderr: no Progress, no closing line (the
+/// whole runs of a sweep under --mpi, on rank 0's run threads and on the workers: the command speaks for
+/// them). Per thread; nests.
+class SilentRuns {
+ public:
+  SilentRuns();
+  ~SilentRuns();
+  SilentRuns(const SilentRuns&) = delete;
+  SilentRuns& operator=(const SilentRuns&) = delete;
+
+ private:
+  bool was_;
+};
+/// Whether this thread's runs are silenced (SilentRuns).
+bool runs_silenced();
+
 /// so that a long run shows that it is alive without flooding the log.
 class Progress {
  public:

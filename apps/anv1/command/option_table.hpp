@@ -134,8 +134,8 @@ OptionSpec<O> quiet_option(bool B::*m) {
 template <class O, class B>
 OptionSpec<O> mpi_option(bool B::*m) {
   return option<O>("--mpi", "", m,
-                   "Spread each generation over the ranks of `mpirun -np N anv1 ... --mpi` (same numbers at any N; "
-                   "rank 0 alone prints and writes)");
+                   "Run over the ranks of `mpirun -np N anv1 ... --mpi`: at least N runs go to the ranks whole, "
+                   "else each generation is spread over them (same numbers at any N; rank 0 alone prints and writes)");
 }
 
 /// A command's options: the specs in --help's order, and the command's check of a whole O (the one

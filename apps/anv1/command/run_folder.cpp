@@ -69,6 +69,15 @@ RunFolder RunFolder::for_run(const std::optional<RunFolder>& resumed, const fs::
   return f;
 }
 
+std::string resume_if_started(const std::filesystem::path& dir) {
+  return std::filesystem::exists(dir / "config.json") ? dir.string() : "";
+}
+
+bool finished_under(const std::filesystem::path& dir, int generations) {
+  return std::filesystem::exists(dir / "summary.json") &&
+         read_json(dir / "config.json").value("generations", -1) == generations;
+}
+
 bool RunFolder::has_checkpoint() const { return fs::exists(checkpoint()); }
 
 void RunFolder::save_config() const { write_json(dir / "config.json", config); }

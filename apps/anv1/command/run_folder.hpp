@@ -54,6 +54,14 @@ struct RunFolder {
   void save_config() const;
 };
 
+/// `dir` when it holds a run (config.json): what a command of several run folders gives a folder's run
+/// as --resume, so that a started run continues; "" otherwise (the run starts).
+std::string resume_if_started(const std::filesystem::path& dir);
+
+/// Whether the run folder `dir` holds a finished run (summary.json) whose recorded generation limit is
+/// `generations` (a resume may raise the limit: the run then continues).
+bool finished_under(const std::filesystem::path& dir, int generations);
+
 /// For a resumed run: refuses (UsageError) a flag in `given` that `flag_keys` maps to a config.json key
 /// whose recorded value differs from `options[key]` ("--pop 20 conflicts with the run in DIR, started
 /// with pop = 50"), since --resume continues a run as it was started.

@@ -9,9 +9,9 @@
 /// individual is evaluated in, the Evaluation is the single-process one at any rank count, chunking and
 /// balance.
 ///
-/// Faults: an exception on a worker rank is sent to rank 0, which throws it as a std::runtime_error
-/// ("rank 1: ..."); a rank that stops answering for `stall_timeout_s` makes rank 0 throw too. The caller
-/// then ends the job (Session::abort). A rank that dies is ended by the MPI runtime (mpirun kills the job).
+/// Faults: an exception on a worker rank is sent to rank 0, which throws it as a RankError ("rank 1: ...",
+/// errors.hpp); a rank that stops answering for `stall_timeout_s` makes rank 0 throw too. The caller then
+/// ends the job (Session::abort). A rank that dies is ended by the MPI runtime (mpirun kills the job).
 
 #include <cstdint>
 #include <functional>
@@ -22,6 +22,7 @@
 
 #include "anv1/evolve/partitioned_task.hpp"
 #include "anv1/mpi/mpi_config.hpp"
+#include "anv1/mpi/run_jobs.hpp"
 #include "anv1/mpi/session.hpp"
 
 namespace anv1::mpi {
@@ -63,11 +64,14 @@ class MpiTask : public Task {
 /// Builds a worker rank's local task from an MpiTask's kind and spec.
 using TaskFactory = std::function<std::unique_ptr<PartitionedTask>(const std::string& kind, const std::string& spec)>;
 
-/// A worker rank (rank != 0): evaluates what rank 0 sends, on a pool of `threads`, until rank 0 says stop
-/// (then returns). An exception while building or evaluating a task is reported to rank 0 (which ends the
-/// job) and rethrown. `fault`, for tests, is ANV1_MPI_TEST_FAULT's value: "throw:rank=R:generation=G" or
-/// "kill:rank=R:generation=G" makes rank R throw, or die of SIGKILL, on receiving generation G's work.
-void serve(const Session& session, const TaskFactory& factory, int threads, const std::string& fault = "");
+/// A worker rank (rank != 0): evaluates what rank 0 sends (MpiTask's chunks, on a pool of `threads`; whole
+/// runs of run_jobs, with `run_factory`, as many at once as `threads` allows) until rank 0 says stop (then
+/// returns). An exception while building or evaluating a task, or in a run, is reported to rank 0 (which
+/// ends the job) and rethrown. `fault`, for tests, is ANV1_MPI_TEST_FAULT's value:
+/// "throw:rank=R:generation=G" or "kill:rank=R:generation=G" makes rank R throw, or die of SIGKILL, on
+/// receiving generation G's work; "throw|kill:rank=R:run=K" on receiving its K-th whole run (0-based).
+void serve(const Session& session, const TaskFactory& factory, int threads, const std::string& fault = "",
+           const RunFactory& run_factory = {});
 
 /// Whether the ranks are in step: no evaluation under way and no rank failed, so that stop_workers ends
 /// the job normally even after rank 0 failed (e.g. a refused option); otherwise only Session::abort can.

@@ -18,8 +18,9 @@ namespace anv1::nao {
 /// One authenticated connection. Thread-safe (one call at a time).
 class Connection {
  public:
-  /// Connects and authenticates (`options` validated); throws ConfigError, NetworkError,
-  /// TimeoutError, ProtocolError, RemoteError when the robot refuses the credentials.
+  /// Connects (for tcps://, verifying the server when options.ca_file is set) and authenticates
+  /// (`options` validated); throws ConfigError, NetworkError, CertificateError, TimeoutError,
+  /// ProtocolError, RemoteError when the robot refuses the credentials.
   Connection(const Url& url, const SessionOptions& options);
   /// Closes the socket.
   ~Connection();

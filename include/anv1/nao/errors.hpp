@@ -17,6 +17,12 @@ struct NetworkError : NaoError {
   using NaoError::NaoError;
 };
 
+/// A tcps:// peer's certificate did not verify against the CA file the client was given (its chain,
+/// dates or host name); what() names OpenSSL's reason. A NetworkError: the connection was not made.
+struct CertificateError : NetworkError {
+  using NetworkError::NetworkError;
+};
+
 /// A connect, read, write or call did not finish within its time limit.
 struct TimeoutError : NaoError {
   using NaoError::NaoError;

@@ -24,7 +24,8 @@
 
 namespace anv1::nao {
 
-/// A session with a robot (or any qi messaging server) reached at `tcp://host:port`.
+/// A session with a robot (or any qi messaging server) reached at `tcp://host:port` or, over TLS,
+/// `tcps://host:port`; a service elsewhere is reached at an endpoint of the same scheme.
 class Session {
  public:
   /// Connects and authenticates with the ServiceDirectory's endpoint; `options` are validated
@@ -49,10 +50,13 @@ class Session {
 
  private:
   std::shared_ptr<Connection> connection_for(const ServiceInfo& info);
+  // True when `info` lists an endpoint of the ServiceDirectory's own (asked for once).
+  bool shares_directory_endpoint(const ServiceInfo& info);
   SessionOptions options_;
   std::shared_ptr<Connection> directory_;
   std::optional<RemoteObject> directory_object_;  ///< the ServiceDirectory, on directory_
   std::vector<std::shared_ptr<Connection>> others_;
+  std::optional<std::vector<std::string>> directory_endpoints_;  ///< the ServiceDirectory's, once asked
 };
 
 }  // namespace anv1::nao

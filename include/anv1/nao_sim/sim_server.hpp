@@ -17,14 +17,20 @@ namespace anv1::nao {
 
 /// Settings of the simulated NAO; validated by SimServer.
 struct SimServerConfig {
-  std::string listen = "tcp://127.0.0.1:9559";  ///< tcp://host:port; port 0 picks a free port
+  std::string listen = "tcp://127.0.0.1:9559";  ///< tcp://host:port or tcps://host:port; port 0 picks a free port
+  /// tcps:// only (and then both needed): the PEM certificate (chain) the server presents and its
+  /// private key. Read when the server is made, before it listens: a file that is missing, unreadable,
+  /// not PEM, or a key that is not the certificate's, is a ConfigError naming the field.
+  std::string cert_file;
+  std::string key_file;  ///< see cert_file
   int max_clients = 16;                          ///< concurrent connections, 1 .. 1024
   std::uint32_t max_message_bytes = 1u << 20;    ///< largest request body, 1 KiB .. 1 GiB
   /// A client whose reply makes no progress for this long (it does not read) is dropped, 1 ms .. 60 s.
   /// The loop never waits on it: a client's next request is answered once its last reply is out.
   std::chrono::milliseconds write_timeout{5000};
   /// A client must finish each message within this of its first byte, and its first message within
-  /// this of connecting, or it is dropped: a few stalled peers cannot hold every place. 1 ms .. 10 min.
+  /// this of connecting (over tcps://, the TLS handshake included), or it is dropped: a few stalled
+  /// peers cannot hold every place. 1 ms .. 10 min.
   std::chrono::milliseconds read_timeout{5000};
   /// When the server is full, a newcomer takes the place of the connection that has sent nothing
   /// for longest, if that is at least this long; otherwise it is refused with an Error saying so.
@@ -73,7 +79,7 @@ class SimServer {
   SimServer& operator=(const SimServer&) = delete;
   /// The bound port (the picked one when the config said 0).
   std::uint16_t port() const;
-  /// tcp://host:port actually bound.
+  /// tcp://host:port (tcps:// for TLS) actually bound.
   std::string url() const;
   /// True when only this machine can connect (bound to a loopback address).
   bool loopback_only() const;

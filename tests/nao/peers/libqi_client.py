@@ -1,7 +1,7 @@
 """The real libqi as a client of a simulated NAO: authenticate, resolve, getAngles, setAngles,
 getLimits, one camera frame, an error reply. Prints one JSON object; exit 0 when every check passed.
 
-Usage: libqi_client.py tcp://127.0.0.1:PORT
+Usage: libqi_client.py tcp://127.0.0.1:PORT  (or tcps://: libqi's client does not verify the certificate)
 """
 import json
 import os
