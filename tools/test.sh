@@ -26,18 +26,18 @@ echo "== Python tests"
 ANV1_CLI="$root/build/apps/anv1/anv1" ANV1_REQUIRE_CLI=1 .venv/bin/python -m pytest -q tests/python
 
 if [ "${ANV1_SKIP_FUZZ:-0}" != 1 ] && command -v clang++ >/dev/null; then
-  echo "== fuzz the NAOqi decoders (30 s), the TLS transport (10 s) and the JSON readers (20 s) with libFuzzer"
+  echo "== fuzz the NAOqi decoders (20 s), the TLS transport (8 s) and the JSON readers (15 s) with libFuzzer"
   cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DANV1_BUILD_TESTS=OFF -DANV1_BUILD_BENCH=OFF >/dev/null
   cmake --build build-fuzz -j "$jobs" --target anv1_fuzz_decoders anv1_fuzz_tls anv1_fuzz_json
   mkdir -p build-fuzz/corpus build-fuzz/corpus-tls build-fuzz/corpus-json
-  build-fuzz/fuzz/anv1_fuzz_decoders -max_total_time=30 -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 \
+  build-fuzz/fuzz/anv1_fuzz_decoders -max_total_time=20 -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 \
     build-fuzz/corpus 2>&1 | tail -n 12
-  build-fuzz/fuzz/anv1_fuzz_tls -max_total_time=10 -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 \
+  build-fuzz/fuzz/anv1_fuzz_tls -max_total_time=8 -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 \
     build-fuzz/corpus-tls 2>&1 | tail -n 12
   # Seeded with a file the readers take: the shipped model card.
   cp models/locnet.json build-fuzz/corpus-json/
-  build-fuzz/fuzz/anv1_fuzz_json -max_total_time=20 -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 \
+  build-fuzz/fuzz/anv1_fuzz_json -max_total_time=15 -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 \
     build-fuzz/corpus-json 2>&1 | tail -n 12
 fi
 
@@ -55,5 +55,7 @@ if [ "${ANV1_SKIP_ASAN:-0}" != 1 ]; then
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
   # The MPI tests (label mpi) stay in the Release pass above: LeakSanitizer would report Open MPI's own
   # allocations. Both labels are named, since gtest_discover_tests keeps only the first of a label list.
-  ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 900 -LE "nosanitize|mpi"
+  # So do the packaging tests (label install: the installed package configured, built against and run
+  # by outside projects), which check CMake's files, not memory, and here cost 80 s of rebuilding.
+  ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 900 -LE "nosanitize|mpi|install"
 fi

@@ -24,7 +24,16 @@ if(TARGET anv1::mpi)
   target_compile_definitions(anv1_commands PRIVATE ANV1_HAVE_MPI=1)
 endif()
 
+# The CLI orchestrates (options, folders, summaries, reports): the hot loops are the libraries', at -O3.
+# Compiled at -O1 it builds in about half the time (CLI11 2.1, header-only, is in nearly every file and
+# costs 6-10 s of -O3 code generation in each); floating point is the same IEEE arithmetic at any level
+# (no -ffast-math), so every number it writes is the same.
+foreach(t anv1_command anv1_commands)
+  target_compile_options(${t} PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O1>)
+endforeach()
+
 add_executable(anv1_cli main.cpp)
 set_target_properties(anv1_cli PROPERTIES OUTPUT_NAME anv1)
 target_link_libraries(anv1_cli PRIVATE anv1_warnings anv1_commands)
+target_compile_options(anv1_cli PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O1>)
 install(TARGETS anv1_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -19,70 +19,50 @@
 #include "anv1/nao/errors.hpp"
 #include "anv1/nao/message.hpp"
 #include "anv1/nao/session.hpp"
+#include "support/raw_peer.hpp"
 
 using namespace anv1::nao;
 using namespace std::chrono_literals;
 
 namespace {
 
-// Accepts one client on 127.0.0.1, reads its first message, then runs `behave(fd, first_header)`.
+// Reads a client's first message (header and body) within 5 s; false when it does not come whole.
+bool read_first_message(int c, MessageHeader& h) {
+  std::string head(kHeaderSize, '\0');
+  std::size_t got = 0;
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (got < kHeaderSize && std::chrono::steady_clock::now() < deadline) {
+    pollfd q{c, POLLIN, 0};
+    if (::poll(&q, 1, 100) <= 0) continue;
+    ssize_t n = ::recv(c, head.data() + got, kHeaderSize - got, 0);
+    if (n <= 0) break;
+    got += static_cast<std::size_t>(n);
+  }
+  if (got != kHeaderSize) return false;
+  h = parse_header(head);
+  std::string body(h.size, '\0');
+  std::size_t b = 0;
+  while (b < h.size) {
+    ssize_t n = ::recv(c, body.data() + b, h.size - b, 0);
+    if (n <= 0) break;
+    b += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+// Accepts one client on 127.0.0.1, reads its first message, then runs `behave(fd, first_header)` and
+// holds the connection (a server that never answers).
 class RawServer {
  public:
-  explicit RawServer(std::function<void(int, const MessageHeader&)> behave) : behave_(std::move(behave)) {
-    fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    a.sin_port = 0;
-    if (::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || ::listen(fd_, 4) != 0) throw std::runtime_error("bind");
-    socklen_t len = sizeof a;
-    ::getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len);
-    port_ = ntohs(a.sin_port);
-    thread_ = std::thread([this] { serve(); });
-  }
-  ~RawServer() {
-    done_ = true;
-    thread_.join();
-    ::close(fd_);
-  }
-  std::string url() const { return "tcp://127.0.0.1:" + std::to_string(port_); }
+  explicit RawServer(std::function<void(int, const MessageHeader&)> behave)
+      : peer_([behave = std::move(behave)](int c) {
+          MessageHeader h;
+          if (read_first_message(c, h)) behave(c, h);
+        }) {}
+  std::string url() const { return "tcp://127.0.0.1:" + std::to_string(peer_.port()); }
 
  private:
-  void serve() {
-    pollfd p{fd_, POLLIN, 0};
-    if (::poll(&p, 1, 5000) <= 0) return;
-    int c = ::accept(fd_, nullptr, nullptr);
-    if (c < 0) return;
-    std::string head(kHeaderSize, '\0');
-    std::size_t got = 0;
-    const auto deadline = std::chrono::steady_clock::now() + 5s;
-    while (got < kHeaderSize && std::chrono::steady_clock::now() < deadline) {
-      pollfd q{c, POLLIN, 0};
-      if (::poll(&q, 1, 100) <= 0) continue;
-      ssize_t n = ::recv(c, head.data() + got, kHeaderSize - got, 0);
-      if (n <= 0) break;
-      got += static_cast<std::size_t>(n);
-    }
-    if (got == kHeaderSize) {
-      MessageHeader h = parse_header(head);
-      std::string body(h.size, '\0');
-      std::size_t b = 0;
-      while (b < h.size) {
-        ssize_t n = ::recv(c, body.data() + b, h.size - b, 0);
-        if (n <= 0) break;
-        b += static_cast<std::size_t>(n);
-      }
-      behave_(c, h);
-      // Hold the connection until the test is over (a server that never answers).
-      while (!done_) std::this_thread::sleep_for(10ms);
-    }
-    ::close(c);
-  }
-  std::function<void(int, const MessageHeader&)> behave_;
-  int fd_ = -1;
-  std::uint16_t port_ = 0;
-  std::atomic<bool> done_{false};
-  std::thread thread_;
+  anv1::test::RawPeer peer_;
 };
 
 void send_bytes(int fd, const std::string& b) { ASSERT_EQ(::send(fd, b.data(), b.size(), MSG_NOSIGNAL), static_cast<ssize_t>(b.size())); }

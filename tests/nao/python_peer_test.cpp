@@ -290,26 +290,35 @@ TEST_F(LibqiFake, NaoHeadRunsAgainstRealLibqi) {
   EXPECT_TRUE(s.object("ALVideoDevice").call("getSubscribers", {}).items().empty());
 }
 
-TEST(LibqiClient, CallsTheSimulatedNao) {
-  require_venv();
-  if (HasFatalFailure()) return;
+// libqi's client (tests/nao/peers/libqi_client.py) against the simulator `cfg` serves: its one JSON line,
+// with the checks both transports share (services, setAngles then getAngles, a frame, unsubscribe, the
+// calls the server counted).
+nlohmann::json libqi_client_against(const SimServerConfig& cfg) {
   KinematicBackend backend(0.0);
-  SimServerConfig cfg;
-  cfg.listen = "tcp://127.0.0.1:0";
   SimServer server(backend, cfg);
   server.start();
   Child client({kPython, kPeers + "libqi_client.py", server.url()});
   std::string line = client.read_line_starting("{", 30000ms);
-  ASSERT_EQ(client.wait_exit(10000ms), 0) << "libqi client failed: " << line;
+  EXPECT_EQ(client.wait_exit(10000ms), 0) << "libqi client failed: " << line;
   auto j = nlohmann::json::parse(line);
   EXPECT_EQ(j["services"], (nlohmann::json{"ALMotion", "ALVideoDevice", "ANV1Simulation", "ServiceDirectory"}));
-  EXPECT_NEAR(j["yaw0"].get<double>(), 0.0, 1e-6);
-  EXPECT_NEAR(j["yaw1"].get<double>(), 0.4, 0.011);
-  EXPECT_NEAR(j["limits"][1].get<double>(), 2.0857, 1e-5);
-  EXPECT_EQ(j["image"], (nlohmann::json{80, 60, 3, 11, 80 * 60 * 3}));
+  EXPECT_NEAR(j["yaw1"].get<double>(), 0.4, 0.011);  // setAngles, then getAngles
+  EXPECT_EQ(j["image"], (nlohmann::json{80, 60, 3, 11, 80 * 60 * 3}));  // getImageRemote
   EXPECT_TRUE(j["unsubscribed"].get<bool>());
-  EXPECT_NE(j["error"].get<std::string>().find("'LeftKnee' is not a joint"), std::string::npos) << line;
   EXPECT_EQ(server.stats().subscribers, 0);
+  EXPECT_GE(server.stats().calls, 8u);
+  return j;
+}
+
+TEST(LibqiClient, CallsTheSimulatedNao) {
+  require_venv();
+  if (HasFatalFailure()) return;
+  SimServerConfig cfg;
+  cfg.listen = "tcp://127.0.0.1:0";
+  const nlohmann::json j = libqi_client_against(cfg);
+  EXPECT_NEAR(j["yaw0"].get<double>(), 0.0, 1e-6);
+  EXPECT_NEAR(j["limits"][1].get<double>(), 2.0857, 1e-5);
+  EXPECT_NE(j["error"].get<std::string>().find("'LeftKnee' is not a joint"), std::string::npos) << j.dump();
 }
 
 // libqi's client over TLS: it accepts the simulator's certificate without verifying it (libqi 3.1.5's
@@ -318,21 +327,9 @@ TEST(LibqiClient, CallsTheSimulatedNaoOverTls) {
   require_venv();
   if (HasFatalFailure()) return;
   anv1::test::TestCertificates certs;
-  KinematicBackend backend(0.0);
   SimServerConfig cfg;
   cfg.listen = "tcps://127.0.0.1:0";
   cfg.cert_file = certs.pem("self_signed");
   cfg.key_file = certs.key("self_signed");
-  SimServer server(backend, cfg);
-  server.start();
-  Child client({kPython, kPeers + "libqi_client.py", server.url()});
-  std::string line = client.read_line_starting("{", 30000ms);
-  ASSERT_EQ(client.wait_exit(10000ms), 0) << "libqi client failed: " << line;
-  auto j = nlohmann::json::parse(line);
-  EXPECT_EQ(j["services"], (nlohmann::json{"ALMotion", "ALVideoDevice", "ANV1Simulation", "ServiceDirectory"}));
-  EXPECT_NEAR(j["yaw1"].get<double>(), 0.4, 0.011);  // setAngles, then getAngles
-  EXPECT_EQ(j["image"], (nlohmann::json{80, 60, 3, 11, 80 * 60 * 3}));  // getImageRemote
-  EXPECT_TRUE(j["unsubscribed"].get<bool>());
-  EXPECT_EQ(server.stats().subscribers, 0);
-  EXPECT_GE(server.stats().calls, 8u);
+  (void)libqi_client_against(cfg);
 }

@@ -21,6 +21,7 @@
 #include "anv1/nao/session.hpp"
 #include "anv1/nao_sim/kinematic_backend.hpp"
 #include "anv1/nao_sim/sim_server.hpp"
+#include "support/raw_peer.hpp"
 #include "support/test_certificates.hpp"
 
 using namespace anv1::nao;
@@ -84,42 +85,14 @@ struct TlsSim : ::testing::Test {
   }
 };
 
-// Accepts one TCP client on 127.0.0.1 and runs `behave(fd)`, then holds the connection until the test
-// ends: a peer that speaks no TLS, or stops halfway.
+// A peer that speaks no TLS, or stops halfway: tcps:// at a RawPeer.
 class RawPeer {
  public:
-  explicit RawPeer(std::function<void(int)> behave) : behave_(std::move(behave)) {
-    fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || ::listen(fd_, 4) != 0) throw std::runtime_error("bind");
-    socklen_t len = sizeof a;
-    ::getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len);
-    port_ = ntohs(a.sin_port);
-    thread_ = std::thread([this] {
-      pollfd p{fd_, POLLIN, 0};
-      if (::poll(&p, 1, 5000) <= 0) return;
-      const int c = ::accept(fd_, nullptr, nullptr);
-      if (c < 0) return;
-      behave_(c);
-      while (!done_) std::this_thread::sleep_for(10ms);
-      ::close(c);
-    });
-  }
-  ~RawPeer() {
-    done_ = true;
-    thread_.join();
-    ::close(fd_);
-  }
-  std::string url() const { return "tcps://127.0.0.1:" + std::to_string(port_); }
+  explicit RawPeer(std::function<void(int)> behave) : peer_(std::move(behave)) {}
+  std::string url() const { return "tcps://127.0.0.1:" + std::to_string(peer_.port()); }
 
  private:
-  std::function<void(int)> behave_;
-  int fd_ = -1;
-  std::uint16_t port_ = 0;
-  std::atomic<bool> done_{false};
-  std::thread thread_;
+  anv1::test::RawPeer peer_;
 };
 
 // Reads what arrives within `for_at_most` (the ClientHello).
