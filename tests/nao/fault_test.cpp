@@ -20,6 +20,7 @@
 #include "anv1/nao/message.hpp"
 #include "anv1/nao/session.hpp"
 #include "support/raw_peer.hpp"
+#include "support/session_failure.hpp"
 
 using namespace anv1::nao;
 using namespace std::chrono_literals;
@@ -74,28 +75,10 @@ SessionOptions quick() {
   return o;
 }
 
-// The exception type already tells an error from a wait that timed out. The clock bounds what is left
-// to show: `quick()`'s timeouts were used, not the defaults (a session that ignored them, or hung,
-// would take at least the default call timeout), and a timeout took at least its own length. Both
-// hold on a loaded machine, unlike a tight bound.
-const std::chrono::milliseconds kDefaultCallTimeout = SessionOptions{}.call_timeout;
-
+// A session to `url` with quick()'s timeouts that must fail with E (support/session_failure.hpp).
 template <typename E>
 std::string expect_throws_quickly(const std::string& url, std::chrono::milliseconds at_least = 0ms) {
-  auto t0 = std::chrono::steady_clock::now();
-  std::string what;
-  try {
-    Session s(url, quick());
-    ADD_FAILURE() << "no exception";
-  } catch (const E& e) {
-    what = e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "wrong exception type: " << e.what();
-  }
-  const auto took = std::chrono::steady_clock::now() - t0;
-  EXPECT_LT(took, kDefaultCallTimeout);
-  EXPECT_GE(took, at_least);
-  return what;
+  return anv1::test::session_failure<E>(url, quick(), at_least);
 }
 
 }  // namespace

@@ -22,6 +22,7 @@
 #include "anv1/nao_sim/kinematic_backend.hpp"
 #include "anv1/nao_sim/sim_server.hpp"
 #include "support/raw_peer.hpp"
+#include "support/session_failure.hpp"
 #include "support/test_certificates.hpp"
 
 using namespace anv1::nao;
@@ -51,24 +52,10 @@ SessionOptions quick(const std::string& ca_file = "") {
 }
 
 // A session that fails must fail with a clear line well before the default call timeout (10 s): a
-// client that ignored its deadlines, or hung, would not.
+// client that ignored its deadlines, or hung, would not (support/session_failure.hpp).
 template <typename E>
 std::string connect_error(const std::string& url, const SessionOptions& o, std::chrono::milliseconds at_least = 0ms) {
-  const auto t0 = std::chrono::steady_clock::now();
-  std::string what;
-  try {
-    Session s(url, o);
-    ADD_FAILURE() << "no exception";
-  } catch (const E& e) {
-    what = e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "wrong exception type: " << e.what();
-  }
-  const auto took = std::chrono::steady_clock::now() - t0;
-  EXPECT_LT(took, SessionOptions{}.call_timeout);
-  EXPECT_GE(took, at_least);
-  EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-  return what;
+  return anv1::test::session_failure<E>(url, o, at_least);
 }
 
 struct TlsSim : ::testing::Test {
