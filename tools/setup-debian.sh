@@ -7,7 +7,7 @@ if [ "$(id -u)" != 0 ]; then SUDO=sudo; fi
 PKGS=(build-essential cmake ninja-build pkg-config git curl ca-certificates
       libeigen3-dev libopencv-dev libjpeg-dev libpng-dev libwebp-dev zlib1g-dev libbox2d-dev libgtest-dev libgmock-dev
       libmujoco-dev libqhull-dev libgl-dev libopengl-dev libosmesa6-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
-      libcli11-dev nlohmann-json3-dev libssl-dev clang libclang-rt-14-dev libopenmpi-dev openmpi-bin
+      libcli11-dev nlohmann-json3-dev libssl-dev openssl clang libclang-rt-14-dev libopenmpi-dev openmpi-bin
       slurmd slurmctld slurm-client munge
       python3 python3-dev python3-venv python3-numpy python3-torch python3-onnx python3-matplotlib python3-pil)
 missing=()
