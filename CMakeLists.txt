@@ -64,6 +64,16 @@ if(ANV1_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# The optimisation of the code that orchestrates (the CLI, the tests): the hot loops are the libraries'.
+# -O1 in a normal build (apps/anv1/CMakeLists.txt says why); under the sanitizers -O0, where the
+# instrumentation makes optimising these header-heavy files (CLI11, nlohmann, GoogleTest) cost three
+# times the compile time (clang 14: 19 s against 41 s for apps/anv1/center.cpp) for code the tests
+# spend little of their time in.
+if(ANV1_SANITIZE)
+  set(ANV1_ORCHESTRATION_OPT -O0)
+else()
+  set(ANV1_ORCHESTRATION_OPT -O1)
+endif()
 
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/anv1/version.hpp @ONLY)
 

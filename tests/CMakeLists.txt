@@ -4,6 +4,8 @@ function(anv1_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE anv1_warnings GTest::gtest_main ${T_LIBS})
+  # The tests' own code at the CLI's level (the top CMakeLists.txt says why).
+  target_compile_options(${name} PRIVATE $<$<NOT:$<CONFIG:Debug>>:${ANV1_ORCHESTRATION_OPT}>)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})  # support/*.hpp
   target_compile_definitions(${name} PRIVATE ANV1_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ANV1_BINARY_DIR="${PROJECT_BINARY_DIR}")

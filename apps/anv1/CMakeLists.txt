@@ -29,11 +29,11 @@ endif()
 # costs 6-10 s of -O3 code generation in each); floating point is the same IEEE arithmetic at any level
 # (no -ffast-math), so every number it writes is the same.
 foreach(t anv1_command anv1_commands)
-  target_compile_options(${t} PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O1>)
+  target_compile_options(${t} PRIVATE $<$<NOT:$<CONFIG:Debug>>:${ANV1_ORCHESTRATION_OPT}>)
 endforeach()
 
 add_executable(anv1_cli main.cpp)
 set_target_properties(anv1_cli PROPERTIES OUTPUT_NAME anv1)
 target_link_libraries(anv1_cli PRIVATE anv1_warnings anv1_commands)
-target_compile_options(anv1_cli PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O1>)
+target_compile_options(anv1_cli PRIVATE $<$<NOT:$<CONFIG:Debug>>:${ANV1_ORCHESTRATION_OPT}>)
 install(TARGETS anv1_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

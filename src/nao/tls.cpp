@@ -233,42 +233,40 @@ TlsWant TlsConnection::handshake() {
   fail("handshake", err);
 }
 
-TlsIo TlsConnection::read(char* buf, std::size_t n) {
+TlsIo TlsConnection::result_of(const char* what, int rc, std::size_t moved) {
   TlsIo io;
-  ERR_clear_error();
-  errno = 0;
-  std::size_t got = 0;
-  const int rc = SSL_read_ex(ssl_, buf, n, &got);
   if (rc == 1) {
-    io.bytes = got;
+    io.bytes = moved;
     return io;
   }
+  const int saved_errno = errno;
   const int err = SSL_get_error(ssl_, rc);
   if (err == SSL_ERROR_WANT_READ) io.want = TlsWant::Read;
   else if (err == SSL_ERROR_WANT_WRITE) io.want = TlsWant::Write;
-  else if (is_eof(err, errno)) io.closed = true;
-  else fail("read", err);
+  // EPIPE: a write after the peer closed its end.
+  else if (is_eof(err, saved_errno) || (err == SSL_ERROR_SYSCALL && saved_errno == EPIPE)) io.closed = true;
+  else {
+    errno = saved_errno;
+    fail(what, err);
+  }
   ERR_clear_error();
   return io;
 }
 
+TlsIo TlsConnection::read(char* buf, std::size_t n) {
+  ERR_clear_error();
+  errno = 0;
+  std::size_t got = 0;
+  const int rc = SSL_read_ex(ssl_, buf, n, &got);
+  return result_of("read", rc, got);
+}
+
 TlsIo TlsConnection::write(const char* buf, std::size_t n) {
-  TlsIo io;
   ERR_clear_error();
   errno = 0;
   std::size_t put = 0;
   const int rc = SSL_write_ex(ssl_, buf, n, &put);
-  if (rc == 1) {
-    io.bytes = put;
-    return io;
-  }
-  const int err = SSL_get_error(ssl_, rc);
-  if (err == SSL_ERROR_WANT_READ) io.want = TlsWant::Read;
-  else if (err == SSL_ERROR_WANT_WRITE) io.want = TlsWant::Write;
-  else if (err == SSL_ERROR_ZERO_RETURN || (err == SSL_ERROR_SYSCALL && (errno == 0 || errno == EPIPE))) io.closed = true;
-  else fail("write", err);
-  ERR_clear_error();
-  return io;
+  return result_of("write", rc, put);
 }
 
 bool TlsConnection::pending() const { return SSL_pending(ssl_) > 0; }

@@ -2,7 +2,7 @@
 # the ANV1Simulation scene service) over a SimBackend, and the kinematic backend. No MuJoCo: the
 # server takes whichever backend its caller builds. Its defaults come from anv1/core/nao_spec.hpp.
 add_library(anv1_nao_sim STATIC
-  sim_server.cpp dispatch.cpp service_table.cpp
+  sim_server.cpp sim_server_config.cpp loopback.cpp dispatch.cpp service_table.cpp
   service_directory.cpp motion_service.cpp video_device_service.cpp scene_service.cpp
   kinematic_backend.cpp)
 add_library(anv1::nao_sim ALIAS anv1_nao_sim)

@@ -36,6 +36,7 @@
 #include "anv1/nao/tls.hpp"
 #include "anv1/nao/transport.hpp"
 #include "dispatch.hpp"
+#include "loopback.hpp"
 #include "service_table.hpp"
 #include "services.hpp"
 
@@ -70,59 +71,7 @@ class Fd {
   int fd_ = -1;
 };
 
-bool is_loopback(const in_addr& v4) { return (ntohl(v4.s_addr) >> 24) == 127; }
-
-bool is_loopback(const in6_addr& v6) {
-  if (IN6_IS_ADDR_LOOPBACK(&v6)) return true;
-  return IN6_IS_ADDR_V4MAPPED(&v6) && v6.s6_addr[12] == 127;
-}
-
-bool is_loopback(const sockaddr* a) {
-  if (a->sa_family == AF_INET) return is_loopback(reinterpret_cast<const sockaddr_in*>(a)->sin_addr);
-  if (a->sa_family == AF_INET6) return is_loopback(reinterpret_cast<const sockaddr_in6*>(a)->sin6_addr);
-  return false;
-}
-
-// A listen host that can only be loopback, judged from its text (a name other than localhost may
-// resolve anywhere, so it is not).
-bool is_loopback_host(const std::string& host) {
-  if (host == "localhost") return true;
-  in_addr v4{};
-  if (::inet_pton(AF_INET, host.c_str(), &v4) == 1) return is_loopback(v4);
-  in6_addr v6{};
-  return ::inet_pton(AF_INET6, host.c_str(), &v6) == 1 && is_loopback(v6);
-}
-
 }  // namespace
-
-void SimServerConfig::validate() const {
-  Url u;
-  try {
-    u = parse_url(listen);
-  } catch (const std::invalid_argument&) {
-    fail_setting("SimServerConfig.listen", "a URL tcp://host:port or tcps://host:port", "'" + listen + "'");
-  }
-  if (u.tls) {
-    require(!cert_file.empty(), "SimServerConfig.cert_file", "a PEM certificate file for a tcps:// listen address", "''");
-    require(!key_file.empty(), "SimServerConfig.key_file", "a PEM private key file for a tcps:// listen address", "''");
-  } else {
-    const bool cert = !cert_file.empty();
-    require(!cert && key_file.empty(), cert ? "SimServerConfig.cert_file" : "SimServerConfig.key_file",
-            "empty for a tcp:// listen address (TLS is tcps://)", "'" + (cert ? cert_file : key_file) + "'");
-  }
-  require(allow_remote || (!auth_user.empty() && !auth_token.empty()) || is_loopback_host(u.host),
-          "SimServerConfig.listen",
-          "a loopback address (127.0.0.1, ::1, localhost) unless remote clients are allowed or credentials required",
-          "'" + listen + "'");
-  require_in("SimServerConfig.max_clients", max_clients, 1, 1024);
-  require_in("SimServerConfig.max_message_bytes", max_message_bytes, std::uint32_t{1024}, std::uint32_t{1} << 30);
-  require_ms_in("SimServerConfig.write_timeout", write_timeout, 1, 60000);
-  require_ms_in("SimServerConfig.read_timeout", read_timeout, 1, 600000);
-  require_ms_in("SimServerConfig.idle_timeout", idle_timeout, 1, 3600000);
-  require_in_left_open("SimServerConfig.max_advance", max_advance, 0.0, 10.0);
-  require_in_left_open("SimServerConfig.time_scale", time_scale, 0.0, 1000.0);
-  require_in("SimServerConfig.max_subscribers", max_subscribers, 1, 64);
-}
 
 struct SimServer::Impl {
   struct Client {
@@ -208,7 +157,7 @@ struct SimServer::Impl {
     std::string err = "no address";
     for (addrinfo* ai = res; ai; ai = ai->ai_next) {
       // validate() judged the text; this is what the name resolved to (localhost could be anything).
-      if (!remote_ok && !is_loopback(ai->ai_addr)) {
+      if (!remote_ok && !sim::is_loopback(ai->ai_addr)) {
         err = "not a loopback address";
         continue;
       }
@@ -232,7 +181,7 @@ struct SimServer::Impl {
       bound.host = host;
       bound.port = static_cast<std::uint16_t>(std::stoi(serv));
       bound.tls = u.tls;
-      bound_loopback = is_loopback(reinterpret_cast<sockaddr*>(&ss));
+      bound_loopback = sim::is_loopback(reinterpret_cast<sockaddr*>(&ss));
       listen_fd = std::move(fd);
       break;
     }
@@ -242,12 +191,14 @@ struct SimServer::Impl {
 
   // ---- the loop ------------------------------------------------------------------------------
 
-  // Sends up to n bytes, through TLS where the client has it: the bytes sent, 0 when the socket takes
-  // none now, -1 when the peer is gone.
-  static ssize_t transmit(Client& c, const char* data, std::size_t n) {
+  // One step of c's I/O, through TLS where the client has it (`tls_step`), else the socket's call:
+  // the bytes moved, 0 when the socket takes or holds none now, -1 when the peer is gone (or its TLS
+  // stream is broken).
+  template <class TlsStep, class SocketCall>
+  static ssize_t step_io(Client& c, TlsStep tls_step, SocketCall socket_call) {
     if (c.tls) {
       try {
-        const TlsIo io = c.tls->write(data, n);
+        const TlsIo io = tls_step(*c.tls);
         c.tls_want = io.want;
         return io.closed ? -1 : static_cast<ssize_t>(io.bytes);
       } catch (const NetworkError&) {
@@ -255,31 +206,20 @@ struct SimServer::Impl {
       }
     }
     while (true) {
-      const ssize_t r = ::send(c.fd.get(), data, n, MSG_NOSIGNAL | MSG_DONTWAIT);
+      const ssize_t r = socket_call();
       if (r > 0) return r;
       if (r < 0 && errno == EINTR) continue;
       return r < 0 && (errno == EAGAIN || errno == EWOULDBLOCK) ? 0 : -1;
     }
   }
 
-  // Reads up to n bytes, through TLS where the client has it: the bytes read, 0 when none are there
-  // now, -1 when the peer is gone (or its stream is broken).
+  static ssize_t transmit(Client& c, const char* data, std::size_t n) {
+    return step_io(c, [&](TlsConnection& t) { return t.write(data, n); },
+                   [&] { return ::send(c.fd.get(), data, n, MSG_NOSIGNAL | MSG_DONTWAIT); });
+  }
+
   static ssize_t receive(Client& c, char* data, std::size_t n) {
-    if (c.tls) {
-      try {
-        const TlsIo io = c.tls->read(data, n);
-        c.tls_want = io.want;
-        return io.closed ? -1 : static_cast<ssize_t>(io.bytes);
-      } catch (const NetworkError&) {
-        return -1;
-      }
-    }
-    while (true) {
-      const ssize_t r = ::recv(c.fd.get(), data, n, 0);
-      if (r > 0) return r;
-      if (r < 0 && errno == EINTR) continue;
-      return r < 0 && (errno == EAGAIN || errno == EWOULDBLOCK) ? 0 : -1;
-    }
+    return step_io(c, [&](TlsConnection& t) { return t.read(data, n); }, [&] { return ::recv(c.fd.get(), data, n, 0); });
   }
 
   // Sends what the socket takes now of c's queue; false when the peer is gone.

@@ -18,6 +18,11 @@ foreach(object ${OBJECTS})
       if(symbol STREQUAL "DW.ref.__gxx_personality_v0")  # data: the C++ runtime's personality routine
         continue()
       endif()
+      # Data too: a type's type_info and its name (_ZTI, _ZTS), which clang's UndefinedBehaviorSanitizer
+      # emits for the function types it checks calls against; one copy of data serves any instruction set.
+      if(SANITIZED AND symbol MATCHES "^_ZT[IS]")
+        continue()
+      endif()
       math(EXPR weak "${weak} + 1")
       # Mangled 256-bit vector types: 8 floats, 4 long longs, 8 ints, 4 doubles.
       if(NOT SANITIZED)

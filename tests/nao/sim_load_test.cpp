@@ -160,9 +160,11 @@ TEST(SimLoad, PeersThatNeverReadTheirFramesDoNotSlowTheOthers) {
   }
   std::printf("[ sim load ] %d stalled readers, %d clients x %d frames: slowest call %.3f s, slowest client %.3f s\n",
               kStalled, kClients, kCalls, slowest, longest);
-  // Before the queue, the loop blocked write_timeout (1.5 s here) in each stalled peer's send in turn.
+  // Before the queue, the loop blocked write_timeout (1.5 s here) in each stalled peer's send in turn:
+  // a call then waited up to 6 x 1.5 s and a client's 25 frames at least that. The bounds sit far
+  // below it and far above a sanitized build under a parallel ctest (1.07 s for a client there).
   EXPECT_LT(slowest, 0.5);
-  EXPECT_LT(longest, 1.0);
+  EXPECT_LT(longest, 3.0);
   // The stalled peers go once their reply has made no progress for write_timeout, and their
   // subscriptions with them.
   EXPECT_TRUE(within(4s, [&] { return server.stats().dropped >= static_cast<std::uint64_t>(kStalled + kClients); }))

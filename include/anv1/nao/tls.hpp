@@ -88,6 +88,8 @@ class TlsConnection {
  private:
   // The failure of a step, as one line; `what` is "handshake", "read" or "write".
   [[noreturn]] void fail(const char* what, int ssl_error);
+  // What SSL_read_ex's or SSL_write_ex's return `rc`, with `moved` bytes, means; `what` as for fail.
+  TlsIo result_of(const char* what, int rc, std::size_t moved);
   std::shared_ptr<const TlsContext> context_;
   ssl_st* ssl_ = nullptr;
   std::string peer_;
