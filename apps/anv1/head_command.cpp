@@ -95,7 +95,7 @@ nao::NaoHeadConfig robot_config(const HeadOptions& o, bool pitch, const std::ato
 }
 
 HeadRun::HeadRun(const std::string& command, const HeadOptions& o)
-    : command_(command), robot_(o.robot) {
+    : command_(command), robot_(o.robot), sweep_(o.sweep) {
   const bool login = !o.auth_user.empty() || !o.auth_token.empty();
   if (login) again_ = "--auth-user/--auth-token";
   if (!o.ca_file.empty()) again_ += std::string(login ? ", " : "") + "--ca";
@@ -107,7 +107,8 @@ nlohmann::json HeadRun::run(Evolution& ev, const RunFolder& folder, bool resumed
     return run_in_folder(ev, folder, report, command_);
   } catch (const nao::InterruptedError&) {
     const int saved = static_cast<int>(ev.history().size());
-    const std::string resume = "resume with: anv1 " + command_ + " --resume " + folder.dir.string() +
+    const std::string resume = "resume with: anv1 " + command_ + " --resume " +
+                               (sweep_.empty() ? folder.dir.string() : sweep_) +
                                (again_.empty() ? "" : " (and " + again_ + ")");
     if (ev.done())
       throw HeadInterrupted("interrupted in the closing check after generation " + std::to_string(saved) + "; " +
@@ -115,8 +116,8 @@ nlohmann::json HeadRun::run(Evolution& ev, const RunFolder& folder, bool resumed
     if (saved == 0 && !resumed) {
       std::error_code ec;
       std::filesystem::remove(folder.dir / "config.json", ec);
-      throw HeadInterrupted("interrupted at generation 1, before any was saved; run the same command to start again; " +
-                            std::string(kHeadLeft));
+      const std::string again = sweep_.empty() ? "run the same command to start again" : resume;
+      throw HeadInterrupted("interrupted at generation 1, before any was saved; " + again + "; " + kHeadLeft);
     }
     throw HeadInterrupted("interrupted at generation " + std::to_string(saved + 1) + " (" + std::to_string(saved) +
                           " saved); " + resume + "; " + kHeadLeft);

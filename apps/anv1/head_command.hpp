@@ -58,6 +58,9 @@ struct HeadOptions : Anv2Settings {
   /// path of this machine): --resume takes it from its own command line.
   std::string ca_file;
   std::set<std::string> given;     ///< flags given on the command line (aliases as their flag)
+  /// The sweep folder this run is one of (run_sweep sets it; not a flag): an interrupted run's line
+  /// names it, since `--resume` continues the sweep, not one of its runs.
+  std::string sweep;
 };
 
 /// Library field -> flag, for the fields every head command's configs have.
@@ -189,12 +192,14 @@ class HeadRun {
   }
   /// run_in_folder for `ev`: an interrupt leaves as HeadInterrupted with where the run stopped and the
   /// command that resumes it. A new run stopped before its first generation was saved loses its
-  /// config.json (this command wrote it), so that the same command starts it again.
+  /// config.json (this command wrote it), so that the same command starts it again (a sweep's run:
+  /// so that `--resume` of the sweep starts it again).
   nlohmann::json run(Evolution& ev, const RunFolder& folder, bool resumed, const RunReport& report);
 
  private:
   std::string command_, robot_;
   std::string again_;  ///< the unrecorded flags --resume needs again ("--auth-user/--auth-token, --ca")
+  std::string sweep_;  ///< HeadOptions::sweep
   std::optional<nao::ScopedInterrupt> ctrl_c_;
 };
 

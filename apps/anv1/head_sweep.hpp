@@ -80,6 +80,7 @@ nlohmann::json run_sweep(const OpenedRun<O>& opened, const std::string& command,
     c.resume = resume_if_started(c.out);
     c.quiet = true;
     c.mpi = false;
+    c.sweep = dir.string();
     for (const char* f : {"--seeds", "--first-seed", "--seed", "--out", "--resume"}) c.given.erase(f);
     if (!finished_under(c.out, o.generations)) todo.push_back(runs.size());
     runs.push_back(c);

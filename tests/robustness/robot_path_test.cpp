@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <functional>
@@ -103,6 +104,40 @@ TEST(RobotPath, SigtermBeforeAnyGenerationLeavesTheCommandToRunAgain) {
                                 "start again; the camera is released");
   EXPECT_FALSE(fs::exists(run / "config.json"));
   EXPECT_FALSE(fs::exists(run / "generations.csv"));
+  EXPECT_NE(sim.stop().find("\"subscribers_left\":0"), std::string::npos);
+}
+
+// In a sweep on the robot, the line names the sweep's folder: its --resume continues every run (a
+// run's own folder would resume that seed alone).
+TEST(RobotPath, CtrlCDuringASweepSaysHowToResumeTheSweep) {
+  Scratch s;
+  NaoSim sim(s.path, {"--time-scale", "50"});
+  ASSERT_FALSE(sim.url().empty());
+  const fs::path sweep = s.path / "sweep";
+  std::vector<std::string> args = center_args(sim.url(), sweep);
+  const auto seed = std::find(args.begin(), args.end(), "--seed");
+  args.erase(seed, seed + 2);
+  for (const char* a : {"--seeds", "2", "--first-seed", "3"}) args.emplace_back(a);
+  Background center(args, s.path, "center");
+  ASSERT_TRUE(center.started());
+  const fs::path run = sweep / "seed3";
+  ASSERT_TRUE(within(60s, [&] { return csv_rows(run / "generations.csv") >= 1; })) << center.err();
+  center.signal(SIGINT);
+  const int code = center.wait(10s);
+  const int saved = csv_rows(run / "generations.csv");
+  CliResult r{code, center.out(), center.err()};
+  expect_one_line_error(r, 130, "anv1: interrupted at generation " + std::to_string(saved + 1) + " (" +
+                                    std::to_string(saved) + " saved); resume with: anv1 center --resume " +
+                                    sweep.string() + "; the camera is released");
+  // The line's command continues the sweep at the interrupted run's next generation (stopped again
+  // there: the runs' ends are the sweep tests' business).
+  Background resumed({"center", "--resume", sweep.string()}, s.path, "resumed");
+  ASSERT_TRUE(resumed.started());
+  ASSERT_TRUE(within(60s, [&] { return csv_rows(run / "generations.csv") > saved; })) << resumed.err();
+  resumed.signal(SIGINT);
+  EXPECT_EQ(resumed.wait(10s), 130) << resumed.err();
+  EXPECT_NE(resumed.err().find("resume with: anv1 center --resume " + sweep.string() + ";"), std::string::npos)
+      << resumed.err();
   EXPECT_NE(sim.stop().find("\"subscribers_left\":0"), std::string::npos);
 }
 
