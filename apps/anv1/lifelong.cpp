@@ -231,6 +231,13 @@ std::vector<GenerationRecord> run_seed(const LifelongOptions& o, const LifelongW
   return history;
 }
 
+// Whether a seed's run has ended: the units run in order, so its last one's checkpoint has stopped.
+bool seed_finished(const fs::path& dir, std::uint64_t seed, const std::vector<LifelongPhase>& phases, bool scratch) {
+  const std::size_t k = phases.size() - 1;
+  const UnitFiles last = UnitFiles::named(dir, unit_stem(seed, k, scratch && k > 0, phases[k].name));
+  return fs::exists(last.checkpoint) && !read_checkpoint(last.checkpoint).stop_reason.empty();
+}
+
 }  // namespace
 
 void run_lifelong_seed(const json& spec, const fs::path& dir) {
@@ -270,8 +277,13 @@ json run_lifelong(const LifelongOptions& given) {
   // is too small to spread). Rank 0 then reads every unit back below.
   json mpi = nullptr;
   if (o.mpi) {
+    // The seeds still to run (a resumed run's finished ones are only read back below).
+    std::vector<std::size_t> todo;
+    for (std::size_t i = 0; i < seeds.size(); ++i)
+      if (!seed_finished(dir, seeds[i], phases, o.scratch)) todo.push_back(i);
     std::vector<WholeRun> runs;
-    for (std::uint64_t seed : seeds) {
+    for (std::size_t i : todo) {
+      const std::uint64_t seed = seeds[i];
       WholeRun r{"lifelong-seed",
                  {{"options", o}, {"seed", seed}, {"schedule", schedule_json(phases)}, {"threads", o.threads}},
                  {}};
@@ -283,12 +295,23 @@ json run_lifelong(const LifelongOptions& given) {
         }
       runs.push_back(std::move(r));
     }
-    Progress progress("lifelong", o.seeds);
+    Progress progress("lifelong", static_cast<long>(todo.size()));
     long finished = 0;
-    mpi = run_whole_runs(runs, dir, w.threads, w.threads, [&](std::size_t i) {
-      progress.update(++finished, "seed " + std::to_string(seeds[i]) + " done");
+    mpi = run_whole_runs(runs, dir, w.threads, w.threads, [&](std::size_t k) {
+      progress.update(++finished, "seed " + std::to_string(seeds[todo[k]]) + " done");
     });
     progress.finish();
+    // Per seed, as for a sweep: the rank that ran it, -1 for one finished before this invocation.
+    if (mpi.value("mode", "") == "runs") {
+      std::vector<int> rank_of_seed(seeds.size(), -1);
+      std::vector<double> seconds_of_seed(seeds.size(), 0.0);
+      for (std::size_t k = 0; k < todo.size(); ++k) {
+        rank_of_seed[todo[k]] = mpi["rank_of_run"][k].get<int>();
+        seconds_of_seed[todo[k]] = mpi["seconds_per_run"][k].get<double>();
+      }
+      mpi["rank_of_run"] = rank_of_seed;
+      mpi["seconds_per_run"] = seconds_of_seed;
+    }
   }
   std::vector<PhaseOutcome> outcome(phases.size());
   std::vector<GenerationRecord> first_seed_history;  // the first seed's carried run, phase after phase

@@ -357,6 +357,18 @@ TEST(Mpi, LifelongHandsEachSeedToARankWithTheSameNumbers) {
   EXPECT_EQ(json_of(dir / "summary.json").at("phases"), json_of(ref / "summary.json").at("phases"));
   EXPECT_EQ(read_file(dir / "report.md"), read_file(ref / "report.md"));
   expect_whole_runs(json_of(dir / "summary.json").at("mpi"), 2, 3);
+  // Resumed with seed 2's last unit gone: only seed 2 goes to a rank; the finished seeds are read back.
+  fs::remove(dir / "seed2_scratch_2-mirrored.csv");
+  fs::remove(dir / "seed2_scratch_2-mirrored.checkpoint.bin");
+  const CliResult resumed = run_job(2, "lifelong --mpi --quiet --resume '" + dir.string() + "'");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_EQ(csv_without_seconds(dir / "seed2_scratch_2-mirrored.csv"), csv_without_seconds(ref / "seed2_scratch_2-mirrored.csv"));
+  EXPECT_EQ(json_of(dir / "summary.json").at("phases"), json_of(ref / "summary.json").at("phases"));
+  const auto ranks = json_of(dir / "summary.json").at("mpi").at("rank_of_run").get<std::vector<int>>();
+  ASSERT_EQ(ranks.size(), 3u);
+  EXPECT_EQ(ranks[0], -1);
+  EXPECT_GE(ranks[1], 0);
+  EXPECT_EQ(ranks[2], -1);
 }
 
 TEST(Mpi, ReproduceHandsItsRunsToTheRanksWithTheSameNumbers) {

@@ -206,16 +206,21 @@ inline std::string checkpoint_problem(const CheckpointState& st, int population)
   return "";
 }
 
+/// A checkpoint file's state, its layout checked (not what the values mean: checkpoint_problem), a
+/// champion of any length. Throws FileError for a file that cannot be read, FormatError for another kind
+/// of file or a damaged one.
+inline CheckpointState read_checkpoint(const std::filesystem::path& path) {
+  const std::string what = std::string(kCheckpointKind.name) + " '" + path.string() + "'";
+  BinaryReader r(decode_container(kCheckpointKind, read_file(path), what), what);
+  return decode_checkpoint_payload(r, kAnyLength);
+}
+
 /// The strategy state a file holds: a strategy-state container (Strategy::save) as it is, or the state a
 /// checkpoint (kCheckpointKind) embeds. Throws FileError for a file that cannot be read, FormatError for
 /// one of neither kind or a damaged one; Strategy::restore checks the state against its strategy.
 inline std::string read_strategy_state(const std::filesystem::path& path) {
   const std::string bytes = read_file(path);
-  if (has_container_magic(kCheckpointKind, bytes)) {
-    const std::string what = std::string(kCheckpointKind.name) + " '" + path.string() + "'";
-    BinaryReader r(decode_container(kCheckpointKind, bytes, what), what);
-    return decode_checkpoint_payload(r, kAnyLength).strategy_state;  // the strategy checks its own shape
-  }
+  if (has_container_magic(kCheckpointKind, bytes)) return read_checkpoint(path).strategy_state;  // its shape: the strategy's check
   if (!has_container_magic(kStrategyStateKind, bytes))
     throw FormatError("'" + path.string() + "': neither an anv1 " + kStrategyStateKind.name + " nor a " +
                       kCheckpointKind.name);
