@@ -439,6 +439,30 @@ TEST(Mpi, ARankKilledDuringWholeRunsKeepsTheFinishedRunsForResume) {
   check_whole_run_fault("kill:rank=1:run=1", "anv1: error: the MPI job was ended from outside (a rank died", 0);
 }
 
+// Rank 0's own share failing: a resumed sweep of 2 runs on 2 ranks, the worker handed the first (seed 4)
+// and rank 0 the second (seed 5), whose checkpoint is damaged. The failure on rank 0's run thread ends
+// the job with rank 0's one line (bad input: exit 2) in bounded time, the worker's run with it.
+TEST(Mpi, ARunThatFailsOnRank0ItselfEndsTheJobWithOneLine) {
+  Scratch s;
+  const std::string run = "center --perception oracle --generations 3 --converge-count 15 --threads 1 --quiet";
+  const fs::path dir = s.path / "sweep";
+  ASSERT_EQ(run_job(0, run + " --seeds 2 --first-seed 4 --out '" + dir.string() + "'").code, 0);
+  for (const char* seed : {"seed4", "seed5"}) fs::remove(dir / seed / "summary.json");
+  fs::remove(dir / "summary.json");
+  std::string damaged = read_file(dir / "seed5" / "checkpoint.bin");
+  damaged[damaged.size() / 2] = static_cast<char>(damaged[damaged.size() / 2] ^ 0x5a);
+  atomic_write_file(dir / "seed5" / "checkpoint.bin", damaged);
+  double seconds = 0;
+  const CliResult r = run_job(2, "center --quiet --mpi --resume '" + dir.string() + "'", "", &seconds);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_LT(seconds, 40.0) << "the job took too long to end";
+  const std::vector<std::string> lines = diagnostic_lines(r.err);
+  ASSERT_EQ(lines.size(), 1u) << r.err;
+  EXPECT_NE(lines[0].find((dir / "seed5" / "checkpoint.bin").string()), std::string::npos) << lines[0];
+  EXPECT_EQ(lines[0].find("rank 1"), std::string::npos) << "not rank 0's own failure: " << lines[0];
+  EXPECT_FALSE(fs::exists(dir / "summary.json"));
+}
+
 TEST(Mpi, ARefusedOptionEndsEveryRankWithOneLine) {
   Scratch s;
   const CliResult r = run_job(2, "flappy train --pop 1 --mpi --out '" + (s.path / "run").string() + "'");
