@@ -180,16 +180,7 @@ CompareHistories run_all(const FlappyCompareOptions& o, const std::vector<Compar
       progress.update(++finished, name_of(r.options.algo) + " seed " + std::to_string(r.options.seed) + " done");
     });
     progress.finish();
-    // Per run, in `runs` order (rank_of_run and seconds_per_run were in hand-out order); -1 for a run
-    // finished before this invocation.
-    std::vector<int> ranks(runs.size(), -1);
-    std::vector<double> secs(runs.size(), 0.0);
-    for (std::size_t k = 0; k < order.size(); ++k) {
-      ranks[order[k]] = out.mpi["rank_of_run"][k].get<int>();
-      secs[order[k]] = out.mpi["seconds_per_run"][k].get<double>();
-    }
-    out.mpi["rank_of_run"] = ranks;
-    out.mpi["seconds_per_run"] = secs;
+    per_command_run(out.mpi, order, runs.size());  // in `runs` order
   }
   std::atomic<long> finished{0};
   std::mutex progress_mutex;

@@ -94,15 +94,7 @@ nlohmann::json run_sweep(const OpenedRun<O>& opened, const std::string& command,
     mpi = run_whole_runs(whole, dir, threads, threads, [&](std::size_t k) {
       progress.update(++finished, "seed " + std::to_string(runs[todo[k]].seed) + " done");
     });
-    // Per seed: the rank that ran it, -1 for one finished before this invocation.
-    std::vector<int> rank_of_seed(runs.size(), -1);
-    std::vector<double> seconds_of_seed(runs.size(), 0.0);
-    for (std::size_t k = 0; k < todo.size(); ++k) {
-      rank_of_seed[todo[k]] = mpi["rank_of_run"][k].get<int>();
-      seconds_of_seed[todo[k]] = mpi["seconds_per_run"][k].get<double>();
-    }
-    mpi["rank_of_run"] = rank_of_seed;
-    mpi["seconds_per_run"] = seconds_of_seed;
+    per_command_run(mpi, todo, runs.size());  // per seed
   } else {
     for (std::size_t i : todo) {
       O c = runs[i];

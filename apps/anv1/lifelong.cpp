@@ -301,17 +301,7 @@ json run_lifelong(const LifelongOptions& given) {
       progress.update(++finished, "seed " + std::to_string(seeds[todo[k]]) + " done");
     });
     progress.finish();
-    // Per seed, as for a sweep: the rank that ran it, -1 for one finished before this invocation.
-    if (mpi.value("mode", "") == "runs") {
-      std::vector<int> rank_of_seed(seeds.size(), -1);
-      std::vector<double> seconds_of_seed(seeds.size(), 0.0);
-      for (std::size_t k = 0; k < todo.size(); ++k) {
-        rank_of_seed[todo[k]] = mpi["rank_of_run"][k].get<int>();
-        seconds_of_seed[todo[k]] = mpi["seconds_per_run"][k].get<double>();
-      }
-      mpi["rank_of_run"] = rank_of_seed;
-      mpi["seconds_per_run"] = seconds_of_seed;
-    }
+    per_command_run(mpi, todo, seeds.size());  // per seed
   }
   std::vector<PhaseOutcome> outcome(phases.size());
   std::vector<GenerationRecord> first_seed_history;  // the first seed's carried run, phase after phase

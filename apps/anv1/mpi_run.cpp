@@ -303,6 +303,17 @@ nlohmann::json run_whole_runs(const std::vector<WholeRun>&, const fs::path&, int
 
 #endif
 
+void per_command_run(nlohmann::json& mpi, const std::vector<std::size_t>& handed, std::size_t total) {
+  std::vector<int> ranks(total, -1);
+  std::vector<double> seconds(total, 0.0);
+  for (std::size_t k = 0; k < handed.size(); ++k) {
+    ranks[handed[k]] = mpi.at("rank_of_run").at(k).get<int>();
+    seconds[handed[k]] = mpi.at("seconds_per_run").at(k).get<double>();
+  }
+  mpi["rank_of_run"] = ranks;
+  mpi["seconds_per_run"] = seconds;
+}
+
 CommandTask::~CommandTask() = default;
 
 bool is_bad_input(const std::exception& e) {

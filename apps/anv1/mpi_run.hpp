@@ -87,6 +87,11 @@ void run_whole_run(const std::string& kind, const nlohmann::json& spec, const st
 nlohmann::json run_whole_runs(const std::vector<WholeRun>& runs, const std::filesystem::path& dir, int threads,
                               int threads_per_run, const std::function<void(std::size_t)>& on_done = {});
 
+/// run_whole_runs' "mpi" for the runs `handed` (the command's run i for hand-out k is handed[k]) of a
+/// command's `total` runs: rank_of_run and seconds_per_run become lists over all `total` runs, in the
+/// command's order, -1 and 0 for a run finished before this invocation (not handed out).
+void per_command_run(nlohmann::json& mpi, const std::vector<std::size_t>& handed, std::size_t total);
+
 /// Whether `e` is bad usage or bad input (the CLI's exit 2: UsageError, ConfigError, a model card that
 /// is not one, a file that is not anv1's, or a rank's BadInput), not a failure at run time (exit 1).
 bool is_bad_input(const std::exception& e);

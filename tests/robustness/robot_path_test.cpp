@@ -14,6 +14,7 @@
 #include <regex>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "background.hpp"
@@ -65,6 +66,14 @@ std::vector<std::string> center_args(const std::string& url, const fs::path& out
 
 int csv_rows(const fs::path& csv) { return std::max(0, line_count(text_of(csv)) - 1); }
 
+// Ctrl-C to `proc` once `run`'s generations.csv has a row: its end, and the generations saved then.
+std::pair<CliResult, int> interrupt_after_a_generation(Background& proc, const fs::path& run) {
+  EXPECT_TRUE(within(60s, [&] { return csv_rows(run / "generations.csv") >= 1; })) << proc.err();
+  proc.signal(SIGINT);
+  const int code = proc.wait(10s);
+  return {CliResult{code, proc.out(), proc.err()}, csv_rows(run / "generations.csv")};
+}
+
 }  // namespace
 
 // Ctrl-C releases the camera, says where the run stopped and how to resume, exits 130.
@@ -75,11 +84,9 @@ TEST(RobotPath, CtrlCDuringCenterReleasesTheCameraAndSaysHowToResume) {
   const fs::path run = s.path / "run";
   Background center(center_args(sim.url(), run), s.path, "center");
   ASSERT_TRUE(center.started());
-  ASSERT_TRUE(within(60s, [&] { return csv_rows(run / "generations.csv") >= 1; })) << center.err();
-  center.signal(SIGINT);
-  const int code = center.wait(10s);
-  const int saved = csv_rows(run / "generations.csv");
-  CliResult r{code, center.out(), center.err()};
+  const std::pair<CliResult, int> stopped = interrupt_after_a_generation(center, run);
+  const CliResult& r = stopped.first;
+  const int saved = stopped.second;  // not a structured binding: a lambda below captures it
   expect_one_line_error(r, 130, "anv1: interrupted at generation " + std::to_string(saved + 1) + " (" +
                                     std::to_string(saved) + " saved); resume with: anv1 center --resume " +
                                     run.string() + "; the camera is released; HeadYaw stays stiff");
@@ -121,11 +128,9 @@ TEST(RobotPath, CtrlCDuringASweepSaysHowToResumeTheSweep) {
   Background center(args, s.path, "center");
   ASSERT_TRUE(center.started());
   const fs::path run = sweep / "seed3";
-  ASSERT_TRUE(within(60s, [&] { return csv_rows(run / "generations.csv") >= 1; })) << center.err();
-  center.signal(SIGINT);
-  const int code = center.wait(10s);
-  const int saved = csv_rows(run / "generations.csv");
-  CliResult r{code, center.out(), center.err()};
+  const std::pair<CliResult, int> stopped = interrupt_after_a_generation(center, run);
+  const CliResult& r = stopped.first;
+  const int saved = stopped.second;  // not a structured binding: a lambda below captures it
   expect_one_line_error(r, 130, "anv1: interrupted at generation " + std::to_string(saved + 1) + " (" +
                                     std::to_string(saved) + " saved); resume with: anv1 center --resume " +
                                     sweep.string() + "; the camera is released");
