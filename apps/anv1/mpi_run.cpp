@@ -266,7 +266,7 @@ nlohmann::json run_whole_runs(const std::vector<WholeRun>& runs, const fs::path&
             atomic_write_file(dir / rel, f.bytes);
           }
         },
-        on_done);
+        on_done, mpi_config().stall_timeout_s);
   } catch (const mpi::RankError& e) {
     if (e.bad_input()) throw UsageError(e.what());
     throw;

@@ -150,7 +150,7 @@ Evaluation MpiTask::evaluate(const Population& population, const EvalContext& ct
       int slow = 1;
       while (slow < ranks && held[static_cast<std::size_t>(slow)] == 0) ++slow;
       throw std::runtime_error("rank " + std::to_string(slow) + " sent no result for " +
-                               std::to_string(config_.stall_timeout_s) + " s in generation " +
+                               seconds_text(config_.stall_timeout_s) + " s in generation " +
                                std::to_string(ctx.generation) + "; the job is ended");
     }
     pause(idle_rounds);

@@ -71,6 +71,9 @@ void check_size(const Buffer& b, const std::string& what) {
 
 int slots_of(int threads, int threads_per_run) { return std::max(1, threads / std::max(1, threads_per_run)); }
 
+// How often a worker with runs going says so: four times per stall timeout, at most every 30 s.
+double alive_every(double stall_timeout_s) { return std::min(30.0, stall_timeout_s / 4); }
+
 }  // namespace
 
 // ---- rank 0 ----
@@ -78,7 +81,8 @@ int slots_of(int threads, int threads_per_run) { return std::max(1, threads / st
 RunStats run_jobs(const Session& session, const std::vector<RunJob>& jobs, int threads, int threads_per_run,
                   const std::function<void(std::size_t)>& run_here,
                   const std::function<void(std::size_t, std::vector<RunFile>)>& arrived,
-                  const std::function<void(std::size_t)>& on_done) {
+                  const std::function<void(std::size_t)>& on_done, double stall_timeout_s) {
+  if (!(stall_timeout_s > 0)) throw std::invalid_argument("run_jobs: stall_timeout_s must be > 0");
   const auto t0 = Clock::now();
   const int ranks = session.size();
   const std::size_t n = jobs.size();
@@ -93,8 +97,12 @@ RunStats run_jobs(const Session& session, const std::vector<RunJob>& jobs, int t
     Buffer b;
     b.put(batch);
     b.put(static_cast<std::uint32_t>(threads_per_run));
+    b.put(alive_every(stall_timeout_s));
     for (int r = 1; r < ranks; ++r) wire::send_now(r, wire::kTagRunsOpen, b);
   }
+  // Per rank: the runs it holds, and when it last said anything (a worker holding runs must speak).
+  std::vector<int> held(static_cast<std::size_t>(ranks), 0);
+  std::vector<Clock::time_point> heard(static_cast<std::size_t>(ranks), t0);
   std::vector<int> free(static_cast<std::size_t>(ranks), 0);  // workers: known once they answer
   free[0] = slots_of(threads, threads_per_run);
   // Nothing is handed out before every worker has said its slots, and nothing returns before: the
@@ -107,6 +115,7 @@ RunStats run_jobs(const Session& session, const std::vector<RunJob>& jobs, int t
     handed[i] = Clock::now();
     stats.rank_of_run[i] = rank;
     --free[static_cast<std::size_t>(rank)];
+    if (held[static_cast<std::size_t>(rank)]++ == 0) heard[static_cast<std::size_t>(rank)] = handed[i];
     if (rank == 0) {
       auto state = std::make_shared<RunState>();
       state->index = i;
@@ -128,6 +137,7 @@ RunStats run_jobs(const Session& session, const std::vector<RunJob>& jobs, int t
   };
   auto finished = [&](int rank, std::size_t i) {
     ++free[static_cast<std::size_t>(rank)];
+    --held[static_cast<std::size_t>(rank)];
     ++stats.runs_per_rank[static_cast<std::size_t>(rank)];
     stats.seconds_of_run[i] = std::chrono::duration<double>(Clock::now() - handed[i]).count();
     ++done;
@@ -146,8 +156,11 @@ RunStats run_jobs(const Session& session, const std::vector<RunJob>& jobs, int t
         news = true;
         const std::vector<char> msg = wire::receive(st);
         Reader rd{msg};
+        heard[static_cast<std::size_t>(st.MPI_SOURCE)] = Clock::now();
         if (st.MPI_TAG == wire::kTagError) throw wire::rank_error(st.MPI_SOURCE, msg);
-        if (st.MPI_TAG == wire::kTagRunsReady) {
+        if (st.MPI_TAG == wire::kTagRunsAlive) {
+          if (rd.get<std::uint32_t>() != batch) throw std::logic_error("anv1::mpi: a sign of life for another batch");
+        } else if (st.MPI_TAG == wire::kTagRunsReady) {
           if (rd.get<std::uint32_t>() != batch) throw std::logic_error("anv1::mpi: a slot count for another batch");
           free[static_cast<std::size_t>(st.MPI_SOURCE)] += static_cast<int>(rd.get<std::uint32_t>());
           ++answers;
@@ -181,6 +194,13 @@ RunStats run_jobs(const Session& session, const std::vector<RunJob>& jobs, int t
         while (next < n && free[static_cast<std::size_t>(rank)] > 0) hand_out(rank, next++), news = true;
       }
       wire::reap(out);
+      const auto now = Clock::now();
+      for (int r = 1; r < ranks; ++r)
+        if (held[static_cast<std::size_t>(r)] > 0 &&
+            std::chrono::duration<double>(now - heard[static_cast<std::size_t>(r)]).count() > stall_timeout_s)
+          throw std::runtime_error("rank " + std::to_string(r) + " holding " +
+                                   std::to_string(held[static_cast<std::size_t>(r)]) + " run(s) sent nothing for " +
+                                   wire::seconds_text(stall_timeout_s) + " s; the job is ended");
       if (news) idle_rounds = 0;
       else wire::pause(idle_rounds);
     }
@@ -210,6 +230,7 @@ RunSlots::~RunSlots() = default;  // the threads are detached; each holds its ow
 void RunSlots::open(Reader& rd) {
   const auto batch = rd.get<std::uint32_t>();
   const auto per_run = rd.get<std::uint32_t>();
+  alive_every_s_ = rd.get<double>();
   Buffer b;
   b.put(batch);
   b.put(static_cast<std::uint32_t>(slots_of(threads_, static_cast<int>(per_run))));
@@ -226,11 +247,13 @@ void RunSlots::start(Reader& rd) {
   job.inputs = get_files(rd);
   if (fault_.fire && fault_.rank == rank_ && fault_.run == received_) {
     if (fault_.kill) std::raise(SIGKILL);
+    if (fault_.stop) std::raise(SIGSTOP);  // hangs here, silent, until the job ends it
     throw std::runtime_error("fault injected by ANV1_MPI_TEST_FAULT in run " + std::to_string(received_) +
                              " of rank " + std::to_string(rank_));
   }
   ++received_;
   if (!factory_) throw std::runtime_error("this rank runs no whole runs (no run factory)");
+  if (running_.empty()) last_sent_ = wire::Clock::now();
   running_.push_back(std::make_unique<Running>(Running{state}));
   launch(state, [job = std::move(job), factory = factory_] { return factory(job); });
 }
@@ -251,6 +274,15 @@ void RunSlots::poll() {
     check_size(b, "the files of run " + std::to_string(s->index));
     // Sent at once: a rank killed after this has delivered its run.
     wire::send_now(0, wire::kTagRunDone, b);
+    last_sent_ = wire::Clock::now();
+  }
+  // Before its last run's files, so that none arrives after them: rank 0 has stopped listening then.
+  if (!running_.empty() &&
+      std::chrono::duration<double>(wire::Clock::now() - last_sent_).count() >= alive_every_s_) {
+    Buffer b;
+    b.put(running_.front()->state->batch);
+    wire::send_now(0, wire::kTagRunsAlive, b);
+    last_sent_ = wire::Clock::now();
   }
 }
 

@@ -23,7 +23,9 @@ class RunSlots {
   void open(wire::Reader& message);
   /// kTagRun: starts the run on a thread of its own.
   void start(wire::Reader& message);
-  /// Sends the files of every run that has ended; rethrows the first run's exception.
+  /// Sends the files of every run that has ended; rethrows the first run's exception. While runs go on,
+  /// says so to rank 0 every `alive_every_s` of the batch (kTagRunsAlive), so that a rank that hangs is
+  /// told from one whose runs are long.
   void poll();
 
  private:
@@ -34,6 +36,8 @@ class RunSlots {
   int rank_;
   int received_ = 0;
   std::vector<std::unique_ptr<Running>> running_;
+  double alive_every_s_ = 1.0;
+  wire::Clock::time_point last_sent_ = wire::Clock::now();
 };
 
 }  // namespace anv1::mpi

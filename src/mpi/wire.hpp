@@ -26,7 +26,7 @@ namespace anv1::mpi::wire {
 constexpr int kTagTask = 11, kTagRelease = 12, kTagWork = 13, kTagStop = 14;
 constexpr int kTagRunsOpen = 15, kTagRun = 16;
 constexpr int kTagResult = 21, kTagError = 22;
-constexpr int kTagRunsReady = 23, kTagRunDone = 24;
+constexpr int kTagRunsReady = 23, kTagRunDone = 24, kTagRunsAlive = 25;
 
 // Once a rank has failed, nothing waits on the others any more (the job is being ended).
 inline std::atomic<bool> g_failed{false};
@@ -44,6 +44,13 @@ inline void ok(int rc, const char* call) {
   int len = 0;
   MPI_Error_string(rc, text, &len);
   throw std::runtime_error(std::string("MPI: ") + call + " failed: " + std::string(text, static_cast<std::size_t>(len)));
+}
+
+// Seconds for a message, as the user gives them ("600", "2.5").
+inline std::string seconds_text(double s) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", s);
+  return b;
 }
 
 // A flat byte buffer; values are copied in and out with memcpy (the ranks share one build and ABI).
@@ -156,7 +163,7 @@ inline RankError rank_error(int rank, const std::vector<char>& msg) {
 // ANV1_MPI_TEST_FAULT: "throw|kill:rank=R:generation=G" fires on receiving generation G's work,
 // "throw|kill:rank=R:run=K" on receiving the rank's K-th whole run (0-based).
 struct Fault {
-  bool kill = false, fire = false;
+  bool kill = false, stop = false, fire = false;  // stop: SIGSTOP, a rank that hangs rather than dies
   int rank = -1, generation = -1, run = -1;
 };
 
@@ -166,12 +173,14 @@ inline Fault parse_fault(const std::string& s) {
   char what[16] = {0}, when[16] = {0};
   int at = -1;
   if (std::sscanf(s.c_str(), "%15[a-z]:rank=%d:%15[a-z]=%d", what, &f.rank, when, &at) != 4 ||
-      (std::strcmp(what, "kill") != 0 && std::strcmp(what, "throw") != 0) ||
-      (std::strcmp(when, "generation") != 0 && std::strcmp(when, "run") != 0))
-    throw std::invalid_argument("ANV1_MPI_TEST_FAULT must be throw|kill:rank=R:generation=G or throw|kill:rank=R:run=K, got '" +
+      (std::strcmp(what, "kill") != 0 && std::strcmp(what, "throw") != 0 && std::strcmp(what, "stop") != 0) ||
+      (std::strcmp(when, "generation") != 0 && std::strcmp(when, "run") != 0) ||
+      (std::strcmp(what, "stop") == 0 && std::strcmp(when, "run") != 0))
+    throw std::invalid_argument("ANV1_MPI_TEST_FAULT must be throw|kill:rank=R:generation=G or throw|kill|stop:rank=R:run=K, got '" +
                                 s + "'");
   (std::strcmp(when, "run") == 0 ? f.run : f.generation) = at;
   f.kill = std::strcmp(what, "kill") == 0;
+  f.stop = std::strcmp(what, "stop") == 0;
   f.fire = true;
   return f;
 }

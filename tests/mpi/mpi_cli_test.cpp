@@ -394,13 +394,15 @@ TEST(Mpi, ReproduceHandsItsRunsToTheRanksWithTheSameNumbers) {
 // A fault on rank 1 when it receives its second whole run (run=1): one line of ours, a non-zero exit, in
 // bounded time; every run whose files reached rank 0 is kept as it was, and `--resume` (on
 // `resume_ranks` ranks, 0: without MPI) runs the rest to the numbers of an unbroken comparison.
-void check_whole_run_fault(const std::string& fault, const std::string& words, int resume_ranks) {
+void check_whole_run_fault(const std::string& fault, const std::string& words, int resume_ranks,
+                           const std::string& env = "") {
   Scratch s;
   const fs::path ref = s.path / "ref", dir = s.path / "run";
   ASSERT_EQ(run_job(0, kCompare + " --seeds 4 --out '" + ref.string() + "'").code, 0);
   double seconds = 0;
   const CliResult r =
-      run_job(2, kCompare + " --seeds 4 --mpi --out '" + dir.string() + "'", "ANV1_MPI_TEST_FAULT=" + fault, &seconds);
+      run_job(2, kCompare + " --seeds 4 --mpi --out '" + dir.string() + "'", "ANV1_MPI_TEST_FAULT=" + fault + " " + env,
+              &seconds);
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.code, 124) << "timed out: the job hung";
   EXPECT_LT(seconds, 40.0) << "the job took too long to end";
@@ -461,6 +463,33 @@ TEST(Mpi, ARunThatFailsOnRank0ItselfEndsTheJobWithOneLine) {
   EXPECT_NE(lines[0].find((dir / "seed5" / "checkpoint.bin").string()), std::string::npos) << lines[0];
   EXPECT_EQ(lines[0].find("rank 1"), std::string::npos) << "not rank 0's own failure: " << lines[0];
   EXPECT_FALSE(fs::exists(dir / "summary.json"));
+}
+
+// A worker that hangs (SIGSTOP on receiving its second run) rather than dies: it stops saying it is
+// alive, and rank 0 ends the job once the stall timeout (2 s here) passes, keeping the finished runs
+// (rank 0 has run all the others meanwhile: the one left is resumed without MPI).
+TEST(Mpi, AWorkerThatHangsDuringWholeRunsEndsTheJobAtTheStallTimeout) {
+  check_whole_run_fault("stop:rank=1:run=1", "anv1: error: rank 1 holding 1 run(s) sent nothing for 2 s; the job is ended", 0,
+                        "ANV1_MPI_STALL_TIMEOUT=2");
+}
+
+// Runs longer than the stall timeout are not a stall: a worker with runs going says it is alive. One seed,
+// two runs on 2 ranks, the worker's ANv1 run (population 100, 60 generations) about 1 s against 0.5 s.
+TEST(Mpi, WholeRunsLongerThanTheStallTimeoutAreNotAStall) {
+  Scratch s;
+  const std::string run = "flappy compare --generations 60 --pop 100 --max-frames 3000 --threads 1 --quiet --seeds 1";
+  const fs::path ref = s.path / "ref", dir = s.path / "run";
+  ASSERT_EQ(run_job(0, run + " --out '" + ref.string() + "'").code, 0);
+  const CliResult r = run_job(2, run + " --mpi --out '" + dir.string() + "'", "ANV1_MPI_STALL_TIMEOUT=0.5");
+  ASSERT_EQ(r.code, 0) << r.err;
+  expect_same_compare(dir, ref, 1);
+  const nlohmann::json m = json_of(dir / "summary.json").at("mpi");
+  const auto rank_of = m.at("rank_of_run").get<std::vector<int>>();
+  const auto seconds = m.at("seconds_per_run").get<std::vector<double>>();
+  double worker_longest = 0;
+  for (std::size_t i = 0; i < rank_of.size(); ++i)
+    if (rank_of[i] == 1) worker_longest = std::max(worker_longest, seconds[i]);
+  EXPECT_GT(worker_longest, 0.5) << "no run of the worker outlasted the timeout: " << m.dump();
 }
 
 TEST(Mpi, ARefusedOptionEndsEveryRankWithOneLine) {

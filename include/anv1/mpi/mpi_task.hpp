@@ -69,7 +69,8 @@ using TaskFactory = std::function<std::unique_ptr<PartitionedTask>(const std::st
 /// returns). An exception while building or evaluating a task, or in a run, is reported to rank 0 (which
 /// ends the job) and rethrown. `fault`, for tests, is ANV1_MPI_TEST_FAULT's value:
 /// "throw:rank=R:generation=G" or "kill:rank=R:generation=G" makes rank R throw, or die of SIGKILL, on
-/// receiving generation G's work; "throw|kill:rank=R:run=K" on receiving its K-th whole run (0-based).
+/// receiving generation G's work; "throw|kill:rank=R:run=K" on receiving its K-th whole run (0-based),
+/// and "stop:rank=R:run=K" makes it hang there (SIGSTOP).
 void serve(const Session& session, const TaskFactory& factory, int threads, const std::string& fault = "",
            const RunFactory& run_factory = {});
 

@@ -15,9 +15,11 @@
 /// `threads_per_run` of them.
 ///
 /// Faults: a run that throws on a worker is sent to rank 0, which throws it as RankError ("rank 1: ...",
-/// errors.hpp; a BadInput there stays bad input); a run that throws on rank 0 is rethrown there. The caller then ends the job (Session::abort). A rank that dies is
-/// ended by the MPI runtime; every run whose files had reached rank 0 is kept, so `--resume` runs only the
-/// rest.
+/// errors.hpp; a BadInput there stays bad input); a run that throws on rank 0 is rethrown there. The
+/// caller then ends the job (Session::abort). A rank that dies is ended by the MPI runtime; every run
+/// whose files had reached rank 0 is kept, so `--resume` runs only the rest. A rank that hangs: a worker
+/// says it is alive while its runs go on (however long they take), and one that holds runs and has said
+/// nothing for `stall_timeout_s` makes rank 0 throw.
 
 #include <cstddef>
 #include <functional>
@@ -61,11 +63,12 @@ struct RunStats {
 /// `arrived(i, files)` receives the files a worker's run of job i wrote, and `on_done(i)` follows the end
 /// of every run. `threads`: rank 0's cores for runs; each run takes `threads_per_run` of them (every
 /// rank's slot count is its own cores over this). The first failure is thrown at once: a worker's as
-/// RankError, rank 0's own run's, `arrived`'s or MPI's as they are. The caller then ends the job (the
-/// runs still going on rank 0's threads end with the process).
+/// RankError, rank 0's own run's, `arrived`'s or MPI's as they are, a stalled worker's as
+/// std::runtime_error ("rank 1 holding runs sent nothing for 600 s; the job is ended"). The caller then
+/// ends the job (the runs still going on rank 0's threads end with the process).
 RunStats run_jobs(const Session& session, const std::vector<RunJob>& jobs, int threads, int threads_per_run,
                   const std::function<void(std::size_t index)>& run_here,
                   const std::function<void(std::size_t index, std::vector<RunFile> files)>& arrived,
-                  const std::function<void(std::size_t index)>& on_done = {});
+                  const std::function<void(std::size_t index)>& on_done = {}, double stall_timeout_s = 600.0);
 
 }  // namespace anv1::mpi
