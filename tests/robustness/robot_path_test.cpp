@@ -14,7 +14,6 @@
 #include <regex>
 #include <string>
 #include <thread>
-#include <utility>
 #include <vector>
 
 #include "background.hpp"
@@ -66,8 +65,19 @@ std::vector<std::string> center_args(const std::string& url, const fs::path& out
 
 int csv_rows(const fs::path& csv) { return std::max(0, line_count(text_of(csv)) - 1); }
 
-// Ctrl-C to `proc` once `run`'s generations.csv has a row: its end, and the generations saved then.
-std::pair<CliResult, int> interrupt_after_a_generation(Background& proc, const fs::path& run) {
+// A center run stopped by Ctrl-C: how it ended, the generations it had saved.
+struct Stopped {
+  CliResult result;
+  int saved = 0;
+  // Its line up to the camera's words, `resume` the folder it names.
+  std::string line(const fs::path& resume) const {
+    return "anv1: interrupted at generation " + std::to_string(saved + 1) + " (" + std::to_string(saved) +
+           " saved); resume with: anv1 center --resume " + resume.string() + "; the camera is released";
+  }
+};
+
+// Ctrl-C to `proc` once `run`'s generations.csv has a row.
+Stopped interrupt_after_a_generation(Background& proc, const fs::path& run) {
   EXPECT_TRUE(within(60s, [&] { return csv_rows(run / "generations.csv") >= 1; })) << proc.err();
   proc.signal(SIGINT);
   const int code = proc.wait(10s);
@@ -84,12 +94,8 @@ TEST(RobotPath, CtrlCDuringCenterReleasesTheCameraAndSaysHowToResume) {
   const fs::path run = s.path / "run";
   Background center(center_args(sim.url(), run), s.path, "center");
   ASSERT_TRUE(center.started());
-  const std::pair<CliResult, int> stopped = interrupt_after_a_generation(center, run);
-  const CliResult& r = stopped.first;
-  const int saved = stopped.second;  // not a structured binding: a lambda below captures it
-  expect_one_line_error(r, 130, "anv1: interrupted at generation " + std::to_string(saved + 1) + " (" +
-                                    std::to_string(saved) + " saved); resume with: anv1 center --resume " +
-                                    run.string() + "; the camera is released; HeadYaw stays stiff");
+  const Stopped stopped = interrupt_after_a_generation(center, run);
+  expect_one_line_error(stopped.result, 130, stopped.line(run) + "; HeadYaw stays stiff");
   EXPECT_TRUE(fs::exists(run / "checkpoint.bin"));
   EXPECT_NE(sim.stop().find("\"subscribers_left\":0"), std::string::npos);
 }
@@ -128,17 +134,13 @@ TEST(RobotPath, CtrlCDuringASweepSaysHowToResumeTheSweep) {
   Background center(args, s.path, "center");
   ASSERT_TRUE(center.started());
   const fs::path run = sweep / "seed3";
-  const std::pair<CliResult, int> stopped = interrupt_after_a_generation(center, run);
-  const CliResult& r = stopped.first;
-  const int saved = stopped.second;  // not a structured binding: a lambda below captures it
-  expect_one_line_error(r, 130, "anv1: interrupted at generation " + std::to_string(saved + 1) + " (" +
-                                    std::to_string(saved) + " saved); resume with: anv1 center --resume " +
-                                    sweep.string() + "; the camera is released");
+  const Stopped stopped = interrupt_after_a_generation(center, run);
+  expect_one_line_error(stopped.result, 130, stopped.line(sweep));
   // The line's command continues the sweep at the interrupted run's next generation (stopped again
   // there: the runs' ends are the sweep tests' business).
   Background resumed({"center", "--resume", sweep.string()}, s.path, "resumed");
   ASSERT_TRUE(resumed.started());
-  ASSERT_TRUE(within(60s, [&] { return csv_rows(run / "generations.csv") > saved; })) << resumed.err();
+  ASSERT_TRUE(within(60s, [&] { return csv_rows(run / "generations.csv") > stopped.saved; })) << resumed.err();
   resumed.signal(SIGINT);
   EXPECT_EQ(resumed.wait(10s), 130) << resumed.err();
   EXPECT_NE(resumed.err().find("resume with: anv1 center --resume " + sweep.string() + ";"), std::string::npos)
