@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstring>
 #include <list>
 #include <map>
@@ -212,10 +211,7 @@ void serve(const Session& session, const TaskFactory& factory, int threads, cons
         rd.get(idx32.data(), count);
         Population genomes(static_cast<Eigen::Index>(h[4]), static_cast<Eigen::Index>(count));
         rd.get(genomes.data(), static_cast<std::size_t>(genomes.size()));
-        if (fault.fire && fault.rank == session.rank() && fault.generation == generation) {
-          if (fault.kill) std::raise(SIGKILL);
-          throw std::runtime_error("fault injected by ANV1_MPI_TEST_FAULT in generation " + std::to_string(generation));
-        }
+        if (fault.fires_at_generation(session.rank(), generation)) fault.fire("generation " + std::to_string(generation));
         const std::vector<int> idx(idx32.begin(), idx32.end());
         PartitionedTask& task = *it->second;
         std::vector<double> records(count * static_cast<std::size_t>(task.record_width()));

@@ -1,7 +1,6 @@
 // run_jobs (rank 0) and RunSlots (the other ranks): whole runs out, the files they wrote back.
 #include "anv1/mpi/run_jobs.hpp"
 
-#include <csignal>
 #include <climits>
 #include <exception>
 #include <memory>
@@ -245,12 +244,8 @@ void RunSlots::start(Reader& rd) {
   job.kind = rd.get_string();
   job.spec = rd.get_string();
   job.inputs = get_files(rd);
-  if (fault_.fire && fault_.rank == rank_ && fault_.run == received_) {
-    if (fault_.kill) std::raise(SIGKILL);
-    if (fault_.stop) std::raise(SIGSTOP);  // hangs here, silent, until the job ends it
-    throw std::runtime_error("fault injected by ANV1_MPI_TEST_FAULT in run " + std::to_string(received_) +
-                             " of rank " + std::to_string(rank_));
-  }
+  if (fault_.fires_at_run(rank_, received_))
+    fault_.fire("run " + std::to_string(received_) + " of rank " + std::to_string(rank_));
   ++received_;
   if (!factory_) throw std::runtime_error("this rank runs no whole runs (no run factory)");
   if (running_.empty()) last_sent_ = wire::Clock::now();
@@ -276,7 +271,8 @@ void RunSlots::poll() {
     wire::send_now(0, wire::kTagRunDone, b);
     last_sent_ = wire::Clock::now();
   }
-  // Before its last run's files, so that none arrives after them: rank 0 has stopped listening then.
+  // Only while runs go on, so that this rank's last message of the batch is its last run's files: rank 0
+  // stops listening once it has them all.
   if (!running_.empty() &&
       std::chrono::duration<double>(wire::Clock::now() - last_sent_).count() >= alive_every_s_) {
     Buffer b;

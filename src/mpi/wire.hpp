@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -161,10 +162,21 @@ inline RankError rank_error(int rank, const std::vector<char>& msg) {
 }
 
 // ANV1_MPI_TEST_FAULT: "throw|kill:rank=R:generation=G" fires on receiving generation G's work,
-// "throw|kill:rank=R:run=K" on receiving the rank's K-th whole run (0-based).
+// "throw|kill|stop:rank=R:run=K" on receiving the rank's K-th whole run (0-based).
 struct Fault {
-  bool kill = false, stop = false, fire = false;  // stop: SIGSTOP, a rank that hangs rather than dies
+  enum class Action { None, Throw, Kill, Stop };  // Stop: SIGSTOP, a rank that hangs rather than dies
+  Action action = Action::None;
   int rank = -1, generation = -1, run = -1;
+
+  bool fires_at_generation(int on_rank, int g) const { return action != Action::None && rank == on_rank && generation == g; }
+  bool fires_at_run(int on_rank, int k) const { return action != Action::None && rank == on_rank && run == k; }
+  // Carries it out `where` ("generation 3", "run 1 of rank 1"): the signal, else (or once a stopped rank
+  // is continued) the exception.
+  [[noreturn]] void fire(const std::string& where) const {
+    if (action == Action::Kill) std::raise(SIGKILL);
+    if (action == Action::Stop) std::raise(SIGSTOP);  // hangs here, silent, until the job ends it
+    throw std::runtime_error("fault injected by ANV1_MPI_TEST_FAULT in " + where);
+  }
 };
 
 inline Fault parse_fault(const std::string& s) {
@@ -172,16 +184,16 @@ inline Fault parse_fault(const std::string& s) {
   if (s.empty()) return f;
   char what[16] = {0}, when[16] = {0};
   int at = -1;
-  if (std::sscanf(s.c_str(), "%15[a-z]:rank=%d:%15[a-z]=%d", what, &f.rank, when, &at) != 4 ||
-      (std::strcmp(what, "kill") != 0 && std::strcmp(what, "throw") != 0 && std::strcmp(what, "stop") != 0) ||
-      (std::strcmp(when, "generation") != 0 && std::strcmp(when, "run") != 0) ||
-      (std::strcmp(what, "stop") == 0 && std::strcmp(when, "run") != 0))
+  const bool parsed = std::sscanf(s.c_str(), "%15[a-z]:rank=%d:%15[a-z]=%d", what, &f.rank, when, &at) == 4;
+  const std::string action = what, unit = when;
+  if (action == "throw") f.action = Fault::Action::Throw;
+  else if (action == "kill") f.action = Fault::Action::Kill;
+  else if (action == "stop") f.action = Fault::Action::Stop;
+  if (!parsed || f.action == Fault::Action::None || (unit != "generation" && unit != "run") ||
+      (f.action == Fault::Action::Stop && unit != "run"))
     throw std::invalid_argument("ANV1_MPI_TEST_FAULT must be throw|kill:rank=R:generation=G or throw|kill|stop:rank=R:run=K, got '" +
                                 s + "'");
-  (std::strcmp(when, "run") == 0 ? f.run : f.generation) = at;
-  f.kill = std::strcmp(what, "kill") == 0;
-  f.stop = std::strcmp(what, "stop") == 0;
-  f.fire = true;
+  (unit == "run" ? f.run : f.generation) = at;
   return f;
 }
 

@@ -23,7 +23,7 @@ if(TARGET anv1_cli)
     COMMAND sh -c "test -x '${ANV1_VENV_PYTHON}' || { echo '${ANV1_VENV_PYTHON} is missing: run tools/setup-python.sh'; exit 1; }; exec '${ANV1_VENV_PYTHON}' '${CMAKE_CURRENT_SOURCE_DIR}/peers/cli_check.py' '$<TARGET_FILE:anv1_cli>'")
   set_tests_properties(nao_cli_sim_probe_libqi PROPERTIES LABELS python TIMEOUT 120)
   # `anv1 center --robot tcps:// --ca` converging through a TLS front to a libqi session that relays
-  # the simulated head (peers/center_over_tls_libqi.py): about 30-90 s, most of it libqi's relay; left to
+  # the simulated head (peers/center_over_tls_libqi.py): 30 to 100 s, most of it libqi's relay; left to
   # the Release pass (the TLS client is under the sanitizers in tls_test.cpp).
   add_test(NAME center_over_tls_libqi
     COMMAND sh -c "test -x '${ANV1_VENV_PYTHON}' || { echo '${ANV1_VENV_PYTHON} is missing: run tools/setup-python.sh'; exit 1; }; exec '${ANV1_VENV_PYTHON}' '${CMAKE_CURRENT_SOURCE_DIR}/peers/center_over_tls_libqi.py' '$<TARGET_FILE:anv1_cli>'")
